@@ -1,0 +1,6 @@
+# common/: the pure core (aquafel::core), file formats (aquafel::io), figures (aquafel::render).
+add_subdirectory(core)
+if(AQUAFEL_BUILD_APPS)
+  add_subdirectory(io)
+  add_subdirectory(render)
+endif()

@@ -1,0 +1,9 @@
+# aquafel::core — everything that decides anything. Depends on Eigen only: no DDS, logging,
+# YAML/JSON, files, clocks or threads (checked by tests/check_core_deps.sh).
+add_library(aquafel_core
+  src/map.cpp
+  src/polygon.cpp
+)
+add_library(aquafel::core ALIAS aquafel_core)
+target_include_directories(aquafel_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(aquafel_core PUBLIC Eigen3::Eigen PRIVATE aquafel::warnings)

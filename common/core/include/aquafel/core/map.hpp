@@ -1,0 +1,59 @@
+#pragma once
+/// Lake occupancy grid: which cells are water, the water-cell index (y-major order, the order of
+/// every grid the system exchanges), named points, and the rectangle's metric size.
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "aquafel/core/types.hpp"
+
+namespace aquafel {
+
+class LakeMap {
+ public:
+  /// `water[y * width + x]` != 0 means water. Throws std::invalid_argument on inconsistent
+  /// sizes, a non-positive cell size or a map without water.
+  LakeMap(int width, int height, std::vector<std::uint8_t> water, double cell_size_m,
+          std::string name = "lake", std::vector<NamedPoint> points = {});
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  double cell_size_m() const { return cell_size_m_; }
+  const std::string& name() const { return name_; }
+  const std::vector<NamedPoint>& points() const { return points_; }
+  /// The point with this name, or nullptr.
+  const NamedPoint* point(const std::string& name) const;
+
+  bool in_bounds(Cell c) const { return c.x >= 0 && c.y >= 0 && c.x < width_ && c.y < height_; }
+  bool is_water(Cell c) const { return in_bounds(c) && water_[flat(c)] != 0; }
+  bool is_water(Vec2 p) const { return is_water(cell_of(p)); }
+  /// Index of a water cell in water_cells(), or -1 for land / outside.
+  int water_index(Cell c) const { return in_bounds(c) ? index_[flat(c)] : -1; }
+  /// Water cells in y-major order (outer loop y = 0.., inner loop x = 0..).
+  const std::vector<Cell>& water_cells() const { return cells_; }
+  int num_water() const { return static_cast<int>(cells_.size()); }
+  int flat(Cell c) const { return c.y * width_ + c.x; }
+  const std::vector<std::uint8_t>& occupancy() const { return water_; }
+  /// Bounding box of the water cells (inclusive).
+  int min_water_x() const { return min_x_; }
+  int max_water_x() const { return max_x_; }
+  int min_water_y() const { return min_y_; }
+  int max_water_y() const { return max_y_; }
+  /// Area of water in km^2.
+  double water_area_km2() const {
+    return num_water() * cell_size_m_ * cell_size_m_ / 1e6;
+  }
+
+ private:
+  int width_;
+  int height_;
+  double cell_size_m_;
+  std::string name_;
+  std::vector<NamedPoint> points_;
+  std::vector<std::uint8_t> water_;
+  std::vector<int> index_;
+  std::vector<Cell> cells_;
+  int min_x_ = 0, max_x_ = 0, min_y_ = 0, max_y_ = 0;
+};
+
+}  // namespace aquafel

@@ -1,0 +1,9 @@
+# aquafel::io — file formats: map CSV / GeoJSON, ground truths JSONL, scenarios YAML, results JSON.
+find_package(nlohmann_json 3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+add_library(aquafel_io
+  src/geojson.cpp
+)
+add_library(aquafel::io ALIAS aquafel_io)
+target_include_directories(aquafel_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(aquafel_io PUBLIC aquafel::core PRIVATE nlohmann_json::nlohmann_json yaml-cpp aquafel::warnings)

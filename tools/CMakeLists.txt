@@ -1,0 +1,1 @@
+# Tools: experiment runner, scenario runner.
