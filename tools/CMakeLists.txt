@@ -1,1 +1,15 @@
-# Tools: experiment runner, scenario runner.
+# Tools: the experiment runner (paper tables) and the scenario runner.
+find_package(Threads REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_library(aquafel_experiment_lib
+  experiment/experiment.cpp
+  experiment/report.cpp
+)
+target_include_directories(aquafel_experiment_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(aquafel_experiment_lib PUBLIC aquafel::core aquafel::io aquafel::render
+                      nlohmann_json::nlohmann_json Threads::Threads PRIVATE aquafel::warnings)
+
+add_executable(aquafel-experiment experiment/main.cpp)
+target_link_libraries(aquafel-experiment PRIVATE aquafel_experiment_lib aquafel::warnings)
+target_compile_definitions(aquafel-experiment PRIVATE AQUAFEL_DEFAULT_MAP="${PROJECT_SOURCE_DIR}/scenarios/maps/ypacarai.geojson")

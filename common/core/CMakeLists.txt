@@ -3,6 +3,19 @@
 add_library(aquafel_core
   src/map.cpp
   src/polygon.cpp
+  src/gp.cpp
+  src/truth.cpp
+  src/water_keeper.cpp
+  src/zones.cpp
+  src/metrics.cpp
+  src/fusion.cpp
+  src/mission.cpp
+  src/vehicle_agent.cpp
+  src/learner.cpp
+  src/swarm_guide.cpp
+  src/zone_node.cpp
+  src/server.cpp
+  src/simulator.cpp
 )
 add_library(aquafel::core ALIAS aquafel_core)
 target_include_directories(aquafel_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

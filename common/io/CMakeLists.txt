@@ -3,6 +3,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 add_library(aquafel_io
   src/geojson.cpp
+  src/formats.cpp
 )
 add_library(aquafel::io ALIAS aquafel_io)
 target_include_directories(aquafel_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

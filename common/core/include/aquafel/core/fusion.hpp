@@ -1,0 +1,35 @@
+#pragma once
+/// Merging zone models into the final map (paper §"Federated/distributed Learning").
+#include <string>
+#include <vector>
+
+namespace aquafel {
+
+enum class FusionMode {
+  /// Authors' code: the exploration model with each zone's cells replaced by that zone's model.
+  kReplace,
+  /// Product of experts with the exploration posterior as the shared prior (a Bayesian committee
+  /// machine whose prior is the model every zone node started from): for each cell,
+  /// 1/s^2 = 1/s0^2 + sum_k b_k (1/s_k^2 - 1/s0^2), m/s^2 = m0/s0^2 + sum_k b_k (m_k/s_k^2 -
+  /// m0/s0^2), with b_k = 1. Valid when zone data sets are disjoint given the exploration data.
+  kBcm,
+  /// Robust BCM weights b_k = min(1, max(0, 0.5 log(s0^2 / s_k^2))) (differential entropy).
+  kRobustBcm,
+};
+
+/// One zone node's model: values on a subset of water cells.
+struct ZoneModel {
+  int zone = -1;
+  std::vector<int> cells;  ///< water indices
+  std::vector<double> mean, stddev;
+};
+
+/// Fuses in place: `mean`/`stddev` hold the exploration model on all water cells on entry and
+/// the final map on return. `variance_floor` guards divisions (the GP's noise term).
+void fuse_models(FusionMode mode, const std::vector<ZoneModel>& zones, std::vector<double>& mean,
+                 std::vector<double>& stddev, double variance_floor = 1e-12);
+
+const char* to_string(FusionMode m);
+bool parse_fusion_mode(const std::string& s, FusionMode* out);
+
+}  // namespace aquafel

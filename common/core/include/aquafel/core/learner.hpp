@@ -1,0 +1,53 @@
+#pragma once
+/// A GP learner over the lake: the server's central model and each zone node's model. It keeps
+/// the samples it was given (one value per cell), refits after every sample as the authors' code
+/// does, and gives the argmax of mean and std over a region of interest.
+#include <vector>
+
+#include "aquafel/core/gp.hpp"
+#include "aquafel/core/map.hpp"
+#include "aquafel/core/messages.hpp"
+
+namespace aquafel {
+
+class Learner {
+ public:
+  /// `region` = water indices whose maxima guide the swarm (empty = the whole lake).
+  Learner(const LakeMap& map, GpConfig gp, std::vector<int> region = {});
+
+  /// Adds a sample and refits (ML-II). Returns the fitted length-scale.
+  double add_and_fit(const Sample& s);
+  /// Adds without refitting (e.g. exploration data a zone node starts from).
+  void add(const Sample& s);
+  int num_samples() const { return gp_.size(); }
+  int num_fits() const { return fits_; }
+  int num_evaluations() const { return evaluations_; }
+  double length_scale() const { return gp_.length_scale(); }
+  const GaussianProcess& gp() const { return gp_; }
+
+  /// Predicts mean and std on the region and returns their argmax cells (first on ties).
+  struct Maxima {
+    int max_mean = -1;        ///< water index
+    int max_uncertainty = -1; ///< water index
+  };
+  Maxima update_maxima();
+  /// Argmax per sub-region (e.g. per zone) from one prediction over the whole lake.
+  std::vector<Maxima> maxima_per_region(const std::vector<std::vector<int>>& regions);
+  /// Mean and std on every water cell.
+  void predict_lake(std::vector<double>& mean, std::vector<double>& stddev);
+  /// Mean and std on given water indices.
+  void predict_cells(const std::vector<int>& cells, std::vector<double>& mean,
+                     std::vector<double>& stddev);
+  std::vector<double> mean_on_lake() const;
+
+ private:
+  const LakeMap* map_;
+  GaussianProcess gp_;
+  std::vector<int> region_;
+  GpQuery region_query_;
+  GpQuery lake_query_;
+  int fits_ = 0;
+  int evaluations_ = 0;
+};
+
+}  // namespace aquafel

@@ -1,0 +1,63 @@
+#pragma once
+/// What the roles (vehicle, zone node, server) say to each other. Transport-neutral: the
+/// in-process simulator passes these directly, the DDS edge converts them to IDL types.
+#include <cstdint>
+#include <vector>
+
+#include "aquafel/core/mission.hpp"
+#include "aquafel/core/zones.hpp"
+
+namespace aquafel {
+
+/// A vehicle's state after a move (positions in cells, distances in cells).
+struct VehicleState {
+  int vehicle = -1;
+  std::int64_t tick = 0;
+  Vec2 position;
+  Vec2 velocity;
+  double reading = 0.0;  ///< sensor value at the current position (the PSO fitness)
+  double distance = 0.0; ///< cumulative distance travelled
+  Vec2 pbest;
+  double pbest_value = 0.0;
+  bool done = false;     ///< reached its budget (clip_to_budget) or told to stop
+};
+
+/// One water-quality sample. (vehicle, boot, seq) identifies it across restarts.
+struct Sample {
+  int vehicle = -1;
+  std::uint32_t boot = 0;
+  std::uint64_t seq = 0;
+  std::int64_t tick = 0;
+  Vec2 position;   ///< where it was taken
+  double value = 0.0;
+  Cell cell() const { return cell_of(position); }
+};
+
+/// Targets for a (sub)swarm, from its learner (server for the fleet / centralized zones, zone
+/// node in federated exploitation).
+struct Guidance {
+  int swarm = -1;  ///< -1 = whole fleet, k >= 0 = action zone k
+  std::uint64_t version = 0;
+  Coefficients coeff;
+  double inertia = 1.0;
+  Vec2 gbest;
+  Vec2 max_uncertainty;
+  Vec2 max_mean;
+};
+
+/// Length-scales of a learner's fits in one sampling event, per vehicle whose sample it fitted.
+struct FitReport {
+  int learner = -1;  ///< -1 server, k zone node
+  std::vector<int> vehicles;
+  std::vector<double> length_scales;
+  int fits = 0;
+};
+
+/// The server's decision at the phase switch (sent once).
+struct ZonePlan {
+  ActionZones zones;
+  std::vector<int> assignment;  ///< zone of each vehicle
+  Vec2 global_max_uncertainty;
+};
+
+}  // namespace aquafel

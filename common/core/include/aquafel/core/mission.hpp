@@ -1,0 +1,107 @@
+#pragma once
+/// Mission configuration: planner, profile-derived parameters, distances. Units: cells (one cell
+/// = map cell size, 100 m on the Ypacarai maps) and PSO iterations.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "aquafel/core/fusion.hpp"
+#include "aquafel/core/gp.hpp"
+#include "aquafel/core/water_keeper.hpp"
+#include "aquafel/core/zones.hpp"
+
+namespace aquafel {
+
+enum class Planner {
+  kLawnmower,
+  kClassicPso,
+  kEgpsoExplore,
+  kEgpsoExploit,
+  kEpsilonGreedy,
+  kAquafelFederated,
+  kAquafelCentralized,
+};
+const std::vector<Planner>& all_planners();
+const char* to_string(Planner p);
+bool parse_planner(const std::string& s, Planner* out);
+
+/// Named parameter sets. reference = the authors' code as run for the paper (REFERENCE §3-§9);
+/// paper = the paper's text where it differs (lambda, c4, epsilon schedule); improved = this
+/// project's defaults (see docs/profiles.md). None contains the authors' accidental bugs.
+enum class Profile { kReference, kPaper, kImproved };
+const char* to_string(Profile p);
+bool parse_profile(const std::string& s, Profile* out);
+
+/// PSO acceleration coefficients of Eq. egpsovel: pbest, gbest, max uncertainty, max mean.
+struct Coefficients {
+  double c1 = 0, c2 = 0, c3 = 0, c4 = 0;
+};
+
+/// Epsilon-greedy schedule on the leading vehicle's distance d (cells), evaluated once per
+/// phase-check interval: eps = start if d <= d0, end if d >= df, else eps_prev - delta.
+struct EpsilonSchedule {
+  double d0 = 50.0, df = 100.0, delta = 0.18, start = 0.95, end = 0.05;
+};
+
+/// How the swarm best of an action zone is chosen during exploitation.
+enum class ZoneBestRule {
+  kBestCurrentMember,  ///< authors' code: pbest of the member with the highest current reading
+  kBestPersonalBest,   ///< paper's text: best position among the members' personal bests
+};
+
+/// When the fleet takes samples.
+enum class SamplingRule {
+  kFleetMean,   ///< authors' code: every vehicle, when the fleet's mean distance since the last
+                ///< event >= lambda * min(latest length-scales)
+  kPerVehicle,  ///< each vehicle when its own distance since its last sample >= lambda * l
+};
+
+struct MissionConfig {
+  Planner planner = Planner::kAquafelFederated;
+  Profile profile = Profile::kReference;
+  int vehicles = 4;
+  std::vector<Vec2> starts;            ///< empty = default_starts(vehicles), projected to water
+  double exploration_distance = 100.0; ///< cells (AquaFeL phase 1)
+  double total_distance = 200.0;       ///< cells (budget per vehicle, phases included)
+  double lambda = 0.375;               ///< Eq. s: sample spacing = lambda * length-scale
+  SamplingRule sampling = SamplingRule::kFleetMean;
+  double vmax = 3.0;                   ///< velocity clamp per axis, cells per iteration
+  double inertia = 1.0;                ///< w of Eq. egpsovel
+  double check_interval = 10.0;        ///< phase checks every this much mean fleet travel (cells)
+  bool stuck_leader_stop = true;       ///< a check interval ends if the leader did not move
+  bool clip_to_budget = false;         ///< vehicles stop exactly at total_distance
+  Coefficients classic{2.0, 2.0, 0.0, 0.0};
+  Coefficients explore{2.0187, 0.0, 3.2697, 0.0};
+  Coefficients exploit{3.6845, 1.5614, 0.0, 3.1262};
+  EpsilonSchedule epsilon;
+  ZoneConfig zones;
+  ZoneBestRule zone_best = ZoneBestRule::kBestCurrentMember;
+  /// Personal bests restricted to the vehicle's zone from the phase switch on (sub-swarms
+  /// exploit their own zone, paper §"Exploitation of action zones").
+  bool zone_memory = true;
+  FusionMode fusion = FusionMode::kReplace;
+  bool zone_models_whole_lake = false;  ///< zone nodes report their model on every water cell
+  ProjectionConfig projection;
+  GpConfig gp;
+  double lawnmower_step = 2.0;         ///< cells per iteration (lane spacing)
+  std::uint64_t seed = 1;
+  /// Record the estimate's lake MSE when the leading vehicle first reaches these distances (cells).
+  std::vector<double> checkpoints;
+
+  bool two_phase() const {
+    return planner == Planner::kAquafelFederated || planner == Planner::kAquafelCentralized;
+  }
+  bool federated() const { return planner == Planner::kAquafelFederated; }
+  /// Every problem at once; empty when valid.
+  std::vector<std::string> validate() const;
+};
+
+/// The parameter set of a profile for a planner and fleet size (lake length in cells for the
+/// zone radius, 100 cells = 10 km for Ypacarai).
+MissionConfig make_mission(Planner planner, Profile profile, int vehicles, double lake_length_cells);
+
+/// The authors' start table (cells): (8,56) (37,16) (78,81) (74,124) (20,40) (32,92) (64,60)
+/// (52,10) (91,113) (49,51); more vehicles wrap around with an offset.
+std::vector<Vec2> default_starts(int vehicles);
+
+}  // namespace aquafel

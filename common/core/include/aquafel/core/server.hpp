@@ -1,0 +1,102 @@
+#pragma once
+/// The central-server role: mission phases, the central GP (exploration, single-phase planners,
+/// centralized exploitation), the sampling rule, action zones, assignment and the final merge.
+///
+/// Lock-step protocol (the same for the in-process simulator and the DDS service):
+///   start(initial states)            -> Step::kSample (the initial positions are sampled)
+///   after kSample: deliver samples (to the server or, federated in exploitation, to the zone
+///     nodes), give the nodes' FitReports to on_fit_report(), then after_sampling() -> next Step
+///   after kMove:   after_move(states of all vehicles) -> next Step
+///   kSwitch:       zone_plan() is valid; nodes get it; then the server continues with kMove
+///   kFinish:       final_map() after the zone models (federated) were given to on_zone_model().
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "aquafel/core/fusion.hpp"
+#include "aquafel/core/learner.hpp"
+#include "aquafel/core/messages.hpp"
+#include "aquafel/core/swarm_guide.hpp"
+
+namespace aquafel {
+
+enum class Step { kMove, kSample, kSwitch, kFinish };
+enum class Phase { kExploration, kExploitation, kDone };
+
+class MissionServer {
+ public:
+  MissionServer(const LakeMap& map, const MissionConfig& config);
+
+  Step start(const std::vector<VehicleState>& initial);
+  /// Vehicles that must sample in the current kSample step.
+  const std::vector<int>& sampling_vehicles() const { return to_sample_; }
+  /// Learner of a vehicle's sample: -1 = the server, k = zone node k.
+  int learner_of(int vehicle) const;
+  /// A sample for the central model (exploration, single-phase, centralized). Returns false and
+  /// changes nothing if it is invalid (NaN value, off the lake, unknown vehicle); see rejected().
+  bool on_sample(const Sample& s);
+  void on_fit_report(const FitReport& r);
+  Step after_sampling();
+  Step after_move(const std::vector<VehicleState>& states);
+  /// Vehicle states outside a move (after the zone plan reset the personal bests).
+  void on_vehicle_states(const std::vector<VehicleState>& states);
+
+  Phase phase() const { return phase_; }
+  const ZonePlan& zone_plan() const { return plan_; }
+  /// Guidance of the swarms the server leads (fleet, or zones in centralized exploitation).
+  const std::vector<Guidance>& guidance() const { return guidance_; }
+  /// Guidance a vehicle should follow when the server leads its swarm (nullptr otherwise).
+  const Guidance* guidance_for(int vehicle) const;
+  /// Exploration samples in arrival order (what zone nodes start from).
+  const std::vector<Sample>& central_samples() const { return central_samples_; }
+
+  void on_zone_model(const ZoneModel& m);
+  /// The final water-quality map (mean, std on every water cell).
+  void final_map(std::vector<double>& mean, std::vector<double>& stddev);
+  /// The current estimate's mean on the lake (for checkpoints), fusing the zone models given.
+  std::vector<double> current_mean(const std::vector<ZoneModel>& zone_models);
+
+  const Learner& central() const { return *central_; }
+  int rejected_samples() const { return rejected_; }
+  const std::string& last_rejection() const { return last_rejection_; }
+  std::int64_t tick() const { return tick_; }
+  int num_switch_samples() const { return switch_samples_; }
+  const std::vector<double>& distances() const { return dist_; }
+
+ private:
+  Step checks_after_iteration();
+  Step end_check_interval();
+  void begin_check_interval();
+  void update_central_guidance();
+  void switch_phase();
+  void update_zone_bests();
+  void schedule_sampling();
+  double min_length_scale() const;
+
+  const LakeMap* map_;
+  MissionConfig config_;
+  int v_;
+  Phase phase_ = Phase::kExploration;
+  std::unique_ptr<Learner> central_;
+  std::vector<Sample> central_samples_;
+  std::vector<VehicleState> states_;
+  std::vector<double> dist_;
+  std::vector<double> ls_;          ///< latest fitted length-scale per vehicle (post_array)
+  std::vector<double> last_sample_dist_;
+  std::vector<int> to_sample_;
+  FleetBest fleet_best_;
+  std::vector<Guidance> guidance_;  ///< [0] fleet; [1 + k] zone k (centralized)
+  ZonePlan plan_;
+  std::vector<ZoneModel> zone_models_;
+  double last_sample_mean_ = 0.0;
+  double interval_start_mean_ = 0.0, interval_start_max_ = 0.0, prev_max_ = 0.0;
+  double eps_ = 0.95;
+  std::mt19937_64 eps_rng_;
+  std::int64_t tick_ = 0;
+  int rejected_ = 0;
+  std::string last_rejection_;
+  int switch_samples_ = 0;
+  Vec2 max_uncertainty_, max_mean_;
+};
+
+}  // namespace aquafel

@@ -1,0 +1,72 @@
+#pragma once
+/// The vehicle role: the swarm step of Eq. egpsovel/egpsopo (or a lawnmower lane), projection
+/// into the water, odometry, the personal best, and sampling. Time is the iteration count.
+#include <cstdint>
+#include <random>
+
+#include "aquafel/core/messages.hpp"
+#include "aquafel/core/water_keeper.hpp"
+
+namespace aquafel {
+
+/// Water-quality sensor at a position (simulated from a ground truth, replayed, or real).
+class Sensor {
+ public:
+  virtual ~Sensor() = default;
+  virtual double read(Vec2 position) = 0;
+};
+
+enum class Motion { kSwarm, kLawnmower };
+
+struct VehicleConfig {
+  Motion motion = Motion::kSwarm;
+  double vmax = 3.0;              ///< cells per iteration per axis
+  double budget = 200.0;          ///< cells
+  bool clip_to_budget = false;
+  double lawnmower_step = 2.0;    ///< cells
+  /// Lawnmower sweep axis: 0 = along x (even vehicles in the authors' code), 1 = along y.
+  int lawnmower_axis = 0;
+};
+
+class VehicleAgent {
+ public:
+  /// `start` is projected into the safe area. `seed` drives this vehicle's own random stream.
+  VehicleAgent(int id, Vec2 start, const WaterKeeper& keeper, VehicleConfig config,
+               std::uint64_t seed, Sensor& sensor);
+
+  int id() const { return id_; }
+  const VehicleState& state() const { return state_; }
+  const std::vector<Vec2>& track() const { return track_; }
+
+  /// One swarm iteration with the guidance of the vehicle's swarm.
+  const VehicleState& step(const Guidance& g, std::int64_t tick);
+  /// Takes a sample at the current (re-projected) position.
+  Sample take_sample(std::int64_t tick);
+  /// Joins the sub-swarm of its action zone. With `zone_memory`, the personal best becomes
+  /// zone-restricted: it restarts at the current position if that lies in the zone (else at the
+  /// zone centre, with no value) and only readings inside the zone can replace it.
+  void on_zone_plan(const ZonePlan& plan, bool zone_memory);
+  int zone() const { return zone_; }
+
+ private:
+  void move_swarm(const Guidance& g);
+  void move_lawnmower();
+  void advance_to(Vec2 target, bool projected_allowed);
+  double uniform(double hi);
+
+  int id_;
+  const WaterKeeper* keeper_;
+  VehicleConfig config_;
+  std::mt19937_64 rng_;
+  Sensor* sensor_;
+  VehicleState state_;
+  std::vector<Vec2> track_;
+  std::uint64_t seq_ = 0;
+  Vec2 lane_dir_, turn_dir_;
+  int zone_ = -1;
+  const std::vector<int>* zone_of_ = nullptr;  ///< per water index (the plan outlives the agent's use)
+  bool zone_memory_ = false;
+  bool in_own_zone(Vec2 p) const;
+};
+
+}  // namespace aquafel

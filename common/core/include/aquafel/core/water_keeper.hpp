@@ -1,0 +1,57 @@
+#pragma once
+/// Keeps vehicles in the water: a "safe" (eroded) area and the projection of any position into it.
+#include "aquafel/core/map.hpp"
+
+namespace aquafel {
+
+enum class ProjectionMode {
+  /// Authors' code (REFERENCE §1.2-1.3): safe = water eroded by `margin` cells along each row,
+  /// minus the `margin` northmost and southmost water rows. An unsafe position moves along its row
+  /// to `inset` cells inside the safe run's edge (x only); rows outside the safe band first move to
+  /// `inset` rows inside it. The velocity is left as it was.
+  kRowShift,
+  /// Safe = water cells whose (2*margin+1)^2 neighbourhood is all water; an unsafe position moves
+  /// to the centre of the nearest safe cell and the outward velocity component is reflected.
+  kNearestSafe,
+};
+
+struct ProjectionConfig {
+  ProjectionMode mode = ProjectionMode::kRowShift;
+  int margin = 2;  ///< cells
+  int inset = 2;   ///< cells beyond the safe edge (row shift only)
+};
+
+struct Projection {
+  Vec2 position;       ///< projected position (== input when already safe)
+  bool moved = false;  ///< the input was not safe
+};
+
+class WaterKeeper {
+ public:
+  /// Throws std::invalid_argument if the map has no safe cell for this margin.
+  WaterKeeper(const LakeMap& map, ProjectionConfig config);
+  const LakeMap& map() const { return *map_; }
+  const ProjectionConfig& config() const { return config_; }
+  bool is_safe(Cell c) const { return map_->in_bounds(c) && safe_[map_->flat(c)] != 0; }
+  bool is_safe(Vec2 p) const { return is_safe(cell_of(p)); }
+  int num_safe() const { return num_safe_; }
+  Projection project(Vec2 p) const;
+  /// New velocity after a projection from `attempted` to `projected` (reflection of the outward
+  /// component for kNearestSafe, unchanged for kRowShift).
+  Vec2 velocity_after(Vec2 velocity, Vec2 attempted, Vec2 projected) const;
+  /// Nearest safe cell centre (Euclidean), used by both modes as the last resort.
+  Vec2 nearest_safe(Vec2 p) const;
+
+ private:
+  struct Run {
+    int first, last;
+  };
+  const LakeMap* map_;
+  ProjectionConfig config_;
+  std::vector<std::uint8_t> safe_;
+  std::vector<std::vector<Run>> rows_;  ///< safe runs per row (kRowShift)
+  int safe_min_y_ = 0, safe_max_y_ = 0;
+  int num_safe_ = 0;
+};
+
+}  // namespace aquafel

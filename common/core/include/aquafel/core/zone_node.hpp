@@ -1,0 +1,51 @@
+#pragma once
+/// The zone-node role (federated learning): learns its action zone's model from the exploration
+/// data plus its vehicles' samples, guides its sub-swarm, and reports its model to the server.
+#include <memory>
+#include <vector>
+
+#include "aquafel/core/learner.hpp"
+#include "aquafel/core/messages.hpp"
+
+namespace aquafel {
+
+class ZoneNode {
+ public:
+  ZoneNode(const LakeMap& map, const MissionConfig& config, int zone);
+
+  int zone() const { return zone_; }
+  bool has_plan() const { return learner_ != nullptr; }
+  /// Exploration samples (all vehicles) before the plan: kept as the zone model's prior data.
+  void on_exploration_sample(const Sample& s);
+  /// The plan: zone cells, members, initial targets (zone centre, global max uncertainty).
+  void on_plan(const ZonePlan& plan);
+  const std::vector<int>& members() const { return members_; }
+  bool is_member(int vehicle) const;
+
+  /// A sample of one of this zone's vehicles: add and refit. Returns false (and ignores it) for a
+  /// vehicle outside the zone.
+  bool on_sample(const Sample& s);
+  /// After the samples of one sampling event: new maxima, new guidance; the fit report.
+  FitReport end_sampling_event();
+  /// Members' states after an iteration: updates the sub-swarm best.
+  void on_states(const std::vector<VehicleState>& states);
+
+  const Guidance& guidance() const { return guidance_; }
+  /// The zone model on the zone's cells, or every water cell when whole_lake.
+  ZoneModel model(bool whole_lake);
+  int num_fits() const { return learner_ ? learner_->num_fits() : 0; }
+  int num_samples() const { return learner_ ? learner_->num_samples() : 0; }
+
+ private:
+  const LakeMap* map_;
+  MissionConfig config_;
+  int zone_;
+  std::vector<Sample> prior_;
+  std::unique_ptr<Learner> learner_;
+  std::vector<int> cells_;
+  std::vector<int> members_;
+  Guidance guidance_;
+  FitReport pending_;
+};
+
+}  // namespace aquafel

@@ -1,0 +1,66 @@
+#include "aquafel/core/fusion.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace aquafel {
+
+void fuse_models(FusionMode mode, const std::vector<ZoneModel>& zones, std::vector<double>& mean,
+                 std::vector<double>& stddev, double floor) {
+  const std::size_t n = mean.size();
+  if (stddev.size() != n) throw std::invalid_argument("fuse_models: mean/std sizes differ");
+  for (const auto& z : zones)
+    if (z.mean.size() != z.cells.size() || z.stddev.size() != z.cells.size())
+      throw std::invalid_argument("fuse_models: zone " + std::to_string(z.zone) +
+                                  " has inconsistent sizes");
+  if (mode == FusionMode::kReplace) {
+    for (const auto& z : zones)
+      for (std::size_t j = 0; j < z.cells.size(); ++j) {
+        mean.at(z.cells[j]) = z.mean[j];
+        stddev.at(z.cells[j]) = z.stddev[j];
+      }
+    return;
+  }
+  std::vector<double> prec(n), eta(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double v0 = std::max(stddev[i] * stddev[i], floor);
+    prec[i] = 1.0 / v0;
+    eta[i] = mean[i] / v0;
+  }
+  const std::vector<double> prec0 = prec, eta0 = eta;
+  for (const auto& z : zones)
+    for (std::size_t j = 0; j < z.cells.size(); ++j) {
+      const int i = z.cells[j];
+      const double vk = std::max(z.stddev[j] * z.stddev[j], floor);
+      double b = 1.0;
+      if (mode == FusionMode::kRobustBcm)
+        b = std::clamp(0.5 * std::log(1.0 / (prec0.at(i) * vk)), 0.0, 1.0);
+      prec[i] += b * (1.0 / vk - prec0[i]);
+      eta[i] += b * (z.mean[j] / vk - eta0[i]);
+    }
+  for (std::size_t i = 0; i < n; ++i) {
+    const double p = std::max(prec[i], 1.0 / std::max(1.0, 1.0 / floor));
+    mean[i] = eta[i] / p;
+    stddev[i] = std::sqrt(1.0 / p);
+  }
+}
+
+const char* to_string(FusionMode m) {
+  switch (m) {
+    case FusionMode::kReplace: return "replace";
+    case FusionMode::kBcm: return "bcm";
+    case FusionMode::kRobustBcm: return "rbcm";
+  }
+  return "?";
+}
+
+bool parse_fusion_mode(const std::string& s, FusionMode* out) {
+  if (s == "replace") *out = FusionMode::kReplace;
+  else if (s == "bcm") *out = FusionMode::kBcm;
+  else if (s == "rbcm") *out = FusionMode::kRobustBcm;
+  else return false;
+  return true;
+}
+
+}  // namespace aquafel

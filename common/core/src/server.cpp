@@ -1,0 +1,258 @@
+#include "aquafel/core/server.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace aquafel {
+namespace {
+Vec2 water_point(const LakeMap& m, int water_index) {
+  const Cell c = m.water_cells()[water_index];
+  return {double(c.x), double(c.y)};
+}
+double mean_of(const std::vector<double>& v) {
+  return std::accumulate(v.begin(), v.end(), 0.0) / double(v.size());
+}
+double max_of(const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); }
+}  // namespace
+
+MissionServer::MissionServer(const LakeMap& map, const MissionConfig& config)
+    : map_(&map),
+      config_(config),
+      v_(config.vehicles),
+      central_(std::make_unique<Learner>(map, config.gp)),
+      dist_(config.vehicles, 0.0),
+      ls_(config.vehicles, 1.0),
+      last_sample_dist_(config.vehicles, 0.0),
+      eps_rng_(config.seed ^ 0x9e3779b97f4a7c15ULL) {
+  auto problems = config_.validate();
+  if (!problems.empty()) throw std::invalid_argument("mission: " + join_problems(problems));
+  guidance_.resize(1);
+  guidance_[0].swarm = -1;
+  guidance_[0].inertia = config_.inertia;
+  switch (config_.planner) {
+    case Planner::kClassicPso: guidance_[0].coeff = config_.classic; break;
+    case Planner::kEgpsoExploit: guidance_[0].coeff = config_.exploit; break;
+    default: guidance_[0].coeff = config_.explore; break;
+  }
+}
+
+int MissionServer::learner_of(int vehicle) const {
+  if (phase_ == Phase::kExploitation && config_.federated() && vehicle >= 0 &&
+      vehicle < static_cast<int>(plan_.assignment.size()))
+    return plan_.assignment[vehicle];
+  return -1;
+}
+
+const Guidance* MissionServer::guidance_for(int vehicle) const {
+  if (phase_ != Phase::kExploitation) return &guidance_[0];
+  if (config_.federated()) return nullptr;
+  return &guidance_.at(1 + plan_.assignment.at(vehicle));
+}
+
+Step MissionServer::start(const std::vector<VehicleState>& initial) {
+  states_ = initial;
+  for (const auto& s : initial) {
+    fleet_best_.update(s);
+    dist_.at(s.vehicle) = s.distance;
+  }
+  guidance_[0].gbest = fleet_best_.position;
+  to_sample_.resize(v_);
+  std::iota(to_sample_.begin(), to_sample_.end(), 0);
+  prev_max_ = max_of(dist_);
+  begin_check_interval();
+  return Step::kSample;
+}
+
+bool MissionServer::on_sample(const Sample& s) {
+  std::string why;
+  if (s.vehicle < 0 || s.vehicle >= v_) why = "unknown vehicle " + std::to_string(s.vehicle);
+  else if (!std::isfinite(s.value) || !std::isfinite(s.position.x) || !std::isfinite(s.position.y))
+    why = "non-finite sample from vehicle " + std::to_string(s.vehicle);
+  else if (!map_->is_water(s.cell()))
+    why = "sample off the lake at (" + std::to_string(s.position.x) + ", " +
+          std::to_string(s.position.y) + ") from vehicle " + std::to_string(s.vehicle);
+  if (!why.empty()) {
+    ++rejected_;
+    last_rejection_ = why;
+    return false;
+  }
+  if (phase_ == Phase::kExploration) central_samples_.push_back(s);
+  ls_[s.vehicle] = central_->add_and_fit(s);
+  return true;
+}
+
+void MissionServer::on_fit_report(const FitReport& r) {
+  for (std::size_t i = 0; i < r.vehicles.size(); ++i)
+    if (r.vehicles[i] >= 0 && r.vehicles[i] < v_) ls_[r.vehicles[i]] = r.length_scales[i];
+}
+
+void MissionServer::update_central_guidance() {
+  if (phase_ != Phase::kExploitation) {
+    const Learner::Maxima m = central_->update_maxima();
+    max_mean_ = water_point(*map_, m.max_mean);
+    max_uncertainty_ = water_point(*map_, m.max_uncertainty);
+    guidance_[0].max_mean = max_mean_;
+    guidance_[0].max_uncertainty = max_uncertainty_;
+    ++guidance_[0].version;
+  } else if (!config_.federated()) {
+    const auto maxima = central_->maxima_per_region(plan_.zones.cells);
+    for (int k = 0; k < plan_.zones.size(); ++k) {
+      guidance_[1 + k].max_mean = water_point(*map_, maxima[k].max_mean);
+      guidance_[1 + k].max_uncertainty = water_point(*map_, maxima[k].max_uncertainty);
+      ++guidance_[1 + k].version;
+    }
+  }
+}
+
+Step MissionServer::after_sampling() {
+  for (int v : to_sample_) last_sample_dist_[v] = dist_[v];
+  to_sample_.clear();
+  if (phase_ != Phase::kExploitation || !config_.federated()) update_central_guidance();
+  if (tick_ == 0) return Step::kMove;  // the initial samples
+  return checks_after_iteration();
+}
+
+double MissionServer::min_length_scale() const { return *std::min_element(ls_.begin(), ls_.end()); }
+
+void MissionServer::schedule_sampling() {
+  to_sample_.clear();
+  if (config_.sampling == SamplingRule::kFleetMean) {
+    if (mean_of(dist_) - last_sample_mean_ >= config_.lambda * min_length_scale()) {
+      last_sample_mean_ = mean_of(dist_);
+      to_sample_.resize(v_);
+      std::iota(to_sample_.begin(), to_sample_.end(), 0);
+    }
+  } else {
+    for (int v = 0; v < v_; ++v)
+      if (dist_[v] - last_sample_dist_[v] >= config_.lambda * ls_[v]) to_sample_.push_back(v);
+  }
+}
+
+Step MissionServer::after_move(const std::vector<VehicleState>& states) {
+  ++tick_;
+  states_ = states;
+  for (const auto& s : states) dist_.at(s.vehicle) = s.distance;
+  if (phase_ != Phase::kExploitation) {
+    for (const auto& s : states) fleet_best_.update(s);
+    guidance_[0].gbest = fleet_best_.position;
+  } else {
+    update_zone_bests();
+  }
+  schedule_sampling();
+  if (!to_sample_.empty()) return Step::kSample;
+  return checks_after_iteration();
+}
+
+void MissionServer::update_zone_bests() {
+  if (phase_ != Phase::kExploitation || config_.federated()) return;
+  for (int k = 0; k < plan_.zones.size(); ++k) {
+    std::vector<int> members;
+    for (int v = 0; v < v_; ++v)
+      if (plan_.assignment[v] == k) members.push_back(v);
+    Vec2 best;
+    if (zone_best(states_, members, config_.zone_best, &best)) guidance_[1 + k].gbest = best;
+  }
+}
+
+void MissionServer::on_vehicle_states(const std::vector<VehicleState>& states) {
+  states_ = states;
+  update_zone_bests();
+}
+
+void MissionServer::begin_check_interval() {
+  interval_start_mean_ = mean_of(dist_);
+  interval_start_max_ = max_of(dist_);
+  if (config_.planner == Planner::kEpsilonGreedy) {
+    const auto& e = config_.epsilon;
+    const double d = max_of(dist_);
+    if (d <= e.d0) eps_ = e.start;
+    else if (d >= e.df) eps_ = e.end;
+    else eps_ -= e.delta;
+    const double val = double(eps_rng_() >> 11) * (1.0 / 9007199254740992.0);
+    guidance_[0].coeff = eps_ >= val ? config_.explore : config_.exploit;
+    ++guidance_[0].version;
+  }
+}
+
+Step MissionServer::checks_after_iteration() {
+  const double mx = max_of(dist_);
+  const bool leader_stuck = mx == prev_max_;
+  prev_max_ = mx;
+  bool interval_over = mean_of(dist_) - interval_start_mean_ >= config_.check_interval;
+  if (config_.stuck_leader_stop && leader_stuck) interval_over = true;
+  bool all_done = std::all_of(states_.begin(), states_.end(), [](const VehicleState& s) { return s.done; });
+  if (!interval_over && !all_done) return Step::kMove;
+  return end_check_interval();
+}
+
+Step MissionServer::end_check_interval() {
+  const double mx = max_of(dist_);
+  const bool stalled = config_.stuck_leader_stop && mx == interval_start_max_;
+  const bool all_done =
+      std::all_of(states_.begin(), states_.end(), [](const VehicleState& s) { return s.done; });
+  const double phase_end = (phase_ == Phase::kExploration && config_.two_phase())
+                               ? config_.exploration_distance
+                               : config_.total_distance;
+  const bool reached = mx >= phase_end;
+  if (phase_ == Phase::kExploration && config_.two_phase() && (reached || stalled)) {
+    switch_phase();
+    begin_check_interval();
+    return Step::kSwitch;
+  }
+  if (reached || stalled || all_done || tick_ > 100000) {
+    phase_ = Phase::kDone;
+    return Step::kFinish;
+  }
+  begin_check_interval();
+  return Step::kMove;
+}
+
+void MissionServer::switch_phase() {
+  switch_samples_ = central_->num_samples();
+  std::vector<double> mean(map_->num_water()), sd;
+  central_->predict_lake(mean, sd);
+  plan_.zones = compute_action_zones(*map_, mean, v_, config_.zones.radius(v_),
+                                     config_.zones.threshold_fraction);
+  std::vector<Vec2> pos;
+  for (const auto& s : states_) pos.push_back(s.position);
+  plan_.assignment = assign_vehicles(plan_.zones, *map_, pos);
+  plan_.global_max_uncertainty = max_uncertainty_;
+  phase_ = Phase::kExploitation;
+  guidance_.resize(1 + plan_.zones.size());
+  for (int k = 0; k < plan_.zones.size(); ++k) {
+    Guidance& g = guidance_[1 + k];
+    g.swarm = k;
+    g.coeff = config_.exploit;
+    g.inertia = config_.inertia;
+    g.max_mean = water_point(*map_, plan_.zones.centre[k]);
+    g.max_uncertainty = max_uncertainty_;
+    g.version = 1;
+  }
+  update_zone_bests();
+}
+
+void MissionServer::on_zone_model(const ZoneModel& m) {
+  for (auto& z : zone_models_)
+    if (z.zone == m.zone) {
+      z = m;
+      return;
+    }
+  zone_models_.push_back(m);
+}
+
+void MissionServer::final_map(std::vector<double>& mean, std::vector<double>& stddev) {
+  central_->predict_lake(mean, stddev);
+  if (config_.federated() && !zone_models_.empty())
+    fuse_models(config_.fusion, zone_models_, mean, stddev, config_.gp.noise * 1e-3);
+}
+
+std::vector<double> MissionServer::current_mean(const std::vector<ZoneModel>& zone_models) {
+  if (zone_models.empty()) return central_->mean_on_lake();
+  std::vector<double> mean, sd;
+  central_->predict_lake(mean, sd);
+  fuse_models(config_.fusion, zone_models, mean, sd, config_.gp.noise * 1e-3);
+  return mean;
+}
+
+}  // namespace aquafel

@@ -1,0 +1,146 @@
+#include "aquafel/core/vehicle_agent.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace aquafel {
+
+VehicleAgent::VehicleAgent(int id, Vec2 start, const WaterKeeper& keeper, VehicleConfig config,
+                           std::uint64_t seed, Sensor& sensor)
+    : id_(id), keeper_(&keeper), config_(config), rng_(seed), sensor_(&sensor) {
+  state_.vehicle = id;
+  state_.position = keeper.is_safe(start) ? start : keeper.project(start).position;
+  // Initial velocity: uniform in [0, vmax) per axis, as in the authors' code.
+  state_.velocity = {uniform(config_.vmax), uniform(config_.vmax)};
+  state_.reading = sensor.read(state_.position);
+  state_.pbest = state_.position;
+  state_.pbest_value = state_.reading;
+  track_.push_back(state_.position);
+  if (config_.motion == Motion::kLawnmower) {
+    // Sweep toward the farther side of the water's extent, turn toward the farther other side.
+    const LakeMap& m = keeper.map();
+    const Vec2 p = state_.position;
+    const double sx = (m.max_water_x() - p.x) < (p.x - m.min_water_x()) ? -1.0 : 1.0;
+    const double sy = (m.max_water_y() - p.y) < (p.y - m.min_water_y()) ? -1.0 : 1.0;
+    if (config_.lawnmower_axis == 0) {
+      lane_dir_ = {sx, 0.0};
+      turn_dir_ = {sx, sy};
+    } else {
+      lane_dir_ = {0.0, sy};
+      turn_dir_ = {sx, sy};
+    }
+  }
+}
+
+double VehicleAgent::uniform(double hi) {
+  return hi * (double(rng_() >> 11) * (1.0 / 9007199254740992.0));
+}
+
+void VehicleAgent::advance_to(Vec2 target, bool /*projected_allowed*/) {
+  Vec2 from = state_.position;
+  Vec2 to = target;
+  double d = distance(from, to);
+  if (config_.clip_to_budget && state_.distance + d > config_.budget) {
+    const double room = std::max(0.0, config_.budget - state_.distance);
+    // Shorten the step along the segment; the shortened end is re-projected if needed.
+    to = d > 0 ? from + (to - from) * (room / d) : from;
+    if (!keeper_->is_safe(to)) to = from;
+    d = distance(from, to);
+  }
+  state_.position = to;
+  state_.distance += d;
+  if (config_.clip_to_budget && state_.distance >= config_.budget - 1e-9) state_.done = true;
+}
+
+void VehicleAgent::move_swarm(const Guidance& g) {
+  const Vec2 x = state_.position;
+  Vec2 v = state_.velocity * g.inertia;
+  const Vec2 targets[4] = {state_.pbest, g.gbest, g.max_uncertainty, g.max_mean};
+  const double c[4] = {g.coeff.c1, g.coeff.c2, g.coeff.c3, g.coeff.c4};
+  for (int j = 0; j < 4; ++j) {
+    const double ux = uniform(c[j]), uy = uniform(c[j]);  // drawn even when c = 0
+    v.x += ux * (targets[j].x - x.x);
+    v.y += uy * (targets[j].y - x.y);
+  }
+  v.x = std::clamp(v.x, -config_.vmax, config_.vmax);
+  v.y = std::clamp(v.y, -config_.vmax, config_.vmax);
+  const Vec2 attempted = x + v;
+  const Projection p = keeper_->project(attempted);
+  state_.velocity = p.moved ? keeper_->velocity_after(v, attempted, p.position) : v;
+  advance_to(p.position, true);
+}
+
+void VehicleAgent::move_lawnmower() {
+  // Boustrophedon (REFERENCE §9): step along the lane; where the next step leaves the safe area,
+  // take the fixed diagonal turn step (initial lane direction + lane advance) and reverse.
+  const Vec2 c = state_.position;
+  Vec2 n = c + lane_dir_ * config_.lawnmower_step;
+  if (!keeper_->is_safe(n)) {
+    n = c + turn_dir_ * config_.lawnmower_step;
+    lane_dir_ = lane_dir_ * -1.0;
+    if (!keeper_->is_safe(n)) {
+      // The turn leaves the water: once the lane advance runs off the lake, sweep back.
+      const Vec2 back = c + Vec2{config_.lawnmower_axis == 0 ? 0.0 : turn_dir_.x,
+                                 config_.lawnmower_axis == 0 ? turn_dir_.y : 0.0} *
+                                config_.lawnmower_step;
+      if (!keeper_->is_safe(back)) {
+        if (config_.lawnmower_axis == 0) turn_dir_.y = -turn_dir_.y;
+        else turn_dir_.x = -turn_dir_.x;
+      }
+      n = keeper_->project(n).position;
+    }
+  }
+  advance_to(n, false);
+}
+
+const VehicleState& VehicleAgent::step(const Guidance& g, std::int64_t tick) {
+  state_.tick = tick;
+  if (state_.done) return state_;
+  if (config_.motion == Motion::kSwarm)
+    move_swarm(g);
+  else
+    move_lawnmower();
+  state_.reading = sensor_->read(state_.position);
+  if (state_.reading > state_.pbest_value && (!zone_memory_ || in_own_zone(state_.position))) {
+    state_.pbest = state_.position;
+    state_.pbest_value = state_.reading;
+  }
+  track_.push_back(state_.position);
+  return state_;
+}
+
+bool VehicleAgent::in_own_zone(Vec2 p) const {
+  if (!zone_of_) return true;
+  const int i = keeper_->map().water_index(cell_of(p));
+  return i >= 0 && (*zone_of_)[i] == zone_;
+}
+
+void VehicleAgent::on_zone_plan(const ZonePlan& plan, bool zone_memory) {
+  if (id_ < 0 || id_ >= static_cast<int>(plan.assignment.size())) return;
+  zone_ = plan.assignment[id_];
+  zone_memory_ = zone_memory && zone_ >= 0;
+  if (!zone_memory_) return;
+  zone_of_ = &plan.zones.zone_of;
+  if (in_own_zone(state_.position)) {
+    state_.pbest = state_.position;
+    state_.pbest_value = state_.reading;
+  } else {
+    const Cell c = keeper_->map().water_cells()[plan.zones.centre[zone_]];
+    state_.pbest = {double(c.x), double(c.y)};
+    state_.pbest_value = -std::numeric_limits<double>::infinity();
+  }
+}
+
+Sample VehicleAgent::take_sample(std::int64_t tick) {
+  if (!keeper_->is_safe(state_.position)) state_.position = keeper_->project(state_.position).position;
+  Sample s;
+  s.vehicle = id_;
+  s.seq = seq_++;
+  s.tick = tick;
+  s.position = state_.position;
+  s.value = sensor_->read(s.position);
+  return s;
+}
+
+}  // namespace aquafel

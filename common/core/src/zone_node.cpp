@@ -1,0 +1,85 @@
+#include "aquafel/core/zone_node.hpp"
+
+#include <algorithm>
+
+#include "aquafel/core/swarm_guide.hpp"
+
+namespace aquafel {
+namespace {
+Vec2 at(const LakeMap& m, int water_index) {
+  const Cell c = m.water_cells()[water_index];
+  return {double(c.x), double(c.y)};
+}
+}  // namespace
+
+ZoneNode::ZoneNode(const LakeMap& map, const MissionConfig& config, int zone)
+    : map_(&map), config_(config), zone_(zone) {
+  guidance_.swarm = zone;
+  pending_.learner = zone;
+}
+
+void ZoneNode::on_exploration_sample(const Sample& s) { prior_.push_back(s); }
+
+void ZoneNode::on_plan(const ZonePlan& plan) {
+  cells_ = plan.zones.cells.at(zone_);
+  members_.clear();
+  for (int v = 0; v < static_cast<int>(plan.assignment.size()); ++v)
+    if (plan.assignment[v] == zone_) members_.push_back(v);
+  learner_ = std::make_unique<Learner>(*map_, config_.gp, cells_);
+  for (const Sample& s : prior_) learner_->add(s);
+  guidance_.coeff = config_.exploit;
+  guidance_.inertia = config_.inertia;
+  guidance_.max_mean = at(*map_, plan.zones.centre.at(zone_));
+  guidance_.max_uncertainty = plan.global_max_uncertainty;
+  guidance_.version = 1;
+}
+
+bool ZoneNode::is_member(int vehicle) const {
+  return std::find(members_.begin(), members_.end(), vehicle) != members_.end();
+}
+
+bool ZoneNode::on_sample(const Sample& s) {
+  if (!learner_ || !is_member(s.vehicle)) return false;
+  const double ls = learner_->add_and_fit(s);
+  pending_.vehicles.push_back(s.vehicle);
+  pending_.length_scales.push_back(ls);
+  ++pending_.fits;
+  return true;
+}
+
+FitReport ZoneNode::end_sampling_event() {
+  FitReport r = std::move(pending_);
+  pending_ = FitReport{};
+  pending_.learner = zone_;
+  if (learner_ && r.fits > 0) {
+    const Learner::Maxima m = learner_->update_maxima();
+    guidance_.max_mean = at(*map_, m.max_mean);
+    guidance_.max_uncertainty = at(*map_, m.max_uncertainty);
+    ++guidance_.version;
+  }
+  return r;
+}
+
+void ZoneNode::on_states(const std::vector<VehicleState>& states) {
+  Vec2 best;
+  if (zone_best(states, members_, config_.zone_best, &best)) {
+    if (!(best == guidance_.gbest)) ++guidance_.version;
+    guidance_.gbest = best;
+  }
+}
+
+ZoneModel ZoneNode::model(bool whole_lake) {
+  ZoneModel z;
+  z.zone = zone_;
+  if (!learner_) return z;
+  if (whole_lake) {
+    z.cells.resize(map_->num_water());
+    for (int i = 0; i < map_->num_water(); ++i) z.cells[i] = i;
+  } else {
+    z.cells = cells_;
+  }
+  learner_->predict_cells(z.cells, z.mean, z.stddev);
+  return z;
+}
+
+}  // namespace aquafel

@@ -1,0 +1,84 @@
+#include "aquafel/core/zones.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+
+namespace aquafel {
+
+std::vector<std::string> ZoneConfig::validate() const {
+  std::vector<std::string> p;
+  if (!(threshold_fraction >= 0 && threshold_fraction <= 1))
+    p.push_back("zones.threshold_fraction must be in [0, 1]");
+  if (!(length_cells > 0)) p.push_back("zones.length must be > 0");
+  return p;
+}
+
+ActionZones compute_action_zones(const LakeMap& map, const std::vector<double>& field,
+                                 int max_zones, double radius, double threshold_fraction) {
+  const int n = map.num_water();
+  if (static_cast<int>(field.size()) != n)
+    throw std::invalid_argument("action zones: field has " + std::to_string(field.size()) +
+                                " values for " + std::to_string(n) + " water cells");
+  ActionZones z;
+  z.radius = radius;
+  z.zone_of.assign(n, -1);
+  const auto& cells = map.water_cells();
+  const double fmax = *std::max_element(field.begin(), field.end());
+  const double thr = threshold_fraction * fmax;
+  std::vector<int> cand;
+  for (int i = 0; i < n; ++i)
+    if (field[i] >= thr) cand.push_back(i);
+  const double r2 = radius * radius;
+  auto within = [&](int a, int b) {
+    const double dx = cells[a].x - cells[b].x, dy = cells[a].y - cells[b].y;
+    return dx * dx + dy * dy <= r2;
+  };
+  while (!cand.empty() && z.size() < max_zones) {
+    int best = cand[0];
+    for (int i : cand)
+      if (field[i] > field[best]) best = i;
+    z.centre.push_back(best);
+    z.peak.push_back(field[best]);
+    cand.erase(std::remove_if(cand.begin(), cand.end(), [&](int i) { return within(i, best); }),
+               cand.end());
+  }
+  const int vehicles_equiv = max_zones;
+  for (int k = 0; k < z.size(); ++k) {
+    std::vector<int> mine;
+    for (int i = 0; i < n; ++i)
+      if (z.zone_of[i] < 0 && within(i, z.centre[k])) {
+        z.zone_of[i] = k;
+        mine.push_back(i);
+      }
+    z.cells.push_back(std::move(mine));
+    z.priority.push_back(10.0 * vehicles_equiv + 10.0 - 10.0 * k);
+  }
+  return z;
+}
+
+std::vector<int> assign_vehicles(const ActionZones& zones, const LakeMap& map,
+                                 const std::vector<Vec2>& positions) {
+  const int v = static_cast<int>(positions.size());
+  const int nz = zones.size();
+  std::vector<int> zone_of(v, -1);
+  if (nz == 0) return zone_of;
+  const int base = v / nz, extra = v - base * nz;
+  for (int k = 0; k < nz; ++k) {
+    const Cell c = map.water_cells()[zones.centre[k]];
+    const Vec2 centre{double(c.x), double(c.y)};
+    for (int q = 0; q < base + (k < extra ? 1 : 0); ++q) {
+      int pick = -1;
+      double best = std::numeric_limits<double>::infinity();
+      for (int i = 0; i < v; ++i) {
+        if (zone_of[i] >= 0) continue;
+        const double d = distance(positions[i], centre);
+        if (d < best) best = d, pick = i;
+      }
+      if (pick >= 0) zone_of[pick] = k;
+    }
+  }
+  return zone_of;
+}
+
+}  // namespace aquafel

@@ -1,0 +1,50 @@
+#pragma once
+/// Experiment runner: planners x ground truths for one fleet size, on all cores.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "aquafel/core/simulator.hpp"
+#include "aquafel/io/formats.hpp"
+
+namespace aquafel::tools {
+
+struct ExperimentSpec {
+  std::vector<Planner> planners;
+  Profile profile = Profile::kReference;
+  int vehicles = 4;
+  std::vector<io::TruthRecord> truths;  ///< only those with .vehicles == vehicles are used
+  double exploration_km = 10.0;
+  double total_km = 20.0;
+  int threads = 2;
+  std::vector<double> checkpoints_km;   ///< record lake MSE at these distances
+  /// Applied to each mission after the profile (e.g. overrides from the command line).
+  std::function<void(MissionConfig&)> customise;
+};
+
+struct RunRecord {
+  Planner planner;
+  std::uint64_t seed = 0;
+  double exploration_km = 0.0;
+  RunMetrics metrics;
+  RunResult result;  ///< kept for figures (tracks, maps)
+  double wall_s = 0.0;
+};
+
+/// Mission for one planner and truth (profile defaults, distances, seed from the truth).
+MissionConfig mission_for(const ExperimentSpec& spec, Planner planner, std::uint64_t seed,
+                          double exploration_km, const LakeMap& map);
+
+/// Runs every (planner, truth) pair, `threads` at a time; `progress(done, total, label)` is
+/// called from worker threads under a lock.
+std::vector<RunRecord> run_experiment(
+    const LakeMap& map, const ExperimentSpec& spec,
+    const std::function<void(int, int, const std::string&)>& progress);
+
+/// The exploration/exploitation sweep (paper Table d4v): AquaFeL with exploration distance
+/// d in `exploration_km`, total `total_km`, lake MSE at every checkpoint.
+std::vector<RunRecord> run_sweep(const LakeMap& map, const ExperimentSpec& spec, Planner planner,
+                                 const std::vector<double>& exploration_km,
+                                 const std::function<void(int, int, const std::string&)>& progress);
+
+}  // namespace aquafel::tools

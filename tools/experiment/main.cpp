@@ -1,0 +1,199 @@
+/// aquafel-experiment: planners x ground truths for one fleet size, in one process.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+#include "experiment/experiment.hpp"
+#include "experiment/report.hpp"
+
+#ifndef AQUAFEL_DEFAULT_MAP
+#define AQUAFEL_DEFAULT_MAP "scenarios/maps/ypacarai.geojson"
+#endif
+
+namespace {
+using namespace aquafel;
+
+const char* kHelp = R"(aquafel-experiment - run path planners on many ground truths in one process
+
+Usage:
+  aquafel-experiment --out DIR [options]
+
+Inputs:
+  --map PATH           lake map: occupancy CSV (1 = water, line = row from the top) or GeoJSON
+                       outline (default: the bundled Ypacarai outline, )" AQUAFEL_DEFAULT_MAP R"()
+  --cell-size M        cell size in metres for the map (default 100)
+  --truths PATH        ground truths, JSON lines {"vehicles","seed","peaks":[{"x","y","c"}]};
+                       the runs use the lines whose "vehicles" equals --vehicles
+  --generate N         instead of --truths: N seeded ground truths from the paper's rules
+                       (peaks near the map's named inlets), seeds --seed .. --seed+N-1
+  --seed S             first seed for --generate (default 1000001)
+
+What to run:
+  --vehicles N         fleet size (default 4)
+  --planner NAME       repeatable; lawnmower, classic_pso, egpso_explore, egpso_exploit,
+                       epsilon_greedy, aquafel_federated, aquafel_centralized, or all (default all)
+  --profile NAME       reference (authors' code), paper (paper's text) or improved (default
+                       reference); see docs/profiles.md
+  --exploration-km X   AquaFeL exploration distance (default 10)
+  --total-km X         distance budget per vehicle, phases included (default 20)
+  --sweep              run the exploration/exploitation sweep of the paper's Table d4v instead:
+                       AquaFeL (first --planner of the two AquaFeL ones, default federated) with
+                       exploration 5..30 km by 5, total 30 km, lake MSE at 5..30 km
+  --threads N          worker threads (default 2)
+
+Output (in --out DIR, created):
+  summary.json         per planner: mse_lake, peak_error, mse_zones {mean, pm, ci95} and runs
+  runs.csv, table.md   every run; the paper-layout table (also printed)
+  sweep.md, sweep.json with --sweep
+  figures/*.png        with --figures: truth, mean, std + trajectories, zones for the first truth
+  --figures            write the figures
+  --quiet              no progress bar
+  -h, --help           this text
+)";
+
+[[noreturn]] void usage_error(const std::string& msg) {
+  std::fprintf(stderr, "aquafel-experiment: %s (see --help)\n", msg.c_str());
+  std::exit(2);
+}
+
+void progress_bar(int done, int total, const std::string& label) {
+  if (!isatty(STDERR_FILENO)) return;
+  const int width = 30;
+  const int fill = total ? done * width / total : width;
+  std::fprintf(stderr, "\r[%.*s%*s] %d/%d %-32s", fill, "##############################",
+               width - fill, "", done, total, label.c_str());
+  if (done == total) std::fprintf(stderr, "\n");
+  std::fflush(stderr);
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string map_path = AQUAFEL_DEFAULT_MAP, truths_path, out;
+  double cell = 100.0;
+  int generate = 0;
+  std::uint64_t seed = 1000001;
+  tools::ExperimentSpec spec;
+  bool sweep = false, figures = false, quiet = false;
+  std::vector<std::string> planner_names;
+  auto value = [&](int& i) -> std::string {
+    if (i + 1 >= argc) usage_error(std::string(argv[i]) + " needs a value");
+    return argv[++i];
+  };
+  auto number = [&](int& i) -> double {
+    const std::string s = value(i);
+    char* end = nullptr;
+    const double v = std::strtod(s.c_str(), &end);
+    if (s.empty() || *end) usage_error(std::string(argv[i - 1]) + ": '" + s + "' is not a number");
+    return v;
+  };
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-h" || a == "--help") {
+      std::fputs(kHelp, stdout);
+      return 0;
+    } else if (a == "--map") map_path = value(i);
+    else if (a == "--cell-size") cell = number(i);
+    else if (a == "--truths") truths_path = value(i);
+    else if (a == "--generate") generate = int(number(i));
+    else if (a == "--seed") seed = std::uint64_t(number(i));
+    else if (a == "--vehicles") spec.vehicles = int(number(i));
+    else if (a == "--planner") planner_names.push_back(value(i));
+    else if (a == "--profile") {
+      const std::string p = value(i);
+      if (!parse_profile(p, &spec.profile)) usage_error("unknown profile '" + p + "'");
+    } else if (a == "--exploration-km") spec.exploration_km = number(i);
+    else if (a == "--total-km") spec.total_km = number(i);
+    else if (a == "--threads") spec.threads = int(number(i));
+    else if (a == "--out") out = value(i);
+    else if (a == "--sweep") sweep = true;
+    else if (a == "--figures") figures = true;
+    else if (a == "--quiet") quiet = true;
+    else usage_error("unknown option '" + a + "'");
+  }
+  if (out.empty()) usage_error("--out DIR is required");
+  if (spec.vehicles < 1) usage_error("--vehicles must be >= 1");
+  if (planner_names.empty()) planner_names.push_back("all");
+  for (const auto& n : planner_names) {
+    if (n == "all") {
+      for (Planner p : all_planners()) spec.planners.push_back(p);
+      continue;
+    }
+    Planner p;
+    if (!parse_planner(n, &p)) usage_error("unknown planner '" + n + "'");
+    spec.planners.push_back(p);
+  }
+  try {
+    const LakeMap map = io::load_map(map_path, cell);
+    if (!truths_path.empty()) {
+      spec.truths = io::load_truths_jsonl(truths_path);
+    } else {
+      if (generate <= 0) generate = 10;
+      for (int k = 0; k < generate; ++k) {
+        TruthGeneratorConfig g;
+        g.vehicles = spec.vehicles;
+        g.seed = seed + std::uint64_t(k);
+        io::TruthRecord r;
+        r.vehicles = spec.vehicles;
+        r.seed = g.seed;
+        r.peaks = generate_peaks(map, g);
+        spec.truths.push_back(r);
+      }
+    }
+    int usable = 0;
+    for (const auto& t : spec.truths) usable += t.vehicles == spec.vehicles;
+    if (usable == 0)
+      throw std::runtime_error("no ground truth for " + std::to_string(spec.vehicles) +
+                               " vehicles in " + truths_path);
+    std::filesystem::create_directories(out);
+    auto progress = quiet ? std::function<void(int, int, const std::string&)>() : progress_bar;
+    const auto t0 = std::chrono::steady_clock::now();
+    if (sweep) {
+      Planner p = Planner::kAquafelFederated;
+      for (Planner q : spec.planners)
+        if (q == Planner::kAquafelCentralized || q == Planner::kAquafelFederated) {
+          p = q;
+          break;
+        }
+      spec.total_km = 30.0;
+      spec.checkpoints_km = {5, 10, 15, 20, 25, 30};
+      const std::vector<double> expl{5, 10, 15, 20, 25};
+      const auto recs = tools::run_sweep(map, spec, p, expl, progress);
+      const std::string table = tools::sweep_table(spec, expl, recs);
+      tools::write_text(out + "/sweep.md", table);
+      tools::write_runs_csv(out + "/sweep_runs.csv", recs);
+      std::cout << table;
+    } else {
+      const auto recs = tools::run_experiment(map, spec, progress);
+      const auto stats = tools::planner_stats(spec.planners, recs);
+      tools::write_summary_json(out + "/summary.json", spec, stats, recs);
+      tools::write_runs_csv(out + "/runs.csv", recs);
+      const std::string table = tools::markdown_table(spec, stats);
+      tools::write_text(out + "/table.md", table);
+      std::cout << table;
+      if (figures) {
+        std::filesystem::create_directories(out + "/figures");
+        bool first = true;
+        for (const auto& r : recs) {
+          if (r.seed != recs.front().seed) continue;
+          for (const auto& t : spec.truths)
+            if (t.seed == r.seed && t.vehicles == spec.vehicles) {
+              tools::write_run_figures(out + "/figures", "", map, shekel_truth(map, t.peaks), r, first);
+              first = false;
+              break;
+            }
+        }
+      }
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::cout << "\nwall time " << wall << " s; results in " << out << "\n";
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "aquafel-experiment: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,36 @@
+#pragma once
+/// Results of experiments: summary.json, runs.csv, the paper-layout Markdown table, the sweep
+/// table, and figures.
+#include <string>
+#include <vector>
+
+#include "experiment/experiment.hpp"
+
+namespace aquafel::tools {
+
+/// Per-planner statistics: mse_lake over runs, peak_error and mse_zones pooled over zones x runs.
+struct PlannerStats {
+  Planner planner;
+  Summary mse_lake, peak_error, mse_zones, mse_zones_paper_index, wall_s;
+  int runs = 0;
+};
+std::vector<PlannerStats> planner_stats(const std::vector<Planner>& planners,
+                                        const std::vector<RunRecord>& records);
+
+void write_summary_json(const std::string& path, const ExperimentSpec& spec,
+                        const std::vector<PlannerStats>& stats,
+                        const std::vector<RunRecord>& records);
+void write_runs_csv(const std::string& path, const std::vector<RunRecord>& records);
+/// The Markdown table in the paper's layout (Table mseall) plus run time; also returned.
+std::string markdown_table(const ExperimentSpec& spec, const std::vector<PlannerStats>& stats);
+/// Paper Table d4v layout: one block per exploration distance, mean ± (1.96 sd) per checkpoint.
+std::string sweep_table(const ExperimentSpec& spec, const std::vector<double>& exploration_km,
+                        const std::vector<RunRecord>& records);
+
+/// truth.png, <planner>_mean.png, <planner>_std.png (with trajectories), <planner>_zones.png.
+void write_run_figures(const std::string& dir, const std::string& stem, const LakeMap& map,
+                       const GroundTruth& truth, const RunRecord& rec, bool with_truth);
+
+void write_text(const std::string& path, const std::string& text);
+
+}  // namespace aquafel::tools
