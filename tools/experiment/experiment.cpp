@@ -25,6 +25,7 @@ struct Job {
   Planner planner;
   const io::TruthRecord* truth;
   double exploration_km;
+  int repeat;
 };
 
 std::vector<RunRecord> run_jobs(const LakeMap& map, const ExperimentSpec& spec,
@@ -40,13 +41,15 @@ std::vector<RunRecord> run_jobs(const LakeMap& map, const ExperimentSpec& spec,
       if (i >= jobs.size()) return;
       const Job& j = jobs[i];
       const GroundTruth truth = shekel_truth(map, j.truth->peaks);
-      const MissionConfig m = mission_for(spec, j.planner, j.truth->seed, j.exploration_km, map);
+      const std::uint64_t run_seed = j.truth->seed + 1000003ULL * std::uint64_t(j.repeat);
+      const MissionConfig m = mission_for(spec, j.planner, run_seed, j.exploration_km, map);
       const auto t0 = std::chrono::steady_clock::now();
       RunResult r = simulate(map, truth, m);
       const auto t1 = std::chrono::steady_clock::now();
       RunRecord& rec = out[i];
       rec.planner = j.planner;
       rec.seed = j.truth->seed;
+      rec.run_seed = run_seed;
       rec.exploration_km = j.exploration_km;
       rec.metrics = score(map, truth, m, r);
       rec.wall_s = std::chrono::duration<double>(t1 - t0).count();
@@ -73,7 +76,8 @@ std::vector<RunRecord> run_experiment(
   std::vector<Job> jobs;
   for (Planner p : spec.planners)
     for (const auto& t : spec.truths)
-      if (t.vehicles == spec.vehicles) jobs.push_back({p, &t, spec.exploration_km});
+      if (t.vehicles == spec.vehicles)
+        for (int k = 0; k < spec.repeats; ++k) jobs.push_back({p, &t, spec.exploration_km, k});
   return run_jobs(map, spec, jobs, progress);
 }
 
@@ -83,7 +87,8 @@ std::vector<RunRecord> run_sweep(const LakeMap& map, const ExperimentSpec& spec,
   std::vector<Job> jobs;
   for (double d : exploration_km)
     for (const auto& t : spec.truths)
-      if (t.vehicles == spec.vehicles) jobs.push_back({planner, &t, d});
+      if (t.vehicles == spec.vehicles)
+        for (int k = 0; k < spec.repeats; ++k) jobs.push_back({planner, &t, d, k});
   return run_jobs(map, spec, jobs, progress);
 }
 

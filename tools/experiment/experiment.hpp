@@ -17,6 +17,7 @@ struct ExperimentSpec {
   double exploration_km = 10.0;
   double total_km = 20.0;
   int threads = 2;
+  int repeats = 1;  ///< runs per (planner, truth), mission seeds truth seed + 1000003 * k
   std::vector<double> checkpoints_km;   ///< record lake MSE at these distances
   /// Applied to each mission after the profile (e.g. overrides from the command line).
   std::function<void(MissionConfig&)> customise;
@@ -24,7 +25,8 @@ struct ExperimentSpec {
 
 struct RunRecord {
   Planner planner;
-  std::uint64_t seed = 0;
+  std::uint64_t seed = 0;       ///< ground-truth seed
+  std::uint64_t run_seed = 0;   ///< mission (vehicle randomness) seed
   double exploration_km = 0.0;
   RunMetrics metrics;
   RunResult result;  ///< kept for figures (tracks, maps)

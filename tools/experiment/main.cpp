@@ -45,6 +45,8 @@ What to run:
                        AquaFeL (first --planner of the two AquaFeL ones, default federated) with
                        exploration 5..30 km by 5, total 30 km, lake MSE at 5..30 km
   --threads N          worker threads (default 2)
+  --repeats K          runs per ground truth with different vehicle random streams (default 1;
+                       run k uses mission seed = truth seed + 1000003 k)
 
 Output (in --out DIR, created):
   summary.json         per planner: mse_lake, peak_error, mse_zones {mean, pm, ci95} and runs
@@ -109,6 +111,7 @@ int main(int argc, char** argv) {
     } else if (a == "--exploration-km") spec.exploration_km = number(i);
     else if (a == "--total-km") spec.total_km = number(i);
     else if (a == "--threads") spec.threads = int(number(i));
+    else if (a == "--repeats") spec.repeats = int(number(i));
     else if (a == "--out") out = value(i);
     else if (a == "--sweep") sweep = true;
     else if (a == "--figures") figures = true;
@@ -117,6 +120,7 @@ int main(int argc, char** argv) {
   }
   if (out.empty()) usage_error("--out DIR is required");
   if (spec.vehicles < 1) usage_error("--vehicles must be >= 1");
+  if (spec.repeats < 1) usage_error("--repeats must be >= 1");
   if (planner_names.empty()) planner_names.push_back("all");
   for (const auto& n : planner_names) {
     if (n == "all") {

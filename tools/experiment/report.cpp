@@ -71,6 +71,7 @@ void write_summary_json(const std::string& path, const ExperimentSpec& spec,
       if (r.planner != s.planner) continue;
       nlohmann::json rj;
       rj["seed"] = r.seed;
+      rj["run_seed"] = r.run_seed;
       rj["mse_lake"] = r.metrics.mse_lake;
       rj["peak_error"] = r.metrics.peak_error;
       rj["mse_zones"] = r.metrics.mse_zones;
@@ -95,7 +96,7 @@ void write_summary_json(const std::string& path, const ExperimentSpec& spec,
 
 void write_runs_csv(const std::string& path, const std::vector<RunRecord>& records) {
   std::ostringstream o;
-  o << "planner,seed,exploration_km,mse_lake,peak_error_mean,mse_zones_mean,zones,samples,fits,"
+  o << "planner,seed,run_seed,exploration_km,mse_lake,peak_error_mean,mse_zones_mean,zones,samples,fits,"
        "iterations,wall_s\n";
   for (const auto& r : records) {
     auto mean = [](const std::vector<double>& v) {
@@ -103,7 +104,7 @@ void write_runs_csv(const std::string& path, const std::vector<RunRecord>& recor
       for (double x : v) s += x;
       return v.empty() ? 0.0 : s / double(v.size());
     };
-    o << to_string(r.planner) << ',' << r.seed << ',' << r.exploration_km << ','
+    o << to_string(r.planner) << ',' << r.seed << ',' << r.run_seed << ',' << r.exploration_km << ','
       << r.metrics.mse_lake << ',' << mean(r.metrics.peak_error) << ','
       << mean(r.metrics.mse_zones) << ',' << r.metrics.mse_zones.size() << ',' << r.result.samples
       << ',' << r.result.fits << ',' << r.result.iterations << ',' << r.wall_s << '\n';

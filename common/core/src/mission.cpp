@@ -107,6 +107,8 @@ MissionConfig make_mission(Planner planner, Profile profile, int vehicles,
       m.zone_models_whole_lake = true;
       m.projection = {ProjectionMode::kNearestSafe, 1, 0};
       m.stuck_leader_stop = false;
+      m.targets_in_safe_area = true;
+      m.spread_uncertainty_targets = true;
       m.check_interval = 0.0;
       m.clip_to_budget = true;
       m.epsilon = {65.0, 135.0, 0.13, 0.95, 0.05};

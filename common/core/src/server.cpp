@@ -19,6 +19,7 @@ double max_of(const std::vector<double>& v) { return *std::max_element(v.begin()
 MissionServer::MissionServer(const LakeMap& map, const MissionConfig& config)
     : map_(&map),
       config_(config),
+      keeper_(map, config.projection),
       v_(config.vehicles),
       central_(std::make_unique<Learner>(map, config.gp)),
       dist_(config.vehicles, 0.0),
@@ -27,6 +28,9 @@ MissionServer::MissionServer(const LakeMap& map, const MissionConfig& config)
       eps_rng_(config.seed ^ 0x9e3779b97f4a7c15ULL) {
   auto problems = config_.validate();
   if (!problems.empty()) throw std::invalid_argument("mission: " + join_problems(problems));
+  for (int i = 0; i < map.num_water(); ++i)
+    if (!config_.targets_in_safe_area || keeper_.is_safe(map.water_cells()[i]))
+      target_cells_.push_back(i);
   guidance_.resize(1);
   guidance_[0].swarm = -1;
   guidance_[0].inertia = config_.inertia;
@@ -87,16 +91,69 @@ void MissionServer::on_fit_report(const FitReport& r) {
     if (r.vehicles[i] >= 0 && r.vehicles[i] < v_) ls_[r.vehicles[i]] = r.length_scales[i];
 }
 
+std::vector<Vec2> MissionServer::spread_targets(const std::vector<double>& sd) const {
+  // Highest-std eligible cells, pairwise >= separation apart (greedy), then matched to vehicles
+  // by repeatedly taking the closest (vehicle, target) pair.
+  std::vector<int> order = target_cells_;
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return sd[a] > sd[b] || (sd[a] == sd[b] && a < b); });
+  std::vector<Vec2> picks;
+  const double sep2 = config_.target_separation * config_.target_separation;
+  for (int i : order) {
+    const Vec2 p = water_point(*map_, i);
+    bool far = true;
+    for (const Vec2& q : picks) far &= (p.x - q.x) * (p.x - q.x) + (p.y - q.y) * (p.y - q.y) >= sep2;
+    if (far) picks.push_back(p);
+    if (static_cast<int>(picks.size()) == v_) break;
+  }
+  while (static_cast<int>(picks.size()) < v_) picks.push_back(picks.front());
+  std::vector<Vec2> out(v_);
+  std::vector<bool> vused(v_, false), tused(v_, false);
+  for (int round = 0; round < v_; ++round) {
+    int bv = -1, bt = -1;
+    double best = 1e300;
+    for (int v = 0; v < v_; ++v)
+      for (int t = 0; t < v_; ++t) {
+        if (vused[v] || tused[t]) continue;
+        const double d = distance(states_[v].position, picks[t]);
+        if (d < best) best = d, bv = v, bt = t;
+      }
+    vused[bv] = tused[bt] = true;
+    out[bv] = picks[bt];
+  }
+  return out;
+}
+
 void MissionServer::update_central_guidance() {
   if (phase_ != Phase::kExploitation) {
-    const Learner::Maxima m = central_->update_maxima();
-    max_mean_ = water_point(*map_, m.max_mean);
-    max_uncertainty_ = water_point(*map_, m.max_uncertainty);
+    int mm = -1, mu = -1;
+    if (!config_.targets_in_safe_area && !config_.spread_uncertainty_targets) {
+      const Learner::Maxima m = central_->update_maxima();
+      mm = m.max_mean;
+      mu = m.max_uncertainty;
+    } else {
+      std::vector<double> mean, sd;
+      central_->predict_lake(mean, sd);
+      for (int i : target_cells_) {
+        if (mm < 0 || mean[i] > mean[mm]) mm = i;
+        if (mu < 0 || sd[i] > sd[mu]) mu = i;
+      }
+      if (config_.spread_uncertainty_targets) guidance_[0].uncertainty_targets = spread_targets(sd);
+    }
+    max_mean_ = water_point(*map_, mm);
+    max_uncertainty_ = water_point(*map_, mu);
     guidance_[0].max_mean = max_mean_;
     guidance_[0].max_uncertainty = max_uncertainty_;
     ++guidance_[0].version;
   } else if (!config_.federated()) {
-    const auto maxima = central_->maxima_per_region(plan_.zones.cells);
+    auto regions = plan_.zones.cells;
+    if (config_.targets_in_safe_area)
+      for (auto& r : regions) {
+        std::vector<int> keep;
+        for (int i : r)
+          if (keeper_.is_safe(map_->water_cells()[i])) keep.push_back(i);
+        if (!keep.empty()) r = keep;
+      }
+    const auto maxima = central_->maxima_per_region(regions);
     for (int k = 0; k < plan_.zones.size(); ++k) {
       guidance_[1 + k].max_mean = water_point(*map_, maxima[k].max_mean);
       guidance_[1 + k].max_uncertainty = water_point(*map_, maxima[k].max_uncertainty);

@@ -56,7 +56,10 @@ void VehicleAgent::advance_to(Vec2 target, bool /*projected_allowed*/) {
 void VehicleAgent::move_swarm(const Guidance& g) {
   const Vec2 x = state_.position;
   Vec2 v = state_.velocity * g.inertia;
-  const Vec2 targets[4] = {state_.pbest, g.gbest, g.max_uncertainty, g.max_mean};
+  const Vec2 un = id_ < static_cast<int>(g.uncertainty_targets.size())
+                      ? g.uncertainty_targets[id_]
+                      : g.max_uncertainty;
+  const Vec2 targets[4] = {state_.pbest, g.gbest, un, g.max_mean};
   const double c[4] = {g.coeff.c1, g.coeff.c2, g.coeff.c3, g.coeff.c4};
   for (int j = 0; j < 4; ++j) {
     const double ux = uniform(c[j]), uy = uniform(c[j]);  // drawn even when c = 0

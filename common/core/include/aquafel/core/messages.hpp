@@ -43,6 +43,8 @@ struct Guidance {
   Vec2 gbest;
   Vec2 max_uncertainty;
   Vec2 max_mean;
+  /// Optional per-vehicle uncertainty targets (index = vehicle id); empty = max_uncertainty.
+  std::vector<Vec2> uncertainty_targets;
 };
 
 /// Length-scales of a learner's fits in one sampling event, per vehicle whose sample it fitted.

@@ -79,6 +79,12 @@ struct MissionConfig {
   /// Personal bests restricted to the vehicle's zone from the phase switch on (sub-swarms
   /// exploit their own zone, paper §"Exploitation of action zones").
   bool zone_memory = true;
+  /// Swarm targets (max mean, max uncertainty) only among safe cells, which vehicles can reach.
+  bool targets_in_safe_area = false;
+  /// Each vehicle gets its own uncertainty target: the highest-std safe cells at least
+  /// `target_separation` cells apart, matched to the nearest vehicles (improved exploration).
+  bool spread_uncertainty_targets = false;
+  double target_separation = 20.0;
   FusionMode fusion = FusionMode::kReplace;
   bool zone_models_whole_lake = false;  ///< zone nodes report their model on every water cell
   ProjectionConfig projection;

@@ -72,9 +72,12 @@ class MissionServer {
   void update_zone_bests();
   void schedule_sampling();
   double min_length_scale() const;
+  std::vector<Vec2> spread_targets(const std::vector<double>& sd) const;
 
   const LakeMap* map_;
   MissionConfig config_;
+  WaterKeeper keeper_;
+  std::vector<int> target_cells_;  ///< water indices eligible as swarm targets
   int v_;
   Phase phase_ = Phase::kExploration;
   std::unique_ptr<Learner> central_;
