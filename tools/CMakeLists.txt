@@ -13,3 +13,6 @@ target_link_libraries(aquafel_experiment_lib PUBLIC aquafel::core aquafel::io aq
 add_executable(aquafel-experiment experiment/main.cpp)
 target_link_libraries(aquafel-experiment PRIVATE aquafel_experiment_lib aquafel::warnings)
 target_compile_definitions(aquafel-experiment PRIVATE AQUAFEL_DEFAULT_MAP="${PROJECT_SOURCE_DIR}/scenarios/maps/ypacarai.geojson")
+
+add_executable(aquafel-run run/main.cpp)
+target_link_libraries(aquafel-run PRIVATE aquafel_experiment_lib aquafel::warnings)

@@ -82,6 +82,11 @@ void write_summary_json(const std::string& path, const ExperimentSpec& spec,
       rj["iterations"] = r.result.iterations;
       rj["distances_km"] = nlohmann::json::array();
       for (double d : r.result.distances) rj["distances_km"].push_back(d / 10.0);
+      if (!r.result.switch_distances.empty()) {
+        rj["switch_samples"] = r.result.switch_samples;
+        rj["switch_distances_km"] = nlohmann::json::array();
+        for (double d : r.result.switch_distances) rj["switch_distances_km"].push_back(d / 10.0);
+      }
       if (!r.result.plan.assignment.empty()) {
         rj["zones"] = r.result.plan.zones.size();
         rj["assignment"] = r.result.plan.assignment;

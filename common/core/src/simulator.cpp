@@ -102,6 +102,7 @@ RunResult simulate(const LakeMap& map, const GroundTruth& truth, const MissionCo
       case Step::kSwitch: {
         r.exploration_mean = server.central().mean_on_lake();
         r.switch_samples = server.num_switch_samples();
+        for (const auto& st : states) r.switch_distances.push_back(st.distance);
         for (auto& f : fleet) {
           f.on_zone_plan(server.zone_plan(), config.zone_memory);
           states[f.id()] = f.state();

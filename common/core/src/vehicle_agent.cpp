@@ -66,12 +66,22 @@ void VehicleAgent::move_swarm(const Guidance& g) {
     v.x += ux * (targets[j].x - x.x);
     v.y += uy * (targets[j].y - x.y);
   }
+  const Vec2 wanted = x + v;  // where the swarm terms point, before the speed clamp
   v.x = std::clamp(v.x, -config_.vmax, config_.vmax);
   v.y = std::clamp(v.y, -config_.vmax, config_.vmax);
   const Vec2 attempted = x + v;
-  const Projection p = keeper_->project(attempted);
-  state_.velocity = p.moved ? keeper_->velocity_after(v, attempted, p.position) : v;
-  advance_to(p.position, true);
+  if (keeper_->config().mode == ProjectionMode::kRowShift) {
+    const Projection p = keeper_->project(attempted);
+    state_.velocity = v;  // the authors' code keeps the velocity
+    advance_to(p.position, true);
+    return;
+  }
+  Vec2 to = keeper_->slide(x, attempted);
+  if (distance(x, to) < 0.25 * std::max(1e-9, v.norm())) ++stalled_;
+  else stalled_ = 0;
+  if (stalled_ >= 2) to = keeper_->path_step(x, wanted, config_.vmax);  // around the land
+  state_.velocity = to - x;
+  advance_to(to, true);
 }
 
 void VehicleAgent::move_lawnmower() {

@@ -106,6 +106,69 @@ Projection WaterKeeper::project(Vec2 p) const {
   return {q, true};
 }
 
+Vec2 WaterKeeper::slide(Vec2 from, Vec2 attempted) const {
+  if (is_safe(attempted)) return attempted;
+  const Vec2 d = attempted - from;
+  const Vec2 cands[6] = {from + Vec2{d.x, 0.0},       from + Vec2{0.0, d.y},
+                         from + d * 0.5,              from + Vec2{d.x * 0.5, 0.0},
+                         from + Vec2{0.0, d.y * 0.5}, from};
+  double best = 0.0;
+  const Vec2* pick = nullptr;
+  for (const Vec2& c : cands) {
+    if (!is_safe(c)) continue;
+    const Vec2 m = c - from;
+    const double progress = m.x * d.x + m.y * d.y;
+    if (progress > best) best = progress, pick = &c;
+  }
+  return pick ? *pick : (is_safe(from) ? from : nearest_safe(attempted));
+}
+
+Vec2 WaterKeeper::path_step(Vec2 from, Vec2 goal, double max_len) const {
+  const int w = map_->width(), h = map_->height();
+  Cell g = cell_of(is_safe(goal) ? goal : nearest_safe(goal));
+  const Cell s = cell_of(from);
+  if (!is_safe(s) || !is_safe(g)) return from;
+  std::vector<int> dist(std::size_t(w) * h, -1);
+  std::vector<Cell> queue{g};
+  dist[map_->flat(g)] = 0;
+  for (std::size_t q = 0; q < queue.size(); ++q) {
+    const Cell c = queue[q];
+    if (c == s) break;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const Cell n{c.x + dx, c.y + dy};
+        if ((dx || dy) && is_safe(n) && dist[map_->flat(n)] < 0) {
+          dist[map_->flat(n)] = dist[map_->flat(c)] + 1;
+          queue.push_back(n);
+        }
+      }
+  }
+  if (dist[map_->flat(s)] < 0) return from;
+  Cell c = s;
+  Vec2 at = from;
+  double used = 0.0;
+  while (used < max_len && dist[map_->flat(c)] > 0) {
+    Cell next = c;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const Cell n{c.x + dx, c.y + dy};
+        if (is_safe(n) && dist[map_->flat(n)] >= 0 && dist[map_->flat(n)] < dist[map_->flat(next)])
+          next = n;
+      }
+    if (next == c) break;
+    const Vec2 target = centre_of(next);
+    const double step = distance(at, target);
+    if (used + step > max_len) {
+      at = at + (target - at) * ((max_len - used) / step);
+      break;
+    }
+    used += step;
+    at = target;
+    c = next;
+  }
+  return is_safe(at) ? at : from;
+}
+
 Vec2 WaterKeeper::velocity_after(Vec2 v, Vec2 attempted, Vec2 projected) const {
   if (config_.mode == ProjectionMode::kRowShift) return v;
   Vec2 n = attempted - projected;

@@ -39,6 +39,7 @@ struct RunResult {
   int fits = 0;              ///< GP fits (server + nodes)
   int iterations = 0;
   int switch_samples = 0;    ///< central data set size at the phase switch
+  std::vector<double> switch_distances;  ///< per vehicle at the phase switch, cells
   int rejected_samples = 0;
 };
 

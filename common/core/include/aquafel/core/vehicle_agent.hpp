@@ -66,6 +66,7 @@ class VehicleAgent {
   int zone_ = -1;
   const std::vector<int>* zone_of_ = nullptr;  ///< per water index (the plan outlives the agent's use)
   bool zone_memory_ = false;
+  int stalled_ = 0;  ///< consecutive iterations without progress (kNearestSafe only)
   bool in_own_zone(Vec2 p) const;
 };
 

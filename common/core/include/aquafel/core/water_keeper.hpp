@@ -41,6 +41,14 @@ class WaterKeeper {
   Vec2 velocity_after(Vec2 velocity, Vec2 attempted, Vec2 projected) const;
   /// Nearest safe cell centre (Euclidean), used by both modes as the last resort.
   Vec2 nearest_safe(Vec2 p) const;
+  /// kNearestSafe motion: the move from `from` toward `attempted`, sliding along the shore (the
+  /// safe candidate among the full, x-only and y-only moves and their halves that goes furthest
+  /// along the attempted direction); the nearest safe cell if none is safe.
+  Vec2 slide(Vec2 from, Vec2 attempted) const;
+  /// A path step of at most `max_len` cells from `from` toward `goal` through safe cells
+  /// (8-connected breadth-first distances): gets a vehicle out of a bay whose straight line to
+  /// its target crosses land. Returns `from` when the goal is unreachable.
+  Vec2 path_step(Vec2 from, Vec2 goal, double max_len) const;
 
  private:
   struct Run {

@@ -1,0 +1,54 @@
+#pragma once
+/// Scenario files (YAML): the map, the ground truth, the fleet, the planner and profile, the
+/// distances, the clock and the DDS settings. See scenarios/README.md for the format.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "aquafel/core/mission.hpp"
+#include "aquafel/core/truth.hpp"
+
+namespace aquafel::io {
+
+enum class ClockMode { kLockStep, kRealTime };
+
+struct ClockConfig {
+  ClockMode mode = ClockMode::kLockStep;
+  double time_scale = 1.0;      ///< real time: simulated seconds per wall second
+  double speed_mps = 2.0;       ///< real time: vehicle speed (paper: 2 m/s)
+  double guidance_timeout_s = 30.0;  ///< real time: hold position when guidance is older (simulated s)
+};
+
+struct DdsConfig {
+  int domain = 0;
+  std::string transport = "localhost";  ///< transport profile name (localhost, shm, udp, ...)
+  std::string profiles_file;            ///< optional Fast DDS XML profiles file
+};
+
+struct Scenario {
+  std::string name;
+  std::string path;      ///< the file it was read from
+  std::string map_path;  ///< resolved
+  double cell_size_m = 100.0;
+  MissionConfig mission;
+  /// Ground truth: explicit peaks, generated (seed), a JSONL file line, or a grid CSV.
+  std::vector<ShekelPeak> peaks;
+  std::optional<std::uint64_t> truth_seed;
+  std::string truth_grid_path;
+  ClockConfig clock;
+  DdsConfig dds;
+  bool zone_length_given = false;  ///< mission.zone_length_km was set explicitly
+};
+
+/// Parses and validates; throws std::runtime_error naming the file, the line and the key for
+/// every problem (unknown keys are errors, so typos do not pass silently).
+Scenario parse_scenario(const std::string& yaml_text, const std::string& source);
+Scenario load_scenario(const std::string& path);
+
+/// Loads the scenario's map and builds its ground truth.
+LakeMap scenario_map(const Scenario& s);
+/// The mission for this map: the zone radius's lake length defaults to the map's shorter side.
+MissionConfig scenario_mission(const Scenario& s, const LakeMap& map);
+GroundTruth scenario_truth(const Scenario& s, const LakeMap& map);
+
+}  // namespace aquafel::io
