@@ -1,11 +1,43 @@
 #include "experiment/experiment.hpp"
 
 #include <atomic>
+#include <cstdlib>
 #include <chrono>
 #include <mutex>
 #include <thread>
 
 namespace aquafel::tools {
+
+std::string apply_override(MissionConfig& m, const std::string& key, const std::string& value) {
+  char* end = nullptr;
+  const double x = std::strtod(value.c_str(), &end);
+  const bool num = !value.empty() && *end == '\0';
+  auto need_num = [&]() { return num ? std::string() : key + ": '" + value + "' is not a number"; };
+  if (key == "fusion") return parse_fusion_mode(value, &m.fusion) ? "" : "fusion: replace, bcm or rbcm";
+  if (key == "projection") {
+    if (value == "row_shift") m.projection.mode = ProjectionMode::kRowShift;
+    else if (value == "nearest_safe") m.projection.mode = ProjectionMode::kNearestSafe;
+    else return "projection: row_shift or nearest_safe";
+    return "";
+  }
+  if (!num) return need_num();
+  if (key == "lambda") m.lambda = x;
+  else if (key == "zone_models_whole_lake") m.zone_models_whole_lake = x != 0;
+  else if (key == "zone_memory") m.zone_memory = x != 0;
+  else if (key == "safe_targets") m.targets_in_safe_area = x != 0;
+  else if (key == "spread_targets") m.spread_uncertainty_targets = x != 0;
+  else if (key == "target_separation") m.target_separation = x;
+  else if (key == "margin") m.projection.margin = int(x);
+  else if (key == "check_interval") m.check_interval = x;
+  else if (key == "stuck_leader_stop") m.stuck_leader_stop = x != 0;
+  else if (key == "clip_to_budget") m.clip_to_budget = x != 0;
+  else if (key == "vmax") m.vmax = x;
+  else if (key == "inertia") m.inertia = x;
+  else if (key == "c4") m.exploit.c4 = x;
+  else if (key == "length_scale_max") m.gp.length_scale_max = m.gp.length_scale = x;
+  else return "unknown parameter '" + key + "'";
+  return "";
+}
 
 MissionConfig mission_for(const ExperimentSpec& spec, Planner planner, std::uint64_t seed,
                           double exploration_km, const LakeMap& map) {

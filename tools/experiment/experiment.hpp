@@ -33,6 +33,9 @@ struct RunRecord {
   double wall_s = 0.0;
 };
 
+/// Sets one mission parameter by name; returns "" or the problem.
+std::string apply_override(MissionConfig& m, const std::string& key, const std::string& value);
+
 /// Mission for one planner and truth (profile defaults, distances, seed from the truth).
 MissionConfig mission_for(const ExperimentSpec& spec, Planner planner, std::uint64_t seed,
                           double exploration_km, const LakeMap& map);

@@ -44,6 +44,11 @@ What to run:
   --sweep              run the exploration/exploitation sweep of the paper's Table d4v instead:
                        AquaFeL (first --planner of the two AquaFeL ones, default federated) with
                        exploration 5..30 km by 5, total 30 km, lake MSE at 5..30 km
+  --set KEY=VALUE      override a mission parameter after the profile (repeatable): lambda,
+                       fusion (replace|bcm|rbcm), zone_models_whole_lake, zone_memory,
+                       safe_targets, spread_targets, target_separation, projection
+                       (row_shift|nearest_safe), margin, check_interval, stuck_leader_stop,
+                       clip_to_budget, vmax, inertia, c4, length_scale_max (0/1 for switches)
   --threads N          worker threads (default 2)
   --repeats K          runs per ground truth with different vehicle random streams (default 1;
                        run k uses mission seed = truth seed + 1000003 k)
@@ -82,6 +87,7 @@ int main(int argc, char** argv) {
   tools::ExperimentSpec spec;
   bool sweep = false, figures = false, quiet = false;
   std::vector<std::string> planner_names;
+  std::vector<std::pair<std::string, std::string>> overrides;
   auto value = [&](int& i) -> std::string {
     if (i + 1 >= argc) usage_error(std::string(argv[i]) + " needs a value");
     return argv[++i];
@@ -113,7 +119,12 @@ int main(int argc, char** argv) {
     else if (a == "--threads") spec.threads = int(number(i));
     else if (a == "--repeats") spec.repeats = int(number(i));
     else if (a == "--out") out = value(i);
-    else if (a == "--sweep") sweep = true;
+    else if (a == "--set") {
+      const std::string kv = value(i);
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos) usage_error("--set needs KEY=VALUE, got '" + kv + "'");
+      overrides.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+    } else if (a == "--sweep") sweep = true;
     else if (a == "--figures") figures = true;
     else if (a == "--quiet") quiet = true;
     else usage_error("unknown option '" + a + "'");
@@ -122,6 +133,15 @@ int main(int argc, char** argv) {
   if (spec.vehicles < 1) usage_error("--vehicles must be >= 1");
   if (spec.repeats < 1) usage_error("--repeats must be >= 1");
   if (planner_names.empty()) planner_names.push_back("all");
+  for (const auto& [k, v] : overrides) {
+    MissionConfig probe;
+    std::string err = tools::apply_override(probe, k, v);
+    if (!err.empty()) usage_error(err);
+  }
+  if (!overrides.empty())
+    spec.customise = [overrides](MissionConfig& m) {
+      for (const auto& [k, v] : overrides) tools::apply_override(m, k, v);
+    };
   for (const auto& n : planner_names) {
     if (n == "all") {
       for (Planner p : all_planners()) spec.planners.push_back(p);

@@ -105,7 +105,6 @@ MissionConfig make_mission(Planner planner, Profile profile, int vehicles,
       m.zone_best = ZoneBestRule::kBestPersonalBest;
       m.fusion = FusionMode::kBcm;
       m.zone_models_whole_lake = true;
-      m.projection = {ProjectionMode::kNearestSafe, 1, 0};
       m.stuck_leader_stop = false;
       m.targets_in_safe_area = true;
       m.spread_uncertainty_targets = true;
