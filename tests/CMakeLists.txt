@@ -1,6 +1,12 @@
 # Unit tests: the core only, no sockets, no sleeps (label "unit").
 add_executable(aquafel_core_tests
   unit/polygon_test.cpp
+  unit/gp_test.cpp
+  unit/truth_test.cpp
+  unit/zones_test.cpp
+  unit/water_keeper_test.cpp
+  unit/planner_test.cpp
+  unit/metrics_test.cpp
 )
 target_link_libraries(aquafel_core_tests PRIVATE aquafel::core GTest::gtest_main aquafel::warnings)
 gtest_discover_tests(aquafel_core_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
@@ -9,8 +15,14 @@ if(AQUAFEL_BUILD_APPS)
   add_executable(aquafel_io_tests
     unit/geojson_test.cpp
     unit/render_test.cpp
+    unit/formats_test.cpp
   )
   target_link_libraries(aquafel_io_tests PRIVATE aquafel::io aquafel::render GTest::gtest_main aquafel::warnings)
   target_compile_definitions(aquafel_io_tests PRIVATE AQUAFEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(aquafel_io_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
 endif()
+
+# The core's dependency boundary, enforced (STYLE: "enforce the core/edge boundary").
+add_test(NAME CoreHasNoEdgeIncludes
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_core_deps.sh ${PROJECT_SOURCE_DIR}/common/core)
+set_tests_properties(CoreHasNoEdgeIncludes PROPERTIES LABELS unit)

@@ -33,14 +33,18 @@ void fuse_models(FusionMode mode, const std::vector<ZoneModel>& zones, std::vect
     for (std::size_t j = 0; j < z.cells.size(); ++j) {
       const int i = z.cells[j];
       const double vk = std::max(z.stddev[j] * z.stddev[j], floor);
+      // An expert only adds information where it is more confident than the shared prior; with
+      // its own fitted length-scale a zone model can be vaguer far from its data: skip it there.
+      const double gain = 1.0 / vk - prec0.at(i);
+      if (!(gain > 0)) continue;
       double b = 1.0;
       if (mode == FusionMode::kRobustBcm)
-        b = std::clamp(0.5 * std::log(1.0 / (prec0.at(i) * vk)), 0.0, 1.0);
-      prec[i] += b * (1.0 / vk - prec0[i]);
+        b = std::clamp(0.5 * std::log(1.0 / (prec0[i] * vk)), 0.0, 1.0);
+      prec[i] += b * gain;
       eta[i] += b * (z.mean[j] / vk - eta0[i]);
     }
   for (std::size_t i = 0; i < n; ++i) {
-    const double p = std::max(prec[i], 1.0 / std::max(1.0, 1.0 / floor));
+    const double p = prec[i];  // >= prec0[i] > 0: every term added is positive
     mean[i] = eta[i] / p;
     stddev[i] = std::sqrt(1.0 / p);
   }

@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 
@@ -9,6 +10,13 @@ namespace aquafel {
 namespace {
 constexpr int kTableSize = 1024;  // |dx|, |dy| up to 1023 cells from the table, beyond by exp()
 constexpr double kLog2Pi = 1.8378770664093453;
+
+/// Factor lineages are unique across all GaussianProcess objects, so a GpQuery used with another
+/// process never mistakes that process's factor for the one it cached.
+std::uint64_t new_lineage() {
+  static std::atomic<std::uint64_t> next{1};
+  return next.fetch_add(1, std::memory_order_relaxed);
+}
 
 int grown(int needed, int capacity) {
   int c = std::max(capacity, 16);
@@ -49,7 +57,7 @@ GaussianProcess::GaussianProcess(GpConfig config)
   if (!problems.empty()) throw std::invalid_argument("GpConfig: " + join_problems(problems));
   anchor_->ls = config_.length_scale;
   ensure_table(anchor_->ls, anchor_->table);
-  anchor_->lineage = next_lineage_++;
+  anchor_->lineage = new_lineage();
 }
 
 GaussianProcess::~GaussianProcess() = default;
@@ -76,7 +84,7 @@ void GaussianProcess::clear() {
   anchor_ = std::make_unique<Factor>();
   anchor_->ls = config_.length_scale;
   ensure_table(anchor_->ls, anchor_->table);
-  anchor_->lineage = next_lineage_++;
+  anchor_->lineage = new_lineage();
   current_ = std::make_unique<Factor>();
   use_anchor_ = true;
   stale_ = false;
@@ -162,7 +170,7 @@ bool GaussianProcess::factorise(double ls, Factor& f, double* lml, double* grad)
   Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(K);
   if (llt.info() != Eigen::Success) return false;
   f.n = n;
-  f.lineage = next_lineage_++;
+  f.lineage = new_lineage();
   Eigen::VectorXd z, alpha;
   solve_alpha(f, z, &alpha);
   double logdet = 0.0;

@@ -92,7 +92,10 @@ std::vector<ShekelPeak> generate_peaks(const LakeMap& map, const TruthGeneratorC
   }
   std::vector<int> zone_of_peak;
   const int nz = static_cast<int>(zones.size());
-  if (v <= 4 && m <= nz) {  // distinct inlets for small fleets (as the authors' generator)
+  if (v <= 4 && m > nz)
+    throw std::invalid_argument("truth: " + std::to_string(m) + " peaks need distinct inlets but map '" +
+                                map.name() + "' has " + std::to_string(nz));
+  if (v <= 4) {  // distinct inlets for small fleets (as the authors' generator)
     std::vector<int> order(nz);
     for (int i = 0; i < nz; ++i) order[i] = i;
     std::shuffle(order.begin(), order.end(), rng);

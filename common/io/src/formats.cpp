@@ -14,7 +14,8 @@ namespace {
   throw std::runtime_error(source + ":" + std::to_string(line) + ": " + what);
 }
 
-std::vector<std::vector<double>> parse_grid(const std::string& text, const std::string& source) {
+std::vector<std::vector<double>> parse_grid(const std::string& text, const std::string& source,
+                                             std::vector<int>* line_numbers = nullptr) {
   std::vector<std::vector<double>> rows;
   std::istringstream in(text);
   std::string line;
@@ -40,6 +41,7 @@ std::vector<std::vector<double>> parse_grid(const std::string& text, const std::
       fail(source, n, "has " + std::to_string(row.size()) + " values, the first row has " +
                           std::to_string(rows[0].size()));
     rows.push_back(std::move(row));
+    if (line_numbers) line_numbers->push_back(n);
   }
   if (rows.empty()) fail(source, n, "no data");
   return rows;
@@ -55,14 +57,15 @@ std::string read_file(const std::string& path) {
 }
 
 LakeMap parse_occupancy_csv(const std::string& text, const std::string& source, double cell_size_m) {
-  const auto rows = parse_grid(text, source);
+  std::vector<int> lines;
+  const auto rows = parse_grid(text, source, &lines);
   const int h = static_cast<int>(rows.size()), w = static_cast<int>(rows[0].size());
   std::vector<std::uint8_t> water(std::size_t(w) * h);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const double v = rows[y][x];
       if (v != 0.0 && v != 1.0)
-        fail(source, y + 1, "column " + std::to_string(x + 1) + ": occupancy must be 0 or 1");
+        fail(source, lines[y], "column " + std::to_string(x + 1) + ": occupancy must be 0 or 1");
       water[std::size_t(y) * w + x] = v == 1.0;
     }
   std::string name = source;

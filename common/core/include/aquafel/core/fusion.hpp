@@ -12,6 +12,8 @@ enum class FusionMode {
   /// machine whose prior is the model every zone node started from): for each cell,
   /// 1/s^2 = 1/s0^2 + sum_k b_k (1/s_k^2 - 1/s0^2), m/s^2 = m0/s0^2 + sum_k b_k (m_k/s_k^2 -
   /// m0/s0^2), with b_k = 1. Valid when zone data sets are disjoint given the exploration data.
+  /// An expert is skipped on cells where it is vaguer than the prior (1/s_k^2 <= 1/s0^2), which
+  /// happens far from its data when its fitted length-scale is shorter.
   kBcm,
   /// Robust BCM weights b_k = min(1, max(0, 0.5 log(s0^2 / s_k^2))) (differential entropy).
   kRobustBcm,

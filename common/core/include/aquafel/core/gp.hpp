@@ -107,7 +107,6 @@ class GaussianProcess {
   mutable std::unique_ptr<Factor> current_;  ///< factor at the fitted length-scale if it differs
   mutable bool use_anchor_ = true;
   mutable bool stale_ = false;  ///< current_ misses appended samples
-  mutable std::uint64_t next_lineage_ = 1;
 };
 
 }  // namespace aquafel

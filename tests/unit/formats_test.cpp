@@ -1,0 +1,231 @@
+#include "aquafel/io/formats.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "aquafel/core/truth.hpp"
+
+namespace aquafel::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Runs `f`, expects a std::runtime_error and returns its message ("" if none was thrown).
+template <typename F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "expected std::runtime_error, got: " << e.what();
+    return e.what();
+  }
+  ADD_FAILURE() << "expected std::runtime_error, nothing thrown";
+  return "";
+}
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+class FormatsOnDisk : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           (std::string("aquafel_formats_") + info->test_suite_name() + "_" + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string write(const std::string& name, const std::string& text) const {
+    const std::string p = (dir_ / name).string();
+    std::ofstream(p, std::ios::binary) << text;
+    return p;
+  }
+  fs::path dir_;
+};
+
+TEST(OccupancyCsv, ParsesRowsAsYAndColumnsAsX) {
+  const LakeMap m = parse_occupancy_csv("0,1,1\r\n1,1,0\n\n0,0,1\n", "maps/lake.csv", 50.0);
+  EXPECT_EQ(m.width(), 3);
+  EXPECT_EQ(m.height(), 3);
+  EXPECT_EQ(m.num_water(), 5);
+  EXPECT_EQ(m.cell_size_m(), 50.0);
+  EXPECT_EQ(m.name(), "lake");
+  EXPECT_FALSE(m.is_water(Cell{0, 0}));
+  EXPECT_TRUE(m.is_water(Cell{1, 0}));
+  EXPECT_TRUE(m.is_water(Cell{0, 1}));
+  EXPECT_FALSE(m.is_water(Cell{2, 1}));
+  EXPECT_TRUE(m.is_water(Cell{2, 2}));
+  EXPECT_EQ(m.water_cells()[0], (Cell{1, 0}));
+  EXPECT_EQ(m.water_cells()[2], (Cell{0, 1}));
+}
+
+TEST(OccupancyCsv, NonNumberNamesTheLine) {
+  const std::string e = error_of([] { parse_occupancy_csv("1,1\n1,1\n1,x\n", "bad.csv"); });
+  EXPECT_TRUE(contains(e, "bad.csv:3:")) << e;
+  EXPECT_TRUE(contains(e, "'x'")) << e;
+  const std::string empty = error_of([] { parse_occupancy_csv("1,1\n1,,1\n", "bad.csv"); });
+  EXPECT_TRUE(contains(empty, "bad.csv:2:")) << empty;
+  const std::string junk = error_of([] { parse_occupancy_csv("1,1\n1,1abc\n", "bad.csv"); });
+  EXPECT_TRUE(contains(junk, "bad.csv:2:")) << junk;
+}
+
+TEST(OccupancyCsv, RaggedRowNamesTheLine) {
+  const std::string e = error_of([] { parse_occupancy_csv("1,1,1\n1,1,1\n1,1\n", "ragged.csv"); });
+  EXPECT_TRUE(contains(e, "ragged.csv:3:")) << e;
+}
+
+TEST(OccupancyCsv, ValueOtherThanZeroOrOneNamesTheLine) {
+  const std::string e = error_of([] { parse_occupancy_csv("1,1\n0,1\n1,2\n", "two.csv"); });
+  EXPECT_TRUE(contains(e, "two.csv:3:")) << e;
+  EXPECT_TRUE(contains(e, "column 2")) << e;
+}
+
+TEST(OccupancyCsv, ValueErrorAfterABlankLineNamesTheFileLine) {
+  const std::string e = error_of([] { parse_occupancy_csv("1,1\n\n1,2\n", "two.csv"); });
+  EXPECT_TRUE(contains(e, "two.csv:3:")) << e;
+}
+
+TEST(OccupancyCsv, EmptyOrDryGridIsAnError) {
+  EXPECT_TRUE(contains(error_of([] { parse_occupancy_csv("\n\n", "empty.csv"); }), "empty.csv"));
+  EXPECT_TRUE(contains(error_of([] { parse_occupancy_csv("0,0\n0,0\n", "dry.csv"); }), "dry.csv"));
+}
+
+TEST_F(FormatsOnDisk, LoadsOccupancyCsvAndMapByExtension) {
+  const std::string p = write("pond.csv", "0,1\n1,1\n");
+  const LakeMap a = load_occupancy_csv(p);
+  EXPECT_EQ(a.num_water(), 3);
+  EXPECT_EQ(a.name(), "pond");
+  EXPECT_EQ(a.cell_size_m(), 100.0);
+  const LakeMap b = load_map(p, 25.0);
+  EXPECT_EQ(b.occupancy(), a.occupancy());
+  EXPECT_EQ(b.cell_size_m(), 25.0);
+}
+
+TEST_F(FormatsOnDisk, LoadMapRejectsAnUnknownExtension) {
+  const std::string p = write("pond.txt", "0,1\n1,1\n");
+  const std::string e = error_of([&] { load_map(p); });
+  EXPECT_TRUE(contains(e, "unknown map format")) << e;
+  EXPECT_TRUE(contains(e, "pond.txt")) << e;
+}
+
+TEST(Files, MissingFileIsAnErrorNamingIt) {
+  const std::string e = error_of([] { read_file("/nonexistent/aquafel/lake.csv"); });
+  EXPECT_TRUE(contains(e, "/nonexistent/aquafel/lake.csv")) << e;
+  EXPECT_THROW(load_map("/nonexistent/aquafel/lake.csv"), std::runtime_error);
+}
+
+TEST_F(FormatsOnDisk, TruthGridCsvMatchesTheMap) {
+  const LakeMap m = parse_occupancy_csv("0,1,1\n1,1,0\n", "m.csv");
+  const GroundTruth t = load_truth_grid_csv(write("t.csv", "0.1,0.2,0.3\n0.4,0.5,0.6\n"), m);
+  EXPECT_EQ(t.at({2, 0}), 0.3);
+  EXPECT_EQ(t.at({0, 1}), 0.4);
+  EXPECT_EQ(t.on_water(m), (std::vector<double>{0.2, 0.3, 0.4, 0.5}));
+  const std::string e = error_of([&] { load_truth_grid_csv(write("u.csv", "0.1,0.2\n0.4,0.5\n"), m); });
+  EXPECT_TRUE(contains(e, "u.csv")) << e;
+}
+
+TEST(TruthsJsonl, GoodLinesParse) {
+  const std::string text =
+      R"({"vehicles": 4, "seed": 1000001, "peaks": [{"x": 88, "y": 127, "c": 178.5}, {"x": 27.5, "y": 86, "c": 448}], "water_min": 0.0125})"
+      "\n\n"
+      R"({"vehicles": 2, "seed": 7, "peaks": [{"x": 1, "y": 2, "c": 3}]})"
+      "\n";
+  const auto r = parse_truths_jsonl(text, "gt.jsonl");
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_EQ(r[0].vehicles, 4);
+  EXPECT_EQ(r[0].seed, 1000001u);
+  ASSERT_EQ(r[0].peaks.size(), 2u);
+  EXPECT_EQ(r[0].peaks[0].x, 88.0);
+  EXPECT_EQ(r[0].peaks[0].y, 127.0);
+  EXPECT_EQ(r[0].peaks[0].c, 178.5);
+  EXPECT_EQ(r[0].peaks[1].x, 27.5);
+  EXPECT_EQ(r[0].water_min, 0.0125);
+  EXPECT_EQ(r[0].line, 1);
+  EXPECT_EQ(r[1].line, 3);
+  EXPECT_EQ(r[1].water_min, -1.0);
+}
+
+TEST(TruthsJsonl, BadJsonNamesTheLine) {
+  const std::string text = R"({"vehicles": 2, "seed": 1, "peaks": [{"x": 1, "y": 2, "c": 3}]})"
+                           "\n"
+                           R"({"vehicles": 2, "seed": 1, "peaks": [)"
+                           "\n";
+  const std::string e = error_of([&] { parse_truths_jsonl(text, "gt.jsonl"); });
+  EXPECT_TRUE(contains(e, "gt.jsonl:2:")) << e;
+}
+
+TEST(TruthsJsonl, MissingPeaksNamesTheLine) {
+  const std::string e =
+      error_of([] { parse_truths_jsonl(R"({"vehicles": 2, "seed": 1})", "gt.jsonl"); });
+  EXPECT_TRUE(contains(e, "gt.jsonl:1:")) << e;
+  EXPECT_TRUE(contains(e, "peaks")) << e;
+  const std::string empty = error_of(
+      [] { parse_truths_jsonl("\n" R"({"vehicles": 2, "seed": 1, "peaks": []})", "gt.jsonl"); });
+  EXPECT_TRUE(contains(empty, "gt.jsonl:2:")) << empty;
+}
+
+TEST(TruthsJsonl, NonNumericCNamesTheLineAndField) {
+  const std::string text = R"({"vehicles": 2, "seed": 1, "peaks": [{"x": 1, "y": 2, "c": 3}]})"
+                           "\n"
+                           R"({"vehicles": 2, "seed": 1, "peaks": [{"x": 1, "y": 2, "c": "big"}]})"
+                           "\n";
+  const std::string e = error_of([&] { parse_truths_jsonl(text, "gt.jsonl"); });
+  EXPECT_TRUE(contains(e, "gt.jsonl:2:")) << e;
+  EXPECT_TRUE(contains(e, "\"c\"")) << e;
+  const std::string neg = error_of([] {
+    parse_truths_jsonl(R"({"vehicles": 2, "seed": 1, "peaks": [{"x": 1, "y": 2, "c": -3}]})",
+                       "gt.jsonl");
+  });
+  EXPECT_TRUE(contains(neg, "gt.jsonl:1:")) << neg;
+}
+
+TEST(TruthsJsonl, OtherStructuralErrorsNameTheLine) {
+  EXPECT_TRUE(contains(error_of([] { parse_truths_jsonl("[1, 2]", "gt.jsonl"); }), "gt.jsonl:1:"));
+  EXPECT_TRUE(contains(
+      error_of([] { parse_truths_jsonl(R"({"seed": 1, "peaks": [{"x": 1, "y": 2, "c": 3}]})", "gt.jsonl"); }),
+      "vehicles"));
+  EXPECT_TRUE(contains(error_of([] { parse_truths_jsonl("\n \n", "gt.jsonl"); }), "gt.jsonl"));
+}
+
+/// The reference directory: $AQUAFEL_REFERENCE_DIR, else <source>/../shared/reference.
+std::string reference_dir() {
+  if (const char* d = std::getenv("AQUAFEL_REFERENCE_DIR")) return d;
+  return std::string(AQUAFEL_SOURCE_DIR) + "/../shared/reference";
+}
+
+TEST(ReferenceTruths, ShekelWaterMinimumReproducesEveryGroundTruth) {
+  const std::string grid = reference_dir() + "/ypacarai_grid_100x150.csv";
+  const std::string truths = reference_dir() + "/ground_truths.jsonl";
+  if (!fs::exists(grid) || !fs::exists(truths))
+    GTEST_SKIP() << "reference files not found in " << reference_dir();
+  const LakeMap map = load_occupancy_csv(grid);
+  EXPECT_EQ(map.width(), 100);
+  EXPECT_EQ(map.height(), 150);
+  const auto records = load_truths_jsonl(truths);
+  ASSERT_FALSE(records.empty());
+  int checked = 0;
+  for (const auto& r : records) {
+    if (r.water_min < 0) continue;
+    const GroundTruth t = shekel_truth(map, r.peaks);
+    EXPECT_NEAR(t.water_min(map), r.water_min, 1e-9)
+        << "line " << r.line << " (V " << r.vehicles << ", seed " << r.seed << ")";
+    // A peak lies on water: the water maximum is 1.
+    double mx = 0.0;
+    for (double v : t.on_water(map)) mx = std::max(mx, v);
+    EXPECT_NEAR(mx, 1.0, 1e-12) << "line " << r.line;
+    ++checked;
+  }
+  EXPECT_EQ(checked, static_cast<int>(records.size()));
+}
+
+}  // namespace
+}  // namespace aquafel::io

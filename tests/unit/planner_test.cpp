@@ -1,0 +1,181 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "aquafel/core/mission.hpp"
+#include "aquafel/core/simulator.hpp"
+#include "aquafel/core/truth.hpp"
+#include "test_maps.hpp"
+
+namespace aquafel {
+namespace {
+
+constexpr int kVehicles = 4;
+constexpr double kTotal = 60.0;
+constexpr double kExploration = 30.0;
+
+/// ~60 x 90 elliptic lake with a two-peak Shekel field.
+struct Lake {
+  LakeMap map = test::ellipse_map(60, 90);
+  GroundTruth truth = shekel_truth(map, {{18.0, 25.0, 40.0}, {42.0, 66.0, 90.0}});
+};
+const Lake& lake() {
+  static const Lake l;
+  return l;
+}
+
+MissionConfig mission(Planner planner, Profile profile) {
+  MissionConfig c = make_mission(planner, profile, kVehicles, 60.0);
+  c.total_distance = kTotal;
+  if (c.two_phase()) c.exploration_distance = kExploration;
+  c.starts = {{20.5, 30.5}, {40.5, 30.5}, {20.5, 60.5}, {40.5, 60.5}};
+  c.seed = 7;
+  return c;
+}
+
+struct Case {
+  Planner planner;
+  Profile profile;
+};
+std::string case_name(const ::testing::TestParamInfo<Case>& i) {
+  return std::string(to_string(i.param.planner)) + "_" + to_string(i.param.profile);
+}
+std::vector<Case> all_cases() {
+  std::vector<Case> out;
+  for (Profile pr : {Profile::kReference, Profile::kImproved})
+    for (Planner p : all_planners()) out.push_back({p, pr});
+  return out;
+}
+
+class PlannerRun : public ::testing::TestWithParam<Case> {
+ protected:
+  static RunResult run(const MissionConfig& c) { return simulate(lake().map, lake().truth, c); }
+};
+
+TEST_P(PlannerRun, StaysInWaterStopsAtBudgetAndMapsEveryWaterCell) {
+  const MissionConfig c = mission(GetParam().planner, GetParam().profile);
+  const LakeMap& map = lake().map;
+  const RunResult r = run(c);
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  ASSERT_EQ(static_cast<int>(r.tracks.size()), kVehicles);
+  ASSERT_EQ(static_cast<int>(r.distances.size()), kVehicles);
+  EXPECT_GT(r.samples, kVehicles);
+  EXPECT_GT(r.iterations, 0);
+  EXPECT_EQ(r.rejected_samples, 0);
+
+  // Every track point is in water; the odometry is the track length.
+  for (int v = 0; v < kVehicles; ++v) {
+    const auto& t = r.tracks[v];
+    ASSERT_GE(t.size(), 2u);
+    double len = 0.0;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      ASSERT_TRUE(map.is_water(cell_of(t[i])))
+          << "vehicle " << v << " point " << i << " at " << t[i].x << "," << t[i].y;
+      if (i) len += distance(t[i - 1], t[i]);
+    }
+    EXPECT_NEAR(r.distances[v], len, 1e-9 * std::max(1.0, len)) << "vehicle " << v;
+  }
+
+  // Distance budget.
+  const double leader = *std::max_element(r.distances.begin(), r.distances.end());
+  if (c.clip_to_budget) {
+    for (int v = 0; v < kVehicles; ++v)
+      EXPECT_LE(r.distances[v], c.total_distance + 1e-9) << "vehicle " << v;
+    EXPECT_NEAR(leader, c.total_distance, 1e-9);
+  } else {
+    const double slack = c.check_interval + 2.0 * c.vmax * std::sqrt(2.0);
+    for (int v = 0; v < kVehicles; ++v)
+      EXPECT_LE(r.distances[v], c.total_distance + slack) << "vehicle " << v;
+    EXPECT_GE(leader, c.total_distance);
+  }
+
+  // One finite estimate per water cell.
+  ASSERT_EQ(static_cast<int>(r.mean.size()), map.num_water());
+  ASSERT_EQ(static_cast<int>(r.stddev.size()), map.num_water());
+  for (int i = 0; i < map.num_water(); ++i) {
+    ASSERT_TRUE(std::isfinite(r.mean[i])) << "cell " << i;
+    ASSERT_TRUE(std::isfinite(r.stddev[i]) && r.stddev[i] >= 0.0) << "cell " << i;
+  }
+
+  // Two-phase planners make a zone plan for every vehicle; the others none.
+  if (c.two_phase()) {
+    EXPECT_GE(r.plan.zones.size(), 1);
+    ASSERT_EQ(static_cast<int>(r.plan.assignment.size()), kVehicles);
+    for (int z : r.plan.assignment) {
+      EXPECT_GE(z, 0);
+      EXPECT_LT(z, r.plan.zones.size());
+    }
+    ASSERT_EQ(static_cast<int>(r.switch_distances.size()), kVehicles);
+    EXPECT_GE(*std::max_element(r.switch_distances.begin(), r.switch_distances.end()),
+              c.exploration_distance);
+    EXPECT_EQ(static_cast<int>(r.exploration_mean.size()), map.num_water());
+    EXPECT_GT(r.switch_samples, 0);
+  } else {
+    EXPECT_EQ(r.plan.zones.size(), 0);
+    EXPECT_TRUE(r.plan.assignment.empty());
+  }
+}
+
+TEST_P(PlannerRun, FinalMapStaysWithinThePriorScale) {
+  const MissionConfig c = mission(GetParam().planner, GetParam().profile);
+  const RunResult r = run(c);
+  ASSERT_EQ(static_cast<int>(r.mean.size()), lake().map.num_water());
+  // Truth values lie in [0, 1]; a GP posterior std never exceeds the prior std sqrt(s2), and a
+  // GP mean fitted to values in [0, 1] overshoots by a bounded amount.
+  const double prior_sd = std::sqrt(c.gp.signal_variance);
+  for (int i = 0; i < lake().map.num_water(); ++i) {
+    ASSERT_LE(r.stddev[i], prior_sd * (1.0 + 1e-9)) << "cell " << i;
+    ASSERT_LE(std::abs(r.mean[i]), 10.0) << "cell " << i;
+  }
+}
+
+TEST_P(PlannerRun, SameConfigGivesIdenticalResults) {
+  const MissionConfig c = mission(GetParam().planner, GetParam().profile);
+  const RunResult a = run(c), b = run(c);
+  ASSERT_EQ(a.tracks.size(), b.tracks.size());
+  for (std::size_t v = 0; v < a.tracks.size(); ++v) {
+    ASSERT_EQ(a.tracks[v].size(), b.tracks[v].size()) << "vehicle " << v;
+    for (std::size_t i = 0; i < a.tracks[v].size(); ++i) {
+      ASSERT_EQ(a.tracks[v][i].x, b.tracks[v][i].x);
+      ASSERT_EQ(a.tracks[v][i].y, b.tracks[v][i].y);
+    }
+  }
+  EXPECT_EQ(a.mean, b.mean);
+  EXPECT_EQ(a.stddev, b.stddev);
+  EXPECT_EQ(a.distances, b.distances);
+  EXPECT_EQ(a.samples, b.samples);
+  EXPECT_EQ(a.iterations, b.iterations);
+  EXPECT_EQ(a.plan.assignment, b.plan.assignment);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllPlanners, PlannerRun, ::testing::ValuesIn(all_cases()), case_name);
+
+TEST(Planner, DifferentSeedsGiveDifferentSwarmRuns) {
+  MissionConfig c = mission(Planner::kClassicPso, Profile::kReference);
+  const RunResult a = simulate(lake().map, lake().truth, c);
+  c.seed = 8;
+  const RunResult b = simulate(lake().map, lake().truth, c);
+  EXPECT_NE(a.tracks, b.tracks);
+}
+
+TEST(Planner, ScoreReportsOneZoneMetricPerGroundTruthZone) {
+  const MissionConfig c = mission(Planner::kAquafelFederated, Profile::kReference);
+  const RunResult r = simulate(lake().map, lake().truth, c);
+  const RunMetrics m = score(lake().map, lake().truth, c, r);
+  EXPECT_NEAR(m.mse_lake, mean_squared_error(lake().truth.on_water(lake().map), r.mean), 1e-15);
+  EXPECT_EQ(m.peak_error.size(), 2u);  // two well-separated peaks
+  EXPECT_EQ(m.mse_zones.size(), 2u);
+}
+
+TEST(Planner, InvalidMissionIsRejected) {
+  MissionConfig c = mission(Planner::kAquafelFederated, Profile::kReference);
+  c.exploration_distance = c.total_distance + 1.0;
+  EXPECT_FALSE(c.validate().empty());
+  EXPECT_THROW(simulate(lake().map, lake().truth, c), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace aquafel
