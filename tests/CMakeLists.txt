@@ -26,3 +26,4 @@ endif()
 add_test(NAME CoreHasNoEdgeIncludes
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_core_deps.sh ${PROJECT_SOURCE_DIR}/common/core)
 set_tests_properties(CoreHasNoEdgeIncludes PROPERTIES LABELS unit)
+add_subdirectory(integration)

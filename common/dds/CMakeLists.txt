@@ -1,0 +1,18 @@
+# aquafel::dds — the DDS adapter: transport profiles, participant / writer / reader RAII, the
+# topic + QoS registry, traffic counters and the core <-> IDL conversions. Fast DDS headers stay
+# in src/ (participant.cpp, endpoint.cpp); the public headers are light.
+if(NOT TARGET aquafel_idl)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/idl ${PROJECT_BINARY_DIR}/idl)
+endif()
+
+add_library(aquafel_dds
+  src/convert.cpp
+  src/endpoint.cpp
+  src/participant.cpp
+  src/topics.cpp
+  src/traffic.cpp
+)
+add_library(aquafel::dds ALIAS aquafel_dds)
+target_include_directories(aquafel_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(aquafel_dds PUBLIC aquafel::core aquafel::idl PRIVATE aquafel::warnings)

@@ -1,0 +1,114 @@
+#pragma once
+/// Conversions between the core's messages and the IDL wire types. The core never sees IDL
+/// types; the DDS edges of the roles convert with these overloads.
+///
+/// from_idl() validates what a core object needs (sizes, offsets, enum values, names) and throws
+/// std::invalid_argument naming the field for a malformed message: catch it at the edge and drop
+/// the sample.
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "aquafel/core/fusion.hpp"
+#include "aquafel/core/messages.hpp"
+#include "aquafel/core/mission.hpp"
+#include "aquafel/dds/idl.hpp"
+#include "aquafel/dds/traffic.hpp"
+
+namespace aquafel {
+enum class Phase;  // aquafel/core/server.hpp
+enum class Step;   // aquafel/core/server.hpp
+}  // namespace aquafel
+
+namespace aquafel::dds {
+
+// ---- messages the core has no struct for -------------------------------------------------------
+
+/// What the server announces about the mission (topic "aquafel/mission").
+struct MissionInfo {
+  std::string scenario;
+  std::string digest;
+  std::string map;
+  int width = 0;
+  int height = 0;
+  int vehicles = 0;
+  Planner planner = Planner::kAquafelFederated;
+  Profile profile = Profile::kReference;
+  Phase phase{};  ///< Phase::kExploration
+  std::uint64_t seed = 0;
+  bool lockstep = true;
+  std::int64_t tick = 0;
+};
+
+enum class CommandKind { kMove, kSample, kSwitch, kFinish, kShutdown };
+/// The command of a server step (kMove -> kMove, ...).
+CommandKind command_kind(Step step);
+const char* to_string(CommandKind kind);
+
+/// A lock-step command (topic "aquafel/command").
+struct Command {
+  std::int64_t tick = 0;
+  CommandKind kind = CommandKind::kMove;
+  std::vector<int> sample_vehicles;  ///< kSample: MissionServer::sampling_vehicles()
+};
+
+/// A role's status (topic "aquafel/status").
+struct RoleStatus {
+  std::string role;
+  int id = -1;
+  std::int64_t tick = 0;
+  std::vector<std::pair<std::string, std::int64_t>> counters;
+  std::string text;
+};
+/// Appends the report's counters as "<topic>/{tx,rx}_{messages,bytes}".
+void add_traffic_counters(const TrafficReport& report, RoleStatus& status);
+/// The traffic counters of a status (inverse of add_traffic_counters; other counters ignored).
+TrafficReport traffic_from_counters(const RoleStatus& status);
+
+enum class ModelEncoding { kFloat32, kFloat64 };
+
+// ---- core <-> IDL ---------------------------------------------------------------------------
+
+aquafel_idl::VehicleState to_idl(const VehicleState& s);
+VehicleState from_idl(const aquafel_idl::VehicleState& s);
+
+/// `learner` = who fits the sample: -1 the server, k zone node k (MissionServer::learner_of).
+aquafel_idl::Sample to_idl(const Sample& s, int learner);
+Sample from_idl(const aquafel_idl::Sample& s);
+
+/// `tick` = tick of the sampling event the guidance follows (for lock-step ordering).
+aquafel_idl::Guidance to_idl(const Guidance& g, std::int64_t tick = 0);
+Guidance from_idl(const aquafel_idl::Guidance& g);
+
+aquafel_idl::FitReport to_idl(const FitReport& r, std::int64_t tick = 0);
+FitReport from_idl(const aquafel_idl::FitReport& r);
+
+aquafel_idl::ZonePlan to_idl(const ZonePlan& p, std::int64_t tick = 0);
+ZonePlan from_idl(const aquafel_idl::ZonePlan& p);
+
+/// Float32 (default) halves the grid; values then carry ~7 significant digits (relative error
+/// <= 2^-24, plus flush of |x| < 1.2e-38 to 0 and overflow to inf beyond 3.4e38).
+aquafel_idl::ModelGrid to_idl(const ZoneModel& m, ModelEncoding encoding = ModelEncoding::kFloat32,
+                              std::uint64_t version = 0, std::int64_t tick = 0);
+ZoneModel from_idl(const aquafel_idl::ModelGrid& m);
+ModelEncoding encoding_of(const aquafel_idl::ModelGrid& m);
+
+aquafel_idl::Command to_idl(const Command& c);
+Command from_idl(const aquafel_idl::Command& c);
+
+aquafel_idl::Mission to_idl(const MissionInfo& m);
+MissionInfo from_idl(const aquafel_idl::Mission& m);
+
+aquafel_idl::Status to_idl(const RoleStatus& s);
+RoleStatus from_idl(const aquafel_idl::Status& s);
+
+// ---- helpers ---------------------------------------------------------------------------------
+
+/// Run-length code of a list of indices: pairs (first, count) of consecutive increasing values.
+std::vector<std::int32_t> encode_runs(const std::vector<int>& indices);
+/// Inverse of encode_runs; throws std::invalid_argument on an odd length, a negative count or a
+/// total different from `expected_count` (when >= 0).
+std::vector<int> decode_runs(const std::vector<std::int32_t>& runs, long long expected_count = -1);
+
+}  // namespace aquafel::dds

@@ -1,0 +1,58 @@
+#pragma once
+/// RAII DDS participant: one DomainParticipant with one Publisher and one Subscriber, the topics
+/// of the registry created on first use, and the participant's traffic counters. Light header.
+#include <chrono>
+#include <cstddef>
+#include <memory>
+#include <string>
+
+#include "aquafel/dds/topics.hpp"
+#include "aquafel/dds/traffic.hpp"
+#include "aquafel/dds/transport.hpp"
+
+namespace eprosima::fastdds::dds {
+class DomainParticipant;
+}
+
+namespace aquafel::dds {
+
+namespace detail {
+struct ParticipantCore;
+}
+
+/// Fast DDS delivers between participants of one process without the transport by default
+/// ("intraprocess"). Tests switch it off to exercise the transport; call before creating
+/// participants (process-wide setting).
+void set_intraprocess_delivery(bool enabled);
+
+class Participant {
+ public:
+  /// `domain` 0..232. Throws std::invalid_argument for bad transport options (naming the
+  /// problem) and std::runtime_error when a Fast DDS call fails (naming the call).
+  /// Never loads DEFAULT_FASTRTPS_PROFILES.xml from the working directory.
+  Participant(int domain, const std::string& name, const TransportOptions& transport = {});
+  /// Drops this handle; the DDS entities are deleted when the last Writer/Reader created from
+  /// the participant is gone too (endpoints keep the participant alive).
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  int domain() const;
+  const std::string& name() const;
+  TrafficCounters& traffic();
+  TrafficReport traffic_report() const;
+
+  /// Remote participants currently discovered (alive).
+  std::size_t discovered_participants() const;
+  /// Waits (bounded) until at least `n` remote participants are discovered.
+  bool wait_for_participants(std::size_t n, std::chrono::milliseconds timeout) const;
+
+  /// The Fast DDS participant, for what the adapter does not cover.
+  eprosima::fastdds::dds::DomainParticipant* native() const;
+  const std::shared_ptr<detail::ParticipantCore>& core() const { return core_; }
+
+ private:
+  std::shared_ptr<detail::ParticipantCore> core_;
+};
+
+}  // namespace aquafel::dds

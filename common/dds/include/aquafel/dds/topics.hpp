@@ -1,0 +1,86 @@
+#pragma once
+/// The one registry of the service's topics: name, IDL type and QoS of each. The QoS is given as
+/// plain values here (documented in common/dds/README.md) and turned into Fast DDS QoS in the
+/// adapter's sources; this header has no Fast DDS includes.
+#include <chrono>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace aquafel_idl {
+class Mission;
+class Command;
+class VehicleState;
+class Sample;
+class Guidance;
+class FitReport;
+class ZonePlan;
+class ModelGrid;
+class Status;
+}  // namespace aquafel_idl
+
+namespace aquafel::dds {
+
+enum class Topic {
+  kMission,
+  kCommand,
+  kVehicleState,
+  kSample,
+  kGuidance,
+  kFitReport,
+  kZonePlan,
+  kModel,
+  kStatus,
+};
+
+enum class Reliability { kBestEffort, kReliable };
+enum class Durability { kVolatile, kTransientLocal };
+enum class History { kKeepLast, kKeepAll };
+
+/// QoS of a topic, used by both its writers and its readers (so they always match).
+struct TopicSpec {
+  Topic topic;
+  const char* name;       ///< DDS topic name, e.g. "aquafel/sample"
+  const char* type_name;  ///< registered IDL type name, e.g. "aquafel_idl::Sample"
+  bool keyed;
+  Reliability reliability;
+  Durability durability;
+  History history;
+  int depth;  ///< keep-last depth per instance (ignored for keep-all)
+  /// Resource limits; 0 = unlimited (never -1: write() fails with it in Fast DDS 2.9.1).
+  int max_samples;
+  int max_instances;
+  int max_samples_per_instance;
+  /// Reliable writers' heartbeat period: how fast lost data is noticed and repaired.
+  std::chrono::milliseconds heartbeat_period;
+};
+
+/// Participant liveliness: a participant is dropped (and its endpoints unmatched) after this
+/// much silence; it announces itself every `kAnnouncementPeriod`.
+inline constexpr std::chrono::milliseconds kParticipantLease{10000};
+inline constexpr std::chrono::milliseconds kAnnouncementPeriod{1000};
+/// Heartbeat period of reliable writers (Fast DDS default 3 s is tuned for wired LANs).
+inline constexpr std::chrono::milliseconds kHeartbeatPeriod{100};
+
+/// The registry entry of a topic. Throws std::out_of_range for a value outside the enum.
+const TopicSpec& topic_spec(Topic topic);
+/// All topics, in enum order.
+const std::vector<TopicSpec>& all_topics();
+inline const char* topic_name(Topic topic) { return topic_spec(topic).name; }
+/// The topic of a DDS topic name, or false.
+bool find_topic(const std::string& name, Topic* out);
+
+/// Which topic an IDL type travels on (compile error for a type that is not in the registry).
+template <class Idl>
+struct TopicOf;
+template <> struct TopicOf<aquafel_idl::Mission> { static constexpr Topic value = Topic::kMission; };
+template <> struct TopicOf<aquafel_idl::Command> { static constexpr Topic value = Topic::kCommand; };
+template <> struct TopicOf<aquafel_idl::VehicleState> { static constexpr Topic value = Topic::kVehicleState; };
+template <> struct TopicOf<aquafel_idl::Sample> { static constexpr Topic value = Topic::kSample; };
+template <> struct TopicOf<aquafel_idl::Guidance> { static constexpr Topic value = Topic::kGuidance; };
+template <> struct TopicOf<aquafel_idl::FitReport> { static constexpr Topic value = Topic::kFitReport; };
+template <> struct TopicOf<aquafel_idl::ZonePlan> { static constexpr Topic value = Topic::kZonePlan; };
+template <> struct TopicOf<aquafel_idl::ModelGrid> { static constexpr Topic value = Topic::kModel; };
+template <> struct TopicOf<aquafel_idl::Status> { static constexpr Topic value = Topic::kStatus; };
+
+}  // namespace aquafel::dds

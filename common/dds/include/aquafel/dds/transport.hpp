@@ -1,0 +1,45 @@
+#pragma once
+/// Transport profiles of a DDS participant. Every profile keeps discovery and data off the
+/// multicast groups Fast DDS uses by default: no default transports, explicit unicast locators,
+/// unicast initial peers. Light header: no Fast DDS includes.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace eprosima::fastdds::dds {
+class DomainParticipantQos;
+}
+
+namespace aquafel::dds {
+
+struct TransportOptions {
+  /// "localhost": UDPv4 bound to 127.0.0.1 only, unicast discovery to 127.0.0.1 (default).
+  /// "shm":       shared memory only (one host, no sockets at all).
+  /// "udp":       UDPv4 on `interfaces` (IPv4 addresses) with unicast discovery to
+  ///              `initial_peers` (IPv4 addresses), no multicast: containers / namespaces.
+  /// "xml":       the participant QoS of profile `xml_profile` in `xml_file` (the file owns the
+  ///              network hygiene then).
+  std::string profile = "localhost";
+  std::vector<std::string> interfaces;     ///< udp: addresses to bind / announce (required)
+  std::vector<std::string> initial_peers;  ///< udp: peers' addresses (required); localhost: 127.x only
+  /// Participant ids probed per initial peer (Fast DDS default 4 finds only ids 0-3).
+  int max_initial_peers_range = 32;
+  /// Largest datagram; bigger samples are split into RTPS fragments repaired one by one, which
+  /// survives lossy links (IP fragments of 64 KB datagrams do not).
+  std::uint32_t max_message_size = 1400;
+  std::uint32_t socket_buffer = 4u << 20;  ///< send and receive socket buffers (bursts of fragments)
+  std::string xml_file;     ///< xml profile only
+  std::string xml_profile;  ///< xml profile only
+};
+
+/// The profile names accepted by TransportOptions::profile.
+const std::vector<std::string>& transport_profiles();
+
+/// Problems of the options (unknown profile, missing or non-IPv4 addresses, ...); empty = valid.
+std::vector<std::string> validate(const TransportOptions& options);
+
+/// Writes the transport and discovery settings of `options` into `qos` (participant name and
+/// timing untouched). Throws std::invalid_argument when validate() finds a problem, naming it.
+void apply_transport(const TransportOptions& options, eprosima::fastdds::dds::DomainParticipantQos& qos);
+
+}  // namespace aquafel::dds

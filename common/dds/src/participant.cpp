@@ -1,0 +1,378 @@
+// Transport profiles, the participant core (entities, topics, types, discovery bookkeeping).
+#include <arpa/inet.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <mutex>
+#include <sstream>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
+#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
+#include <fastdds/dds/topic/qos/TopicQos.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/attributes/LibrarySettingsAttributes.h>
+#include <fastrtps/utils/IPLocator.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+
+#include "aquafel_idl/guidancePubSubTypes.h"
+#include "aquafel_idl/missionPubSubTypes.h"
+#include "aquafel_idl/modelPubSubTypes.h"
+#include "aquafel_idl/statusPubSubTypes.h"
+#include "aquafel_idl/vehiclePubSubTypes.h"
+#include "aquafel_idl/zonesPubSubTypes.h"
+#include "participant_core.hpp"
+
+namespace aquafel::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+namespace frtps = eprosima::fastrtps::rtps;
+using detail::check;
+using detail::ReturnCode;
+
+// ---- transport profiles ----------------------------------------------------------------------
+
+namespace {
+
+bool is_ipv4(const std::string& a) {
+  in_addr addr{};
+  return inet_pton(AF_INET, a.c_str(), &addr) == 1;
+}
+bool is_loopback_ipv4(const std::string& a) { return is_ipv4(a) && a.rfind("127.", 0) == 0; }
+
+frtps::Locator_t udp_locator(const std::string& address) {
+  frtps::Locator_t loc;
+  loc.kind = LOCATOR_KIND_UDPv4;
+  eprosima::fastrtps::rtps::IPLocator::setIPv4(loc, address);
+  loc.port = 0;  // 0 = the well-known port of the participant id (initial peers: every id of the range)
+  return loc;
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+// Unicast-only UDPv4: the transport bound to `interfaces`, the participant's metatraffic and
+// user-data unicast locators on those addresses (an explicit metatraffic unicast list stops
+// Fast DDS from adding its default multicast locators), and the initial peers.
+void apply_udp(const TransportOptions& o, const std::vector<std::string>& interfaces,
+               const std::vector<std::string>& peers, fdds::DomainParticipantQos& qos) {
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  udp->interfaceWhiteList = interfaces;
+  udp->maxMessageSize = o.max_message_size;
+  udp->sendBufferSize = o.socket_buffer;
+  udp->receiveBufferSize = o.socket_buffer;
+  udp->maxInitialPeersRange = static_cast<std::uint32_t>(o.max_initial_peers_range);
+  qos.transport().use_builtin_transports = false;
+  qos.transport().user_transports.clear();
+  qos.transport().user_transports.push_back(udp);
+  qos.transport().send_socket_buffer_size = o.socket_buffer;
+  qos.transport().listen_socket_buffer_size = o.socket_buffer;
+
+  auto& builtin = qos.wire_protocol().builtin;
+  builtin.metatrafficMulticastLocatorList.clear();
+  builtin.metatrafficUnicastLocatorList.clear();
+  builtin.initialPeersList.clear();
+  qos.wire_protocol().default_multicast_locator_list.clear();
+  qos.wire_protocol().default_unicast_locator_list.clear();
+  for (const auto& a : interfaces) {
+    builtin.metatrafficUnicastLocatorList.push_back(udp_locator(a));
+    qos.wire_protocol().default_unicast_locator_list.push_back(udp_locator(a));
+  }
+  for (const auto& p : peers) builtin.initialPeersList.push_back(udp_locator(p));
+  builtin.avoid_builtin_multicast = true;
+}
+
+void apply_shm(const TransportOptions& o, fdds::DomainParticipantQos& qos) {
+  auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+  shm->segment_size(std::max<std::uint32_t>(o.socket_buffer, 512u * 1024u));
+  shm->maxInitialPeersRange = static_cast<std::uint32_t>(o.max_initial_peers_range);
+  qos.transport().use_builtin_transports = false;
+  qos.transport().user_transports.clear();
+  qos.transport().user_transports.push_back(shm);
+  // Empty locator lists: Fast DDS fills in shared-memory locators (the only transport).
+}
+
+std::once_flag g_xml_once;
+
+// Fast DDS loads DEFAULT_FASTRTPS_PROFILES.xml from the working directory on first use unless
+// SKIP_DEFAULT_XML_FILE=1: set it before the factory reads profiles. An explicit
+// FASTRTPS_DEFAULT_PROFILES_FILE is still honoured by Fast DDS, but the adapter never builds QoS
+// from default profiles, so neither file changes a participant made here.
+void skip_default_xml() {
+  std::call_once(g_xml_once, [] { ::setenv("SKIP_DEFAULT_XML_FILE", "1", 1); });
+}
+
+}  // namespace
+
+const std::vector<std::string>& transport_profiles() {
+  static const std::vector<std::string> names = {"localhost", "shm", "udp", "xml"};
+  return names;
+}
+
+std::vector<std::string> validate(const TransportOptions& o) {
+  std::vector<std::string> p;
+  const auto& names = transport_profiles();
+  if (std::find(names.begin(), names.end(), o.profile) == names.end()) {
+    p.push_back("unknown transport profile '" + o.profile + "' (known: " + join(names) + ")");
+    return p;
+  }
+  if (o.max_initial_peers_range < 1 || o.max_initial_peers_range > 120) {
+    p.push_back("max_initial_peers_range must be in 1..120, got " + std::to_string(o.max_initial_peers_range));
+  }
+  if (o.max_message_size < 600 || o.max_message_size > 65500) {
+    p.push_back("max_message_size must be in 600..65500, got " + std::to_string(o.max_message_size));
+  }
+  if (o.socket_buffer < o.max_message_size) p.push_back("socket_buffer smaller than max_message_size");
+  if (o.profile == "localhost") {
+    for (const auto& a : o.interfaces) {
+      if (!is_loopback_ipv4(a)) p.push_back("localhost profile: interface '" + a + "' is not a 127.x address");
+    }
+    for (const auto& a : o.initial_peers) {
+      if (!is_loopback_ipv4(a)) p.push_back("localhost profile: initial peer '" + a + "' is not a 127.x address");
+    }
+  } else if (o.profile == "udp") {
+    if (o.interfaces.empty()) p.push_back("udp profile needs interfaces (IPv4 addresses to bind)");
+    if (o.initial_peers.empty()) p.push_back("udp profile needs initial_peers (IPv4 addresses; no multicast)");
+    for (const auto& a : o.interfaces) {
+      if (!is_ipv4(a) || a == "0.0.0.0") p.push_back("udp profile: interface '" + a + "' is not an IPv4 address");
+    }
+    for (const auto& a : o.initial_peers) {
+      if (!is_ipv4(a) || a == "0.0.0.0") p.push_back("udp profile: initial peer '" + a + "' is not an IPv4 address");
+    }
+  } else if (o.profile == "xml") {
+    if (o.xml_file.empty() || o.xml_profile.empty()) p.push_back("xml profile needs xml_file and xml_profile");
+  }
+  return p;
+}
+
+void apply_transport(const TransportOptions& o, fdds::DomainParticipantQos& qos) {
+  const auto problems = validate(o);
+  if (!problems.empty()) {
+    std::string msg = "transport options: ";
+    for (std::size_t i = 0; i < problems.size(); ++i) msg += (i ? "; " : "") + problems[i];
+    throw std::invalid_argument(msg);
+  }
+  if (o.profile == "localhost") {
+    const std::vector<std::string> ifs = o.interfaces.empty() ? std::vector<std::string>{"127.0.0.1"} : o.interfaces;
+    const std::vector<std::string> peers = o.initial_peers.empty() ? ifs : o.initial_peers;
+    apply_udp(o, ifs, peers, qos);
+  } else if (o.profile == "udp") {
+    apply_udp(o, o.interfaces, o.initial_peers, qos);
+  } else if (o.profile == "shm") {
+    apply_shm(o, qos);
+  } else if (o.profile == "xml") {
+    skip_default_xml();
+    auto* factory = fdds::DomainParticipantFactory::get_instance();
+    check(factory->load_XML_profiles_file(o.xml_file), "load_XML_profiles_file(" + o.xml_file + ")");
+    check(factory->get_participant_qos_from_profile(o.xml_profile, qos),
+          "get_participant_qos_from_profile(" + o.xml_profile + ")");
+  }
+}
+
+void set_intraprocess_delivery(bool enabled) {
+  eprosima::fastrtps::LibrarySettingsAttributes att;
+  att.intraprocess_delivery = enabled ? eprosima::fastrtps::INTRAPROCESS_FULL : eprosima::fastrtps::INTRAPROCESS_OFF;
+  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(att);
+}
+
+// ---- detail ----------------------------------------------------------------------------------
+
+namespace detail {
+
+const char* return_code_name(const ReturnCode& rc) {
+  switch (rc()) {
+    case ReturnCode::RETCODE_OK: return "OK";
+    case ReturnCode::RETCODE_ERROR: return "ERROR";
+    case ReturnCode::RETCODE_UNSUPPORTED: return "UNSUPPORTED";
+    case ReturnCode::RETCODE_BAD_PARAMETER: return "BAD_PARAMETER";
+    case ReturnCode::RETCODE_PRECONDITION_NOT_MET: return "PRECONDITION_NOT_MET";
+    case ReturnCode::RETCODE_OUT_OF_RESOURCES: return "OUT_OF_RESOURCES";
+    case ReturnCode::RETCODE_NOT_ENABLED: return "NOT_ENABLED";
+    case ReturnCode::RETCODE_IMMUTABLE_POLICY: return "IMMUTABLE_POLICY";
+    case ReturnCode::RETCODE_INCONSISTENT_POLICY: return "INCONSISTENT_POLICY";
+    case ReturnCode::RETCODE_ALREADY_DELETED: return "ALREADY_DELETED";
+    case ReturnCode::RETCODE_TIMEOUT: return "TIMEOUT";
+    case ReturnCode::RETCODE_NO_DATA: return "NO_DATA";
+    case ReturnCode::RETCODE_ILLEGAL_OPERATION: return "ILLEGAL_OPERATION";
+    case ReturnCode::RETCODE_NOT_ALLOWED_BY_SECURITY: return "NOT_ALLOWED_BY_SECURITY";
+    default: return "UNKNOWN";
+  }
+}
+
+void check(const ReturnCode& rc, const std::string& call) {
+  if (rc != ReturnCode::RETCODE_OK) {
+    throw std::runtime_error("Fast DDS " + call + " failed: " + return_code_name(rc));
+  }
+}
+
+namespace {
+fdds::TypeSupport make_type(Topic t) {
+  switch (t) {
+    case Topic::kMission: return fdds::TypeSupport(new aquafel_idl::MissionPubSubType());
+    case Topic::kCommand: return fdds::TypeSupport(new aquafel_idl::CommandPubSubType());
+    case Topic::kVehicleState: return fdds::TypeSupport(new aquafel_idl::VehicleStatePubSubType());
+    case Topic::kSample: return fdds::TypeSupport(new aquafel_idl::SamplePubSubType());
+    case Topic::kGuidance: return fdds::TypeSupport(new aquafel_idl::GuidancePubSubType());
+    case Topic::kFitReport: return fdds::TypeSupport(new aquafel_idl::FitReportPubSubType());
+    case Topic::kZonePlan: return fdds::TypeSupport(new aquafel_idl::ZonePlanPubSubType());
+    case Topic::kModel: return fdds::TypeSupport(new aquafel_idl::ModelGridPubSubType());
+    case Topic::kStatus: return fdds::TypeSupport(new aquafel_idl::StatusPubSubType());
+  }
+  throw std::invalid_argument("make_type: unknown topic");
+}
+}  // namespace
+
+ParticipantCore::ParticipantCore(int domain_id, const std::string& participant_name,
+                                 const TransportOptions& transport)
+    : domain(domain_id), name(participant_name) {
+  if (domain_id < 0 || domain_id > 232) {
+    throw std::invalid_argument("DDS domain id must be in 0..232, got " + std::to_string(domain_id));
+  }
+  skip_default_xml();
+  fdds::DomainParticipantQos qos;  // built from scratch: never from (XML) default profiles
+  apply_transport(transport, qos);
+  qos.name(participant_name);
+  auto& discovery = qos.wire_protocol().builtin.discovery_config;
+  discovery.leaseDuration = eprosima::fastrtps::Duration_t(static_cast<double>(kParticipantLease.count()) / 1e3);
+  discovery.leaseDuration_announcementperiod =
+      eprosima::fastrtps::Duration_t(static_cast<double>(kAnnouncementPeriod.count()) / 1e3);
+
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  participant = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos, &listener,
+                                            fdds::StatusMask::none());
+  if (participant == nullptr) {
+    throw std::runtime_error("Fast DDS create_participant(domain " + std::to_string(domain_id) + ", '" +
+                             participant_name + "', profile '" + transport.profile + "') failed");
+  }
+  publisher = participant->create_publisher(fdds::PublisherQos(), nullptr);
+  subscriber = publisher ? participant->create_subscriber(fdds::SubscriberQos(), nullptr) : nullptr;
+  if (publisher == nullptr || subscriber == nullptr) {
+    destroy();
+    throw std::runtime_error(std::string("Fast DDS ") + (publisher ? "create_subscriber" : "create_publisher") +
+                             " failed");
+  }
+}
+
+ParticipantCore::~ParticipantCore() { destroy(); }
+
+void ParticipantCore::destroy() noexcept {
+  if (participant == nullptr) return;
+  // Endpoints hold this core, so none is left: delete topics, publisher, subscriber, then it.
+  ReturnCode rc = participant->delete_contained_entities();
+  if (rc != ReturnCode::RETCODE_OK) {
+    std::fprintf(stderr, "aquafel::dds: delete_contained_entities of '%s' failed: %s\n", name.c_str(),
+                 return_code_name(rc));
+  }
+  rc = fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+  if (rc != ReturnCode::RETCODE_OK) {
+    std::fprintf(stderr, "aquafel::dds: delete_participant '%s' failed: %s\n", name.c_str(), return_code_name(rc));
+  }
+  participant = nullptr;
+  publisher = nullptr;
+  subscriber = nullptr;
+}
+
+fdds::TypeSupport ParticipantCore::type(Topic t) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = types_.find(t);
+  if (it != types_.end()) return it->second;
+  fdds::TypeSupport ts = make_type(t);
+  if (ts.get_type_name() != topic_spec(t).type_name) {
+    throw std::logic_error("type name mismatch: registry says " + std::string(topic_spec(t).type_name) +
+                           ", generated code says " + ts.get_type_name());
+  }
+  check(ts.register_type(participant), "register_type(" + ts.get_type_name() + ")");
+  types_.emplace(t, ts);
+  return ts;
+}
+
+fdds::Topic* ParticipantCore::topic(Topic t, const std::string& topic_name) {
+  const TopicSpec& spec = topic_spec(t);
+  const std::string n = topic_name.empty() ? spec.name : topic_name;
+  fdds::TypeSupport ts = type(t);
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = topics_.find(n);
+  if (it != topics_.end()) {
+    if (it->second->get_type_name() != spec.type_name) {
+      throw std::invalid_argument("topic '" + n + "' already has type " + it->second->get_type_name());
+    }
+    return it->second;
+  }
+  fdds::Topic* topic = participant->create_topic(n, spec.type_name, fdds::TopicQos());
+  if (topic == nullptr) throw std::runtime_error("Fast DDS create_topic(" + n + ") failed");
+  topics_.emplace(n, topic);
+  return topic;
+}
+
+fdds::ContentFilteredTopic* ParticipantCore::create_filtered(fdds::Topic* related, const std::string& expression,
+                                                             const std::vector<std::string>& parameters) {
+  std::string n;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    n = related->get_name() + "|filtered#" + std::to_string(++filtered_);
+  }
+  auto* cft = participant->create_contentfilteredtopic(n, related, expression, parameters);
+  if (cft == nullptr) {
+    throw std::invalid_argument("Fast DDS create_contentfilteredtopic(" + related->get_name() + ", \"" + expression +
+                                "\") failed (bad expression or parameters?)");
+  }
+  return cft;
+}
+
+void ParticipantCore::delete_filtered(fdds::ContentFilteredTopic* cft) {
+  if (cft == nullptr) return;
+  ReturnCode rc = participant->delete_contentfilteredtopic(cft);
+  if (rc != ReturnCode::RETCODE_OK) {
+    std::fprintf(stderr, "aquafel::dds: delete_contentfilteredtopic failed: %s\n", return_code_name(rc));
+  }
+}
+
+void ParticipantCore::Listener::on_participant_discovery(fdds::DomainParticipant*,
+                                                         eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) {
+  std::ostringstream guid;
+  guid << info.info.m_guid.guidPrefix;
+  using S = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+  {
+    std::lock_guard<std::mutex> lock(core->discovery_mutex);
+    switch (info.status) {
+      case S::DISCOVERED_PARTICIPANT: core->remote.insert(guid.str()); break;
+      case S::REMOVED_PARTICIPANT:
+      case S::DROPPED_PARTICIPANT: core->remote.erase(guid.str()); break;
+      default: break;
+    }
+  }
+  core->discovery_cv.notify_all();
+}
+
+}  // namespace detail
+
+// ---- Participant -----------------------------------------------------------------------------
+
+Participant::Participant(int domain, const std::string& name, const TransportOptions& transport)
+    : core_(std::make_shared<detail::ParticipantCore>(domain, name, transport)) {}
+
+Participant::~Participant() = default;
+
+int Participant::domain() const { return core_->domain; }
+const std::string& Participant::name() const { return core_->name; }
+TrafficCounters& Participant::traffic() { return core_->traffic; }
+TrafficReport Participant::traffic_report() const { return core_->traffic.snapshot(); }
+fdds::DomainParticipant* Participant::native() const { return core_->participant; }
+
+std::size_t Participant::discovered_participants() const {
+  std::lock_guard<std::mutex> lock(core_->discovery_mutex);
+  return core_->remote.size();
+}
+
+bool Participant::wait_for_participants(std::size_t n, std::chrono::milliseconds timeout) const {
+  std::unique_lock<std::mutex> lock(core_->discovery_mutex);
+  return core_->discovery_cv.wait_for(lock, timeout, [&] { return core_->remote.size() >= n; });
+}
+
+}  // namespace aquafel::dds

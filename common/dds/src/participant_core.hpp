@@ -1,0 +1,73 @@
+#pragma once
+// Internal to aquafel_dds (includes Fast DDS): the shared state behind a Participant.
+#include <condition_variable>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+#include <string>
+
+#include <fastdds/dds/core/status/StatusMask.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "aquafel/dds/participant.hpp"
+
+namespace aquafel::dds::detail {
+
+namespace fdds = eprosima::fastdds::dds;
+using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;  // fastdds::dds::ReturnCode_t in 3.x
+
+/// Throws std::runtime_error("<call> failed: <code>") unless rc is OK.
+void check(const ReturnCode& rc, const std::string& call);
+const char* return_code_name(const ReturnCode& rc);
+
+struct ParticipantCore {
+  ParticipantCore(int domain, const std::string& name, const TransportOptions& transport);
+  ~ParticipantCore();
+  ParticipantCore(const ParticipantCore&) = delete;
+  ParticipantCore& operator=(const ParticipantCore&) = delete;
+
+  /// The topic of the registry entry under `name` ("" = the registry's name), created on first
+  /// use (one fdds::Topic per name per participant, shared by its endpoints).
+  fdds::Topic* topic(Topic t, const std::string& name);
+  fdds::TypeSupport type(Topic t);
+  /// A content-filtered topic with a unique name (deleted with delete_filtered()).
+  fdds::ContentFilteredTopic* create_filtered(fdds::Topic* related, const std::string& expression,
+                                              const std::vector<std::string>& parameters);
+  void delete_filtered(fdds::ContentFilteredTopic* cft);
+
+  int domain;
+  std::string name;
+  fdds::DomainParticipant* participant = nullptr;
+  fdds::Publisher* publisher = nullptr;
+  fdds::Subscriber* subscriber = nullptr;
+  TrafficCounters traffic;
+
+  // Discovery bookkeeping (participant listener).
+  struct Listener : fdds::DomainParticipantListener {
+    explicit Listener(ParticipantCore* c) : core(c) {}
+    void on_participant_discovery(fdds::DomainParticipant*,
+                                  eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+    ParticipantCore* core;
+  };
+  Listener listener{this};
+  mutable std::mutex discovery_mutex;
+  mutable std::condition_variable discovery_cv;
+  std::set<std::string> remote;  ///< GUID prefixes of alive remote participants
+
+ private:
+  void destroy() noexcept;
+  std::mutex mutex_;
+  std::map<std::string, fdds::Topic*> topics_;
+  std::map<Topic, fdds::TypeSupport> types_;
+  int filtered_ = 0;
+};
+
+}  // namespace aquafel::dds::detail

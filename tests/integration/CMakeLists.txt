@@ -1,0 +1,18 @@
+# DDS adapter tests. dds_convert_test: conversions only, no sockets (label "unit").
+# dds_loopback_test: participants on 127.0.0.1 / shared memory only, one DDS domain per test
+# (101-110), bounded waits (label "integration").
+if(NOT TARGET aquafel::dds)
+  return()
+endif()
+
+add_executable(aquafel_dds_convert_tests dds_convert_test.cpp)
+target_link_libraries(aquafel_dds_convert_tests PRIVATE aquafel::dds GTest::gtest_main aquafel::warnings)
+gtest_discover_tests(aquafel_dds_convert_tests
+  PROPERTIES LABELS unit TIMEOUT 60
+  DISCOVERY_TIMEOUT 30)
+
+add_executable(aquafel_dds_loopback_tests dds_loopback_test.cpp)
+target_link_libraries(aquafel_dds_loopback_tests PRIVATE aquafel::dds GTest::gtest_main aquafel::warnings)
+gtest_discover_tests(aquafel_dds_loopback_tests
+  PROPERTIES LABELS integration TIMEOUT 60 ENVIRONMENT "SKIP_DEFAULT_XML_FILE=1"
+  DISCOVERY_TIMEOUT 30)

@@ -1,0 +1,356 @@
+// Core <-> IDL conversions: every round trip, the float32 model precision, malformed messages.
+// No participants, no sockets.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "aquafel/core/server.hpp"
+#include "aquafel/dds/convert.hpp"
+#include "aquafel/dds/topics.hpp"
+
+namespace aquafel::dds {
+namespace {
+
+TEST(DdsConvert, VehicleStateRoundTrip) {
+  VehicleState s;
+  s.vehicle = 7;
+  s.tick = 123456789012LL;
+  s.position = {12.25, 99.5};
+  s.velocity = {-3.0, 2.75};
+  s.reading = 0.8125;
+  s.distance = 154.0625;
+  s.pbest = {11.0, 98.0};
+  s.pbest_value = 0.9;
+  s.done = true;
+  const VehicleState r = from_idl(to_idl(s));
+  EXPECT_EQ(r.vehicle, s.vehicle);
+  EXPECT_EQ(r.tick, s.tick);
+  EXPECT_EQ(r.position, s.position);
+  EXPECT_EQ(r.velocity, s.velocity);
+  EXPECT_EQ(r.reading, s.reading);
+  EXPECT_EQ(r.distance, s.distance);
+  EXPECT_EQ(r.pbest, s.pbest);
+  EXPECT_EQ(r.pbest_value, s.pbest_value);
+  EXPECT_EQ(r.done, s.done);
+}
+
+TEST(DdsConvert, SampleRoundTripCarriesLearner) {
+  Sample s;
+  s.vehicle = 3;
+  s.boot = 0xdeadbeefu;
+  s.seq = 1ull << 40;
+  s.tick = -5;
+  s.position = {0.5, 1e-9};
+  s.value = -1.25e-3;
+  const aquafel_idl::Sample w = to_idl(s, 2);
+  EXPECT_EQ(w.learner(), 2);
+  const Sample r = from_idl(w);
+  EXPECT_EQ(r.vehicle, s.vehicle);
+  EXPECT_EQ(r.boot, s.boot);
+  EXPECT_EQ(r.seq, s.seq);
+  EXPECT_EQ(r.tick, s.tick);
+  EXPECT_EQ(r.position, s.position);
+  EXPECT_EQ(r.value, s.value);
+  EXPECT_EQ(to_idl(s, -1).learner(), -1);
+}
+
+TEST(DdsConvert, GuidanceRoundTrip) {
+  Guidance g;
+  g.swarm = 2;
+  g.version = 99;
+  g.coeff = {3.6845, 1.5614, 0.0, 3.1262};
+  g.inertia = 0.7;
+  g.gbest = {10, 20};
+  g.max_uncertainty = {30.5, 40.5};
+  g.max_mean = {50.25, 60.75};
+  g.uncertainty_targets = {{1, 2}, {3, 4}, {5.5, 6.5}};
+  const aquafel_idl::Guidance w = to_idl(g, 42);
+  EXPECT_EQ(w.tick(), 42);
+  const Guidance r = from_idl(w);
+  EXPECT_EQ(r.swarm, g.swarm);
+  EXPECT_EQ(r.version, g.version);
+  EXPECT_EQ(r.coeff.c1, g.coeff.c1);
+  EXPECT_EQ(r.coeff.c2, g.coeff.c2);
+  EXPECT_EQ(r.coeff.c3, g.coeff.c3);
+  EXPECT_EQ(r.coeff.c4, g.coeff.c4);
+  EXPECT_EQ(r.inertia, g.inertia);
+  EXPECT_EQ(r.gbest, g.gbest);
+  EXPECT_EQ(r.max_uncertainty, g.max_uncertainty);
+  EXPECT_EQ(r.max_mean, g.max_mean);
+  ASSERT_EQ(r.uncertainty_targets.size(), g.uncertainty_targets.size());
+  for (std::size_t i = 0; i < g.uncertainty_targets.size(); ++i) {
+    EXPECT_EQ(r.uncertainty_targets[i], g.uncertainty_targets[i]);
+  }
+  Guidance empty;
+  EXPECT_TRUE(from_idl(to_idl(empty)).uncertainty_targets.empty());
+}
+
+TEST(DdsConvert, FitReportRoundTripAndValidation) {
+  FitReport f;
+  f.learner = 1;
+  f.vehicles = {0, 2, 5};
+  f.length_scales = {3.5, 4.25, 10.0};
+  f.fits = 3;
+  const aquafel_idl::FitReport w = to_idl(f, 77);
+  EXPECT_EQ(w.tick(), 77);
+  const FitReport r = from_idl(w);
+  EXPECT_EQ(r.learner, f.learner);
+  EXPECT_EQ(r.vehicles, f.vehicles);
+  EXPECT_EQ(r.length_scales, f.length_scales);
+  EXPECT_EQ(r.fits, f.fits);
+  aquafel_idl::FitReport bad = w;
+  bad.length_scales().pop_back();
+  EXPECT_THROW(from_idl(bad), std::invalid_argument);
+}
+
+ZonePlan make_plan() {
+  ZonePlan p;
+  p.zones.radius = 25.0;
+  p.zones.centre = {10, 40};
+  p.zones.peak = {0.9, 0.6};
+  p.zones.cells = {{8, 9, 10, 11, 12, 20}, {38, 39, 40}};
+  p.zones.zone_of.assign(50, -1);
+  for (int k = 0; k < 2; ++k) {
+    for (int c : p.zones.cells[k]) p.zones.zone_of[c] = k;
+  }
+  p.zones.priority = {50.0, 40.0};
+  p.assignment = {0, 1, 0, 1, 0};
+  p.global_max_uncertainty = {12.5, 33.5};
+  return p;
+}
+
+TEST(DdsConvert, ZonePlanRoundTrip) {
+  const ZonePlan p = make_plan();
+  const aquafel_idl::ZonePlan w = to_idl(p, 9);
+  EXPECT_EQ(w.tick(), 9);
+  EXPECT_EQ(w.cell_offsets(), (std::vector<std::int32_t>{0, 6, 9}));
+  const ZonePlan r = from_idl(w);
+  EXPECT_EQ(r.zones.radius, p.zones.radius);
+  EXPECT_EQ(r.zones.centre, p.zones.centre);
+  EXPECT_EQ(r.zones.peak, p.zones.peak);
+  EXPECT_EQ(r.zones.cells, p.zones.cells);
+  EXPECT_EQ(r.zones.zone_of, p.zones.zone_of);
+  EXPECT_EQ(r.zones.priority, p.zones.priority);
+  EXPECT_EQ(r.assignment, p.assignment);
+  EXPECT_EQ(r.global_max_uncertainty, p.global_max_uncertainty);
+  EXPECT_EQ(r.zones.size(), 2);
+
+  ZonePlan none;  // a plan without zones survives too
+  none.zones.zone_of.assign(5, -1);
+  const ZonePlan rn = from_idl(to_idl(none));
+  EXPECT_EQ(rn.zones.size(), 0);
+  EXPECT_EQ(rn.zones.zone_of, none.zones.zone_of);
+}
+
+TEST(DdsConvert, ZonePlanMalformedThrows) {
+  const aquafel_idl::ZonePlan good = to_idl(make_plan());
+  auto bad = good;
+  bad.cell_offsets().back() = 100;
+  EXPECT_THROW(from_idl(bad), std::invalid_argument);
+  bad = good;
+  bad.cell_offsets() = {0, 7, 6, 9};
+  EXPECT_THROW(from_idl(bad), std::invalid_argument);
+  bad = good;
+  bad.peak().pop_back();
+  EXPECT_THROW(from_idl(bad), std::invalid_argument);
+  bad = good;
+  bad.zone_of()[0] = 5;
+  EXPECT_THROW(from_idl(bad), std::invalid_argument);
+  bad = good;
+  bad.cell_offsets().clear();
+  EXPECT_THROW(from_idl(bad), std::invalid_argument);
+}
+
+ZoneModel make_model(int n) {
+  ZoneModel m;
+  m.zone = 3;
+  for (int i = 0; i < n; ++i) {
+    m.cells.push_back(100 + i + (i / 37) * 5);  // rows of 37 consecutive cells
+    m.mean.push_back(std::sin(i * 0.01) * 3.0 + 0.123456789);
+    m.stddev.push_back(1e-4 + std::abs(std::cos(i * 0.02)) * 0.5);
+  }
+  return m;
+}
+
+TEST(DdsConvert, ModelFloat32WithinPrecisionBound) {
+  const ZoneModel m = make_model(6000);
+  const aquafel_idl::ModelGrid w = to_idl(m, ModelEncoding::kFloat32, 5, 11);
+  EXPECT_EQ(w.encoding(), aquafel_idl::FLOAT32_MEAN_STD);
+  EXPECT_EQ(w.version(), 5u);
+  EXPECT_EQ(w.tick(), 11);
+  EXPECT_TRUE(w.mean64().empty());
+  EXPECT_EQ(w.mean32().size(), 6000u);
+  // 6000 cells in rows of 37: 163 runs instead of 6000 indices.
+  EXPECT_EQ(w.cell_runs().size(), 2u * ((6000 + 36) / 37));
+  const ZoneModel r = from_idl(w);
+  EXPECT_EQ(r.zone, m.zone);
+  EXPECT_EQ(r.cells, m.cells);
+  ASSERT_EQ(r.mean.size(), m.mean.size());
+  ASSERT_EQ(r.stddev.size(), m.stddev.size());
+  const double eps = std::ldexp(1.0, -24);  // float32 round-to-nearest relative error
+  for (std::size_t i = 0; i < m.mean.size(); ++i) {
+    EXPECT_LE(std::abs(r.mean[i] - m.mean[i]), eps * std::abs(m.mean[i])) << i;
+    EXPECT_LE(std::abs(r.stddev[i] - m.stddev[i]), eps * std::abs(m.stddev[i])) << i;
+  }
+}
+
+TEST(DdsConvert, ModelFloat64IsExact) {
+  const ZoneModel m = make_model(500);
+  const aquafel_idl::ModelGrid w = to_idl(m, ModelEncoding::kFloat64);
+  EXPECT_EQ(encoding_of(w), ModelEncoding::kFloat64);
+  EXPECT_TRUE(w.mean32().empty());
+  const ZoneModel r = from_idl(w);
+  EXPECT_EQ(r.cells, m.cells);
+  EXPECT_EQ(r.mean, m.mean);
+  EXPECT_EQ(r.stddev, m.stddev);
+}
+
+TEST(DdsConvert, ModelFloat32SpecialValues) {
+  ZoneModel m;
+  m.zone = -1;
+  m.cells = {5, 3, 4, 9};  // not ascending: still exact
+  m.mean = {std::numeric_limits<double>::quiet_NaN(), 1e300, -1e300, 0.0};
+  m.stddev = {std::numeric_limits<double>::infinity(), 1e-300, 1.0, 2.0};
+  const ZoneModel r = from_idl(to_idl(m));
+  EXPECT_EQ(r.cells, m.cells);
+  EXPECT_TRUE(std::isnan(r.mean[0]));
+  EXPECT_TRUE(std::isinf(r.mean[1]) && r.mean[1] > 0);
+  EXPECT_TRUE(std::isinf(r.mean[2]) && r.mean[2] < 0);
+  EXPECT_TRUE(std::isinf(r.stddev[0]));
+  EXPECT_EQ(r.stddev[1], 0.0);
+}
+
+TEST(DdsConvert, ModelMalformedThrows) {
+  const aquafel_idl::ModelGrid good = to_idl(make_model(100));
+  auto bad = good;
+  bad.mean32().pop_back();
+  EXPECT_THROW(from_idl(bad), std::invalid_argument);
+  bad = good;
+  bad.cell_count(bad.cell_count() + 1);
+  EXPECT_THROW(from_idl(bad), std::invalid_argument);
+  bad = good;
+  bad.cell_runs().push_back(7);
+  EXPECT_THROW(from_idl(bad), std::invalid_argument);
+  bad = good;
+  bad.mean64() = {1.0};
+  EXPECT_THROW(from_idl(bad), std::invalid_argument);
+  ZoneModel inconsistent = make_model(10);
+  inconsistent.stddev.pop_back();
+  EXPECT_THROW(to_idl(inconsistent), std::invalid_argument);
+}
+
+TEST(DdsConvert, RunLengthCoding) {
+  EXPECT_TRUE(encode_runs({}).empty());
+  EXPECT_EQ(encode_runs({4}), (std::vector<std::int32_t>{4, 1}));
+  EXPECT_EQ(encode_runs({1, 2, 3, 7, 8, 2}), (std::vector<std::int32_t>{1, 3, 7, 2, 2, 1}));
+  EXPECT_EQ(decode_runs({1, 3, 7, 2, 2, 1}, 6), (std::vector<int>{1, 2, 3, 7, 8, 2}));
+  EXPECT_THROW(decode_runs({1, -1}), std::invalid_argument);
+  EXPECT_THROW(decode_runs({1, 2}, 3), std::invalid_argument);
+}
+
+TEST(DdsConvert, CommandRoundTrip) {
+  for (CommandKind k : {CommandKind::kMove, CommandKind::kSample, CommandKind::kSwitch, CommandKind::kFinish,
+                        CommandKind::kShutdown}) {
+    Command c;
+    c.tick = 1234;
+    c.kind = k;
+    c.sample_vehicles = {0, 3, 4};
+    const Command r = from_idl(to_idl(c));
+    EXPECT_EQ(r.tick, c.tick);
+    EXPECT_EQ(r.kind, c.kind);
+    EXPECT_EQ(r.sample_vehicles, c.sample_vehicles);
+  }
+  EXPECT_EQ(command_kind(Step::kMove), CommandKind::kMove);
+  EXPECT_EQ(command_kind(Step::kSample), CommandKind::kSample);
+  EXPECT_EQ(command_kind(Step::kSwitch), CommandKind::kSwitch);
+  EXPECT_EQ(command_kind(Step::kFinish), CommandKind::kFinish);
+  aquafel_idl::Command bad;
+  bad.kind(static_cast<aquafel_idl::CommandKind>(17));
+  EXPECT_THROW(from_idl(bad), std::invalid_argument);
+}
+
+TEST(DdsConvert, MissionRoundTrip) {
+  MissionInfo m;
+  m.scenario = "ypacarai-4asv";
+  m.digest = "sha256:abcdef";
+  m.map = "ypacarai";
+  m.width = 100;
+  m.height = 150;
+  m.vehicles = 4;
+  m.planner = Planner::kAquafelCentralized;
+  m.profile = Profile::kImproved;
+  m.phase = Phase::kExploitation;
+  m.seed = 1ull << 63;
+  m.lockstep = false;
+  m.tick = 17;
+  const MissionInfo r = from_idl(to_idl(m));
+  EXPECT_EQ(r.scenario, m.scenario);
+  EXPECT_EQ(r.digest, m.digest);
+  EXPECT_EQ(r.map, m.map);
+  EXPECT_EQ(r.width, m.width);
+  EXPECT_EQ(r.height, m.height);
+  EXPECT_EQ(r.vehicles, m.vehicles);
+  EXPECT_EQ(r.planner, m.planner);
+  EXPECT_EQ(r.profile, m.profile);
+  EXPECT_EQ(r.phase, m.phase);
+  EXPECT_EQ(r.seed, m.seed);
+  EXPECT_EQ(r.lockstep, m.lockstep);
+  EXPECT_EQ(r.tick, m.tick);
+  for (Planner p : all_planners()) {
+    m.planner = p;
+    EXPECT_EQ(from_idl(to_idl(m)).planner, p);
+  }
+  auto bad = to_idl(m);
+  bad.planner("nonsense");
+  EXPECT_THROW(from_idl(bad), std::invalid_argument);
+}
+
+TEST(DdsConvert, StatusAndTrafficCounters) {
+  TrafficReport t;
+  t.topics["aquafel/sample"] = {10, 520, 3, 156};
+  t.topics["aquafel/model"] = {0, 0, 2, 96000};
+  RoleStatus s;
+  s.role = "node";
+  s.id = 2;
+  s.tick = 300;
+  s.counters.emplace_back("fits", 12);
+  add_traffic_counters(t, s);
+  s.text = "ok";
+  const RoleStatus r = from_idl(to_idl(s));
+  EXPECT_EQ(r.role, s.role);
+  EXPECT_EQ(r.id, s.id);
+  EXPECT_EQ(r.tick, s.tick);
+  EXPECT_EQ(r.counters, s.counters);
+  EXPECT_EQ(r.text, s.text);
+  const TrafficReport back = traffic_from_counters(r);
+  EXPECT_EQ(back.topics.size(), 2u);
+  EXPECT_EQ(back.at("aquafel/sample"), t.topics["aquafel/sample"]);
+  EXPECT_EQ(back.at("aquafel/model"), t.topics["aquafel/model"]);
+  EXPECT_EQ(back.total().received_bytes, 96156u);
+}
+
+TEST(DdsTopics, RegistryIsConsistent) {
+  ASSERT_EQ(all_topics().size(), 9u);
+  for (std::size_t i = 0; i < all_topics().size(); ++i) {
+    const TopicSpec& s = all_topics()[i];
+    EXPECT_EQ(static_cast<std::size_t>(s.topic), i);
+    EXPECT_EQ(&topic_spec(s.topic), &s);
+    Topic found;
+    ASSERT_TRUE(find_topic(s.name, &found));
+    EXPECT_EQ(found, s.topic);
+    EXPECT_GE(s.max_instances, 0) << s.name;  // never -1
+    EXPECT_GE(s.max_samples, 0) << s.name;
+    EXPECT_GE(s.depth, 1) << s.name;
+  }
+  EXPECT_EQ(topic_spec(Topic::kSample).history, History::kKeepAll);
+  EXPECT_EQ(topic_spec(Topic::kSample).durability, Durability::kTransientLocal);
+  EXPECT_EQ(topic_spec(Topic::kCommand).history, History::kKeepAll);
+  EXPECT_EQ(topic_spec(Topic::kStatus).reliability, Reliability::kBestEffort);
+  EXPECT_STREQ(topic_name(Topic::kMission), "aquafel/mission");
+  EXPECT_FALSE(find_topic("aquafel/nothing", nullptr));
+}
+
+}  // namespace
+}  // namespace aquafel::dds
