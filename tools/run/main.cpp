@@ -1,12 +1,19 @@
-/// aquafel-run: runs a scenario and gathers its results (metrics, figures, report.json).
+/// aquafel-run: runs a scenario — the server, zone nodes and vehicles as separate processes over
+/// DDS (default) or in one process — and gathers metrics, traffic, figures and logs.
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 
+#include "aquafel/app/results.hpp"
+#include "aquafel/io/formats.hpp"
 #include "aquafel/io/scenario.hpp"
 #include "experiment/report.hpp"
+#include "run/launcher.hpp"
+#include "run/netns.hpp"
 
 namespace {
 using namespace aquafel;
@@ -15,28 +22,56 @@ const char* kHelp = R"(aquafel-run - run one monitoring scenario and gather its 
 Usage:
   aquafel-run SCENARIO.yaml --out DIR [options]
 
-  SCENARIO.yaml    scenario file (see scenarios/README.md), e.g.
-                   scenarios/ypacarai-4asv-federated.yaml
-  --out DIR        results folder (created): report.json, figures/*.png
-  --in-process     run the server, zone-node and vehicle roles in this process (lock-step)
+Starts the central server, the zone nodes (federated: one per possible action zone) and one
+vehicle agent per vehicle as separate OS processes talking over Fast DDS, waits for the mission to
+end, and gathers into DIR: report.json (metrics, processes, traffic), figures/*.png, logs/*.log
+(one per process) and roles/*/ (each role's result and traffic counters). Prints a summary table.
+
+  SCENARIO.yaml    scenario file (see scenarios/README.md)
+  --out DIR        results folder (created)
+  --in-process     run the same roles in this process (lock-step, no DDS)
+  --isolate        (root) every process in its own network namespace with its own address, veth
+                   to a bridge the runner creates and always removes; UDP only; adds the bytes on
+                   each host's interface to the report
+  --domain N       DDS domain id (default: the scenario's dds.domain)
+  --timeout S      stop every process after S seconds (default 120)
   --no-figures     skip the PNG figures
   -h, --help       this text
 
-Exit status: 0 when the mission finished, 1 on an error (message on stderr), 2 on bad usage.
+Exit status: 0 when every process exited 0 and the mission finished; 1 otherwise (or on an
+error, with the message on stderr); 2 on bad usage.
 )";
+
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? 0.0 : s / double(v.size());
+}
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string scenario_path, out;
-  bool figures = true;
+  bool figures = true, in_process = false, isolate = false;
+  int domain = -1;
+  double timeout_s = 120.0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "aquafel-run: %s needs a value (see --help)\n", a.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
     if (a == "-h" || a == "--help") {
       std::fputs(kHelp, stdout);
       return 0;
-    } else if (a == "--out" && i + 1 < argc) out = argv[++i];
-    else if (a == "--in-process") {
-    } else if (a == "--no-figures") figures = false;
+    } else if (a == "--out") out = value();
+    else if (a == "--in-process") in_process = true;
+    else if (a == "--isolate") isolate = true;
+    else if (a == "--no-figures") figures = false;
+    else if (a == "--domain") domain = std::atoi(value().c_str());
+    else if (a == "--timeout") timeout_s = std::atof(value().c_str());
     else if (!a.empty() && a[0] == '-') {
       std::fprintf(stderr, "aquafel-run: unknown option '%s' (see --help)\n", a.c_str());
       return 2;
@@ -50,57 +85,159 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "aquafel-run: need SCENARIO and --out DIR (see --help)\n");
     return 2;
   }
+  if (in_process && isolate) {
+    std::fprintf(stderr, "aquafel-run: --isolate needs separate processes, not --in-process\n");
+    return 2;
+  }
   try {
     const io::Scenario sc = io::load_scenario(scenario_path);
     const LakeMap map = io::scenario_map(sc);
     const GroundTruth truth = io::scenario_truth(sc, map);
     const MissionConfig mission = io::scenario_mission(sc, map);
-    std::filesystem::create_directories(out);
+    namespace fs = std::filesystem;
+    fs::create_directories(out);
+    const std::string dir = fs::absolute(out).string();
     const auto t0 = std::chrono::steady_clock::now();
     tools::RunRecord rec;
     rec.planner = mission.planner;
-    rec.seed = mission.seed;
+    rec.seed = sc.truth_seed.value_or(mission.seed);
     rec.run_seed = mission.seed;
-    rec.result = simulate(map, truth, mission);
-    rec.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    rec.metrics = score(map, truth, mission, rec.result);
-    auto mean = [](const std::vector<double>& v) {
-      double s = 0;
-      for (double x : v) s += x;
-      return v.empty() ? 0.0 : s / double(v.size());
-    };
     nlohmann::json j;
     j["scenario"] = sc.name;
-    j["mode"] = "in-process";
+    j["mode"] = in_process ? "in-process" : (isolate ? "distributed-isolated" : "distributed");
+    j["processes"] = nlohmann::json::array();
+    j["traffic"] = nlohmann::json::object();
+    bool ok = true;
+    if (in_process) {
+      rec.result = simulate(map, truth, mission);
+    } else {
+      const std::string scen = fs::absolute(scenario_path).string();
+      std::vector<tools::ProcessSpec> specs;
+      auto add = [&](const std::string& role, int id) {
+        tools::ProcessSpec p;
+        p.role = role;
+        p.id = id;
+        const std::string tag = role + (role == "server" ? "" : "-" + std::to_string(id));
+        p.argv = {tools::role_executable("aquafel-" + role), "--scenario", scen, "--out",
+                  dir + "/roles/" + tag, "--timeout", std::to_string(std::max(5.0, timeout_s / 2))};
+        if (role != "server") p.argv.insert(p.argv.end(), {"--id", std::to_string(id)});
+        if (domain >= 0) p.argv.insert(p.argv.end(), {"--domain", std::to_string(domain)});
+        p.log_path = dir + "/logs/" + tag + ".log";
+        specs.push_back(p);
+      };
+      fs::create_directories(dir + "/logs");
+      add("server", 0);
+      if (mission.federated())
+        for (int k = 0; k < mission.vehicles; ++k) add("node", k);
+      for (int k = 0; k < mission.vehicles; ++k) add("vehicle", k);
+      std::unique_ptr<tools::IsolatedNetwork> net;
+      if (isolate) {
+        net = std::make_unique<tools::IsolatedNetwork>(static_cast<int>(specs.size()));
+        for (std::size_t i = 0; i < specs.size(); ++i) {
+          specs[i].netns = net->host(int(i)).netns;
+          specs[i].argv.insert(specs[i].argv.end(),
+                               {"--transport", "udp", "--interfaces", net->host(int(i)).address,
+                                "--peers", net->peer_list(int(i))});
+        }
+      }
+      const auto procs = tools::run_processes(specs, timeout_s);
+      for (const auto& p : procs) {
+        j["processes"].push_back({{"role", p.role}, {"id", p.id}, {"pid", p.pid}, {"exit_code", p.exit_code}});
+        if (p.exit_code != 0) {
+          ok = false;
+          std::fprintf(stderr, "aquafel-run: %s %d %s (log: %s/logs/)\n", p.role.c_str(), p.id,
+                       p.exit_code < 0 ? "was killed at the timeout" : ("exited with " + std::to_string(p.exit_code)).c_str(),
+                       dir.c_str());
+        }
+      }
+      // Traffic: app payload per topic (as sent), and what crossed the server's link.
+      std::map<std::string, std::pair<std::uint64_t, std::uint64_t>> topics;
+      std::uint64_t server_in = 0, server_out = 0;
+      for (const auto& s : specs) {
+        const std::string tag = s.role + (s.role == "server" ? "" : "-" + std::to_string(s.id));
+        const std::string path = dir + "/roles/" + tag + "/traffic.json";
+        if (!fs::exists(path)) continue;
+        const auto t = nlohmann::json::parse(io::read_file(path));
+        for (const auto& [name, c] : t.at("topics").items()) {
+          topics[name].first += c.at("sent_messages").get<std::uint64_t>();
+          topics[name].second += c.at("sent_bytes").get<std::uint64_t>();
+          if (s.role == "server") {
+            server_in += c.at("received_bytes").get<std::uint64_t>();
+            server_out += c.at("sent_bytes").get<std::uint64_t>();
+          }
+        }
+      }
+      for (const auto& [name, c] : topics) j["traffic"]["topics"][name] = {{"messages", c.first}, {"bytes", c.second}};
+      j["traffic"]["server_link"] = {{"in_bytes", server_in}, {"out_bytes", server_out}};
+      if (net) {
+        for (int i = 0; i < net->size(); ++i) {
+          const auto c = net->counters(i);
+          j["traffic"]["interfaces"][net->host(i).name] = {{"tx_bytes", c.first}, {"rx_bytes", c.second}};
+        }
+        j["traffic"]["leaked_packets"] = net->leaked_packets();
+      }
+      const std::string result = dir + "/roles/server/result.json";
+      if (!fs::exists(result)) {
+        std::fprintf(stderr, "aquafel-run: the mission did not finish (no %s)\n", result.c_str());
+        ok = false;
+      } else {
+        rec.result = app::read_run_result(result);
+      }
+    }
+    rec.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    j["wall_s"] = rec.wall_s;
     j["planner"] = to_string(mission.planner);
     j["profile"] = to_string(mission.profile);
     j["vehicles"] = mission.vehicles;
-    j["metrics"] = {{"mse_lake", rec.metrics.mse_lake},
-                    {"peak_error", mean(rec.metrics.peak_error)},
-                    {"mse_zones", mean(rec.metrics.mse_zones)},
-                    {"peak_error_per_zone", rec.metrics.peak_error},
-                    {"mse_zones_per_zone", rec.metrics.mse_zones}};
-    j["samples"] = rec.result.samples;
-    j["fits"] = rec.result.fits;
-    j["processes"] = nlohmann::json::array();
-    j["traffic"] = nlohmann::json::object();
-    j["wall_s"] = rec.wall_s;
-    tools::write_text(out + "/report.json", j.dump(2) + "\n");
-    if (figures) {
-      std::filesystem::create_directories(out + "/figures");
-      tools::write_run_figures(out + "/figures", "", map, truth, rec, true);
+    if (!rec.result.mean.empty()) {
+      app::write_run_result(dir + "/result.json", rec.result);
+      rec.metrics = score(map, truth, mission, rec.result);
+      j["metrics"] = {{"mse_lake", rec.metrics.mse_lake},
+                      {"peak_error", mean(rec.metrics.peak_error)},
+                      {"mse_zones", mean(rec.metrics.mse_zones)},
+                      {"peak_error_per_zone", rec.metrics.peak_error},
+                      {"mse_zones_per_zone", rec.metrics.mse_zones}};
+      j["samples"] = rec.result.samples;
+      j["fits"] = rec.result.fits;
+      j["rejected_samples"] = rec.result.rejected_samples;
+      if (figures) {
+        fs::create_directories(dir + "/figures");
+        tools::write_run_figures(dir + "/figures", "", map, truth, rec, true);
+      }
     }
-    std::printf("scenario %s (%s, profile %s, %d vehicles, map %s: %d water cells)\n", sc.name.c_str(),
+    tools::write_text(dir + "/report.json", j.dump(2) + "\n");
+    std::printf("scenario %s: %s, profile %s, %d vehicles, %s (map %s, %d water cells)\n", sc.name.c_str(),
                 to_string(mission.planner), to_string(mission.profile), mission.vehicles,
-                map.name().c_str(), map.num_water());
-    std::printf("| metric | value |\n|---|---|\n| MSE lake | %.6f |\n| peak error (mean over GT zones) | %.6f |\n"
-                "| MSE action zones (mean) | %.6f |\n| samples | %d |\n| wall time [s] | %.3f |\n",
-                rec.metrics.mse_lake, mean(rec.metrics.peak_error), mean(rec.metrics.mse_zones),
-                rec.result.samples, rec.wall_s);
-    std::printf("results in %s\n", out.c_str());
+                j["mode"].get<std::string>().c_str(), map.name().c_str(), map.num_water());
+    if (!rec.result.mean.empty())
+      std::printf("\n| metric | value |\n|---|---|\n| MSE lake | %.6f |\n| peak error (mean over GT zones) | %.6f |\n"
+                  "| MSE action zones (mean) | %.6f |\n| samples | %d |\n| wall time [s] | %.3f |\n",
+                  rec.metrics.mse_lake, mean(rec.metrics.peak_error), mean(rec.metrics.mse_zones),
+                  rec.result.samples, rec.wall_s);
+    if (j["traffic"].contains("topics")) {
+      std::printf("\n| topic | messages | payload bytes |\n|---|---|---|\n");
+      std::uint64_t tm = 0, tb = 0;
+      for (const auto& [name, c] : j["traffic"]["topics"].items()) {
+        std::printf("| %s | %llu | %llu |\n", name.c_str(), (unsigned long long)c["messages"].get<std::uint64_t>(),
+                    (unsigned long long)c["bytes"].get<std::uint64_t>());
+        tm += c["messages"].get<std::uint64_t>();
+        tb += c["bytes"].get<std::uint64_t>();
+      }
+      std::printf("| total | %llu | %llu |\n", (unsigned long long)tm, (unsigned long long)tb);
+      std::printf("\nserver link: %llu bytes in, %llu bytes out\n",
+                  (unsigned long long)j["traffic"]["server_link"]["in_bytes"].get<std::uint64_t>(),
+                  (unsigned long long)j["traffic"]["server_link"]["out_bytes"].get<std::uint64_t>());
+    }
+    if (j["traffic"].contains("interfaces")) {
+      std::printf("\n| host | tx bytes | rx bytes |\n|---|---|---|\n");
+      for (const auto& [name, c] : j["traffic"]["interfaces"].items())
+        std::printf("| %s | %llu | %llu |\n", name.c_str(), (unsigned long long)c["tx_bytes"].get<std::uint64_t>(),
+                    (unsigned long long)c["rx_bytes"].get<std::uint64_t>());
+    }
+    std::printf("results in %s\n", dir.c_str());
+    return ok && !rec.result.mean.empty() ? 0 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "aquafel-run: %s\n", e.what());
     return 1;
   }
-  return 0;
 }

@@ -68,14 +68,20 @@ Step MissionServer::start(const std::vector<VehicleState>& initial) {
   return Step::kSample;
 }
 
+std::string check_sample(const LakeMap& map, int vehicles, const Sample& s) {
+  if (s.vehicle < 0 || s.vehicle >= vehicles)
+    return "sample from unknown vehicle " + std::to_string(s.vehicle) + " (fleet of " +
+           std::to_string(vehicles) + ")";
+  if (!std::isfinite(s.value) || !std::isfinite(s.position.x) || !std::isfinite(s.position.y))
+    return "non-finite sample from vehicle " + std::to_string(s.vehicle);
+  if (!map.is_water(s.cell()))
+    return "sample off the lake at (" + std::to_string(s.position.x) + ", " +
+           std::to_string(s.position.y) + ") from vehicle " + std::to_string(s.vehicle);
+  return "";
+}
+
 bool MissionServer::on_sample(const Sample& s) {
-  std::string why;
-  if (s.vehicle < 0 || s.vehicle >= v_) why = "unknown vehicle " + std::to_string(s.vehicle);
-  else if (!std::isfinite(s.value) || !std::isfinite(s.position.x) || !std::isfinite(s.position.y))
-    why = "non-finite sample from vehicle " + std::to_string(s.vehicle);
-  else if (!map_->is_water(s.cell()))
-    why = "sample off the lake at (" + std::to_string(s.position.x) + ", " +
-          std::to_string(s.position.y) + ") from vehicle " + std::to_string(s.vehicle);
+  const std::string why = check_sample(*map_, v_, s);
   if (!why.empty()) {
     ++rejected_;
     last_rejection_ = why;

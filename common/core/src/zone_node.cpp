@@ -4,6 +4,7 @@
 
 #include "aquafel/core/water_keeper.hpp"
 
+#include "aquafel/core/server.hpp"
 #include "aquafel/core/swarm_guide.hpp"
 
 namespace aquafel {
@@ -20,7 +21,18 @@ ZoneNode::ZoneNode(const LakeMap& map, const MissionConfig& config, int zone)
   pending_.learner = zone;
 }
 
-void ZoneNode::on_exploration_sample(const Sample& s) { prior_.push_back(s); }
+bool ZoneNode::refuse(const std::string& why) {
+  ++rejected_;
+  last_rejection_ = why;
+  return false;
+}
+
+bool ZoneNode::on_exploration_sample(const Sample& s) {
+  const std::string why = check_sample(*map_, config_.vehicles, s);
+  if (!why.empty()) return refuse(why);
+  prior_.push_back(s);
+  return true;
+}
 
 void ZoneNode::on_plan(const ZonePlan& plan) {
   cells_ = plan.zones.cells.at(zone_);
@@ -49,7 +61,12 @@ bool ZoneNode::is_member(int vehicle) const {
 }
 
 bool ZoneNode::on_sample(const Sample& s) {
-  if (!learner_ || !is_member(s.vehicle)) return false;
+  if (!learner_) return refuse("sample before the zone plan from vehicle " + std::to_string(s.vehicle));
+  if (!is_member(s.vehicle))
+    return refuse("sample from vehicle " + std::to_string(s.vehicle) + " which is not in zone " +
+                  std::to_string(zone_));
+  const std::string why = check_sample(*map_, config_.vehicles, s);
+  if (!why.empty()) return refuse(why);
   const double ls = learner_->add_and_fit(s);
   pending_.vehicles.push_back(s.vehicle);
   pending_.length_scales.push_back(ls);
@@ -89,6 +106,11 @@ ZoneModel ZoneNode::model(bool whole_lake) {
     z.cells = cells_;
   }
   learner_->predict_cells(z.cells, z.mean, z.stddev);
+  if (config_.model_float32)  // the model grid's wire encoding; applied here so every transport agrees
+    for (std::size_t i = 0; i < z.cells.size(); ++i) {
+      z.mean[i] = static_cast<double>(static_cast<float>(z.mean[i]));
+      z.stddev[i] = static_cast<double>(static_cast<float>(z.stddev[i]));
+    }
   return z;
 }
 

@@ -365,6 +365,7 @@ aquafel_idl::Command to_idl(const Command& c) {
     case CommandKind::kShutdown: o.kind(aquafel_idl::COMMAND_SHUTDOWN); break;
   }
   o.sample_vehicles(to_i32(c.sample_vehicles));
+  o.count(c.count);
   return o;
 }
 
@@ -380,6 +381,7 @@ Command from_idl(const aquafel_idl::Command& c) {
     default: bad("Command: unknown kind " + std::to_string(static_cast<unsigned>(c.kind())));
   }
   o.sample_vehicles = from_i32(c.sample_vehicles());
+  o.count = c.count();
   return o;
 }
 

@@ -1,4 +1,10 @@
 // Transport profiles, the participant core (entities, topics, types, discovery bookkeeping).
+#include "aquafel_idl/guidanceTypeObject.h"
+#include "aquafel_idl/missionTypeObject.h"
+#include "aquafel_idl/modelTypeObject.h"
+#include "aquafel_idl/statusTypeObject.h"
+#include "aquafel_idl/vehicleTypeObject.h"
+#include "aquafel_idl/zonesTypeObject.h"
 #include <arpa/inet.h>
 
 #include <algorithm>
@@ -278,7 +284,24 @@ void ParticipantCore::destroy() noexcept {
   subscriber = nullptr;
 }
 
+namespace {
+/// Content filters (DDS-SQL) need the TypeObjects in the factory; a generated type registers
+/// its own only when a sample is first constructed, so register all of them once up front.
+void register_type_objects() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    registerguidanceTypes();
+    registermissionTypes();
+    registermodelTypes();
+    registerstatusTypes();
+    registervehicleTypes();
+    registerzonesTypes();
+  });
+}
+}  // namespace
+
 fdds::TypeSupport ParticipantCore::type(Topic t) {
+  register_type_objects();
   std::lock_guard<std::mutex> lock(mutex_);
   auto it = types_.find(t);
   if (it != types_.end()) return it->second;

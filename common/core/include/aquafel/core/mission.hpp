@@ -87,6 +87,7 @@ struct MissionConfig {
   double target_separation = 20.0;
   FusionMode fusion = FusionMode::kReplace;
   bool zone_models_whole_lake = false;  ///< zone nodes report their model on every water cell
+  bool model_float32 = true;            ///< zone model grids carry float32 mean/std (wire encoding)
   ProjectionConfig projection;
   GpConfig gp;
   double lawnmower_step = 2.0;         ///< cells per iteration (lane spacing)

@@ -21,6 +21,10 @@
 namespace aquafel {
 
 enum class Step { kMove, kSample, kSwitch, kFinish };
+
+/// Why a sample cannot be learned from ("" = valid): unknown vehicle, non-finite value or
+/// position, or a position off the lake. Shared by the server and the zone nodes.
+std::string check_sample(const LakeMap& map, int vehicles, const Sample& s);
 enum class Phase { kExploration, kExploitation, kDone };
 
 class MissionServer {

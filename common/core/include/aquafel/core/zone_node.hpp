@@ -16,7 +16,10 @@ class ZoneNode {
   int zone() const { return zone_; }
   bool has_plan() const { return learner_ != nullptr; }
   /// Exploration samples (all vehicles) before the plan: kept as the zone model's prior data.
-  void on_exploration_sample(const Sample& s);
+  /// Invalid samples (check_sample) are refused and counted, as the server does.
+  bool on_exploration_sample(const Sample& s);
+  int rejected_samples() const { return rejected_; }
+  const std::string& last_rejection() const { return last_rejection_; }
   /// The plan: zone cells, members, initial targets (zone centre, global max uncertainty).
   void on_plan(const ZonePlan& plan);
   const std::vector<int>& members() const { return members_; }
@@ -46,6 +49,9 @@ class ZoneNode {
   std::vector<int> members_;
   Guidance guidance_;
   FitReport pending_;
+  int rejected_ = 0;
+  std::string last_rejection_;
+  bool refuse(const std::string& why);
 };
 
 }  // namespace aquafel

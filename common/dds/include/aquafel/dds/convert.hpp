@@ -51,6 +51,7 @@ struct Command {
   std::int64_t tick = 0;
   CommandKind kind = CommandKind::kMove;
   std::vector<int> sample_vehicles;  ///< kSample: MissionServer::sampling_vehicles()
+  std::int64_t count = 0;            ///< kSwitch: number of exploration samples nodes start from
 };
 
 /// A role's status (topic "aquafel/status").

@@ -1,0 +1,21 @@
+#pragma once
+/// Result files the roles write and the runner reads: the server's mission result and every
+/// role's traffic counters.
+#include <string>
+#include <vector>
+
+#include "aquafel/core/simulator.hpp"
+#include "aquafel/dds/traffic.hpp"
+
+namespace aquafel::app {
+
+/// Writes `run` (final map on the water cells, tracks, distances, plan, counters) as JSON.
+void write_run_result(const std::string& path, const RunResult& run);
+/// Reads what write_run_result wrote (throws std::runtime_error naming the file on a problem).
+RunResult read_run_result(const std::string& path);
+
+/// {"role", "id", "topics": {name: {sent_messages, sent_bytes, received_messages, received_bytes}}}
+void write_traffic(const std::string& path, const std::string& role, int id,
+                   const dds::TrafficReport& report);
+
+}  // namespace aquafel::app

@@ -1,0 +1,40 @@
+#pragma once
+/// The command line shared by aquafel-server, aquafel-node and aquafel-vehicle, parsed into a
+/// plain struct; logging setup.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <spdlog/spdlog.h>
+
+#include "aquafel/dds/transport.hpp"
+#include "aquafel/io/scenario.hpp"
+
+namespace aquafel::app {
+
+struct RoleOptions {
+  std::string scenario;         ///< scenario YAML (required)
+  int id = -1;                  ///< vehicle id / zone index (vehicle, node)
+  int domain = -1;              ///< DDS domain; -1 = the scenario's dds.domain
+  dds::TransportOptions transport;
+  bool transport_given = false;
+  std::string out;              ///< folder for this role's result and traffic files ("" = none)
+  std::string log_level = "info";
+  double timeout_s = 60.0;      ///< bound on every wait for a peer (lock-step)
+};
+
+/// Parses argv; prints `help` and exits 0 on --help; prints the problem and exits 2 on bad usage.
+/// `needs_id`: the role needs --id.
+RoleOptions parse_role_options(int argc, char** argv, const char* program, const char* help,
+                               bool needs_id);
+/// The options text common to every role (for the --help texts).
+const char* common_options_help();
+
+/// A logger named after the role ("server", "node-1", "vehicle-3") at the given level.
+std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const std::string& level);
+
+/// Transport of the role: the command line's, else the scenario's dds.transport.
+dds::TransportOptions role_transport(const RoleOptions& o, const io::Scenario& s);
+int role_domain(const RoleOptions& o, const io::Scenario& s);
+
+}  // namespace aquafel::app

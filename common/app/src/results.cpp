@@ -1,0 +1,89 @@
+#include "aquafel/app/results.hpp"
+
+#include <fstream>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "aquafel/io/formats.hpp"
+
+namespace aquafel::app {
+namespace {
+void write_json(const std::string& path, const nlohmann::json& j) {
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error(path + ": cannot write");
+  f << std::setprecision(17) << j.dump(1) << "\n";
+}
+}  // namespace
+
+void write_run_result(const std::string& path, const RunResult& r) {
+  nlohmann::json j;
+  j["mean"] = r.mean;
+  j["stddev"] = r.stddev;
+  j["distances"] = r.distances;
+  nlohmann::json tracks = nlohmann::json::array();
+  for (const auto& t : r.tracks) {
+    nlohmann::json tj = nlohmann::json::array();
+    for (const auto& p : t) tj.push_back({p.x, p.y});
+    tracks.push_back(tj);
+  }
+  j["tracks"] = tracks;
+  j["samples"] = r.samples;
+  j["fits"] = r.fits;
+  j["iterations"] = r.iterations;
+  j["switch_samples"] = r.switch_samples;
+  j["rejected_samples"] = r.rejected_samples;
+  j["plan"] = {{"radius", r.plan.zones.radius},      {"centre", r.plan.zones.centre},
+               {"peak", r.plan.zones.peak},          {"cells", r.plan.zones.cells},
+               {"priority", r.plan.zones.priority},  {"assignment", r.plan.assignment}};
+  write_json(path, j);
+}
+
+RunResult read_run_result(const std::string& path) {
+  RunResult r;
+  try {
+    const auto j = nlohmann::json::parse(io::read_file(path));
+    r.mean = j.at("mean").get<std::vector<double>>();
+    r.stddev = j.at("stddev").get<std::vector<double>>();
+    r.distances = j.at("distances").get<std::vector<double>>();
+    for (const auto& t : j.at("tracks")) {
+      std::vector<Vec2> track;
+      for (const auto& p : t) track.push_back({p.at(0).get<double>(), p.at(1).get<double>()});
+      r.tracks.push_back(std::move(track));
+    }
+    r.samples = j.at("samples").get<int>();
+    r.fits = j.at("fits").get<int>();
+    r.iterations = j.at("iterations").get<int>();
+    r.switch_samples = j.at("switch_samples").get<int>();
+    r.rejected_samples = j.at("rejected_samples").get<int>();
+    const auto& p = j.at("plan");
+    r.plan.zones.radius = p.at("radius").get<double>();
+    r.plan.zones.centre = p.at("centre").get<std::vector<int>>();
+    r.plan.zones.peak = p.at("peak").get<std::vector<double>>();
+    r.plan.zones.cells = p.at("cells").get<std::vector<std::vector<int>>>();
+    r.plan.zones.priority = p.at("priority").get<std::vector<double>>();
+    r.plan.assignment = p.at("assignment").get<std::vector<int>>();
+    r.plan.zones.zone_of.assign(r.mean.size(), -1);
+    for (std::size_t k = 0; k < r.plan.zones.cells.size(); ++k)
+      for (int i : r.plan.zones.cells[k]) r.plan.zones.zone_of.at(i) = int(k);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": not a run result: " + e.what());
+  }
+  return r;
+}
+
+void write_traffic(const std::string& path, const std::string& role, int id,
+                   const dds::TrafficReport& report) {
+  nlohmann::json j;
+  j["role"] = role;
+  j["id"] = id;
+  j["topics"] = nlohmann::json::object();
+  for (const auto& [name, c] : report.topics)
+    j["topics"][name] = {{"sent_messages", c.sent_messages},
+                         {"sent_bytes", c.sent_bytes},
+                         {"received_messages", c.received_messages},
+                         {"received_bytes", c.received_bytes}};
+  write_json(path, j);
+}
+
+}  // namespace aquafel::app

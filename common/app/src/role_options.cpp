@@ -1,0 +1,110 @@
+#include "aquafel/app/role_options.hpp"
+
+#include <spdlog/sinks/stdout_color_sinks.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+namespace aquafel::app {
+namespace {
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+}  // namespace
+
+const char* common_options_help() {
+  return R"(  --scenario PATH      scenario YAML (required): map, fleet, planner, profile, truth, DDS domain
+  --domain N           DDS domain id (default: the scenario's dds.domain)
+  --transport NAME     localhost (default: UDP on 127.0.0.1 only), shm (shared memory only),
+                       udp (UDP on --interfaces with unicast --peers, no multicast: containers,
+                       namespaces) or xml (--xml FILE --xml-profile NAME)
+  --interfaces A,B     udp: IPv4 addresses to use
+  --peers A,B          udp: IPv4 addresses of the other hosts (unicast discovery)
+  --xml FILE           xml: Fast DDS XML profiles file;  --xml-profile NAME: its participant profile
+  --out DIR            write this role's results and traffic counters into DIR
+  --timeout S          give up when a peer is silent for S seconds (default 60)
+  --log-level L        trace, debug, info (default), warn, error
+  -h, --help           this text
+)";
+}
+
+RoleOptions parse_role_options(int argc, char** argv, const char* program, const char* help,
+                               bool needs_id) {
+  RoleOptions o;
+  auto fail = [&](const std::string& m) {
+    std::fprintf(stderr, "%s: %s (see --help)\n", program, m.c_str());
+    std::exit(2);
+  };
+  auto value = [&](int& i) -> std::string {
+    if (i + 1 >= argc) fail(std::string(argv[i]) + " needs a value");
+    return argv[++i];
+  };
+  auto integer = [&](int& i) {
+    const std::string s = value(i);
+    char* end = nullptr;
+    const long v = std::strtol(s.c_str(), &end, 10);
+    if (s.empty() || *end) fail(std::string(argv[i - 1]) + ": '" + s + "' is not an integer");
+    return static_cast<int>(v);
+  };
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-h" || a == "--help") {
+      std::fputs(help, stdout);
+      std::fputs(common_options_help(), stdout);
+      std::exit(0);
+    } else if (a == "--scenario") o.scenario = value(i);
+    else if (a == "--id" || a == "--zone") o.id = integer(i);
+    else if (a == "--domain") o.domain = integer(i);
+    else if (a == "--transport") {
+      o.transport.profile = value(i);
+      o.transport_given = true;
+    } else if (a == "--interfaces") o.transport.interfaces = split(value(i));
+    else if (a == "--peers") o.transport.initial_peers = split(value(i));
+    else if (a == "--xml") o.transport.xml_file = value(i);
+    else if (a == "--xml-profile") o.transport.xml_profile = value(i);
+    else if (a == "--out") o.out = value(i);
+    else if (a == "--log-level") o.log_level = value(i);
+    else if (a == "--timeout") {
+      const std::string s = value(i);
+      o.timeout_s = std::strtod(s.c_str(), nullptr);
+      if (!(o.timeout_s > 0)) fail("--timeout must be > 0 seconds");
+    } else fail("unknown option '" + a + "'");
+  }
+  if (o.scenario.empty()) fail("--scenario PATH is required");
+  if (needs_id && o.id < 0) fail("--id N is required (0-based)");
+  if (o.domain > 232) fail("--domain must be in 0..232");
+  if (o.transport_given) {
+    const auto problems = dds::validate(o.transport);
+    if (!problems.empty()) fail(problems.front());
+  }
+  if (spdlog::level::from_str(o.log_level) == spdlog::level::off && o.log_level != "off")
+    fail("unknown --log-level '" + o.log_level + "'");
+  return o;
+}
+
+std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const std::string& level) {
+  auto logger = spdlog::stderr_color_mt(name);
+  logger->set_level(spdlog::level::from_str(level));
+  logger->set_pattern("[%H:%M:%S.%e] [%n] [%^%l%$] %v");
+  return logger;
+}
+
+dds::TransportOptions role_transport(const RoleOptions& o, const io::Scenario& s) {
+  if (o.transport_given) return o.transport;
+  dds::TransportOptions t = o.transport;
+  t.profile = s.dds.transport;
+  if (!s.dds.profiles_file.empty() && t.xml_file.empty()) t.xml_file = s.dds.profiles_file;
+  return t;
+}
+
+int role_domain(const RoleOptions& o, const io::Scenario& s) {
+  return o.domain >= 0 ? o.domain : s.dds.domain;
+}
+
+}  // namespace aquafel::app

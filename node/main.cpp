@@ -1,0 +1,29 @@
+/// aquafel-node: the zone node of one action zone (federated learning, lock-step over Fast DDS).
+#include <cstdio>
+
+#include "node_app.hpp"
+
+static const char* kHelp = R"(aquafel-node - zone node of an AquaFeL-PSO monitoring mission (federated learning)
+
+Collects the exploration samples, and from the phase switch on learns its action zone's GP from
+them plus the samples of the vehicles assigned to its zone, guides that sub-swarm, and sends its
+model grid (mean and std) to the server at the end. A node whose zone does not exist in the plan
+stays idle until the mission ends.
+
+Usage:
+  aquafel-node --scenario PATH --id K [options]
+
+  --id K               the zone index, 0 .. vehicles-1 (alias --zone)
+)";
+
+int main(int argc, char** argv) {
+  const auto opt = aquafel::app::parse_role_options(argc, argv, "aquafel-node", kHelp, true);
+  try {
+    const auto scenario = aquafel::io::load_scenario(opt.scenario);
+    aquafel::node::NodeApp app(opt, scenario);
+    return app.run();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "aquafel-node: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,228 @@
+#include "node_app.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <stdexcept>
+
+#include "aquafel/app/results.hpp"
+#include "aquafel/core/zone_node.hpp"
+#include "aquafel/dds/convert.hpp"
+#include "aquafel/dds/endpoint.hpp"
+#include "aquafel/dds/participant.hpp"
+
+namespace aquafel::node {
+namespace idl = aquafel_idl;
+using std::chrono::milliseconds;
+
+struct NodeApp::Impl {
+  app::RoleOptions opt;
+  io::Scenario scenario;
+  LakeMap map;
+  MissionConfig mission;
+  std::shared_ptr<spdlog::logger> log;
+  ZoneNode node;
+  int zone;
+  dds::Participant participant;
+  dds::Reader<idl::Mission> mission_r;
+  dds::Reader<idl::Command> command_r;
+  dds::Reader<idl::VehicleState> state_r;
+  dds::Reader<idl::Sample> sample_r;
+  dds::Reader<idl::ZonePlan> plan_r;
+  dds::Writer<idl::Guidance> guidance_w;
+  dds::Writer<idl::FitReport> report_w;
+  dds::Writer<idl::ModelGrid> model_w;
+  std::vector<Sample> exploration;  ///< learner -1 samples (the central data set)
+  std::vector<Sample> mine;         ///< learner == zone samples not yet learned
+  bool active = false;
+
+  Impl(const app::RoleOptions& o, const io::Scenario& s)
+      : opt(o),
+        scenario(s),
+        map(io::scenario_map(s)),
+        mission(io::scenario_mission(s, map)),
+        log(app::make_logger("node-" + std::to_string(o.id), o.log_level)),
+        node(map, mission, o.id),
+        zone(o.id),
+        participant(app::role_domain(o, s), "aquafel-node-" + std::to_string(o.id),
+                    app::role_transport(o, s)),
+        mission_r(participant),
+        command_r(participant),
+        state_r(participant),
+        sample_r(participant, dds::ReaderOptions{"", "learner = %0 OR learner = -1",
+                                                 {std::to_string(o.id)}}),
+        plan_r(participant),
+        guidance_w(participant),
+        report_w(participant),
+        model_w(participant) {
+    if (zone >= mission.vehicles)
+      throw std::invalid_argument("zone " + std::to_string(zone) + " cannot exist with " +
+                                  std::to_string(mission.vehicles) + " vehicles (zones 0.." +
+                                  std::to_string(mission.vehicles - 1) + ")");
+  }
+
+  milliseconds timeout() const { return milliseconds(static_cast<long>(opt.timeout_s * 1000)); }
+  [[noreturn]] void fail(const std::string& what) { throw std::runtime_error(what); }
+
+  void drain_samples() {
+    std::vector<idl::Sample> in;
+    sample_r.take(in);
+    for (const auto& m : in) {
+      try {
+        Sample s = dds::from_idl(m);
+        (m.learner() < 0 ? exploration : mine).push_back(s);
+      } catch (const std::exception& e) {
+        log->warn("malformed sample dropped: {}", e.what());
+      }
+    }
+  }
+
+  std::vector<VehicleState> wait_states(std::int64_t tick) {
+    const int v = mission.vehicles;
+    std::vector<VehicleState> states(v);
+    std::vector<bool> have(v, false);
+    int got = 0;
+    const auto deadline = std::chrono::steady_clock::now() + timeout();
+    std::vector<idl::VehicleState> in;
+    while (got < v) {
+      if (!state_r.wait(milliseconds(200)) && std::chrono::steady_clock::now() > deadline)
+        fail("timed out waiting for vehicle states of tick " + std::to_string(tick));
+      in.clear();
+      state_r.take(in);
+      for (const auto& m : in)
+        if (m.tick() == tick && m.vehicle() >= 0 && m.vehicle() < v && !have[m.vehicle()]) {
+          have[m.vehicle()] = true;
+          states[m.vehicle()] = dds::from_idl(m);
+          ++got;
+        }
+    }
+    return states;
+  }
+
+  void report(std::int64_t tick, const FitReport& r) {
+    guidance_w.write(dds::to_idl(node.guidance(), tick));
+    FitReport out = r;
+    out.learner = zone;
+    report_w.write(dds::to_idl(out, tick));
+  }
+
+  int run() {
+    std::vector<idl::Mission> ms;
+    if (mission_r.take_n(ms, 1, timeout()) == 0) fail("no mission announced by a server");
+    if (!command_r.wait_for_writers(1, timeout()) ||
+        !state_r.wait_for_writers(static_cast<std::size_t>(mission.vehicles), timeout()) ||
+        !sample_r.wait_for_writers(static_cast<std::size_t>(mission.vehicles), timeout()) ||
+        !report_w.wait_for_readers(1, timeout()))
+      fail("server / vehicles did not join in time");
+    report(0, FitReport{});  // hello: ready for the first command
+    log->info("zone node {} ready", zone);
+    std::vector<idl::Command> cmds;
+    for (;;) {
+      cmds.clear();
+      if (command_r.take_n(cmds, 1, timeout()) == 0) fail("the server went silent");
+      const dds::Command c = dds::from_idl(cmds.front());
+      switch (c.kind) {
+        case dds::CommandKind::kSample: {
+          if (!active) break;
+          int expected = 0;
+          for (int v : c.sample_vehicles) expected += node.is_member(v);
+          const auto deadline = std::chrono::steady_clock::now() + timeout();
+          auto have = [&]() {
+            return std::count_if(mine.begin(), mine.end(), [&](const Sample& s) { return s.tick == c.tick; });
+          };
+          while (have() < expected) {
+            if (!sample_r.wait(milliseconds(200)) && std::chrono::steady_clock::now() > deadline)
+              fail("timed out waiting for zone samples of tick " + std::to_string(c.tick));
+            drain_samples();
+          }
+          std::vector<Sample> now;
+          for (const auto& s : mine)
+            if (s.tick == c.tick) now.push_back(s);
+          mine.erase(std::remove_if(mine.begin(), mine.end(), [&](const Sample& s) { return s.tick == c.tick; }),
+                     mine.end());
+          std::sort(now.begin(), now.end(), [](const Sample& a, const Sample& b) { return a.vehicle < b.vehicle; });
+          for (const Sample& s : now)
+            if (!node.on_sample(s)) log->warn("sample rejected: {}", node.last_rejection());
+          report(c.tick, node.end_sampling_event());
+          break;
+        }
+        case dds::CommandKind::kMove: {
+          drain_samples();
+          if (!active) break;
+          node.on_states(wait_states(c.tick));
+          report(c.tick, FitReport{});
+          break;
+        }
+        case dds::CommandKind::kSwitch: {
+          std::vector<idl::ZonePlan> in;
+          ZonePlan plan;
+          bool have_plan = false;
+          const auto deadline = std::chrono::steady_clock::now() + timeout();
+          while (!have_plan) {
+            in.clear();
+            plan_r.take_n(in, 1, milliseconds(200));
+            for (const auto& p : in)
+              if (p.tick() == c.tick) plan = dds::from_idl(p), have_plan = true;
+            if (!have_plan && std::chrono::steady_clock::now() > deadline) fail("no zone plan");
+          }
+          if (zone >= plan.zones.size()) {
+            log->info("the plan has {} zones: zone node {} stays idle", plan.zones.size(), zone);
+            break;
+          }
+          // Every exploration sample the server learned from, in the server's order.
+          while (static_cast<std::int64_t>(exploration.size()) < c.count) {
+            if (!sample_r.wait(milliseconds(200)) && std::chrono::steady_clock::now() > deadline)
+              fail("timed out waiting for the exploration samples (" + std::to_string(exploration.size()) +
+                   " of " + std::to_string(c.count) + ")");
+            drain_samples();
+          }
+          std::stable_sort(exploration.begin(), exploration.end(), [](const Sample& a, const Sample& b) {
+            return a.tick != b.tick ? a.tick < b.tick : a.vehicle < b.vehicle;
+          });
+          for (const Sample& s : exploration) node.on_exploration_sample(s);
+          node.on_plan(plan);
+          active = true;
+          node.on_states(wait_states(c.tick));
+          report(c.tick, FitReport{});
+          log->info("zone {}: {} vehicles, {} exploration samples", zone, node.members().size(),
+                    exploration.size());
+          break;
+        }
+        case dds::CommandKind::kFinish: {
+          if (!active) break;
+          const ZoneModel m = node.model(mission.zone_models_whole_lake);
+          model_w.write(dds::to_idl(m, mission.model_float32 ? dds::ModelEncoding::kFloat32
+                                                             : dds::ModelEncoding::kFloat64,
+                                    1, c.tick));
+          model_w.wait_for_acks(timeout());
+          break;
+        }
+        case dds::CommandKind::kShutdown:
+          log->info("mission over: {} fits, {} samples in the zone model, {} rejected", node.num_fits(),
+                    node.num_samples(), node.rejected_samples());
+          return 0;
+      }
+    }
+  }
+};
+
+NodeApp::NodeApp(const app::RoleOptions& o, const io::Scenario& s) : impl_(std::make_unique<Impl>(o, s)) {}
+NodeApp::~NodeApp() = default;
+
+int NodeApp::run() {
+  Impl& m = *impl_;
+  int code = 0;
+  try {
+    code = m.run();
+  } catch (const std::exception& e) {
+    m.log->error("{}", e.what());
+    code = 1;
+  }
+  if (!m.opt.out.empty()) {
+    std::filesystem::create_directories(m.opt.out);
+    app::write_traffic(m.opt.out + "/traffic.json", "node", m.zone, m.participant.traffic_report());
+  }
+  return code;
+}
+
+}  // namespace aquafel::node

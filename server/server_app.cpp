@@ -1,0 +1,287 @@
+#include "server_app.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+#include "aquafel/app/results.hpp"
+#include "aquafel/dds/convert.hpp"
+#include "aquafel/dds/endpoint.hpp"
+#include "aquafel/dds/participant.hpp"
+
+namespace aquafel::server {
+namespace idl = aquafel_idl;
+using std::chrono::milliseconds;
+
+struct ServerApp::Impl {
+  app::RoleOptions opt;
+  io::Scenario scenario;
+  LakeMap map;
+  MissionConfig mission;
+  std::shared_ptr<spdlog::logger> log;
+  dds::Participant participant;
+  dds::Writer<idl::Mission> mission_w;
+  dds::Writer<idl::Command> command_w;
+  dds::Writer<idl::Guidance> guidance_w;
+  dds::Writer<idl::ZonePlan> plan_w;
+  dds::Reader<idl::VehicleState> state_r;
+  dds::Reader<idl::Sample> sample_r;
+  dds::Reader<idl::FitReport> report_r;
+  dds::Reader<idl::ModelGrid> model_r;
+  MissionServer server;
+  int v;
+  int nodes;          ///< zone-node processes expected (federated: one per possible zone)
+  std::int64_t cmd = 0;  ///< command counter (the tick on the wire)
+  RunResult result;
+  std::vector<std::vector<Vec2>> tracks;
+  int node_fits = 0;
+
+  Impl(const app::RoleOptions& o, const io::Scenario& s)
+      : opt(o),
+        scenario(s),
+        map(io::scenario_map(s)),
+        mission(io::scenario_mission(s, map)),
+        log(app::make_logger("server", o.log_level)),
+        participant(app::role_domain(o, s), "aquafel-server", app::role_transport(o, s)),
+        mission_w(participant),
+        command_w(participant),
+        guidance_w(participant),
+        plan_w(participant),
+        state_r(participant),
+        sample_r(participant, dds::ReaderOptions{"", "learner = %0", {"-1"}}),
+        report_r(participant),
+        model_r(participant),
+        server(map, mission),
+        v(mission.vehicles),
+        nodes(mission.federated() ? mission.vehicles : 0),
+        tracks(mission.vehicles) {}
+
+  milliseconds timeout() const { return milliseconds(static_cast<long>(opt.timeout_s * 1000)); }
+
+  [[noreturn]] void fail(const std::string& what) { throw std::runtime_error(what); }
+
+  void send(dds::CommandKind kind, const std::vector<int>& list = {}, std::int64_t count = 0) {
+    ++cmd;
+    dds::Command c;
+    c.tick = cmd;
+    c.kind = kind;
+    c.sample_vehicles = list;
+    c.count = count;
+    if (!command_w.write(dds::to_idl(c))) fail("command " + std::string(dds::to_string(kind)) + " not written");
+    log->debug("command {} {}", cmd, dds::to_string(kind));
+  }
+
+  /// One state per vehicle with this tick.
+  std::vector<VehicleState> wait_states(std::int64_t tick) {
+    std::vector<VehicleState> states(v);
+    std::vector<bool> have(v, false);
+    int got = 0;
+    const auto deadline = std::chrono::steady_clock::now() + timeout();
+    std::vector<idl::VehicleState> in;
+    while (got < v) {
+      if (!state_r.wait(milliseconds(200)) && std::chrono::steady_clock::now() > deadline)
+        fail("timed out waiting for vehicle states of tick " + std::to_string(tick) + " (" +
+             std::to_string(got) + "/" + std::to_string(v) + ")");
+      in.clear();
+      state_r.take(in);
+      for (const auto& m : in) {
+        if (m.tick() != tick) continue;
+        if (m.vehicle() < 0 || m.vehicle() >= v) {
+          log->warn("state from unknown vehicle {} ignored", m.vehicle());
+          continue;
+        }
+        if (have[m.vehicle()]) continue;
+        have[m.vehicle()] = true;
+        states[m.vehicle()] = dds::from_idl(m);
+        ++got;
+      }
+    }
+    return states;
+  }
+
+  std::vector<FitReport> wait_reports(std::int64_t tick, int count) {
+    std::vector<FitReport> out;
+    std::set<int> seen;
+    const auto deadline = std::chrono::steady_clock::now() + timeout();
+    std::vector<idl::FitReport> in;
+    while (static_cast<int>(seen.size()) < count) {
+      if (!report_r.wait(milliseconds(200)) && std::chrono::steady_clock::now() > deadline)
+        fail("timed out waiting for zone-node reports of tick " + std::to_string(tick));
+      in.clear();
+      report_r.take(in);
+      for (const auto& m : in)
+        if (m.tick() == tick && m.learner() >= 0 && m.learner() < count && seen.insert(m.learner()).second)
+          out.push_back(dds::from_idl(m));
+    }
+    std::sort(out.begin(), out.end(), [](const FitReport& a, const FitReport& b) { return a.learner < b.learner; });
+    return out;
+  }
+
+  void publish_guidance() {
+    for (const Guidance& g : server.guidance()) {
+      if (server.phase() == Phase::kExploitation && g.swarm < 0) continue;
+      if (server.phase() == Phase::kExploitation && mission.federated()) continue;
+      guidance_w.write(dds::to_idl(g, cmd));
+    }
+  }
+
+  int active_nodes() const {
+    return server.phase() == Phase::kExploitation && mission.federated() ? server.zone_plan().zones.size() : 0;
+  }
+
+  void record(const std::vector<VehicleState>& states) {
+    for (const auto& s : states) {
+      auto& t = tracks[s.vehicle];
+      if (t.empty() || !(t.back() == s.position)) t.push_back(s.position);
+    }
+  }
+
+  void startup() {
+    // Peers: every vehicle (and zone node) reads commands; every vehicle writes states.
+    dds::MissionInfo info;
+    info.scenario = scenario.name;
+    info.map = map.name();
+    info.width = map.width();
+    info.height = map.height();
+    info.vehicles = v;
+    info.planner = mission.planner;
+    info.profile = mission.profile;
+    info.seed = mission.seed;
+    info.lockstep = true;
+    mission_w.write(dds::to_idl(info));
+    log->info("mission {}: {} vehicles, {} zone nodes expected, planner {}, profile {}", scenario.name, v,
+              nodes, to_string(mission.planner), to_string(mission.profile));
+    if (!command_w.wait_for_readers(static_cast<std::size_t>(v + nodes), timeout()))
+      fail("not every vehicle / zone node joined: command readers " + std::to_string(command_w.matched()) +
+           " of " + std::to_string(v + nodes));
+    if (nodes > 0) wait_reports(0, nodes);  // each node's hello (tick 0) once it is ready
+  }
+
+  void run_mission() {
+    startup();
+    std::vector<VehicleState> states = wait_states(0);
+    record(states);
+    Step step = server.start(states);
+    int samples = 0;
+    while (step != Step::kFinish) {
+      switch (step) {
+        case Step::kSample: {
+          const std::vector<int> list = server.sampling_vehicles();
+          send(dds::CommandKind::kSample, list);
+          int mine = 0;
+          for (int i : list) mine += server.learner_of(i) < 0;
+          samples += static_cast<int>(list.size());
+          std::vector<Sample> got;
+          const auto deadline = std::chrono::steady_clock::now() + timeout();
+          std::vector<idl::Sample> in;
+          while (static_cast<int>(got.size()) < mine) {
+            if (!sample_r.wait(milliseconds(200)) && std::chrono::steady_clock::now() > deadline)
+              fail("timed out waiting for samples of tick " + std::to_string(cmd));
+            in.clear();
+            sample_r.take(in);
+            for (const auto& m : in) {
+              if (m.tick() != cmd) continue;
+              try {
+                got.push_back(dds::from_idl(m));
+              } catch (const std::exception& e) {
+                log->warn("malformed sample dropped: {}", e.what());
+              }
+            }
+          }
+          std::sort(got.begin(), got.end(), [](const Sample& a, const Sample& b) { return a.vehicle < b.vehicle; });
+          for (const Sample& s : got)
+            if (!server.on_sample(s)) log->warn("sample rejected: {}", server.last_rejection());
+          for (const FitReport& r : wait_reports(cmd, active_nodes())) {
+            node_fits += r.fits;
+            server.on_fit_report(r);
+          }
+          step = server.after_sampling();
+          publish_guidance();
+          break;
+        }
+        case Step::kMove: {
+          send(dds::CommandKind::kMove);
+          states = wait_states(cmd);
+          record(states);
+          const int n = active_nodes();
+          step = server.after_move(states);
+          wait_reports(cmd, n);
+          publish_guidance();
+          ++result.iterations;
+          break;
+        }
+        case Step::kSwitch: {
+          const std::int64_t count = static_cast<std::int64_t>(server.central_samples().size());
+          send(dds::CommandKind::kSwitch, {}, count);
+          plan_w.write(dds::to_idl(server.zone_plan(), cmd));
+          result.switch_samples = server.num_switch_samples();
+          states = wait_states(cmd);
+          server.on_vehicle_states(states);
+          wait_reports(cmd, active_nodes());
+          publish_guidance();
+          log->info("phase switch at tick {}: {} zones, assignment of the fleet published",
+                    cmd, server.zone_plan().zones.size());
+          step = Step::kMove;
+          break;
+        }
+        case Step::kFinish:
+          break;
+      }
+    }
+    // Zone models: every zone of the plan (federated, once the plan exists).
+    const int zones = mission.federated() ? server.zone_plan().zones.size() : 0;
+    send(dds::CommandKind::kFinish);
+    std::set<int> seen;
+    const auto deadline = std::chrono::steady_clock::now() + timeout();
+    std::vector<idl::ModelGrid> in;
+    while (static_cast<int>(seen.size()) < zones) {
+      if (!model_r.wait(milliseconds(200)) && std::chrono::steady_clock::now() > deadline)
+        fail("timed out waiting for zone models");
+      in.clear();
+      model_r.take(in);
+      for (const auto& m : in) {
+        if (m.tick() != cmd || m.zone() < 0 || m.zone() >= zones || !seen.insert(m.zone()).second) continue;
+        server.on_zone_model(dds::from_idl(m));
+      }
+    }
+    server.final_map(result.mean, result.stddev);
+    result.plan = server.zone_plan();
+    result.tracks = tracks;
+    result.distances = server.distances();
+    result.samples = samples;
+    result.fits = server.central().num_fits() + node_fits;
+    result.rejected_samples = server.rejected_samples();
+    send(dds::CommandKind::kShutdown);
+    command_w.wait_for_acks(milliseconds(3000));
+  }
+};
+
+ServerApp::ServerApp(const app::RoleOptions& o, const io::Scenario& s)
+    : impl_(std::make_unique<Impl>(o, s)) {}
+ServerApp::~ServerApp() = default;
+
+int ServerApp::run() {
+  Impl& m = *impl_;
+  const auto t0 = std::chrono::steady_clock::now();
+  int code = 0;
+  try {
+    m.run_mission();
+    m.log->info("mission finished in {:.3f} s: {} samples, {} fits, {} rejected",
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                m.result.samples, m.result.fits, m.result.rejected_samples);
+  } catch (const std::exception& e) {
+    m.log->error("{}", e.what());
+    code = 1;
+  }
+  if (!m.opt.out.empty()) {
+    std::filesystem::create_directories(m.opt.out);
+    if (code == 0) app::write_run_result(m.opt.out + "/result.json", m.result);
+    app::write_traffic(m.opt.out + "/traffic.json", "server", 0, m.participant.traffic_report());
+  }
+  return code;
+}
+
+}  // namespace aquafel::server

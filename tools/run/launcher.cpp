@@ -1,0 +1,77 @@
+#include "run/launcher.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+#include <thread>
+
+extern char** environ;
+
+namespace aquafel::tools {
+
+std::string role_executable(const std::string& name) {
+  namespace fs = std::filesystem;
+  if (const char* dir = std::getenv("AQUAFEL_BIN_DIR")) return (fs::path(dir) / name).string();
+  const fs::path self = fs::read_symlink("/proc/self/exe").parent_path();
+  const std::string role = name.substr(std::string("aquafel-").size());
+  for (const fs::path& p : {self / ".." / role / name, self / name})
+    if (fs::exists(p)) return fs::weakly_canonical(p).string();
+  throw std::runtime_error("cannot find " + name + " (set AQUAFEL_BIN_DIR)");
+}
+
+std::vector<ProcessResult> run_processes(const std::vector<ProcessSpec>& specs, double timeout_s) {
+  std::vector<ProcessResult> out;
+  for (const auto& s : specs) {
+    std::vector<std::string> args = s.argv;
+    if (!s.netns.empty()) args.insert(args.begin(), {"/usr/bin/ip", "netns", "exec", s.netns});
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, s.log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
+    posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+    pid_t pid = -1;
+    const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    if (rc != 0) {
+      for (auto& r : out) kill(r.pid, SIGKILL);
+      throw std::runtime_error("cannot start " + args[0] + ": " + std::strerror(rc));
+    }
+    out.push_back({s.role, s.id, pid, -1});
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  std::size_t running = out.size();
+  while (running > 0) {
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, WNOHANG);
+    if (pid > 0) {
+      for (auto& r : out)
+        if (r.pid == pid && r.exit_code == -1) {
+          r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+          --running;
+        }
+      continue;
+    }
+    if (std::chrono::steady_clock::now() > deadline) {
+      for (auto& r : out)
+        if (r.exit_code == -1) kill(r.pid, SIGKILL);
+      for (auto& r : out)
+        if (r.exit_code == -1) waitpid(r.pid, &status, 0);  // reap; exit_code stays -1 (timeout)
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return out;
+}
+
+}  // namespace aquafel::tools

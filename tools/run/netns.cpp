@@ -1,0 +1,91 @@
+#include "run/netns.hpp"
+
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+namespace aquafel::tools {
+namespace {
+std::string run(const std::string& cmd, bool check = true) {
+  std::array<char, 4096> buf{};
+  std::string out;
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  if (!p) throw std::runtime_error("cannot run: " + cmd);
+  while (fgets(buf.data(), int(buf.size()), p)) out += buf.data();
+  const int rc = pclose(p);
+  if (check && rc != 0) throw std::runtime_error("'" + cmd + "' failed: " + out);
+  return out;
+}
+}  // namespace
+
+IsolatedNetwork::IsolatedNetwork(int hosts) {
+  if (geteuid() != 0) throw std::runtime_error("--isolate needs root (network namespaces)");
+  if (hosts < 1 || hosts > 200) throw std::runtime_error("--isolate: bad number of hosts");
+  const int tag = getpid() % 200 + 20;
+  prefix_ = "aqf" + std::to_string(getpid());
+  subnet_ = "10.231." + std::to_string(tag);
+  switch_ns_ = prefix_ + "-sw";
+  try {
+    run("ip netns add " + switch_ns_);
+    run("ip -n " + switch_ns_ + " link add br0 type bridge");
+    run("ip -n " + switch_ns_ + " link set br0 up");
+    run("ip netns exec " + switch_ns_ + " nft add table bridge aqf");
+    run("ip netns exec " + switch_ns_ +
+        " nft add chain bridge aqf fwd '{ type filter hook forward priority 0; }'");
+    run("ip netns exec " + switch_ns_ + " nft add rule bridge aqf fwd ip daddr != " + subnet_ +
+        ".0/24 counter");
+    for (int i = 0; i < hosts; ++i) {
+      Host h{"h" + std::to_string(i), prefix_ + "-h" + std::to_string(i),
+             subnet_ + "." + std::to_string(i + 1)};
+      const std::string veth = "v" + std::to_string(getpid() % 100000) + "x" + std::to_string(i);
+      run("ip netns add " + h.netns);
+      run("ip -n " + h.netns + " link set lo up");
+      run("ip link add " + veth + " netns " + switch_ns_ + " type veth peer name eth0 netns " + h.netns);
+      run("ip -n " + switch_ns_ + " link set " + veth + " master br0 up");
+      run("ip -n " + h.netns + " addr add " + h.address + "/24 dev eth0");
+      run("ip -n " + h.netns + " link set eth0 up");
+      hosts_.push_back(h);
+    }
+  } catch (...) {
+    teardown();
+    throw;
+  }
+}
+
+IsolatedNetwork::~IsolatedNetwork() { teardown(); }
+
+void IsolatedNetwork::teardown() {
+  for (const auto& h : hosts_) run("ip netns del " + h.netns, false);
+  hosts_.clear();
+  if (!switch_ns_.empty()) run("ip netns del " + switch_ns_, false);
+  switch_ns_.clear();
+}
+
+std::string IsolatedNetwork::peer_list(int i) const {
+  std::string out;
+  for (int k = 0; k < size(); ++k)
+    if (k != i) out += (out.empty() ? "" : ",") + hosts_[k].address;
+  return out;
+}
+
+std::pair<unsigned long long, unsigned long long> IsolatedNetwork::counters(int i) const {
+  const auto j = nlohmann::json::parse(run("ip -n " + hosts_.at(i).netns + " -s -j link show dev eth0"));
+  const auto& s = j.at(0).at("stats64");
+  return {s.at("tx").at("bytes").get<unsigned long long>(), s.at("rx").at("bytes").get<unsigned long long>()};
+}
+
+unsigned long long IsolatedNetwork::leaked_packets() const {
+  const auto j = nlohmann::json::parse(run("ip netns exec " + switch_ns_ + " nft -j list chain bridge aqf fwd"));
+  unsigned long long n = 0;
+  for (const auto& item : j.at("nftables"))
+    if (item.contains("rule"))
+      for (const auto& e : item["rule"].at("expr"))
+        if (e.contains("counter")) n += e["counter"].at("packets").get<unsigned long long>();
+  return n;
+}
+
+}  // namespace aquafel::tools

@@ -1,0 +1,43 @@
+#pragma once
+/// A private test network for --isolate: one network namespace per process ("host"), each with a
+/// veth whose other end is on a bridge inside a separate "switch" namespace. Nothing is attached
+/// to the machine's own namespace, so no packet can leave; an nftables counter on the bridge
+/// counts any packet addressed outside the test subnet (expected 0). Everything is removed in
+/// the destructor. Needs root (ip, nft from iproute2 / nftables).
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace aquafel::tools {
+
+class IsolatedNetwork {
+ public:
+  struct Host {
+    std::string name;     ///< h0, h1, ...
+    std::string netns;    ///< namespace name
+    std::string address;  ///< IPv4 address of its interface
+  };
+  /// Throws std::runtime_error naming the failing command (and removes what it made).
+  explicit IsolatedNetwork(int hosts);
+  ~IsolatedNetwork();
+  IsolatedNetwork(const IsolatedNetwork&) = delete;
+  IsolatedNetwork& operator=(const IsolatedNetwork&) = delete;
+
+  int size() const { return static_cast<int>(hosts_.size()); }
+  const Host& host(int i) const { return hosts_.at(i); }
+  /// Comma-separated addresses of every other host (unicast initial peers).
+  std::string peer_list(int i) const;
+  /// (tx_bytes, rx_bytes) of host i's interface, everything on the wire.
+  std::pair<unsigned long long, unsigned long long> counters(int i) const;
+  /// Packets the bridge saw addressed outside the subnet.
+  unsigned long long leaked_packets() const;
+
+ private:
+  void teardown();
+  std::string prefix_;
+  std::string subnet_;
+  std::string switch_ns_;
+  std::vector<Host> hosts_;
+};
+
+}  // namespace aquafel::tools
