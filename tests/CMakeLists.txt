@@ -27,3 +27,7 @@ add_test(NAME CoreHasNoEdgeIncludes
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_core_deps.sh ${PROJECT_SOURCE_DIR}/common/core)
 set_tests_properties(CoreHasNoEdgeIncludes PROPERTIES LABELS unit)
 add_subdirectory(integration)
+if(AQUAFEL_BUILD_APPS)
+  find_package(nlohmann_json 3 REQUIRED)
+  add_subdirectory(system)
+endif()

@@ -137,7 +137,7 @@ int main(int argc, char** argv) {
           specs[i].netns = net->host(int(i)).netns;
           specs[i].argv.insert(specs[i].argv.end(),
                                {"--transport", "udp", "--interfaces", net->host(int(i)).address,
-                                "--peers", net->peer_list(int(i))});
+                                "--peers", net->peer_list(int(i)), "--peer-range", "2"});
         }
       }
       const auto procs = tools::run_processes(specs, timeout_s);

@@ -35,8 +35,8 @@ IsolatedNetwork::IsolatedNetwork(int hosts) {
     run("ip -n " + switch_ns_ + " link set br0 up");
     run("ip netns exec " + switch_ns_ + " nft add table bridge aqf");
     run("ip netns exec " + switch_ns_ +
-        " nft add chain bridge aqf fwd '{ type filter hook forward priority 0; }'");
-    run("ip netns exec " + switch_ns_ + " nft add rule bridge aqf fwd ip daddr != " + subnet_ +
+        " nft add chain bridge aqf watch '{ type filter hook forward priority 0; }'");
+    run("ip netns exec " + switch_ns_ + " nft add rule bridge aqf watch ip daddr != " + subnet_ +
         ".0/24 counter");
     for (int i = 0; i < hosts; ++i) {
       Host h{"h" + std::to_string(i), prefix_ + "-h" + std::to_string(i),
@@ -79,7 +79,7 @@ std::pair<unsigned long long, unsigned long long> IsolatedNetwork::counters(int 
 }
 
 unsigned long long IsolatedNetwork::leaked_packets() const {
-  const auto j = nlohmann::json::parse(run("ip netns exec " + switch_ns_ + " nft -j list chain bridge aqf fwd"));
+  const auto j = nlohmann::json::parse(run("ip netns exec " + switch_ns_ + " nft -j list chain bridge aqf watch"));
   unsigned long long n = 0;
   for (const auto& item : j.at("nftables"))
     if (item.contains("rule"))

@@ -26,6 +26,7 @@ const char* common_options_help() {
                        namespaces) or xml (--xml FILE --xml-profile NAME)
   --interfaces A,B     udp: IPv4 addresses to use
   --peers A,B          udp: IPv4 addresses of the other hosts (unicast discovery)
+  --peer-range N       participant ids probed per peer (default 32; 1-2 when each host runs one process)
   --xml FILE           xml: Fast DDS XML profiles file;  --xml-profile NAME: its participant profile
   --out DIR            write this role's results and traffic counters into DIR
   --timeout S          give up when a peer is silent for S seconds (default 60)
@@ -66,7 +67,10 @@ RoleOptions parse_role_options(int argc, char** argv, const char* program, const
       o.transport_given = true;
     } else if (a == "--interfaces") o.transport.interfaces = split(value(i));
     else if (a == "--peers") o.transport.initial_peers = split(value(i));
-    else if (a == "--xml") o.transport.xml_file = value(i);
+    else if (a == "--peer-range") {
+      o.transport.max_initial_peers_range = integer(i);
+      if (o.transport.max_initial_peers_range < 1) fail("--peer-range must be >= 1");
+    } else if (a == "--xml") o.transport.xml_file = value(i);
     else if (a == "--xml-profile") o.transport.xml_profile = value(i);
     else if (a == "--out") o.out = value(i);
     else if (a == "--log-level") o.log_level = value(i);

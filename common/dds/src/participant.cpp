@@ -234,6 +234,22 @@ fdds::TypeSupport make_type(Topic t) {
 }
 }  // namespace
 
+namespace {
+/// Content filters (DDS-SQL) need the TypeObjects in the factory; a generated type registers
+/// its own only when a sample is first constructed, so register all of them once up front.
+void register_type_objects() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    registerguidanceTypes();
+    registermissionTypes();
+    registermodelTypes();
+    registerstatusTypes();
+    registervehicleTypes();
+    registerzonesTypes();
+  });
+}
+}  // namespace
+
 ParticipantCore::ParticipantCore(int domain_id, const std::string& participant_name,
                                  const TransportOptions& transport)
     : domain(domain_id), name(participant_name) {
@@ -241,6 +257,8 @@ ParticipantCore::ParticipantCore(int domain_id, const std::string& participant_n
     throw std::invalid_argument("DDS domain id must be in 0..232, got " + std::to_string(domain_id));
   }
   skip_default_xml();
+  // Before any participant exists: Fast DDS threads read the TypeObject factory during discovery.
+  register_type_objects();
   fdds::DomainParticipantQos qos;  // built from scratch: never from (XML) default profiles
   apply_transport(transport, qos);
   qos.name(participant_name);
@@ -284,21 +302,6 @@ void ParticipantCore::destroy() noexcept {
   subscriber = nullptr;
 }
 
-namespace {
-/// Content filters (DDS-SQL) need the TypeObjects in the factory; a generated type registers
-/// its own only when a sample is first constructed, so register all of them once up front.
-void register_type_objects() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    registerguidanceTypes();
-    registermissionTypes();
-    registermodelTypes();
-    registerstatusTypes();
-    registervehicleTypes();
-    registerzonesTypes();
-  });
-}
-}  // namespace
 
 fdds::TypeSupport ParticipantCore::type(Topic t) {
   register_type_objects();

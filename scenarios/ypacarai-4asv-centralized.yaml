@@ -1,0 +1,14 @@
+# AquaFeL-PSO with centralized learning, 4 ASVs, on the project's own Ypacarai outline;
+# 10 km exploration + 10 km exploitation per vehicle; lock-step clock.
+name: ypacarai-4asv-centralized
+map: maps/ypacarai.geojson
+cell_size_m: 100
+vehicles: 4
+planner: aquafel_centralized
+profile: reference
+distances_km: {exploration: 10, total: 20}
+truth:
+  generate: {seed: 1000001}
+seed: 1
+clock: {mode: lockstep}
+dds: {domain: 34, transport: localhost}

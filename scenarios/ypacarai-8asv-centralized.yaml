@@ -1,0 +1,14 @@
+# AquaFeL-PSO with centralized learning, 8 ASVs, on the project's own Ypacarai outline;
+# 10 km exploration + 10 km exploitation per vehicle; lock-step clock.
+name: ypacarai-8asv-centralized
+map: maps/ypacarai.geojson
+cell_size_m: 100
+vehicles: 8
+planner: aquafel_centralized
+profile: reference
+distances_km: {exploration: 10, total: 20}
+truth:
+  generate: {seed: 1000001}
+seed: 1
+clock: {mode: lockstep}
+dds: {domain: 38, transport: localhost}

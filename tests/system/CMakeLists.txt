@@ -1,0 +1,9 @@
+# System tests (label "system"): whole scenarios through aquafel-run, as separate processes over
+# DDS on loopback (and, as root, in network namespaces the runner creates and removes).
+add_executable(aquafel_system_tests system_test.cpp)
+target_link_libraries(aquafel_system_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(aquafel_system_tests PRIVATE AQUAFEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           AQUAFEL_BINARY_DIR="${PROJECT_BINARY_DIR}")
+add_dependencies(aquafel_system_tests aquafel-run aquafel-server aquafel-node aquafel-vehicle aquafel-experiment)
+gtest_discover_tests(aquafel_system_tests PROPERTIES LABELS system TIMEOUT 300
+                     ENVIRONMENT "SKIP_DEFAULT_XML_FILE=1" DISCOVERY_TIMEOUT 30)

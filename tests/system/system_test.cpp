@@ -1,0 +1,178 @@
+// System tests: whole scenarios through the aquafel-run runner (separate processes over DDS on
+// loopback, or in network namespaces the runner creates and removes). Each test uses its own DDS
+// domain. Every run is bounded by the runner's --timeout.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+namespace fs = std::filesystem;
+
+const std::string kBin = AQUAFEL_BINARY_DIR;
+const std::string kSrc = AQUAFEL_SOURCE_DIR;
+
+struct Outcome {
+  int exit_code = -1;
+  std::string output;
+  nlohmann::json report;
+};
+
+std::string temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("aquafel-system-" + name + "-" + std::to_string(getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d.string();
+}
+
+Outcome run(const std::string& cmd, const std::string& out_dir = "") {
+  Outcome o;
+  const std::string log = out_dir.empty() ? temp_dir("cmd") + "/output.txt" : out_dir + "/output.txt";
+  const int rc = std::system((cmd + " > " + log + " 2>&1").c_str());
+  o.exit_code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  std::ifstream f(log);
+  std::stringstream s;
+  s << f.rdbuf();
+  o.output = s.str();
+  if (!out_dir.empty() && fs::exists(out_dir + "/report.json")) {
+    std::ifstream r(out_dir + "/report.json");
+    o.report = nlohmann::json::parse(r);
+  }
+  return o;
+}
+
+Outcome run_scenario(const std::string& scenario, const std::string& tag, int domain,
+                     const std::string& extra = "") {
+  const std::string dir = temp_dir(tag);
+  return run(kBin + "/tools/aquafel-run " + kSrc + "/scenarios/" + scenario + " --out " + dir +
+                 " --no-figures --timeout 90 --domain " + std::to_string(domain) + " " + extra,
+             dir);
+}
+
+void expect_same_mission(const nlohmann::json& a, const nlohmann::json& b) {
+  ASSERT_TRUE(a.contains("metrics")) << a.dump();
+  ASSERT_TRUE(b.contains("metrics")) << b.dump();
+  EXPECT_EQ(a["samples"], b["samples"]);
+  EXPECT_EQ(a["fits"], b["fits"]);
+  // Identical samples and models give bit-identical metrics.
+  EXPECT_EQ(a["metrics"]["mse_lake"].get<double>(), b["metrics"]["mse_lake"].get<double>());
+  EXPECT_EQ(a["metrics"]["peak_error_per_zone"], b["metrics"]["peak_error_per_zone"]);
+  EXPECT_EQ(a["metrics"]["mse_zones_per_zone"], b["metrics"]["mse_zones_per_zone"]);
+}
+
+void expect_all_processes_ok(const nlohmann::json& report, int expected) {
+  ASSERT_TRUE(report.contains("processes"));
+  EXPECT_EQ(static_cast<int>(report["processes"].size()), expected);
+  for (const auto& p : report["processes"]) EXPECT_EQ(p["exit_code"].get<int>(), 0) << p.dump();
+}
+
+TEST(DistributedRun, FederatedMatchesInProcessRun) {
+  const Outcome d = run_scenario("ypacarai-4asv-federated.yaml", "fed", 151);
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  expect_all_processes_ok(d.report, 1 + 4 + 4);
+  const Outcome p = run_scenario("ypacarai-4asv-federated.yaml", "fed-ip", 151, "--in-process");
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  expect_same_mission(d.report, p.report);
+  EXPECT_LT(d.report["wall_s"].get<double>(), 10.0);
+  // Zone models crossed the server's link; every topic counted.
+  EXPECT_GT(d.report["traffic"]["topics"]["aquafel/model"]["bytes"].get<long>(), 0);
+  EXPECT_GT(d.report["traffic"]["server_link"]["in_bytes"].get<long>(), 0);
+}
+
+TEST(DistributedRun, CentralizedMatchesInProcessRun) {
+  const Outcome d = run_scenario("ypacarai-4asv-centralized.yaml", "cen", 152);
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  expect_all_processes_ok(d.report, 1 + 4);
+  const Outcome p = run_scenario("ypacarai-4asv-centralized.yaml", "cen-ip", 152, "--in-process");
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  expect_same_mission(d.report, p.report);
+  EXPECT_LT(d.report["wall_s"].get<double>(), 10.0);
+  EXPECT_FALSE(d.report["traffic"]["topics"].contains("aquafel/model"));
+}
+
+TEST(DistributedRun, IsolatedHostsReportWireBytesAndNothingLeaves) {
+  if (geteuid() != 0) GTEST_SKIP() << "needs root for network namespaces";
+  const Outcome d = run_scenario("ypacarai-4asv-federated.yaml", "iso", 153, "--isolate");
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  expect_all_processes_ok(d.report, 9);
+  const auto& ifs = d.report["traffic"]["interfaces"];
+  ASSERT_EQ(ifs.size(), 9u);
+  for (const auto& [host, c] : ifs.items()) {
+    EXPECT_GT(c["tx_bytes"].get<long>(), 0) << host;
+    EXPECT_GT(c["rx_bytes"].get<long>(), 0) << host;
+  }
+  // The bridge's nftables counter of packets addressed outside the test subnet.
+  EXPECT_EQ(d.report["traffic"]["leaked_packets"].get<long>(), 0);
+  // The namespaces are gone.
+  const Outcome ns = run("ip netns list");
+  EXPECT_EQ(ns.output.find("aqf" + std::to_string(getpid())), std::string::npos) << ns.output;
+  const Outcome p = run_scenario("ypacarai-4asv-federated.yaml", "iso-ip", 153, "--in-process");
+  expect_same_mission(d.report, p.report);
+}
+
+struct ThresholdCase {
+  const char* scenario;
+  int domain;
+  double max_mse_lake;
+};
+
+class ScenarioSet : public ::testing::TestWithParam<ThresholdCase> {};
+
+TEST_P(ScenarioSet, LockStepScenarioMeetsItsMetricThreshold) {
+  const auto& c = GetParam();
+  const Outcome d = run_scenario(c.scenario, std::string("set-") + std::to_string(c.domain), c.domain);
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  EXPECT_LT(d.report["metrics"]["mse_lake"].get<double>(), c.max_mse_lake) << c.scenario;
+  EXPECT_EQ(d.report["rejected_samples"].get<int>(), 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Scenarios, ScenarioSet,
+    ::testing::Values(ThresholdCase{"ypacarai-2asv-federated.yaml", 161, 0.05},
+                      ThresholdCase{"ypacarai-6asv-federated.yaml", 162, 0.01},
+                      ThresholdCase{"ypacarai-8asv-federated.yaml", 163, 0.01},
+                      ThresholdCase{"ypacarai-8asv-centralized.yaml", 164, 0.01}));
+
+TEST(BadInput, MalformedScenarioNamesTheLineAndKey) {
+  const std::string dir = temp_dir("bad");
+  std::ofstream(dir + "/bad.yaml") << "name: x\nmap: " << kSrc
+                                   << "/scenarios/maps/ypacarai.geojson\nvehicles: 4\nplaner: lawnmower\n"
+                                      "truth: {generate: {seed: 1}}\n";
+  const Outcome o = run(kBin + "/tools/aquafel-run " + dir + "/bad.yaml --out " + dir + "/out");
+  EXPECT_EQ(o.exit_code, 1);
+  EXPECT_NE(o.output.find("bad.yaml:4"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("unknown key 'planer'"), std::string::npos) << o.output;
+}
+
+TEST(BadInput, UnknownPlannerIsAClearError) {
+  const std::string dir = temp_dir("planner");
+  std::ofstream(dir + "/p.yaml") << "map: " << kSrc << "/scenarios/maps/ypacarai.geojson\nvehicles: 4\n"
+                                 << "planner: spiral\ntruth: {generate: {seed: 1}}\n";
+  const Outcome o = run(kBin + "/tools/aquafel-run " + dir + "/p.yaml --out " + dir + "/out");
+  EXPECT_EQ(o.exit_code, 1);
+  EXPECT_NE(o.output.find("unknown planner 'spiral'"), std::string::npos) << o.output;
+}
+
+TEST(BadInput, VehicleIdOutsideTheFleetIsRefused) {
+  const Outcome o = run(kBin + "/vehicle/aquafel-vehicle --scenario " + kSrc +
+                        "/scenarios/ypacarai-4asv-federated.yaml --id 7 --domain 165 --timeout 2");
+  EXPECT_EQ(o.exit_code, 1);
+  EXPECT_NE(o.output.find("vehicle id 7 is outside the fleet of 4"), std::string::npos) << o.output;
+}
+
+TEST(BadInput, EveryExecutableExplainsItsOptions) {
+  for (const std::string exe : {"/server/aquafel-server", "/node/aquafel-node", "/vehicle/aquafel-vehicle",
+                                "/tools/aquafel-run", "/tools/aquafel-experiment"}) {
+    const Outcome o = run(kBin + exe + " --help");
+    EXPECT_EQ(o.exit_code, 0) << exe;
+    EXPECT_NE(o.output.find("Usage"), std::string::npos) << exe << o.output;
+  }
+}
+
+}  // namespace
