@@ -152,6 +152,7 @@ int main(int argc, char** argv) {
       }
       // Traffic: app payload per topic (as sent), and what crossed the server's link.
       std::map<std::string, std::pair<std::uint64_t, std::uint64_t>> topics;
+      std::map<std::string, std::uint64_t> delivered;  ///< payload bytes taken by all readers
       std::uint64_t server_in = 0, server_out = 0;
       for (const auto& s : specs) {
         const std::string tag = s.role + (s.role == "server" ? "" : "-" + std::to_string(s.id));
@@ -161,13 +162,15 @@ int main(int argc, char** argv) {
         for (const auto& [name, c] : t.at("topics").items()) {
           topics[name].first += c.at("sent_messages").get<std::uint64_t>();
           topics[name].second += c.at("sent_bytes").get<std::uint64_t>();
+          delivered[name] += c.at("received_bytes").get<std::uint64_t>();
           if (s.role == "server") {
             server_in += c.at("received_bytes").get<std::uint64_t>();
             server_out += c.at("sent_bytes").get<std::uint64_t>();
           }
         }
       }
-      for (const auto& [name, c] : topics) j["traffic"]["topics"][name] = {{"messages", c.first}, {"bytes", c.second}};
+      for (const auto& [name, c] : topics)
+        j["traffic"]["topics"][name] = {{"messages", c.first}, {"bytes", c.second}, {"delivered_bytes", delivered[name]}};
       j["traffic"]["server_link"] = {{"in_bytes", server_in}, {"out_bytes", server_out}};
       if (net) {
         for (int i = 0; i < net->size(); ++i) {
@@ -215,15 +218,16 @@ int main(int argc, char** argv) {
                   rec.metrics.mse_lake, mean(rec.metrics.peak_error), mean(rec.metrics.mse_zones),
                   rec.result.samples, rec.wall_s);
     if (j["traffic"].contains("topics")) {
-      std::printf("\n| topic | messages | payload bytes |\n|---|---|---|\n");
+      std::printf("\n| topic | messages | payload bytes written | payload bytes delivered |\n|---|---|---|---|\n");
       std::uint64_t tm = 0, tb = 0;
       for (const auto& [name, c] : j["traffic"]["topics"].items()) {
-        std::printf("| %s | %llu | %llu |\n", name.c_str(), (unsigned long long)c["messages"].get<std::uint64_t>(),
-                    (unsigned long long)c["bytes"].get<std::uint64_t>());
+        std::printf("| %s | %llu | %llu | %llu |\n", name.c_str(), (unsigned long long)c["messages"].get<std::uint64_t>(),
+                    (unsigned long long)c["bytes"].get<std::uint64_t>(),
+                    (unsigned long long)c["delivered_bytes"].get<std::uint64_t>());
         tm += c["messages"].get<std::uint64_t>();
         tb += c["bytes"].get<std::uint64_t>();
       }
-      std::printf("| total | %llu | %llu |\n", (unsigned long long)tm, (unsigned long long)tb);
+      std::printf("| total | %llu | %llu | |\n", (unsigned long long)tm, (unsigned long long)tb);
       std::printf("\nserver link: %llu bytes in, %llu bytes out\n",
                   (unsigned long long)j["traffic"]["server_link"]["in_bytes"].get<std::uint64_t>(),
                   (unsigned long long)j["traffic"]["server_link"]["out_bytes"].get<std::uint64_t>());
