@@ -106,6 +106,82 @@ struct NodeApp::Impl {
     report_w.write(dds::to_idl(out, tick));
   }
 
+  bool realtime() const { return scenario.clock.mode == io::ClockMode::kRealTime; }
+
+  /// Real time: learns each of its vehicles' samples as it arrives, republishes its sub-swarm's
+  /// guidance and reports the fitted length-scale to the vehicles (their sampling rule).
+  int run_realtime() {
+    const int v = mission.vehicles;
+    std::vector<VehicleState> latest(v);
+    std::vector<bool> have(v, false);
+    std::int64_t seq = 0;
+    int late = 0;
+    std::vector<idl::Command> cmds;
+    std::vector<idl::VehicleState> st;
+    std::vector<idl::ZonePlan> plans;
+    auto last_guidance = std::chrono::steady_clock::now();
+    std::uint64_t published_version = 0;
+    for (;;) {
+      command_r.wait(milliseconds(5));
+      cmds.clear();
+      command_r.take(cmds);
+      for (const auto& ci : cmds) {
+        const dds::Command c = dds::from_idl(ci);
+        if (c.kind == dds::CommandKind::kFinish && active) {
+          const ZoneModel m = node.model(mission.zone_models_whole_lake);
+          model_w.write(dds::to_idl(m, mission.model_float32 ? dds::ModelEncoding::kFloat32
+                                                             : dds::ModelEncoding::kFloat64,
+                                    1, c.tick));
+          model_w.wait_for_acks(timeout());
+        } else if (c.kind == dds::CommandKind::kShutdown) {
+          log->info("mission over: {} fits, {} samples in the zone model, {} late exploration samples",
+                    node.num_fits(), node.num_samples(), late);
+          return 0;
+        }
+      }
+      st.clear();
+      state_r.take(st);
+      for (const auto& m : st)
+        if (m.vehicle() >= 0 && m.vehicle() < v) latest[m.vehicle()] = dds::from_idl(m), have[m.vehicle()] = true;
+      plans.clear();
+      plan_r.take(plans);
+      if (!plans.empty() && !active) {
+        const ZonePlan plan = dds::from_idl(plans.back());
+        if (zone < plan.zones.size()) {
+          for (const Sample& smp : exploration) node.on_exploration_sample(smp);
+          node.on_plan(plan);
+          active = true;
+          log->info("zone {}: {} vehicles, {} exploration samples", zone, node.members().size(), exploration.size());
+        } else {
+          log->info("the plan has {} zones: zone node {} stays idle", plan.zones.size(), zone);
+        }
+      }
+      const std::size_t before = exploration.size();
+      drain_samples();
+      if (active) late += static_cast<int>(exploration.size() - before);
+      if (!active) continue;
+      bool changed = false;
+      for (const Sample& smp : mine) {
+        if (!node.on_sample(smp)) {
+          log->warn("sample rejected: {}", node.last_rejection());
+          continue;
+        }
+        FitReport r = node.end_sampling_event();
+        r.learner = zone;
+        report_w.write(dds::to_idl(r, ++seq));
+        changed = true;
+      }
+      mine.clear();
+      if (std::all_of(have.begin(), have.end(), [](bool b) { return b; })) node.on_states(latest);
+      const auto now = std::chrono::steady_clock::now();
+      if ((changed || node.guidance().version != published_version) && now - last_guidance > milliseconds(20)) {
+        guidance_w.write(dds::to_idl(node.guidance(), seq));
+        published_version = node.guidance().version;
+        last_guidance = now;
+      }
+    }
+  }
+
   int run() {
     std::vector<idl::Mission> ms;
     if (mission_r.take_n(ms, 1, timeout()) == 0) fail("no mission announced by a server");
@@ -116,6 +192,7 @@ struct NodeApp::Impl {
       fail("server / vehicles did not join in time");
     report(0, FitReport{});  // hello: ready for the first command
     log->info("zone node {} ready", zone);
+    if (realtime()) return run_realtime();
     std::vector<idl::Command> cmds;
     for (;;) {
       cmds.clear();

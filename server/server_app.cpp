@@ -31,6 +31,7 @@ struct ServerApp::Impl {
   dds::Reader<idl::Sample> sample_r;
   dds::Reader<idl::FitReport> report_r;
   dds::Reader<idl::ModelGrid> model_r;
+  std::unique_ptr<dds::Writer<idl::FitReport>> report_w;  ///< real time: length-scales for the vehicles' sampling rule
   MissionServer server;
   int v;
   int nodes;          ///< zone-node processes expected (federated: one per possible zone)
@@ -139,6 +140,8 @@ struct ServerApp::Impl {
     }
   }
 
+  bool realtime() const { return scenario.clock.mode == io::ClockMode::kRealTime; }
+
   void startup() {
     // Peers: every vehicle (and zone node) reads commands; every vehicle writes states.
     dds::MissionInfo info;
@@ -150,7 +153,7 @@ struct ServerApp::Impl {
     info.planner = mission.planner;
     info.profile = mission.profile;
     info.seed = mission.seed;
-    info.lockstep = true;
+    info.lockstep = !realtime();
     mission_w.write(dds::to_idl(info));
     log->info("mission {}: {} vehicles, {} zone nodes expected, planner {}, profile {}", scenario.name, v,
               nodes, to_string(mission.planner), to_string(mission.profile));
@@ -160,7 +163,11 @@ struct ServerApp::Impl {
     if (nodes > 0) wait_reports(0, nodes);  // each node's hello (tick 0) once it is ready
   }
 
+  void finish(int samples);
+  void run_realtime();
+
   void run_mission() {
+    if (realtime()) return run_realtime();
     startup();
     std::vector<VehicleState> states = wait_states(0);
     record(states);
@@ -231,33 +238,118 @@ struct ServerApp::Impl {
           break;
       }
     }
-    // Zone models: every zone of the plan (federated, once the plan exists).
-    const int zones = mission.federated() ? server.zone_plan().zones.size() : 0;
-    send(dds::CommandKind::kFinish);
-    std::set<int> seen;
-    const auto deadline = std::chrono::steady_clock::now() + timeout();
-    std::vector<idl::ModelGrid> in;
-    while (static_cast<int>(seen.size()) < zones) {
-      if (!model_r.wait(milliseconds(200)) && std::chrono::steady_clock::now() > deadline)
-        fail("timed out waiting for zone models");
-      in.clear();
-      model_r.take(in);
-      for (const auto& m : in) {
-        if (m.tick() != cmd || m.zone() < 0 || m.zone() >= zones || !seen.insert(m.zone()).second) continue;
-        server.on_zone_model(dds::from_idl(m));
-      }
-    }
-    server.final_map(result.mean, result.stddev);
-    result.plan = server.zone_plan();
-    result.tracks = tracks;
-    result.distances = server.distances();
-    result.samples = samples;
-    result.fits = server.central().num_fits() + node_fits;
-    result.rejected_samples = server.rejected_samples();
-    send(dds::CommandKind::kShutdown);
-    command_w.wait_for_acks(milliseconds(3000));
+    finish(samples);
   }
 };
+
+void ServerApp::Impl::finish(int samples) {
+  const int zones = mission.federated() ? server.zone_plan().zones.size() : 0;
+  send(dds::CommandKind::kFinish);
+  std::set<int> seen;
+  const auto deadline = std::chrono::steady_clock::now() + timeout();
+  std::vector<idl::ModelGrid> in;
+  while (static_cast<int>(seen.size()) < zones) {
+    if (!model_r.wait(milliseconds(200)) && std::chrono::steady_clock::now() > deadline)
+      fail("timed out waiting for zone models");
+    in.clear();
+    model_r.take(in);
+    for (const auto& m : in) {
+      if (m.tick() != cmd || m.zone() < 0 || m.zone() >= zones || !seen.insert(m.zone()).second) continue;
+      server.on_zone_model(dds::from_idl(m));
+    }
+  }
+  server.final_map(result.mean, result.stddev);
+  result.plan = server.zone_plan();
+  result.tracks = tracks;
+  result.distances = server.distances();
+  result.samples = samples;
+  result.fits = server.central().num_fits() + node_fits;
+  result.rejected_samples = server.rejected_samples();
+  send(dds::CommandKind::kShutdown);
+  command_w.wait_for_acks(milliseconds(3000));
+}
+
+// Real time: no ticks. Vehicles move on their own clocks and sample by their own rule; the
+// server learns every sample as it arrives, republishes guidance, switches phase when a vehicle
+// reached the exploration distance and ends when every vehicle reported its budget reached.
+void ServerApp::Impl::run_realtime() {
+  report_w = std::make_unique<dds::Writer<idl::FitReport>>(participant);
+  startup();
+  int samples = 0;
+  std::int64_t seq = 0;
+  auto last_heard = std::chrono::steady_clock::now();
+  auto last_guidance = last_heard;
+  std::vector<idl::VehicleState> states_in;
+  std::vector<idl::Sample> samples_in;
+  std::vector<idl::FitReport> reports_in;
+  bool guidance_dirty = false;
+  while (!server.all_done()) {
+    state_r.wait(milliseconds(5));
+    const auto now = std::chrono::steady_clock::now();
+    states_in.clear();
+    samples_in.clear();
+    reports_in.clear();
+    state_r.take(states_in);
+    sample_r.take(samples_in);
+    report_r.take(reports_in);
+    if (!states_in.empty() || !samples_in.empty()) last_heard = now;
+    for (const auto& m : states_in) {
+      try {
+        const VehicleState st = dds::from_idl(m);
+        server.on_state(st);
+        record({st});
+        guidance_dirty = true;
+      } catch (const std::exception& e) {
+        log->warn("malformed state dropped: {}", e.what());
+      }
+    }
+    for (const auto& m : samples_in) {
+      Sample smp;
+      try {
+        smp = dds::from_idl(m);
+      } catch (const std::exception& e) {
+        log->warn("malformed sample dropped: {}", e.what());
+        continue;
+      }
+      ++samples;
+      if (!server.on_sample(smp)) {
+        log->warn("sample rejected: {}", server.last_rejection());
+        continue;
+      }
+      FitReport r;
+      r.learner = -1;
+      r.vehicles = {smp.vehicle};
+      r.length_scales = {server.central().length_scale()};
+      r.fits = 1;
+      report_w->write(dds::to_idl(r, ++seq));
+      guidance_dirty = true;
+    }
+    for (const auto& m : reports_in)
+      if (m.learner() >= 0) {
+        const FitReport r = dds::from_idl(m);
+        server.on_fit_report(r);
+        node_fits += r.fits;
+        samples += static_cast<int>(r.vehicles.size());
+      }
+    if (!samples_in.empty()) server.refresh_guidance();
+    if (server.exploration_over()) {
+      server.begin_exploitation();
+      result.switch_samples = server.num_switch_samples();
+      plan_w.write(dds::to_idl(server.zone_plan(), ++seq));
+      log->info("phase switch: {} zones from {} exploration samples", server.zone_plan().zones.size(),
+                server.central().num_samples());
+      guidance_dirty = true;
+    }
+    if (guidance_dirty && now - last_guidance > milliseconds(20)) {
+      publish_guidance();
+      guidance_dirty = false;
+      last_guidance = now;
+    }
+    if (now - last_heard > timeout()) fail("no vehicle heard for " + std::to_string(opt.timeout_s) + " s");
+  }
+  log->info("every vehicle reached its budget");
+  finish(samples);
+}
 
 ServerApp::ServerApp(const app::RoleOptions& o, const io::Scenario& s)
     : impl_(std::make_unique<Impl>(o, s)) {}

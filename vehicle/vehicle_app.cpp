@@ -15,6 +15,13 @@ namespace aquafel::vehicle {
 namespace idl = aquafel_idl;
 using std::chrono::milliseconds;
 
+/// In real time each vehicle stops exactly at its budget and the server ends the mission when
+/// all did (there is no fleet-wide check interval).
+MissionConfig realtime_mission(MissionConfig m, const io::Scenario& s) {
+  if (s.clock.mode == io::ClockMode::kRealTime) m.clip_to_budget = true;
+  return m;
+}
+
 struct VehicleApp::Impl {
   app::RoleOptions opt;
   io::Scenario scenario;
@@ -41,7 +48,7 @@ struct VehicleApp::Impl {
       : opt(o),
         scenario(s),
         map(io::scenario_map(s)),
-        mission(io::scenario_mission(s, map)),
+        mission(realtime_mission(io::scenario_mission(s, map), s)),
         truth(io::scenario_truth(s, map)),
         log(app::make_logger("vehicle-" + std::to_string(o.id), o.log_level)),
         keeper(map, mission.projection),
@@ -71,6 +78,7 @@ struct VehicleApp::Impl {
     std::vector<idl::Guidance> in;
     guidance_r.take(in);
     for (const auto& g : in) {
+      if (g.version() == 0) continue;  // a learner's placeholder before it has targets
       auto& slot = guidance[g.swarm()];
       if (g.tick() >= slot.first) slot = {g.tick(), dds::from_idl(g)};
     }
@@ -94,6 +102,71 @@ struct VehicleApp::Impl {
     if (!state_w.write(dds::to_idl(s))) fail("state not written");
   }
 
+  bool realtime() const { return scenario.clock.mode == io::ClockMode::kRealTime; }
+
+  /// Real time: the vehicle runs on its own clock. A PSO step of length d cells takes
+  /// d * cell_size / speed seconds of mission time; mission time = wall time * time_scale. It
+  /// samples by its own rule (its distance since its last sample >= lambda * the length-scale of
+  /// its learner's latest fit), with the latest guidance it has.
+  int run_realtime() {
+    dds::Reader<idl::FitReport> reports(participant);
+    const double cell_s = map.cell_size_m() / scenario.clock.speed_mps;  // s per cell
+    const double scale = scenario.clock.time_scale;
+    const auto start = std::chrono::steady_clock::now();
+    double next_step = 0.0, last_sample = -1e300, ls = mission.gp.length_scale;
+    std::int64_t tick = 0;
+    bool reported_done = false;
+    std::vector<idl::Command> cmds;
+    std::vector<idl::FitReport> rep;
+    std::vector<idl::ZonePlan> plans;
+    auto sample_now = [&]() {
+      Sample smp = agent->take_sample(tick);
+      const int learner = exploiting && mission.federated() ? plan.assignment.at(id) : -1;
+      if (!sample_w.write(dds::to_idl(smp, learner))) fail("sample not written");
+      last_sample = agent->state().distance;
+    };
+    sample_now();
+    publish_state(tick);
+    for (;;) {
+      command_r.wait(milliseconds(2));
+      cmds.clear();
+      command_r.take(cmds);
+      for (const auto& c : cmds)
+        if (dds::from_idl(c).kind == dds::CommandKind::kShutdown) {
+          log->info("mission over: {:.1f} km travelled", agent->state().distance * map.cell_size_m() / 1000);
+          return 0;
+        }
+      rep.clear();
+      reports.take(rep);
+      for (const auto& r : rep)
+        for (std::size_t i = 0; i < r.vehicles().size(); ++i)
+          if (r.vehicles()[i] == id) ls = r.length_scales()[i];
+      plans.clear();
+      plan_r.take(plans);
+      if (!plans.empty() && !exploiting) {
+        plan = dds::from_idl(plans.back());
+        agent->on_zone_plan(plan, mission.zone_memory);
+        exploiting = true;
+        log->info("assigned to zone {}", plan.assignment.at(id));
+      }
+      drain_guidance();
+      if (agent->state().done) {
+        if (!reported_done) publish_state(++tick), reported_done = true;
+        continue;
+      }
+      const double now = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() * scale;
+      if (now < next_step) continue;
+      const int swarm = exploiting ? plan.assignment.at(id) : -1;
+      auto it = guidance.find(swarm);
+      if (it == guidance.end()) continue;  // no guidance for this swarm yet: hold position
+      const double before = agent->state().distance;
+      agent->step(it->second.second, ++tick);
+      next_step = std::max(next_step, now) + std::max(0.25, agent->state().distance - before) * cell_s;
+      if (agent->state().distance - last_sample >= mission.lambda * ls) sample_now();
+      publish_state(tick);
+    }
+  }
+
   int run() {
     // Wait for the mission, then for the server (and zone nodes) to read us.
     std::vector<idl::Mission> ms;
@@ -108,6 +181,7 @@ struct VehicleApp::Impl {
       fail("server / zone nodes did not subscribe in time");
     log->info("joined mission {} as vehicle {} at ({:.1f}, {:.1f})", info.scenario, id,
               agent->state().position.x, agent->state().position.y);
+    if (realtime()) return run_realtime();
     publish_state(0);
     std::vector<idl::Command> cmds;
     for (;;) {

@@ -116,6 +116,16 @@ TEST(DistributedRun, IsolatedHostsReportWireBytesAndNothingLeaves) {
   expect_same_mission(d.report, p.report);
 }
 
+TEST(DistributedRun, RealTimeScenarioCompletesUnderAMinute) {
+  const Outcome d = run_scenario("ypacarai-4asv-realtime.yaml", "rt", 154);
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  expect_all_processes_ok(d.report, 9);
+  EXPECT_LT(d.report["wall_s"].get<double>(), 60.0);
+  // Asynchronous, so not identical to lock-step, but a useful map.
+  EXPECT_LT(d.report["metrics"]["mse_lake"].get<double>(), 0.01);
+  EXPECT_GT(d.report["samples"].get<int>(), 100);
+}
+
 struct ThresholdCase {
   const char* scenario;
   int domain;

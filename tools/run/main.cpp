@@ -109,6 +109,8 @@ int main(int argc, char** argv) {
     j["traffic"] = nlohmann::json::object();
     bool ok = true;
     if (in_process) {
+      if (sc.clock.mode == io::ClockMode::kRealTime)
+        std::fprintf(stderr, "aquafel-run: note: --in-process runs the lock-step clock; the real-time clock needs the processes\n");
       rec.result = simulate(map, truth, mission);
     } else {
       const std::string scen = fs::absolute(scenario_path).string();

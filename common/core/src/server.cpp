@@ -295,6 +295,33 @@ void MissionServer::switch_phase() {
   update_zone_bests();
 }
 
+void MissionServer::on_state(const VehicleState& s) {
+  if (s.vehicle < 0 || s.vehicle >= v_) return;
+  if (states_.size() != static_cast<std::size_t>(v_)) states_.resize(v_);
+  states_[s.vehicle] = s;
+  dist_[s.vehicle] = s.distance;
+  if (phase_ != Phase::kExploitation) {
+    fleet_best_.update(s);
+    guidance_[0].gbest = fleet_best_.position;
+  } else {
+    update_zone_bests();
+  }
+}
+
+bool MissionServer::exploration_over() const {
+  return config_.two_phase() && phase_ == Phase::kExploration &&
+         max_of(dist_) >= config_.exploration_distance;
+}
+
+void MissionServer::begin_exploitation() {
+  if (phase_ == Phase::kExploration && config_.two_phase()) switch_phase();
+}
+
+bool MissionServer::all_done() const {
+  return states_.size() == static_cast<std::size_t>(v_) &&
+         std::all_of(states_.begin(), states_.end(), [](const VehicleState& s) { return s.done; });
+}
+
 void MissionServer::on_zone_model(const ZoneModel& m) {
   for (auto& z : zone_models_)
     if (z.zone == m.zone) {

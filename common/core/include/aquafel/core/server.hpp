@@ -45,6 +45,18 @@ class MissionServer {
   /// Vehicle states outside a move (after the zone plan reset the personal bests).
   void on_vehicle_states(const std::vector<VehicleState>& states);
 
+  // ---- Real-time (asynchronous) use: no ticks; the edge calls these as messages arrive. ----
+  /// One vehicle's latest state: odometry, fleet best (exploration) or zone bests (centralized).
+  void on_state(const VehicleState& s);
+  /// Recomputes the guidance of the swarms the server leads (after on_sample()).
+  void refresh_guidance() { update_central_guidance(); }
+  /// Exploration is over once any vehicle reached the exploration distance (AquaFeL only).
+  bool exploration_over() const;
+  /// Switches to exploitation now (zones, assignment, zone guidance): the plan is zone_plan().
+  void begin_exploitation();
+  /// Every vehicle reported that it reached its budget (VehicleState::done).
+  bool all_done() const;
+
   Phase phase() const { return phase_; }
   const ZonePlan& zone_plan() const { return plan_; }
   /// Guidance of the swarms the server leads (fleet, or zones in centralized exploitation).
