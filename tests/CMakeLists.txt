@@ -1,6 +1,7 @@
 # Unit tests: the core only, no sockets, no sleeps (label "unit").
 add_executable(aquafel_core_tests
   unit/polygon_test.cpp
+  unit/roles_test.cpp
   unit/gp_test.cpp
   unit/truth_test.cpp
   unit/zones_test.cpp
