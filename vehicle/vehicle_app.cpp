@@ -43,6 +43,10 @@ struct VehicleApp::Impl {
   ZonePlan plan;
   bool exploiting = false;
   int id;
+  /// Distinguishes this process's samples from those of an earlier run of the same vehicle
+  /// (vehicle, boot, seq): the wall clock at start.
+  std::uint32_t boot = static_cast<std::uint32_t>(
+      std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count());
 
   Impl(const app::RoleOptions& o, const io::Scenario& s)
       : opt(o),
@@ -121,6 +125,7 @@ struct VehicleApp::Impl {
     std::vector<idl::ZonePlan> plans;
     auto sample_now = [&]() {
       Sample smp = agent->take_sample(tick);
+      smp.boot = boot;
       const int learner = exploiting && mission.federated() ? plan.assignment.at(id) : -1;
       if (!sample_w.write(dds::to_idl(smp, learner))) fail("sample not written");
       last_sample = agent->state().distance;
@@ -200,6 +205,7 @@ struct VehicleApp::Impl {
           for (int v : c.sample_vehicles)
             if (v == id) {
               Sample s = agent->take_sample(c.tick);
+              s.boot = boot;
               const int learner = exploiting && mission.federated() ? plan.assignment.at(id) : -1;
               if (!sample_w.write(dds::to_idl(s, learner))) fail("sample not written");
             }

@@ -147,7 +147,14 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(ThresholdCase{"ypacarai-2asv-federated.yaml", 161, 0.05},
                       ThresholdCase{"ypacarai-6asv-federated.yaml", 162, 0.01},
                       ThresholdCase{"ypacarai-8asv-federated.yaml", 163, 0.01},
-                      ThresholdCase{"ypacarai-8asv-centralized.yaml", 164, 0.01}));
+                      ThresholdCase{"ypacarai-8asv-centralized.yaml", 164, 0.01}),
+    [](const ::testing::TestParamInfo<ThresholdCase>& info) {
+      std::string n = info.param.scenario;
+      n = n.substr(0, n.find('.'));
+      for (char& ch : n)
+        if (ch == '-') ch = '_';
+      return n;
+    });
 
 TEST(BadInput, MalformedScenarioNamesTheLineAndKey) {
   const std::string dir = temp_dir("bad");
