@@ -1,6 +1,8 @@
 /// aquafel-node: the zone node of one action zone (federated learning, lock-step over Fast DDS).
 #include <cstdio>
 
+#include "aquafel/app/id_claim.hpp"
+
 #include "node_app.hpp"
 
 static const char* kHelp = R"(aquafel-node - zone node of an AquaFeL-PSO monitoring mission (federated learning)
@@ -13,13 +15,15 @@ stays idle until the mission ends.
 Usage:
   aquafel-node --scenario PATH --id K [options]
 
-  --id K               the zone index, 0 .. vehicles-1 (alias --zone)
+  --id K               the zone index, 0 .. vehicles-1 (alias --zone), or "auto": claim the
+                       next free one from the server
 )";
 
 int main(int argc, char** argv) {
-  const auto opt = aquafel::app::parse_role_options(argc, argv, "aquafel-node", kHelp, true);
+  auto opt = aquafel::app::parse_role_options(argc, argv, "aquafel-node", kHelp, true);
   try {
     const auto scenario = aquafel::io::load_scenario(opt.scenario);
+    if (opt.id == aquafel::app::RoleOptions::kAutoId) opt.id = aquafel::app::claim_id(opt, scenario, "node");
     aquafel::node::NodeApp app(opt, scenario);
     return app.run();
   } catch (const std::exception& e) {

@@ -6,7 +6,9 @@
 #include <map>
 #include <set>
 #include <stdexcept>
+#include <thread>
 
+#include "aquafel/app/id_claim.hpp"
 #include "aquafel/app/results.hpp"
 #include "aquafel/dds/convert.hpp"
 #include "aquafel/dds/endpoint.hpp"
@@ -157,9 +159,17 @@ struct ServerApp::Impl {
     mission_w.write(dds::to_idl(info));
     log->info("mission {}: {} vehicles, {} zone nodes expected, planner {}, profile {}", scenario.name, v,
               nodes, to_string(mission.planner), to_string(mission.profile));
-    if (!command_w.wait_for_readers(static_cast<std::size_t>(v + nodes), timeout()))
-      fail("not every vehicle / zone node joined: command readers " + std::to_string(command_w.matched()) +
-           " of " + std::to_string(v + nodes));
+    // Wait for the fleet, answering id claims (--id auto) meanwhile.
+    app::IdBroker broker(participant, v, nodes);
+    const auto deadline = std::chrono::steady_clock::now() + timeout();
+    while (command_w.matched() < static_cast<std::size_t>(v + nodes)) {
+      broker.serve();
+      if (std::chrono::steady_clock::now() > deadline)
+        fail("not every vehicle / zone node joined: command readers " + std::to_string(command_w.matched()) +
+             " of " + std::to_string(v + nodes));
+      std::this_thread::sleep_for(milliseconds(20));
+    }
+    broker.serve();
     if (nodes > 0) wait_reports(0, nodes);  // each node's hello (tick 0) once it is ready
   }
 

@@ -4,6 +4,7 @@ find_package(nlohmann_json 3 REQUIRED)
 add_library(aquafel_app
   src/role_options.cpp
   src/results.cpp
+  src/id_claim.cpp
 )
 add_library(aquafel::app ALIAS aquafel_app)
 target_include_directories(aquafel_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

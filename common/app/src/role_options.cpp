@@ -60,7 +60,14 @@ RoleOptions parse_role_options(int argc, char** argv, const char* program, const
       std::fputs(common_options_help(), stdout);
       std::exit(0);
     } else if (a == "--scenario") o.scenario = value(i);
-    else if (a == "--id" || a == "--zone") o.id = integer(i);
+    else if (a == "--id" || a == "--zone") {
+      if (i + 1 < argc && std::string(argv[i + 1]) == "auto") {
+        o.id = RoleOptions::kAutoId;
+        ++i;
+      } else {
+        o.id = integer(i);
+      }
+    }
     else if (a == "--domain") o.domain = integer(i);
     else if (a == "--transport") {
       o.transport.profile = value(i);
@@ -81,7 +88,7 @@ RoleOptions parse_role_options(int argc, char** argv, const char* program, const
     } else fail("unknown option '" + a + "'");
   }
   if (o.scenario.empty()) fail("--scenario PATH is required");
-  if (needs_id && o.id < 0) fail("--id N is required (0-based)");
+  if (needs_id && o.id < 0 && o.id != RoleOptions::kAutoId) fail("--id N (0-based) or --id auto is required");
   if (o.domain > 232) fail("--domain must be in 0..232");
   if (o.transport_given) {
     const auto problems = dds::validate(o.transport);

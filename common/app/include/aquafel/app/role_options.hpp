@@ -14,7 +14,8 @@ namespace aquafel::app {
 
 struct RoleOptions {
   std::string scenario;         ///< scenario YAML (required)
-  int id = -1;                  ///< vehicle id / zone index (vehicle, node)
+  static constexpr int kAutoId = -2;
+  int id = -1;                  ///< vehicle id / zone index (vehicle, node); kAutoId = claim one
   int domain = -1;              ///< DDS domain; -1 = the scenario's dds.domain
   dds::TransportOptions transport;
   bool transport_given = false;
