@@ -40,3 +40,7 @@ endif()
 if(AQUAFEL_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+
+# Data the executables use at run time (the container image's working folder).
+install(DIRECTORY scenarios DESTINATION share/aquafel)
+install(FILES docker/dds-containers.xml DESTINATION share/aquafel/docker)

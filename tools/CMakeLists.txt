@@ -17,3 +17,4 @@ target_compile_definitions(aquafel-experiment PRIVATE AQUAFEL_DEFAULT_MAP="${PRO
 add_executable(aquafel-run run/main.cpp run/launcher.cpp run/netns.cpp)
 target_link_libraries(aquafel-run PRIVATE aquafel_experiment_lib aquafel::app aquafel::warnings)
 add_dependencies(aquafel-run aquafel-server aquafel-node aquafel-vehicle)
+install(TARGETS aquafel-run aquafel-experiment RUNTIME DESTINATION bin)

@@ -116,6 +116,25 @@ TEST(DistributedRun, IsolatedHostsReportWireBytesAndNothingLeaves) {
   expect_same_mission(d.report, p.report);
 }
 
+TEST(Containers, ComposeFileIsValidAndNamesTheThreeServices) {
+  const Outcome o = run("docker-compose -f " + kSrc + "/docker/compose.yaml config --services");
+  if (o.exit_code == 127) GTEST_SKIP() << "docker-compose is not installed";
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  for (const char* service : {"server", "node", "vehicle"})
+    EXPECT_NE(o.output.find(service), std::string::npos) << service << " missing:\n" << o.output;
+}
+
+TEST(Containers, ContainerTopologyRunsInNamespacesWithTheContainerProfile) {
+  if (geteuid() != 0) GTEST_SKIP() << "needs root for network namespaces";
+  const Outcome d = run_scenario("ypacarai-4asv-federated.yaml", "ctr", 155,
+                                 "--isolate --dds-profile " + kSrc + "/docker/dds-containers.xml");
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  expect_all_processes_ok(d.report, 9);
+  EXPECT_EQ(d.report["traffic"]["leaked_packets"].get<long>(), 0);
+  const Outcome p = run_scenario("ypacarai-4asv-federated.yaml", "ctr-ip", 155, "--in-process");
+  expect_same_mission(d.report, p.report);
+}
+
 TEST(DistributedRun, RealTimeScenarioCompletesUnderAMinute) {
   const Outcome d = run_scenario("ypacarai-4asv-realtime.yaml", "rt", 154);
   ASSERT_EQ(d.exit_code, 0) << d.output;

@@ -27,9 +27,8 @@ std::string role_executable(const std::string& name) {
   throw std::runtime_error("cannot find " + name + " (set AQUAFEL_BIN_DIR)");
 }
 
-std::vector<ProcessResult> run_processes(const std::vector<ProcessSpec>& specs, double timeout_s) {
-  std::vector<ProcessResult> out;
-  for (const auto& s : specs) {
+namespace {
+pid_t spawn(const ProcessSpec& s) {
     std::vector<std::string> args = s.argv;
     if (!s.netns.empty()) args.insert(args.begin(), {"/usr/bin/ip", "netns", "exec", s.netns});
     std::vector<char*> argv;
@@ -43,11 +42,33 @@ std::vector<ProcessResult> run_processes(const std::vector<ProcessSpec>& specs, 
     pid_t pid = -1;
     const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&fa);
-    if (rc != 0) {
+    if (rc != 0) throw std::runtime_error("cannot start " + args[0] + ": " + std::strerror(rc));
+    return pid;
+}
+}  // namespace
+
+pid_t start_process(const ProcessSpec& spec) { return spawn(spec); }
+
+void stop_process(pid_t pid) {
+  kill(pid, SIGTERM);
+  for (int i = 0; i < 100; ++i) {
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+}
+
+std::vector<ProcessResult> run_processes(const std::vector<ProcessSpec>& specs, double timeout_s) {
+  std::vector<ProcessResult> out;
+  for (const auto& s : specs) {
+    try {
+      out.push_back({s.role, s.id, spawn(s), -1});
+    } catch (...) {
       for (auto& r : out) kill(r.pid, SIGKILL);
-      throw std::runtime_error("cannot start " + args[0] + ": " + std::strerror(rc));
+      throw;
     }
-    out.push_back({s.role, s.id, pid, -1});
   }
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   std::size_t running = out.size();

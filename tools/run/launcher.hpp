@@ -25,6 +25,10 @@ struct ProcessResult {
 /// Throws std::runtime_error if a process cannot be started.
 std::vector<ProcessResult> run_processes(const std::vector<ProcessSpec>& specs, double timeout_s);
 
+/// Starts one background process (a service such as the discovery server); stop_process() ends it.
+pid_t start_process(const ProcessSpec& spec);
+void stop_process(pid_t pid);
+
 /// Folder of the role executables: $AQUAFEL_BIN_DIR, else next to this executable's build tree
 /// (../server/aquafel-server) or the same folder (installed).
 std::string role_executable(const std::string& name);

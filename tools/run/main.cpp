@@ -33,6 +33,9 @@ end, and gathers into DIR: report.json (metrics, processes, traffic), figures/*.
   --isolate        (root) every process in its own network namespace with its own address, veth
                    to a bridge the runner creates and always removes; UDP only; adds the bytes on
                    each host's interface to the report
+  --dds-profile F  with --isolate: run the container topology with the containers' DDS profile
+                   file F (docker/dds-containers.xml): the compose network's subnet
+                   172.28.0.0/24, hosts from 172.28.0.2 on, as in docker/compose.yaml
   --domain N       DDS domain id (default: the scenario's dds.domain)
   --timeout S      stop every process after S seconds (default 120)
   --no-figures     skip the PNG figures
@@ -53,6 +56,7 @@ int main(int argc, char** argv) {
   std::string scenario_path, out;
   bool figures = true, in_process = false, isolate = false;
   int domain = -1;
+  std::string dds_profile;
   double timeout_s = 120.0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -71,6 +75,7 @@ int main(int argc, char** argv) {
     else if (a == "--isolate") isolate = true;
     else if (a == "--no-figures") figures = false;
     else if (a == "--domain") domain = std::atoi(value().c_str());
+    else if (a == "--dds-profile") dds_profile = value();
     else if (a == "--timeout") timeout_s = std::atof(value().c_str());
     else if (!a.empty() && a[0] == '-') {
       std::fprintf(stderr, "aquafel-run: unknown option '%s' (see --help)\n", a.c_str());
@@ -83,6 +88,10 @@ int main(int argc, char** argv) {
   }
   if (scenario_path.empty() || out.empty()) {
     std::fprintf(stderr, "aquafel-run: need SCENARIO and --out DIR (see --help)\n");
+    return 2;
+  }
+  if (!dds_profile.empty() && !isolate) {
+    std::fprintf(stderr, "aquafel-run: --dds-profile needs --isolate\n");
     return 2;
   }
   if (in_process && isolate) {
@@ -133,13 +142,23 @@ int main(int argc, char** argv) {
         for (int k = 0; k < mission.vehicles; ++k) add("node", k);
       for (int k = 0; k < mission.vehicles; ++k) add("vehicle", k);
       std::unique_ptr<tools::IsolatedNetwork> net;
-      if (isolate) {
+      if (isolate && dds_profile.empty()) {
         net = std::make_unique<tools::IsolatedNetwork>(static_cast<int>(specs.size()));
         for (std::size_t i = 0; i < specs.size(); ++i) {
           specs[i].netns = net->host(int(i)).netns;
           specs[i].argv.insert(specs[i].argv.end(),
                                {"--transport", "udp", "--interfaces", net->host(int(i)).address,
                                 "--peers", net->peer_list(int(i)), "--peer-range", "2"});
+        }
+      } else if (isolate) {
+        // The containers' topology: the compose network's subnet, hosts from .2 on, every role
+        // with the containers' DDS profile file.
+        const std::string xml = fs::absolute(dds_profile).string();
+        net = std::make_unique<tools::IsolatedNetwork>(static_cast<int>(specs.size()), "172.28.0", 2);
+        for (std::size_t i = 0; i < specs.size(); ++i) {
+          specs[i].netns = net->host(int(i)).netns;
+          specs[i].argv.insert(specs[i].argv.end(), {"--transport", "xml", "--xml", xml, "--xml-profile",
+                                                     "aquafel-container"});
         }
       }
       const auto procs = tools::run_processes(specs, timeout_s);

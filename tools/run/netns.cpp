@@ -22,12 +22,13 @@ std::string run(const std::string& cmd, bool check = true) {
 }
 }  // namespace
 
-IsolatedNetwork::IsolatedNetwork(int hosts) {
+IsolatedNetwork::IsolatedNetwork(int hosts, const std::string& subnet, int first) {
   if (geteuid() != 0) throw std::runtime_error("--isolate needs root (network namespaces)");
   if (hosts < 1 || hosts > 200) throw std::runtime_error("--isolate: bad number of hosts");
   const int tag = getpid() % 200 + 20;
   prefix_ = "aqf" + std::to_string(getpid());
-  subnet_ = "10.231." + std::to_string(tag);
+  subnet_ = subnet.empty() ? "10.231." + std::to_string(tag) : subnet;
+  if (first < 1 || first + hosts > 254) throw std::runtime_error("--isolate: too many hosts for a /24");
   switch_ns_ = prefix_ + "-sw";
   try {
     run("ip netns add " + switch_ns_);
@@ -40,7 +41,7 @@ IsolatedNetwork::IsolatedNetwork(int hosts) {
         ".0/24 counter");
     for (int i = 0; i < hosts; ++i) {
       Host h{"h" + std::to_string(i), prefix_ + "-h" + std::to_string(i),
-             subnet_ + "." + std::to_string(i + 1)};
+             subnet_ + "." + std::to_string(i + first)};
       const std::string veth = "v" + std::to_string(getpid() % 100000) + "x" + std::to_string(i);
       run("ip netns add " + h.netns);
       run("ip -n " + h.netns + " link set lo up");

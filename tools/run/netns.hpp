@@ -18,7 +18,8 @@ class IsolatedNetwork {
     std::string address;  ///< IPv4 address of its interface
   };
   /// Throws std::runtime_error naming the failing command (and removes what it made).
-  explicit IsolatedNetwork(int hosts);
+  /// `subnet` = the first three octets ("" = a free 10.231.N), host i gets .(first + i).
+  explicit IsolatedNetwork(int hosts, const std::string& subnet = "", int first = 1);
   ~IsolatedNetwork();
   IsolatedNetwork(const IsolatedNetwork&) = delete;
   IsolatedNetwork& operator=(const IsolatedNetwork&) = delete;
