@@ -44,3 +44,20 @@ endif()
 # Data the executables use at run time (the container image's working folder).
 install(DIRECTORY scenarios DESTINATION share/aquafel)
 install(FILES docker/dds-containers.xml DESTINATION share/aquafel/docker)
+
+# Debian packages: `cpack -G DEB` in the build folder. aquafel-vehicle (the onboard agent, its
+# config under /etc/aquafel and its systemd unit) and aquafel (everything else).
+set(CPACK_PACKAGE_NAME aquafel)
+set(CPACK_PACKAGE_VENDOR "aquafel developers")
+set(CPACK_PACKAGE_CONTACT "aquafel developers <aquafel@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Water-quality monitoring with ASV fleets (AquaFeL-PSO over DDS)")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEB_COMPONENT_INSTALL ON)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_VEHICLE_PACKAGE_NAME aquafel-vehicle)
+set(CPACK_DEBIAN_VEHICLE_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_VEHICLE_DESCRIPTION "aquafel vehicle agent: onboard role of the AquaFeL-PSO monitoring service")
+set(CPACK_DEBIAN_UNSPECIFIED_PACKAGE_NAME aquafel)
+set(CPACK_DEBIAN_VEHICLE_PACKAGE_CONTROL_EXTRA "")
+include(CPack)

@@ -7,3 +7,7 @@ target_compile_definitions(aquafel_system_tests PRIVATE AQUAFEL_SOURCE_DIR="${PR
 add_dependencies(aquafel_system_tests aquafel-run aquafel-server aquafel-node aquafel-vehicle aquafel-experiment)
 gtest_discover_tests(aquafel_system_tests PROPERTIES LABELS system TIMEOUT 300
                      ENVIRONMENT "SKIP_DEFAULT_XML_FILE=1" DISCOVERY_TIMEOUT 30)
+
+add_test(NAME VehiclePackageInstallsAndItsUnitVerifies
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(VehiclePackageInstallsAndItsUnitVerifies PROPERTIES LABELS system TIMEOUT 300)
