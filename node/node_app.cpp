@@ -121,6 +121,8 @@ struct NodeApp::Impl {
     std::vector<idl::ZonePlan> plans;
     auto last_guidance = std::chrono::steady_clock::now();
     std::uint64_t published_version = 0;
+    const auto heartbeat = std::chrono::duration_cast<milliseconds>(std::chrono::duration<double>(
+        std::min(0.25, scenario.clock.guidance_timeout_s / scenario.clock.time_scale / 5.0)));
     for (;;) {
       command_r.wait(milliseconds(5));
       cmds.clear();
@@ -174,8 +176,9 @@ struct NodeApp::Impl {
       mine.clear();
       if (std::all_of(have.begin(), have.end(), [](bool b) { return b; })) node.on_states(latest);
       const auto now = std::chrono::steady_clock::now();
-      if ((changed || node.guidance().version != published_version) && now - last_guidance > milliseconds(20)) {
-        guidance_w.write(dds::to_idl(node.guidance(), seq));
+      if (((changed || node.guidance().version != published_version) && now - last_guidance > milliseconds(20)) ||
+          now - last_guidance > heartbeat) {  // heartbeat for the vehicles' failsafe
+        guidance_w.write(dds::to_idl(node.guidance(), ++seq));
         published_version = node.guidance().version;
         last_guidance = now;
       }

@@ -12,6 +12,9 @@ merges the zone nodes' models into the final water-quality map (--out DIR/result
 Usage:
   aquafel-server --scenario PATH [options]
 
+  --pause-guidance A:D  fault injection (real time, tests): publish no guidance from A to A+D
+                        wall seconds after the start
+
 )";
 
 int main(int argc, char** argv) {

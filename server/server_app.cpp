@@ -123,11 +123,13 @@ struct ServerApp::Impl {
     return out;
   }
 
-  void publish_guidance() {
+  /// Lock-step: stamped with the command it answers. Real time: with a publication counter, so
+  /// a vehicle can tell fresh guidance (its failsafe watchdog) from an old copy.
+  void publish_guidance(std::int64_t stamp = -1) {
     for (const Guidance& g : server.guidance()) {
       if (server.phase() == Phase::kExploitation && g.swarm < 0) continue;
       if (server.phase() == Phase::kExploitation && mission.federated()) continue;
-      guidance_w.write(dds::to_idl(g, cmd));
+      guidance_w.write(dds::to_idl(g, stamp >= 0 ? stamp : cmd));
     }
   }
 
@@ -292,7 +294,11 @@ void ServerApp::Impl::run_realtime() {
   std::vector<idl::VehicleState> states_in;
   std::vector<idl::Sample> samples_in;
   std::vector<idl::FitReport> reports_in;
-  bool guidance_dirty = false;
+  bool guidance_dirty = false, was_paused = false;
+  // Well inside the vehicles' failsafe timeout at this time scale (and at most 250 ms).
+  const auto heartbeat = std::chrono::duration_cast<milliseconds>(std::chrono::duration<double>(
+      std::min(0.25, scenario.clock.guidance_timeout_s / scenario.clock.time_scale / 5.0)));
+  const auto started = std::chrono::steady_clock::now();
   while (!server.all_done()) {
     state_r.wait(milliseconds(5));
     const auto now = std::chrono::steady_clock::now();
@@ -350,8 +356,14 @@ void ServerApp::Impl::run_realtime() {
                 server.central().num_samples());
       guidance_dirty = true;
     }
-    if (guidance_dirty && now - last_guidance > milliseconds(20)) {
-      publish_guidance();
+    const double since = std::chrono::duration<double>(now - started).count();
+    const bool paused = opt.pause_guidance_at_s >= 0 && since >= opt.pause_guidance_at_s &&
+                        since < opt.pause_guidance_at_s + opt.pause_guidance_for_s;
+    if (paused != was_paused) log->warn(paused ? "fault injection: guidance paused" : "fault injection: guidance resumed");
+    was_paused = paused;
+    // Fresh guidance on news (20 ms at most) and as a heartbeat (every 250 ms) for the failsafe.
+    if (!paused && ((guidance_dirty && now - last_guidance > milliseconds(20)) || now - last_guidance > heartbeat)) {
+      publish_guidance(++seq);
       guidance_dirty = false;
       last_guidance = now;
     }

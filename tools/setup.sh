@@ -8,14 +8,14 @@ if [ "${1:-}" = "--runtime" ]; then
   export DEBIAN_FRONTEND=noninteractive
   apt-get update -qq
   apt-get install -y -qq --no-install-recommends libfastrtps2.9 fastdds-tools libspdlog1.10 libyaml-cpp0.7 \
-    libcairo2 iproute2 >/dev/null
+    libcairo2 libgps28 iproute2 >/dev/null
   rm -rf /var/lib/apt/lists/*
   exit 0
 fi
 cd "$(dirname "$0")/.."
 packages=(build-essential cmake pkg-config libeigen3-dev libsuitesparse-dev libspdlog-dev
           libgtest-dev libfastrtps-dev fastddsgen fastdds-tools libcairo2-dev libyaml-cpp-dev
-          nlohmann-json3-dev iproute2 nftables docker-compose)
+          nlohmann-json3-dev iproute2 nftables docker-compose libgps-dev gpsd gpsd-tools python3-gps)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,5 +1,7 @@
-add_executable(aquafel-vehicle main.cpp vehicle_app.cpp)
-target_link_libraries(aquafel-vehicle PRIVATE aquafel::app aquafel::warnings)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GPS REQUIRED IMPORTED_TARGET libgps)
+add_executable(aquafel-vehicle main.cpp vehicle_app.cpp onboard.cpp)
+target_link_libraries(aquafel-vehicle PRIVATE aquafel::app PkgConfig::GPS aquafel::warnings)
 install(TARGETS aquafel-vehicle RUNTIME DESTINATION bin COMPONENT vehicle)
 # Onboard deployment (the aquafel-vehicle Debian package): config, defaults, systemd unit, map.
 install(FILES packaging/vehicle.yaml DESTINATION /etc/aquafel COMPONENT vehicle)

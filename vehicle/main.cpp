@@ -14,6 +14,20 @@ scenario's ground truth.
 Usage:
   aquafel-vehicle --scenario PATH --id N [options]
 
+  --position SPEC      simulated (default: the agent's kinematics) or gpsd[:HOST[:PORT]]
+                       (libgps; the map must come from a lon/lat outline)
+  --sensor SPEC        simulated (default: the scenario's ground truth), replay:FILE.csv
+                       (a recorded log "time_s,value", read by mission time), udp:[ADDR:]PORT or
+                       serial:DEVICE (an instrument writing one "value" or "...,value" line per
+                       reading; the latest is used)
+  --waypoints SPEC     none (default), udp:HOST:PORT or serial:DEVICE: the next waypoint for an
+                       autopilot bridge, one line per decision:
+                       $AQWPT,<seq>,<lat>,<lon>,<x_cells>,<y_cells>  ($AQHLD,... while holding)
+  --hold-sample S      failsafe (real time): when the latest guidance is older than the
+                       scenario's clock.guidance_timeout_s the vehicle holds position and
+                       samples every S mission seconds (default 10) into its local store
+                       (--out DIR/samples.csv, status "held"); they are sent when guidance
+                       returns
   --id N               this vehicle's id, 0 .. vehicles-1, or "auto": claim the next free id
                        from the server (scaled containers)
 )";

@@ -1,5 +1,13 @@
 #include "vehicle_app.hpp"
 
+#include <cmath>
+#include <thread>
+#include <fstream>
+#include <iomanip>
+
+#include "aquafel/core/watchdog.hpp"
+#include "onboard.hpp"
+
 #include <chrono>
 #include <map>
 #include <filesystem>
@@ -30,7 +38,11 @@ struct VehicleApp::Impl {
   GroundTruth truth;
   std::shared_ptr<spdlog::logger> log;
   WaterKeeper keeper;
-  TruthSensor sensor;
+  MissionClock clock;
+  std::unique_ptr<Sensor> sensor;
+  std::unique_ptr<PositionSource> position;
+  std::unique_ptr<WaypointOutput> waypoints;
+  std::unique_ptr<std::ofstream> store;  ///< every sample taken: the vehicle's local record
   std::unique_ptr<VehicleAgent> agent;
   dds::Participant participant;
   dds::Reader<idl::Mission> mission_r;
@@ -56,7 +68,9 @@ struct VehicleApp::Impl {
         truth(io::scenario_truth(s, map)),
         log(app::make_logger("vehicle-" + std::to_string(o.id), o.log_level)),
         keeper(map, mission.projection),
-        sensor(truth),
+        sensor(make_sensor(o.sensor, truth, clock)),
+        position(make_position_source(o.position, map)),
+        waypoints(make_waypoint_output(o.waypoints, map)),
         participant(app::role_domain(o, s), "aquafel-vehicle-" + std::to_string(o.id),
                     app::role_transport(o, s)),
         mission_r(participant),
@@ -72,7 +86,22 @@ struct VehicleApp::Impl {
                                   std::to_string(mission.vehicles - 1) + ")");
     const auto starts = mission_starts(mission, keeper);
     agent = std::make_unique<VehicleAgent>(id, starts[id], keeper, vehicle_config(mission, id),
-                                           vehicle_seed(mission, id), sensor);
+                                           vehicle_seed(mission, id), *sensor);
+    if (!o.out.empty()) {
+      std::filesystem::create_directories(o.out);
+      store = std::make_unique<std::ofstream>(o.out + "/samples.csv");
+      *store << "mission_s,vehicle,boot,seq,x_cells,y_cells,lat,lon,value,status\n";
+    }
+  }
+
+  void record(const Sample& smp, const char* status) {
+    if (!store) return;
+    double lat = NAN, lon = NAN;
+    map.lonlat_from_cells(smp.position, &lon, &lat);
+    *store << clock.now << ',' << smp.vehicle << ',' << smp.boot << ',' << smp.seq << ',' << smp.position.x << ','
+           << smp.position.y << ',' << std::setprecision(10) << lat << ',' << lon << std::setprecision(6) << ','
+           << smp.value << ',' << status << '\n';
+    store->flush();
   }
 
   milliseconds timeout() const { return milliseconds(static_cast<long>(opt.timeout_s * 1000)); }
@@ -117,28 +146,53 @@ struct VehicleApp::Impl {
     const double cell_s = map.cell_size_m() / scenario.clock.speed_mps;  // s per cell
     const double scale = scenario.clock.time_scale;
     const auto start = std::chrono::steady_clock::now();
-    double next_step = 0.0, last_sample = -1e300, ls = mission.gp.length_scale;
-    std::int64_t tick = 0;
+    GuidanceWatchdog watchdog(scenario.clock.guidance_timeout_s);
+    double next_step = 0.0, last_sample = -1e300, last_hold_sample = -1e300, ls = mission.gp.length_scale;
+    std::int64_t tick = 0, seen_tick = -1;
+    std::uint64_t seen_version = 0;
     bool reported_done = false;
+    std::vector<Sample> held;  // samples taken while holding, sent when guidance returns
     std::vector<idl::Command> cmds;
     std::vector<idl::FitReport> rep;
     std::vector<idl::ZonePlan> plans;
-    auto sample_now = [&]() {
+    auto learner = [&]() { return exploiting && mission.federated() ? plan.assignment.at(id) : -1; };
+    auto sample_now = [&](bool hold) {
       Sample smp = agent->take_sample(tick);
       smp.boot = boot;
-      const int learner = exploiting && mission.federated() ? plan.assignment.at(id) : -1;
-      if (!sample_w.write(dds::to_idl(smp, learner))) fail("sample not written");
-      last_sample = agent->state().distance;
+      if (hold) {
+        held.push_back(smp);
+        record(smp, "held");
+      } else {
+        if (!sample_w.write(dds::to_idl(smp, learner()))) fail("sample not written");
+        record(smp, "sent");
+        last_sample = agent->state().distance;
+      }
     };
-    sample_now();
+    if (position) {
+      log->info("position from {}: waiting for a fix", position->describe());
+      const auto deadline = std::chrono::steady_clock::now() + timeout();
+      for (;;) {
+        if (auto p = position->poll()) {
+          agent->observe_position(*p, false);
+          log->info("first fix at ({:.1f}, {:.1f}) cells", p->x, p->y);
+          break;
+        }
+        if (std::chrono::steady_clock::now() > deadline) fail("no position fix from " + position->describe());
+        std::this_thread::sleep_for(milliseconds(20));
+      }
+    }
+    sample_now(false);
     publish_state(tick);
     for (;;) {
       command_r.wait(milliseconds(2));
+      clock.now = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() * scale;
+      const double now = clock.now;
       cmds.clear();
       command_r.take(cmds);
       for (const auto& c : cmds)
         if (dds::from_idl(c).kind == dds::CommandKind::kShutdown) {
-          log->info("mission over: {:.1f} km travelled", agent->state().distance * map.cell_size_m() / 1000);
+          log->info("mission over: {:.1f} km travelled, failsafe tripped {} times", agent->state().distance *
+                    map.cell_size_m() / 1000, watchdog.trips());
           return 0;
         }
       rep.clear();
@@ -152,22 +206,62 @@ struct VehicleApp::Impl {
         plan = dds::from_idl(plans.back());
         agent->on_zone_plan(plan, mission.zone_memory);
         exploiting = true;
+        seen_tick = -1;
         log->info("assigned to zone {}", plan.assignment.at(id));
       }
       drain_guidance();
+      const int swarm = exploiting ? plan.assignment.at(id) : -1;
+      auto it = guidance.find(swarm);
+      if (it != guidance.end() && (it->second.first != seen_tick || it->second.second.version != seen_version)) {
+        seen_tick = it->second.first;
+        seen_version = it->second.second.version;
+        const bool was_holding = watchdog.state() == GuidanceWatchdog::State::kHolding;
+        watchdog.on_guidance(now);
+        if (was_holding) {
+          log->warn("failsafe cleared: guidance is back; sending {} samples taken while holding", held.size());
+          for (const Sample& h : held) sample_w.write(dds::to_idl(h, learner()));
+          held.clear();
+        }
+      }
+      bool moved = false;
+      if (position)
+        if (auto p = position->poll()) agent->observe_position(*p), moved = true;
       if (agent->state().done) {
         if (!reported_done) publish_state(++tick), reported_done = true;
         continue;
       }
-      const double now = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() * scale;
-      if (now < next_step) continue;
-      const int swarm = exploiting ? plan.assignment.at(id) : -1;
-      auto it = guidance.find(swarm);
-      if (it == guidance.end()) continue;  // no guidance for this swarm yet: hold position
+      const auto state = watchdog.update(now);
+      if (state == GuidanceWatchdog::State::kHolding) {
+        if (now - last_hold_sample >= opt.hold_sample_s) {
+          if (held.empty())
+            log->warn("failsafe: guidance {:.0f} s old (limit {:.0f} s): holding position, sampling locally",
+                      watchdog.age(now), scenario.clock.guidance_timeout_s);
+          if (waypoints) waypoints->send(agent->state().position, true);
+          sample_now(true);
+          publish_state(tick);  // still alive, holding
+          last_hold_sample = now;
+        }
+        continue;
+      }
+      if (moved && state == GuidanceWatchdog::State::kNormal) {
+        // The boat moved on its own (GPS): the sampling rule is about distance travelled.
+        if (agent->state().distance - last_sample >= mission.lambda * ls) sample_now(false);
+        publish_state(++tick);
+      }
+      if (state != GuidanceWatchdog::State::kNormal || now < next_step) continue;
       const double before = agent->state().distance;
-      agent->step(it->second.second, ++tick);
-      next_step = std::max(next_step, now) + std::max(0.25, agent->state().distance - before) * cell_s;
-      if (agent->state().distance - last_sample >= mission.lambda * ls) sample_now();
+      if (position) {
+        // A real boat: plan the next waypoint, hand it to the autopilot, let GPS say where we are.
+        const Vec2 wp = agent->plan_step(it->second.second);
+        if (waypoints) waypoints->send(wp, false);
+        next_step = std::max(next_step, now) + std::max(1.0, distance(agent->state().position, wp)) * cell_s;
+      } else {
+        agent->step(it->second.second, tick + 1);
+        if (waypoints) waypoints->send(agent->state().position, false);
+        next_step = std::max(next_step, now) + std::max(0.25, agent->state().distance - before) * cell_s;
+      }
+      ++tick;
+      if (agent->state().distance - last_sample >= mission.lambda * ls) sample_now(false);
       publish_state(tick);
     }
   }
@@ -206,6 +300,7 @@ struct VehicleApp::Impl {
             if (v == id) {
               Sample s = agent->take_sample(c.tick);
               s.boot = boot;
+              record(s, "sent");
               const int learner = exploiting && mission.federated() ? plan.assignment.at(id) : -1;
               if (!sample_w.write(dds::to_idl(s, learner))) fail("sample not written");
             }

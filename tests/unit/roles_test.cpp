@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "aquafel/core/server.hpp"
+#include "aquafel/core/watchdog.hpp"
 #include "aquafel/core/zone_node.hpp"
 #include "test_maps.hpp"
 
@@ -85,5 +86,23 @@ TEST(ServerRole, InvalidMissionIsRefusedNamingEveryProblem) {
   }
 }
 
+}  // namespace
+}  // namespace aquafel
+
+namespace aquafel {
+namespace {
+TEST(GuidanceWatchdog, TripsWhenGuidanceIsOlderThanTheTimeoutAndRecovers) {
+  GuidanceWatchdog w(30.0);
+  EXPECT_EQ(w.update(100.0), GuidanceWatchdog::State::kWaiting);  // nothing heard yet
+  w.on_guidance(100.0);
+  EXPECT_EQ(w.update(129.0), GuidanceWatchdog::State::kNormal);
+  EXPECT_EQ(w.update(131.0), GuidanceWatchdog::State::kHolding);
+  EXPECT_EQ(w.trips(), 1);
+  EXPECT_EQ(w.update(500.0), GuidanceWatchdog::State::kHolding);
+  EXPECT_EQ(w.trips(), 1);
+  w.on_guidance(501.0);
+  EXPECT_EQ(w.update(502.0), GuidanceWatchdog::State::kNormal);
+  EXPECT_EQ(w.recoveries(), 1);
+}
 }  // namespace
 }  // namespace aquafel

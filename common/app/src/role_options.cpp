@@ -78,6 +78,17 @@ RoleOptions parse_role_options(int argc, char** argv, const char* program, const
       o.transport.max_initial_peers_range = integer(i);
       if (o.transport.max_initial_peers_range < 1) fail("--peer-range must be >= 1");
     } else if (a == "--xml") o.transport.xml_file = value(i);
+    else if (a == "--position") o.position = value(i);
+    else if (a == "--sensor") o.sensor = value(i);
+    else if (a == "--waypoints") o.waypoints = value(i);
+    else if (a == "--hold-sample") o.hold_sample_s = std::strtod(value(i).c_str(), nullptr);
+    else if (a == "--pause-guidance") {
+      const std::string v = value(i);
+      const auto c = v.find(':');
+      if (c == std::string::npos) fail("--pause-guidance needs AT:DURATION seconds");
+      o.pause_guidance_at_s = std::strtod(v.substr(0, c).c_str(), nullptr);
+      o.pause_guidance_for_s = std::strtod(v.substr(c + 1).c_str(), nullptr);
+    }
     else if (a == "--xml-profile") o.transport.xml_profile = value(i);
     else if (a == "--out") o.out = value(i);
     else if (a == "--log-level") o.log_level = value(i);

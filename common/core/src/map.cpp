@@ -1,6 +1,7 @@
 #include "aquafel/core/map.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 namespace aquafel {
@@ -40,6 +41,30 @@ LakeMap::LakeMap(int width, int height, std::vector<std::uint8_t> water, double 
       max_y_ = std::max(max_y_, y);
     }
   if (cells_.empty()) throw std::invalid_argument("map '" + name_ + "' has no water cell");
+}
+
+namespace {
+constexpr double kEarthRadiusM = 6371008.8;  // mean radius, as the GeoJSON loader
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+}  // namespace
+
+bool LakeMap::cells_from_lonlat(double lon, double lat, Vec2* out) const {
+  if (!has_geo_) return false;
+  const double kx = kEarthRadiusM * kDegToRad * std::cos(geo_.lat0_deg * kDegToRad);
+  const double ky = kEarthRadiusM * kDegToRad;
+  const double x = (lon - geo_.lon0_deg) * kx, y = (lat - geo_.lat0_deg) * ky;
+  *out = {(x - geo_.west_m) / cell_size_m_, (geo_.north_m - y) / cell_size_m_};
+  return true;
+}
+
+bool LakeMap::lonlat_from_cells(Vec2 c, double* lon, double* lat) const {
+  if (!has_geo_) return false;
+  const double kx = kEarthRadiusM * kDegToRad * std::cos(geo_.lat0_deg * kDegToRad);
+  const double ky = kEarthRadiusM * kDegToRad;
+  const double x = geo_.west_m + c.x * cell_size_m_, y = geo_.north_m - c.y * cell_size_m_;
+  *lon = geo_.lon0_deg + x / kx;
+  *lat = geo_.lat0_deg + y / ky;
+  return true;
 }
 
 const NamedPoint* LakeMap::point(const std::string& name) const {

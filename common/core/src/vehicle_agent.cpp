@@ -53,7 +53,7 @@ void VehicleAgent::advance_to(Vec2 target, bool /*projected_allowed*/) {
   if (config_.clip_to_budget && state_.distance >= config_.budget - 1e-9) state_.done = true;
 }
 
-void VehicleAgent::move_swarm(const Guidance& g) {
+Vec2 VehicleAgent::swarm_target(const Guidance& g) {
   const Vec2 x = state_.position;
   Vec2 v = state_.velocity * g.inertia;
   const Vec2 un = id_ < static_cast<int>(g.uncertainty_targets.size())
@@ -71,18 +71,20 @@ void VehicleAgent::move_swarm(const Guidance& g) {
   v.y = std::clamp(v.y, -config_.vmax, config_.vmax);
   const Vec2 attempted = x + v;
   if (keeper_->config().mode == ProjectionMode::kRowShift) {
-    const Projection p = keeper_->project(attempted);
     state_.velocity = v;  // the authors' code keeps the velocity
-    advance_to(p.position, true);
-    return;
+    return keeper_->project(attempted).position;
   }
   Vec2 to = keeper_->slide(x, attempted);
   if (distance(x, to) < 0.25 * std::max(1e-9, v.norm())) ++stalled_;
   else stalled_ = 0;
   if (stalled_ >= 2) to = keeper_->path_step(x, wanted, config_.vmax);  // around the land
   state_.velocity = to - x;
-  advance_to(to, true);
+  return to;
 }
+
+void VehicleAgent::move_swarm(const Guidance& g) { advance_to(swarm_target(g), true); }
+
+Vec2 VehicleAgent::plan_step(const Guidance& g) { return swarm_target(g); }
 
 void VehicleAgent::move_lawnmower() {
   // Boustrophedon (REFERENCE §9): step along the lane; where the next step leaves the safe area,
@@ -121,6 +123,15 @@ const VehicleState& VehicleAgent::step(const Guidance& g, std::int64_t tick) {
   }
   track_.push_back(state_.position);
   return state_;
+}
+
+void VehicleAgent::observe_position(Vec2 p, bool count) {
+  if (!std::isfinite(p.x) || !std::isfinite(p.y)) return;
+  if (count) state_.distance += distance(state_.position, p);
+  state_.position = p;
+  state_.reading = sensor_->read(p);
+  if (config_.clip_to_budget && state_.distance >= config_.budget) state_.done = true;
+  track_.push_back(p);
 }
 
 bool VehicleAgent::in_own_zone(Vec2 p) const {

@@ -200,7 +200,15 @@ LakeOutline read_lake_geojson(const std::string& path) {
 LakeMap load_lake_geojson(const std::string& path, const RasterSpec& spec) {
   LakeOutline outline = read_lake_geojson(path);
   try {
-    return rasterise_lake(outline.polygons, spec, outline.name, outline.points_m);
+    LakeMap map = rasterise_lake(outline.polygons, spec, outline.name, outline.points_m);
+    if (outline.projected_from_lonlat) {
+      // The grid's top-left corner, as rasterise_lake places it (bounding box + margin).
+      double west = 1e300, north = -1e300;
+      for (const auto& poly : outline.polygons)
+        for (const auto& v : poly.outer) west = std::min(west, v.x), north = std::max(north, v.y);
+      map.set_georeference({outline.lon0_deg, outline.lat0_deg, west - spec.margin_m, north + spec.margin_m});
+    }
+    return map;
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error(path + ": " + e.what());
   }

@@ -22,6 +22,13 @@ struct RoleOptions {
   std::string out;              ///< folder for this role's result and traffic files ("" = none)
   std::string log_level = "info";
   double timeout_s = 60.0;      ///< bound on every wait for a peer (lock-step)
+  // Vehicle onboard interfaces (vehicle/onboard.hpp).
+  std::string position = "simulated";
+  std::string sensor = "simulated";
+  std::string waypoints = "none";
+  double hold_sample_s = 10.0;  ///< failsafe: sampling period while holding (mission s)
+  // Fault injection for tests (server, real time): no guidance from A to A + D wall seconds.
+  double pause_guidance_at_s = -1.0, pause_guidance_for_s = 0.0;
 };
 
 /// Parses argv; prints `help` and exits 0 on --help; prints the problem and exits 2 on bad usage.

@@ -9,6 +9,13 @@
 
 namespace aquafel {
 
+/// Where the grid lies on Earth (maps drawn from lon/lat outlines): an equirectangular
+/// projection about (lon0, lat0) with the grid's top-left corner at local metres (west, north).
+struct GeoReference {
+  double lon0_deg = 0.0, lat0_deg = 0.0;
+  double west_m = 0.0, north_m = 0.0;  ///< local metres (x east, y north) of the top-left corner
+};
+
 class LakeMap {
  public:
   /// `water[y * width + x]` != 0 means water. Throws std::invalid_argument on inconsistent
@@ -39,6 +46,12 @@ class LakeMap {
   int max_water_x() const { return max_x_; }
   int min_water_y() const { return min_y_; }
   int max_water_y() const { return max_y_; }
+  /// Georeference when the map came from lon/lat (nullptr otherwise).
+  const GeoReference* georeference() const { return has_geo_ ? &geo_ : nullptr; }
+  void set_georeference(const GeoReference& g) { geo_ = g, has_geo_ = true; }
+  /// Continuous cell position of a lon/lat (needs a georeference; false otherwise).
+  bool cells_from_lonlat(double lon_deg, double lat_deg, Vec2* cells) const;
+  bool lonlat_from_cells(Vec2 cells, double* lon_deg, double* lat_deg) const;
   /// Area of water in km^2.
   double water_area_km2() const {
     return num_water() * cell_size_m_ * cell_size_m_ / 1e6;
@@ -54,6 +67,8 @@ class LakeMap {
   std::vector<int> index_;
   std::vector<Cell> cells_;
   int min_x_ = 0, max_x_ = 0, min_y_ = 0, max_y_ = 0;
+  GeoReference geo_;
+  bool has_geo_ = false;
 };
 
 }  // namespace aquafel

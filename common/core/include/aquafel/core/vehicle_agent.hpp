@@ -40,6 +40,13 @@ class VehicleAgent {
 
   /// One swarm iteration with the guidance of the vehicle's swarm.
   const VehicleState& step(const Guidance& g, std::int64_t tick);
+  /// The swarm update without moving (a real vehicle): updates the velocity and returns the next
+  /// waypoint (in the safe area); the position then comes from observe_position().
+  Vec2 plan_step(const Guidance& g);
+  /// An observed position (e.g. GPS): the vehicle is where its position source says, odometry
+  /// counts the move. Used by real vehicles instead of the simulated kinematics.
+  /// `count` = false for the first fix (the vehicle was never where the simulation started it).
+  void observe_position(Vec2 p, bool count = true);
   /// Takes a sample at the current (re-projected) position.
   Sample take_sample(std::int64_t tick);
   /// Joins the sub-swarm of its action zone. With `zone_memory`, the personal best becomes
@@ -50,6 +57,7 @@ class VehicleAgent {
 
  private:
   void move_swarm(const Guidance& g);
+  Vec2 swarm_target(const Guidance& g);
   void move_lawnmower();
   void advance_to(Vec2 target, bool projected_allowed);
   double uniform(double hi);

@@ -1,0 +1,117 @@
+#!/usr/bin/env bash
+# Onboard vehicle agent, each case a real-time mission of one server and one vehicle process on
+# 127.0.0.1 with its own DDS domain, bounded by --timeout:
+#   failsafe: the server withholds guidance for a while (fault injection); the vehicle must hold
+#             position, sample into its local store, and recover when guidance returns;
+#   replay:   the water sensor replays a recorded log by mission time;
+#   gpsd:     the position comes from gpsd fed by gpsfake with a recorded NMEA track.
+# Usage: onboard_test.sh BUILD_DIR SOURCE_DIR CASE
+set -euo pipefail
+build=${1:?}; src=${2:?}; case=${3:?}
+export SKIP_DEFAULT_XML_FILE=1
+work=$(mktemp -d)
+pids=()
+cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; [ -n "${KEEP:-}" ] || rm -rf "$work"; }
+trap cleanup EXIT
+scenario="$src/tests/system/data/onboard-1asv.yaml"
+fail() { echo "FAIL ($case): $*"; echo "--- server log"; cat "$work/server.log" || true; echo "--- vehicle log"; cat "$work/vehicle.log" || true; exit 1; }
+
+run_mission() {  # $1 = domain, $2 = server extra args, $3 = vehicle extra args
+  "$build/server/aquafel-server" --scenario "$scenario" --domain "$1" --timeout 40 --out "$work/server" $2 \
+    > "$work/server.log" 2>&1 & local s=$!
+  "$build/vehicle/aquafel-vehicle" --scenario "$scenario" --domain "$1" --id 0 --timeout 40 --out "$work/vehicle" $3 \
+    > "$work/vehicle.log" 2>&1 & local v=$!
+  pids+=("$s" "$v")
+  wait "$s" || fail "server exited with $?"
+  wait "$v" || fail "vehicle exited with $?"
+}
+
+case "$case" in
+  failsafe)
+    run_mission 182 "--pause-guidance 2:3" "--hold-sample 20"
+    grep -q "failsafe: guidance" "$work/vehicle.log" || fail "the failsafe did not trip"
+    grep -q "failsafe cleared" "$work/vehicle.log" || fail "the failsafe did not clear"
+    held=$(grep -c ",held$" "$work/vehicle/samples.csv" || true)
+    [ "$held" -ge 3 ] || fail "only $held samples taken while holding"
+    # Holding means not moving: every held sample at the same cell as the one before it.
+    awk -F, 'NR>1 { if ($10=="held" && prev!="" && $5","$6!=prev) bad=1; prev=$5","$6 } END { exit bad }' \
+      "$work/vehicle/samples.csv" || fail "the vehicle moved while holding"
+    grep -q "every vehicle reached its budget" "$work/server.log" || fail "the mission did not finish"
+    ;;
+  replay)
+    log="$work/sensor.csv"
+    { echo "time_s,value"; for t in $(seq 0 20 2000); do echo "$t,0.$((1000 + t))"; done; } > "$log"
+    run_mission 183 "" "--sensor replay:$log"
+    # Every sample's value is the log's latest record at or before the sample's mission time.
+    python3 - "$log" "$work/vehicle/samples.csv" <<'PY' || fail "replayed values do not match the log"
+import csv, sys
+rows = [(float(t), float(v)) for t, v in list(csv.reader(open(sys.argv[1])))[1:]]
+n = 0
+for s in csv.DictReader(open(sys.argv[2])):
+    t = float(s["mission_s"]); want = [v for (rt, v) in rows if rt <= t][-1]
+    assert abs(float(s["value"]) - want) < 1e-9, (t, s["value"], want)
+    n += 1
+assert n >= 3, n
+print("replayed", n, "samples")
+PY
+    ;;
+  gpsd)
+    command -v gpsfake >/dev/null || { echo "SKIP: gpsfake not installed"; exit 0; }
+    track="$work/track.nmea"
+    # A straight track across the lake between two of the map's inlets, one fix per 50 m.
+    python3 - "$src/scenarios/maps/ypacarai.geojson" "$track" <<'PY'
+import json, sys
+pts = {f["properties"]["name"]: f["geometry"]["coordinates"] for f in json.load(open(sys.argv[1]))["features"]
+       if f["geometry"]["type"] == "Point"}
+(lon0, lat0), (lon1, lat1) = pts["Aregua"], pts["San Bernardino"]
+def cs(s):
+    c = 0
+    for ch in s: c ^= ord(ch)
+    return "%02X" % c
+def dm(v, lat):
+    h = ("N" if v >= 0 else "S") if lat else ("E" if v >= 0 else "W")
+    v = abs(v); d = int(v); m = (v - d) * 60
+    return ("%02d%07.4f" if lat else "%03d%07.4f") % (d, m), h
+with open(sys.argv[2], "w") as out:
+    n = 120
+    for i in range(n + 1):
+        lon = lon0 + (lon1 - lon0) * i / n; lat = lat0 + (lat1 - lat0) * i / n
+        la, lh = dm(lat, True); lo, oh = dm(lon, False)
+        t = "12%02d%02d.00" % (i // 60, i % 60)
+        rmc = "GPRMC,%s,A,%s,%s,%s,%s,3.9,90.0,121226,,," % (t, la, lh, lo, oh)
+        gga = "GPGGA,%s,%s,%s,%s,%s,1,08,0.9,63.0,M,0.0,M,," % (t, la, lh, lo, oh)
+        out.write("$%s*%s\r\n$%s*%s\r\n" % (rmc, cs(rmc), gga, cs(gga)))
+PY
+    port=$((29000 + RANDOM % 900))
+    gpsfake -q -P "$port" -c 0.1 "$track" > "$work/gpsfake.log" 2>&1 & pids+=("$!")
+    sleep 1.5
+    run_mission 184 "" "--position gpsd:127.0.0.1:$port"
+    grep -q "position from gpsd" "$work/vehicle.log" || fail "gpsd not used"
+    # The vehicle's samples lie on the GPS track (within 150 m), not on its simulated course.
+    python3 - "$track" "$work/vehicle/samples.csv" <<'PY' || fail "positions do not follow the GPS track"
+import csv, math, sys
+def deg(v, h):
+    d = int(float(v) / 100); m = float(v) - 100 * d
+    return (d + m / 60) * (-1 if h in "SW" else 1)
+fixes = []
+for line in open(sys.argv[1]):
+    f = line.split(",")
+    if f[0] == "$GPRMC": fixes.append((deg(f[3], f[4]), deg(f[5], f[6])))
+(a_lat, a_lon), (b_lat, b_lon) = fixes[0], fixes[-1]
+k = 111195.0; c = math.cos(math.radians(a_lat))
+ax, ay, bx, by = a_lon * k * c, a_lat * k, b_lon * k * c, b_lat * k
+n = 0
+for s in csv.DictReader(open(sys.argv[2])):
+    if n == 0: n += 1; continue  # the first sample is taken at the start, before the first fix
+    px, py = float(s["lon"]) * k * c, float(s["lat"]) * k
+    t = max(0, min(1, ((px - ax) * (bx - ax) + (py - ay) * (by - ay)) / ((bx - ax) ** 2 + (by - ay) ** 2)))
+    d = math.hypot(px - (ax + t * (bx - ax)), py - (ay + t * (by - ay)))
+    assert d < 150, (s, d)
+    n += 1
+assert n >= 3, n
+print("samples on the track:", n - 1)
+PY
+    ;;
+  *) echo "unknown case $case"; exit 2 ;;
+esac
+echo "ok: $case"

@@ -1,0 +1,220 @@
+#include "onboard.hpp"
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <gps.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "aquafel/core/simulator.hpp"
+
+namespace aquafel::vehicle {
+namespace {
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, sep)) out.push_back(item);
+  return out;
+}
+
+/// The last numeric field of a line ("0.42" or "2026-12-12T10:00:00,0.42"), or NaN.
+double last_number(const std::string& line) {
+  const auto f = split(line, ',');
+  if (f.empty()) return NAN;
+  char* end = nullptr;
+  const double v = std::strtod(f.back().c_str(), &end);
+  return (end && end != f.back().c_str()) ? v : NAN;
+}
+
+class GpsdPosition : public PositionSource {
+ public:
+  GpsdPosition(const std::string& host, const std::string& port, const LakeMap& map)
+      : map_(&map), where_(host + ":" + port) {
+    if (!map.georeference())
+      throw std::invalid_argument("--position gpsd needs a map with a georeference (a lon/lat GeoJSON outline)");
+    if (gps_open(host.c_str(), port.c_str(), &data_) != 0)
+      throw std::runtime_error("cannot connect to gpsd at " + where_ + ": " + gps_errstr(errno));
+    gps_stream(&data_, WATCH_ENABLE | WATCH_JSON, nullptr);
+    open_ = true;
+  }
+  ~GpsdPosition() override {
+    if (open_) {
+      gps_stream(&data_, WATCH_DISABLE, nullptr);
+      gps_close(&data_);
+    }
+  }
+  std::optional<Vec2> poll() override {
+    std::optional<Vec2> out;
+    while (gps_waiting(&data_, 0)) {
+      if (gps_read(&data_, nullptr, 0) == -1) break;
+      if (data_.fix.mode >= MODE_2D && std::isfinite(data_.fix.latitude) && std::isfinite(data_.fix.longitude)) {
+        Vec2 c;
+        map_->cells_from_lonlat(data_.fix.longitude, data_.fix.latitude, &c);
+        out = c;
+      }
+    }
+    return out;
+  }
+  std::string describe() const override { return "gpsd at " + where_; }
+
+ private:
+  const LakeMap* map_;
+  std::string where_;
+  gps_data_t data_{};
+  bool open_ = false;
+};
+
+class ReplaySensor : public Sensor {
+ public:
+  ReplaySensor(const std::string& path, const MissionClock& clock) : clock_(&clock) {
+    std::ifstream f(path);
+    if (!f) throw std::runtime_error(path + ": cannot open the sensor log");
+    std::string line;
+    int n = 0;
+    while (std::getline(f, line)) {
+      ++n;
+      if (line.empty() || line[0] == '#' || std::isalpha(static_cast<unsigned char>(line[0]))) continue;
+      const auto fields = split(line, ',');
+      char* end = nullptr;
+      const double t = fields.empty() ? NAN : std::strtod(fields[0].c_str(), &end);
+      const double v = last_number(line);
+      if (fields.size() < 2 || !std::isfinite(t) || !std::isfinite(v))
+        throw std::runtime_error(path + ":" + std::to_string(n) + ": expected 'time_s,value'");
+      if (!log_.empty() && t < log_.back().first)
+        throw std::runtime_error(path + ":" + std::to_string(n) + ": times must not decrease");
+      log_.push_back({t, v});
+    }
+    if (log_.empty()) throw std::runtime_error(path + ": no record");
+  }
+  double read(Vec2) override {
+    // The latest record at or before the mission time (the first before the log starts).
+    std::size_t i = 0;
+    while (i + 1 < log_.size() && log_[i + 1].first <= clock_->now) ++i;
+    return log_[i].second;
+  }
+
+ private:
+  const MissionClock* clock_;
+  std::vector<std::pair<double, double>> log_;
+};
+
+/// Latest value from lines arriving on a UDP port (127.0.0.1 by default) or a serial device.
+class LineSensor : public Sensor {
+ public:
+  explicit LineSensor(int fd) : fd_(fd) {}
+  ~LineSensor() override { ::close(fd_); }
+  double read(Vec2) override {
+    char buf[512];
+    for (;;) {
+      const ssize_t n = ::read(fd_, buf, sizeof buf - 1);
+      if (n <= 0) break;
+      pending_.append(buf, static_cast<std::size_t>(n));
+      std::size_t nl;
+      while ((nl = pending_.find('\n')) != std::string::npos) {
+        const double v = last_number(pending_.substr(0, nl));
+        if (std::isfinite(v)) latest_ = v;
+        pending_.erase(0, nl + 1);
+      }
+      if (pending_.size() > 4096) pending_.clear();
+    }
+    return latest_;  // NaN until the instrument spoke: the learners refuse NaN samples
+  }
+
+ private:
+  int fd_;
+  std::string pending_;
+  double latest_ = NAN;
+};
+
+int open_udp(const std::string& addr, int port, bool bind_it) {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  if (fd < 0) throw std::runtime_error("socket: " + std::string(std::strerror(errno)));
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<std::uint16_t>(port));
+  if (inet_pton(AF_INET, addr.c_str(), &a.sin_addr) != 1) throw std::invalid_argument("bad IPv4 address '" + addr + "'");
+  if (bind_it) {
+    if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0)
+      throw std::runtime_error("cannot bind " + addr + ":" + std::to_string(port) + ": " + std::strerror(errno));
+    ::fcntl(fd, F_SETFL, O_NONBLOCK);
+  } else if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+    throw std::runtime_error("cannot reach " + addr + ":" + std::to_string(port) + ": " + std::strerror(errno));
+  }
+  return fd;
+}
+
+class LineWaypoints : public WaypointOutput {
+ public:
+  LineWaypoints(int fd, const LakeMap& map) : fd_(fd), map_(&map) {}
+  ~LineWaypoints() override { ::close(fd_); }
+  void send(Vec2 c, bool hold) override {
+    double lat = NAN, lon = NAN;
+    map_->lonlat_from_cells(c, &lon, &lat);
+    char line[160];
+    if (std::isfinite(lat))
+      std::snprintf(line, sizeof line, "$%s,%llu,%.7f,%.7f,%.3f,%.3f\r\n", hold ? "AQHLD" : "AQWPT",
+                    static_cast<unsigned long long>(seq_++), lat, lon, c.x, c.y);
+    else
+      std::snprintf(line, sizeof line, "$%s,%llu,,,%.3f,%.3f\r\n", hold ? "AQHLD" : "AQWPT",
+                    static_cast<unsigned long long>(seq_++), c.x, c.y);
+    if (::write(fd_, line, std::strlen(line)) < 0) { /* an absent bridge must not stop the boat */ }
+  }
+
+ private:
+  int fd_;
+  const LakeMap* map_;
+  unsigned long long seq_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<PositionSource> make_position_source(const std::string& spec, const LakeMap& map) {
+  if (spec.empty() || spec == "simulated") return nullptr;
+  const auto f = split(spec, ':');
+  if (f[0] == "gpsd")
+    return std::make_unique<GpsdPosition>(f.size() > 1 ? f[1] : "127.0.0.1", f.size() > 2 ? f[2] : "2947", map);
+  throw std::invalid_argument("unknown --position '" + spec + "' (simulated, gpsd[:HOST[:PORT]])");
+}
+
+std::unique_ptr<Sensor> make_sensor(const std::string& spec, const GroundTruth& truth, const MissionClock& clock) {
+  if (spec.empty() || spec == "simulated") return std::make_unique<TruthSensor>(truth);
+  const auto c = spec.find(':');
+  const std::string kind = spec.substr(0, c), arg = c == std::string::npos ? "" : spec.substr(c + 1);
+  if (kind == "replay" && !arg.empty()) return std::make_unique<ReplaySensor>(arg, clock);
+  if (kind == "udp" && !arg.empty()) {
+    const auto f = split(arg, ':');
+    return std::make_unique<LineSensor>(
+        open_udp(f.size() > 1 ? f[0] : "127.0.0.1", std::stoi(f.back()), true));
+  }
+  if (kind == "serial" && !arg.empty()) {
+    const int fd = ::open(arg.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY);
+    if (fd < 0) throw std::runtime_error("cannot open " + arg + ": " + std::strerror(errno));
+    return std::make_unique<LineSensor>(fd);
+  }
+  throw std::invalid_argument("unknown --sensor '" + spec + "' (simulated, replay:FILE, udp:[ADDR:]PORT, serial:DEVICE)");
+}
+
+std::unique_ptr<WaypointOutput> make_waypoint_output(const std::string& spec, const LakeMap& map) {
+  if (spec.empty() || spec == "none") return nullptr;
+  const auto f = split(spec, ':');
+  if (f[0] == "udp" && f.size() == 3) return std::make_unique<LineWaypoints>(open_udp(f[1], std::stoi(f[2]), false), map);
+  if (f[0] == "serial" && f.size() == 2) {
+    const int fd = ::open(f[1].c_str(), O_WRONLY | O_NOCTTY | O_NONBLOCK);
+    if (fd < 0) throw std::runtime_error("cannot open " + f[1] + ": " + std::strerror(errno));
+    return std::make_unique<LineWaypoints>(fd, map);
+  }
+  throw std::invalid_argument("unknown --waypoints '" + spec + "' (none, udp:HOST:PORT, serial:DEVICE)");
+}
+
+}  // namespace aquafel::vehicle
