@@ -20,7 +20,8 @@ Usage:
                        (a recorded log "time_s,value", read by mission time), udp:[ADDR:]PORT or
                        serial:DEVICE (an instrument writing one "value" or "...,value" line per
                        reading; the latest is used)
-  --waypoints SPEC     none (default), udp:HOST:PORT or serial:DEVICE: the next waypoint for an
+  --waypoints SPEC     none (default), dds (topic "aquafel/waypoint": vehicle, seq, x, y, lat,
+                       lon, hold), udp:HOST:PORT or serial:DEVICE: the next waypoint for an
                        autopilot bridge, one line per decision:
                        $AQWPT,<seq>,<lat>,<lon>,<x_cells>,<y_cells>  ($AQHLD,... while holding)
   --hold-sample S      failsafe (real time): when the latest guidance is older than the

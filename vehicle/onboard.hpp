@@ -4,7 +4,7 @@
 /// default; real ones for deployment. Specs are strings from the command line:
 ///   --position simulated | gpsd[:HOST[:PORT]]
 ///   --sensor   simulated | replay:FILE.csv | udp:PORT | serial:DEVICE
-///   --waypoints none | udp:HOST:PORT | serial:DEVICE
+///   --waypoints none | dds | udp:HOST:PORT | serial:DEVICE   (dds: topic "aquafel/waypoint")
 #include <memory>
 #include <optional>
 #include <string>

@@ -30,6 +30,31 @@ MissionConfig realtime_mission(MissionConfig m, const io::Scenario& s) {
   return m;
 }
 
+/// Waypoints on the DDS topic "aquafel/waypoint" (for a bridge process on the boat).
+class TopicWaypoints : public WaypointOutput {
+ public:
+  TopicWaypoints(const dds::Participant& p, const LakeMap& map, int vehicle) : w_(p), map_(&map), vehicle_(vehicle) {}
+  void send(Vec2 c, bool hold) override {
+    idl::Waypoint m;
+    double lat = NAN, lon = NAN;
+    map_->lonlat_from_cells(c, &lon, &lat);
+    m.vehicle(vehicle_);
+    m.seq(seq_++);
+    m.x(c.x);
+    m.y(c.y);
+    m.lat(lat);
+    m.lon(lon);
+    m.hold(hold);
+    w_.write(m);
+  }
+
+ private:
+  dds::Writer<idl::Waypoint> w_;
+  const LakeMap* map_;
+  int vehicle_;
+  std::uint64_t seq_ = 0;
+};
+
 struct VehicleApp::Impl {
   app::RoleOptions opt;
   io::Scenario scenario;
@@ -70,7 +95,7 @@ struct VehicleApp::Impl {
         keeper(map, mission.projection),
         sensor(make_sensor(o.sensor, truth, clock)),
         position(make_position_source(o.position, map)),
-        waypoints(make_waypoint_output(o.waypoints, map)),
+        waypoints(o.waypoints == "dds" ? nullptr : make_waypoint_output(o.waypoints, map)),
         participant(app::role_domain(o, s), "aquafel-vehicle-" + std::to_string(o.id),
                     app::role_transport(o, s)),
         mission_r(participant),
@@ -84,6 +109,7 @@ struct VehicleApp::Impl {
       throw std::invalid_argument("vehicle id " + std::to_string(id) + " is outside the fleet of " +
                                   std::to_string(mission.vehicles) + " (ids 0.." +
                                   std::to_string(mission.vehicles - 1) + ")");
+    if (o.waypoints == "dds") waypoints = std::make_unique<TopicWaypoints>(participant, map, id);
     const auto starts = mission_starts(mission, keeper);
     agent = std::make_unique<VehicleAgent>(id, starts[id], keeper, vehicle_config(mission, id),
                                            vehicle_seed(mission, id), *sensor);

@@ -332,7 +332,7 @@ TEST(DdsConvert, StatusAndTrafficCounters) {
 }
 
 TEST(DdsTopics, RegistryIsConsistent) {
-  ASSERT_EQ(all_topics().size(), 9u);
+  ASSERT_EQ(all_topics().size(), 10u);
   for (std::size_t i = 0; i < all_topics().size(); ++i) {
     const TopicSpec& s = all_topics()[i];
     EXPECT_EQ(static_cast<std::size_t>(s.topic), i);

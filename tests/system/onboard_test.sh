@@ -41,7 +41,19 @@ case "$case" in
   replay)
     log="$work/sensor.csv"
     { echo "time_s,value"; for t in $(seq 0 20 2000); do echo "$t,0.$((1000 + t))"; done; } > "$log"
-    run_mission 183 "" "--sensor replay:$log"
+    wport=$((28000 + RANDOM % 900))
+    # An autopilot bridge stand-in on 127.0.0.1 collects the waypoint lines.
+    python3 -c "
+import socket, sys
+s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(('127.0.0.1', $wport)); s.settimeout(30)
+with open('$work/waypoints.txt', 'w') as out:
+    try:
+        while True: out.write(s.recv(512).decode()); out.flush()
+    except socket.timeout: pass
+" & pids+=("$!")
+    sleep 0.3
+    run_mission 183 "" "--sensor replay:$log --waypoints udp:127.0.0.1:$wport"
+    grep -qE '^\$AQWPT,[0-9]+,-25\.[0-9]+,-57\.[0-9]+,' "$work/waypoints.txt" || fail "no waypoint lines reached the bridge"
     # Every sample's value is the log's latest record at or before the sample's mission time.
     python3 - "$log" "$work/vehicle/samples.csv" <<'PY' || fail "replayed values do not match the log"
 import csv, sys

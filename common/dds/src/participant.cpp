@@ -229,6 +229,7 @@ fdds::TypeSupport make_type(Topic t) {
     case Topic::kZonePlan: return fdds::TypeSupport(new aquafel_idl::ZonePlanPubSubType());
     case Topic::kModel: return fdds::TypeSupport(new aquafel_idl::ModelGridPubSubType());
     case Topic::kStatus: return fdds::TypeSupport(new aquafel_idl::StatusPubSubType());
+    case Topic::kWaypoint: return fdds::TypeSupport(new aquafel_idl::WaypointPubSubType());
   }
   throw std::invalid_argument("make_type: unknown topic");
 }

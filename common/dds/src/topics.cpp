@@ -25,6 +25,7 @@ const std::vector<TopicSpec> kTopics = {
   {Topic::kZonePlan,     "aquafel/zone_plan",    "aquafel_idl::ZonePlan",     false, R::kReliable,   D::kTransientLocal, H::kKeepLast, 1,   0,          0,       0,           kHb},
   {Topic::kModel,        "aquafel/model",        "aquafel_idl::ModelGrid",    true,  R::kReliable,   D::kTransientLocal, H::kKeepLast, 1,   0,          0,       0,           kHb},
   {Topic::kStatus,       "aquafel/status",       "aquafel_idl::Status",       true,  R::kBestEffort, D::kVolatile,       H::kKeepLast, 1,   0,          0,       0,           kHb},
+  {Topic::kWaypoint,     "aquafel/waypoint",     "aquafel_idl::Waypoint",     true,  R::kReliable,   D::kVolatile,       H::kKeepLast, 1,   0,          0,       0,           kHb},
 };
 // clang-format on
 

@@ -17,6 +17,7 @@ class FitReport;
 class ZonePlan;
 class ModelGrid;
 class Status;
+class Waypoint;
 }  // namespace aquafel_idl
 
 namespace aquafel::dds {
@@ -31,6 +32,7 @@ enum class Topic {
   kZonePlan,
   kModel,
   kStatus,
+  kWaypoint,
 };
 
 enum class Reliability { kBestEffort, kReliable };
@@ -82,5 +84,6 @@ template <> struct TopicOf<aquafel_idl::FitReport> { static constexpr Topic valu
 template <> struct TopicOf<aquafel_idl::ZonePlan> { static constexpr Topic value = Topic::kZonePlan; };
 template <> struct TopicOf<aquafel_idl::ModelGrid> { static constexpr Topic value = Topic::kModel; };
 template <> struct TopicOf<aquafel_idl::Status> { static constexpr Topic value = Topic::kStatus; };
+template <> struct TopicOf<aquafel_idl::Waypoint> { static constexpr Topic value = Topic::kWaypoint; };
 
 }  // namespace aquafel::dds
