@@ -27,7 +27,7 @@ RunMetrics evaluate_run(const std::vector<double>& truth, const std::vector<doub
       const int shift = int(std::lower_bound(earlier.begin(), earlier.end(), i) - earlier.begin());
       sp += (truth[i - shift] - estimate[i]) * (truth[i - shift] - estimate[i]);
     }
-    const double n = std::max<std::size_t>(1, z.cells[k].size());
+    const double n = static_cast<double>(std::max<std::size_t>(1, z.cells[k].size()));
     m.mse_zones.push_back(s / n);
     m.mse_zones_paper_index.push_back(sp / n);
     earlier.insert(earlier.end(), z.cells[k].begin(), z.cells[k].end());
