@@ -2,10 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
-#include <filesystem>
 #include <stdexcept>
 
-#include "aquafel/app/results.hpp"
+#include "aquafel/app/role_run.hpp"
 #include "aquafel/core/zone_node.hpp"
 #include "aquafel/dds/convert.hpp"
 #include "aquafel/dds/endpoint.hpp"
@@ -78,25 +77,7 @@ struct NodeApp::Impl {
   }
 
   std::vector<VehicleState> wait_states(std::int64_t tick) {
-    const int v = mission.vehicles;
-    std::vector<VehicleState> states(v);
-    std::vector<bool> have(v, false);
-    int got = 0;
-    const auto deadline = std::chrono::steady_clock::now() + timeout();
-    std::vector<idl::VehicleState> in;
-    while (got < v) {
-      if (!state_r.wait(milliseconds(200)) && std::chrono::steady_clock::now() > deadline)
-        fail("timed out waiting for vehicle states of tick " + std::to_string(tick));
-      in.clear();
-      state_r.take(in);
-      for (const auto& m : in)
-        if (m.tick() == tick && m.vehicle() >= 0 && m.vehicle() < v && !have[m.vehicle()]) {
-          have[m.vehicle()] = true;
-          states[m.vehicle()] = dds::from_idl(m);
-          ++got;
-        }
-    }
-    return states;
+    return app::collect_states(state_r, mission.vehicles, tick, timeout(), *log);
   }
 
   void report(std::int64_t tick, const FitReport& r) {
@@ -291,18 +272,7 @@ NodeApp::~NodeApp() = default;
 
 int NodeApp::run() {
   Impl& m = *impl_;
-  int code = 0;
-  try {
-    code = m.run();
-  } catch (const std::exception& e) {
-    m.log->error("{}", e.what());
-    code = 1;
-  }
-  if (!m.opt.out.empty()) {
-    std::filesystem::create_directories(m.opt.out);
-    app::write_traffic(m.opt.out + "/traffic.json", "node", m.zone, m.participant.traffic_report());
-  }
-  return code;
+  return app::run_role(m.opt, *m.log, "node", m.zone, m.participant, [&m]() { return m.run(); });
 }
 
 }  // namespace aquafel::node

@@ -10,6 +10,7 @@
 
 #include "aquafel/app/id_claim.hpp"
 #include "aquafel/app/results.hpp"
+#include "aquafel/app/role_run.hpp"
 #include "aquafel/dds/convert.hpp"
 #include "aquafel/dds/endpoint.hpp"
 #include "aquafel/dds/participant.hpp"
@@ -77,32 +78,8 @@ struct ServerApp::Impl {
     log->debug("command {} {}", cmd, dds::to_string(kind));
   }
 
-  /// One state per vehicle with this tick.
   std::vector<VehicleState> wait_states(std::int64_t tick) {
-    std::vector<VehicleState> states(v);
-    std::vector<bool> have(v, false);
-    int got = 0;
-    const auto deadline = std::chrono::steady_clock::now() + timeout();
-    std::vector<idl::VehicleState> in;
-    while (got < v) {
-      if (!state_r.wait(milliseconds(200)) && std::chrono::steady_clock::now() > deadline)
-        fail("timed out waiting for vehicle states of tick " + std::to_string(tick) + " (" +
-             std::to_string(got) + "/" + std::to_string(v) + ")");
-      in.clear();
-      state_r.take(in);
-      for (const auto& m : in) {
-        if (m.tick() != tick) continue;
-        if (m.vehicle() < 0 || m.vehicle() >= v) {
-          log->warn("state from unknown vehicle {} ignored", m.vehicle());
-          continue;
-        }
-        if (have[m.vehicle()]) continue;
-        have[m.vehicle()] = true;
-        states[m.vehicle()] = dds::from_idl(m);
-        ++got;
-      }
-    }
-    return states;
+    return app::collect_states(state_r, v, tick, timeout(), *log);
   }
 
   std::vector<FitReport> wait_reports(std::int64_t tick, int count) {
@@ -379,23 +356,18 @@ ServerApp::~ServerApp() = default;
 
 int ServerApp::run() {
   Impl& m = *impl_;
-  const auto t0 = std::chrono::steady_clock::now();
-  int code = 0;
-  try {
+  return app::run_role(m.opt, *m.log, "server", 0, m.participant, [&m]() {
+    const auto t0 = std::chrono::steady_clock::now();
     m.run_mission();
     m.log->info("mission finished in {:.3f} s: {} samples, {} fits, {} rejected",
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
                 m.result.samples, m.result.fits, m.result.rejected_samples);
-  } catch (const std::exception& e) {
-    m.log->error("{}", e.what());
-    code = 1;
-  }
-  if (!m.opt.out.empty()) {
-    std::filesystem::create_directories(m.opt.out);
-    if (code == 0) app::write_run_result(m.opt.out + "/result.json", m.result);
-    app::write_traffic(m.opt.out + "/traffic.json", "server", 0, m.participant.traffic_report());
-  }
-  return code;
+    if (!m.opt.out.empty()) {
+      std::filesystem::create_directories(m.opt.out);
+      app::write_run_result(m.opt.out + "/result.json", m.result);
+    }
+    return 0;
+  });
 }
 
 }  // namespace aquafel::server

@@ -13,7 +13,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "aquafel/app/results.hpp"
+#include "aquafel/app/role_run.hpp"
 #include "aquafel/core/simulator.hpp"
 #include "aquafel/dds/convert.hpp"
 #include "aquafel/dds/endpoint.hpp"
@@ -365,18 +365,7 @@ VehicleApp::~VehicleApp() = default;
 
 int VehicleApp::run() {
   Impl& m = *impl_;
-  int code = 0;
-  try {
-    code = m.run();
-  } catch (const std::exception& e) {
-    m.log->error("{}", e.what());
-    code = 1;
-  }
-  if (!m.opt.out.empty()) {
-    std::filesystem::create_directories(m.opt.out);
-    app::write_traffic(m.opt.out + "/traffic.json", "vehicle", m.id, m.participant.traffic_report());
-  }
-  return code;
+  return app::run_role(m.opt, *m.log, "vehicle", m.id, m.participant, [&m]() { return m.run(); });
 }
 
 }  // namespace aquafel::vehicle
