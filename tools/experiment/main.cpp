@@ -152,6 +152,12 @@ int main(int argc, char** argv) {
     spec.planners.push_back(p);
   }
   try {
+    if (map_path == AQUAFEL_DEFAULT_MAP && !std::filesystem::exists(map_path)) {
+      // Installed binary: the bundled map sits in ../share/aquafel next to bin/.
+      const auto installed = std::filesystem::read_symlink("/proc/self/exe").parent_path() / ".." /
+                             "share/aquafel/scenarios/maps/ypacarai.geojson";
+      if (std::filesystem::exists(installed)) map_path = installed.string();
+    }
     const LakeMap map = io::load_map(map_path, cell);
     if (!truths_path.empty()) {
       spec.truths = io::load_truths_jsonl(truths_path);
