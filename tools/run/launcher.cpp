@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -28,6 +29,9 @@ std::string role_executable(const std::string& name) {
 }
 
 namespace {
+volatile std::sig_atomic_t g_interrupted = 0;
+void on_signal(int) { g_interrupted = 1; }
+
 pid_t spawn(const ProcessSpec& s) {
     std::vector<std::string> args = s.argv;
     if (!s.netns.empty()) args.insert(args.begin(), {"/usr/bin/ip", "netns", "exec", s.netns});
@@ -61,6 +65,10 @@ void stop_process(pid_t pid) {
 }
 
 std::vector<ProcessResult> run_processes(const std::vector<ProcessSpec>& specs, double timeout_s) {
+  // Ctrl-C / SIGTERM end the children and return normally, so the caller still cleans up
+  // (network namespaces) and reports.
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
   std::vector<ProcessResult> out;
   for (const auto& s : specs) {
     try {
@@ -83,7 +91,7 @@ std::vector<ProcessResult> run_processes(const std::vector<ProcessSpec>& specs, 
         }
       continue;
     }
-    if (std::chrono::steady_clock::now() > deadline) {
+    if (g_interrupted || std::chrono::steady_clock::now() > deadline) {
       for (auto& r : out)
         if (r.exit_code == -1) kill(r.pid, SIGKILL);
       for (auto& r : out)
