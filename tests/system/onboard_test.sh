@@ -124,6 +124,21 @@ assert n >= 3, n
 print("samples on the track:", n - 1)
 PY
     ;;
+  autoid)
+    # Four vehicles without ids (as scaled containers) join a lock-step mission: the server hands
+    # out 0..3, each exactly once, and the mission finishes.
+    scen="$src/scenarios/ypacarai-4asv-centralized.yaml"
+    "$build/server/aquafel-server" --scenario "$scen" --domain 185 --timeout 40 > "$work/server.log" 2>&1 & s=$!
+    pids+=("$s")
+    for k in 0 1 2 3; do
+      "$build/vehicle/aquafel-vehicle" --scenario "$scen" --domain 185 --id auto --timeout 40 > "$work/vehicle$k.log" 2>&1 &
+      pids+=("$!")
+    done
+    wait "$s" || fail "server exited with $?"
+    ids=$(grep -ho "as vehicle [0-9]" "$work"/vehicle*.log | sort | uniq | wc -l)
+    [ "$ids" -eq 4 ] || fail "ids handed out: $(grep -h 'as vehicle' "$work"/vehicle*.log)"
+    grep -q "mission finished" "$work/server.log" || fail "the mission did not finish"
+    ;;
   *) echo "unknown case $case"; exit 2 ;;
 esac
 echo "ok: $case"
