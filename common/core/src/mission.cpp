@@ -108,6 +108,7 @@ MissionConfig make_mission(Planner planner, Profile profile, int vehicles,
       m.stuck_leader_stop = false;
       m.targets_in_safe_area = true;
       m.spread_uncertainty_targets = true;
+      m.lawnmower_first_sample_shifted = false;
       m.check_interval = 0.0;
       m.clip_to_budget = true;
       m.epsilon = {65.0, 135.0, 0.13, 0.95, 0.05};

@@ -20,6 +20,7 @@ VehicleConfig vehicle_config(const MissionConfig& config, int vehicle) {
   vc.clip_to_budget = config.clip_to_budget;
   vc.lawnmower_step = config.lawnmower_step;
   vc.lawnmower_axis = vehicle % 2;
+  vc.lawnmower_first_sample_shifted = config.lawnmower_first_sample_shifted;
   return vc;
 }
 

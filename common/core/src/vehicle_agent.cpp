@@ -164,6 +164,10 @@ Sample VehicleAgent::take_sample(std::int64_t tick) {
   s.tick = tick;
   s.position = state_.position;
   s.value = sensor_->read(s.position);
+  if (s.seq == 0 && config_.motion == Motion::kLawnmower && config_.lawnmower_first_sample_shifted) {
+    const Vec2 next = state_.position + lane_dir_ * config_.lawnmower_step;
+    if (keeper_->map().is_water(next)) s.position = next;  // value of the start, cell of the first step
+  }
   return s;
 }
 

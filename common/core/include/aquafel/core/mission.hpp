@@ -91,6 +91,8 @@ struct MissionConfig {
   ProjectionConfig projection;
   GpConfig gp;
   double lawnmower_step = 2.0;         ///< cells per iteration (lane spacing)
+  /// The authors' lawnmower records its first sample at the first lane step's cell (§9).
+  bool lawnmower_first_sample_shifted = true;
   std::uint64_t seed = 1;
   /// Record the estimate's lake MSE when the leading vehicle first reaches these distances (cells).
   std::vector<double> checkpoints;

@@ -26,6 +26,9 @@ struct VehicleConfig {
   double lawnmower_step = 2.0;    ///< cells
   /// Lawnmower sweep axis: 0 = along x (even vehicles in the authors' code), 1 = along y.
   int lawnmower_axis = 0;
+  /// Authors' lawnmower (REFERENCE §9, reference profile): the first sample's value is recorded
+  /// at the coordinates of the first lane step instead of the start cell.
+  bool lawnmower_first_sample_shifted = false;
 };
 
 class VehicleAgent {
