@@ -215,17 +215,8 @@ struct NodeApp::Impl {
           break;
         }
         case dds::CommandKind::kSwitch: {
-          std::vector<idl::ZonePlan> in;
-          ZonePlan plan;
-          bool have_plan = false;
+          const ZonePlan plan = app::wait_zone_plan(plan_r, c.tick, timeout());
           const auto deadline = std::chrono::steady_clock::now() + timeout();
-          while (!have_plan) {
-            in.clear();
-            plan_r.take_n(in, 1, milliseconds(200));
-            for (const auto& p : in)
-              if (p.tick() == c.tick) plan = dds::from_idl(p), have_plan = true;
-            if (!have_plan && std::chrono::steady_clock::now() > deadline) fail("no zone plan");
-          }
           if (zone >= plan.zones.size()) {
             log->info("the plan has {} zones: zone node {} stays idle", plan.zones.size(), zone);
             break;

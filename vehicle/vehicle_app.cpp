@@ -333,16 +333,7 @@ struct VehicleApp::Impl {
           break;
         }
         case dds::CommandKind::kSwitch: {
-          std::vector<idl::ZonePlan> in;
-          const auto deadline = std::chrono::steady_clock::now() + timeout();
-          bool have = false;
-          while (!have) {
-            in.clear();
-            plan_r.take_n(in, 1, milliseconds(200));
-            for (const auto& p : in)
-              if (p.tick() == c.tick) plan = dds::from_idl(p), have = true;
-            if (!have && std::chrono::steady_clock::now() > deadline) fail("no zone plan for the switch");
-          }
+          plan = app::wait_zone_plan(plan_r, c.tick, timeout());
           agent->on_zone_plan(plan, mission.zone_memory);
           exploiting = true;
           log->info("assigned to zone {}", plan.assignment.at(id));

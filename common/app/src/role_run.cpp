@@ -42,6 +42,20 @@ std::vector<VehicleState> collect_states(dds::Reader<aquafel_idl::VehicleState>&
   return states;
 }
 
+ZonePlan wait_zone_plan(dds::Reader<aquafel_idl::ZonePlan>& reader, std::int64_t tick,
+                        std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  std::vector<aquafel_idl::ZonePlan> in;
+  for (;;) {
+    in.clear();
+    reader.take_n(in, 1, std::chrono::milliseconds(200));
+    for (const auto& p : in)
+      if (p.tick() == tick) return dds::from_idl(p);
+    if (std::chrono::steady_clock::now() > deadline)
+      throw std::runtime_error("no zone plan for the switch at tick " + std::to_string(tick));
+  }
+}
+
 int run_role(const RoleOptions& o, spdlog::logger& log, const std::string& role, int id,
              const dds::Participant& participant, const std::function<int()>& body) {
   int code = 0;

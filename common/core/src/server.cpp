@@ -28,9 +28,9 @@ MissionServer::MissionServer(const LakeMap& map, const MissionConfig& config)
       eps_rng_(config.seed ^ 0x9e3779b97f4a7c15ULL) {
   auto problems = config_.validate();
   if (!problems.empty()) throw std::invalid_argument("mission: " + join_problems(problems));
-  for (int i = 0; i < map.num_water(); ++i)
-    if (!config_.targets_in_safe_area || keeper_.is_safe(map.water_cells()[i]))
-      target_cells_.push_back(i);
+  target_cells_.resize(map.num_water());
+  std::iota(target_cells_.begin(), target_cells_.end(), 0);
+  if (config_.targets_in_safe_area) target_cells_ = keeper_.safe_subset(target_cells_);
   guidance_.resize(1);
   guidance_[0].swarm = -1;
   guidance_[0].inertia = config_.inertia;
@@ -151,15 +151,7 @@ void MissionServer::update_central_guidance() {
     guidance_[0].max_uncertainty = max_uncertainty_;
     ++guidance_[0].version;
   } else if (!config_.federated()) {
-    auto regions = plan_.zones.cells;
-    if (config_.targets_in_safe_area)
-      for (auto& r : regions) {
-        std::vector<int> keep;
-        for (int i : r)
-          if (keeper_.is_safe(map_->water_cells()[i])) keep.push_back(i);
-        if (!keep.empty()) r = keep;
-      }
-    const auto maxima = central_->maxima_per_region(regions);
+    const auto maxima = central_->maxima_per_region(zone_targets_);
     for (int k = 0; k < plan_.zones.size(); ++k) {
       guidance_[1 + k].max_mean = water_point(*map_, maxima[k].max_mean);
       guidance_[1 + k].max_uncertainty = water_point(*map_, maxima[k].max_uncertainty);
@@ -282,6 +274,9 @@ void MissionServer::switch_phase() {
   plan_.assignment = assign_vehicles(plan_.zones, *map_, pos);
   plan_.global_max_uncertainty = max_uncertainty_;
   phase_ = Phase::kExploitation;
+  zone_targets_ = plan_.zones.cells;
+  if (config_.targets_in_safe_area)
+    for (auto& r : zone_targets_) r = keeper_.safe_subset(r);
   guidance_.resize(1 + plan_.zones.size());
   for (int k = 0; k < plan_.zones.size(); ++k) {
     Guidance& g = guidance_[1 + k];

@@ -37,7 +37,7 @@ double VehicleAgent::uniform(double hi) {
   return hi * (double(rng_() >> 11) * (1.0 / 9007199254740992.0));
 }
 
-void VehicleAgent::advance_to(Vec2 target, bool /*projected_allowed*/) {
+void VehicleAgent::advance_to(Vec2 target) {
   Vec2 from = state_.position;
   Vec2 to = target;
   double d = distance(from, to);
@@ -82,7 +82,7 @@ Vec2 VehicleAgent::swarm_target(const Guidance& g) {
   return to;
 }
 
-void VehicleAgent::move_swarm(const Guidance& g) { advance_to(swarm_target(g), true); }
+void VehicleAgent::move_swarm(const Guidance& g) { advance_to(swarm_target(g)); }
 
 Vec2 VehicleAgent::plan_step(const Guidance& g) { return swarm_target(g); }
 
@@ -106,7 +106,7 @@ void VehicleAgent::move_lawnmower() {
       n = keeper_->project(n).position;
     }
   }
-  advance_to(n, false);
+  advance_to(n);
 }
 
 const VehicleState& VehicleAgent::step(const Guidance& g, std::int64_t tick) {

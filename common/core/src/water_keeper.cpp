@@ -53,6 +53,13 @@ WaterKeeper::WaterKeeper(const LakeMap& map, ProjectionConfig config)
                                 std::to_string(m) + " cells");
 }
 
+std::vector<int> WaterKeeper::safe_subset(const std::vector<int>& idx) const {
+  std::vector<int> keep;
+  for (int i : idx)
+    if (is_safe(map_->water_cells()[i])) keep.push_back(i);
+  return keep.empty() ? idx : keep;
+}
+
 Vec2 WaterKeeper::nearest_safe(Vec2 p) const {
   const Cell c0 = cell_of(p);
   double best = std::numeric_limits<double>::infinity();

@@ -39,14 +39,8 @@ void ZoneNode::on_plan(const ZonePlan& plan) {
   members_.clear();
   for (int v = 0; v < static_cast<int>(plan.assignment.size()); ++v)
     if (plan.assignment[v] == zone_) members_.push_back(v);
-  std::vector<int> region = cells_;
-  if (config_.targets_in_safe_area) {
-    const WaterKeeper keeper(*map_, config_.projection);
-    std::vector<int> keep;
-    for (int i : cells_)
-      if (keeper.is_safe(map_->water_cells()[i])) keep.push_back(i);
-    if (!keep.empty()) region = keep;
-  }
+  const std::vector<int> region =
+      config_.targets_in_safe_area ? WaterKeeper(*map_, config_.projection).safe_subset(cells_) : cells_;
   learner_ = std::make_unique<Learner>(*map_, config_.gp, region);
   for (const Sample& s : prior_) learner_->add(s);
   guidance_.coeff = config_.exploit;

@@ -23,6 +23,10 @@ std::vector<VehicleState> collect_states(dds::Reader<aquafel_idl::VehicleState>&
                                          std::int64_t tick, std::chrono::milliseconds timeout,
                                          spdlog::logger& log);
 
+/// The zone plan published for this tick (lock-step switch); throws after `timeout`.
+ZonePlan wait_zone_plan(dds::Reader<aquafel_idl::ZonePlan>& reader, std::int64_t tick,
+                        std::chrono::milliseconds timeout);
+
 /// Runs `body` (returns the exit code); an exception is logged and gives exit code 1. Then, with
 /// --out, writes the participant's traffic counters to OUT/traffic.json.
 int run_role(const RoleOptions& options, spdlog::logger& log, const std::string& role, int id,

@@ -94,6 +94,7 @@ class MissionServer {
   MissionConfig config_;
   WaterKeeper keeper_;
   std::vector<int> target_cells_;  ///< water indices eligible as swarm targets
+  std::vector<std::vector<int>> zone_targets_;  ///< per zone, its cells eligible as targets
   int v_;
   Phase phase_ = Phase::kExploration;
   std::unique_ptr<Learner> central_;

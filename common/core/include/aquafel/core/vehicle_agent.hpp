@@ -62,7 +62,7 @@ class VehicleAgent {
   void move_swarm(const Guidance& g);
   Vec2 swarm_target(const Guidance& g);
   void move_lawnmower();
-  void advance_to(Vec2 target, bool projected_allowed);
+  void advance_to(Vec2 target);
   double uniform(double hi);
 
   int id_;

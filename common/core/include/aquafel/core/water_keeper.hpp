@@ -35,6 +35,9 @@ class WaterKeeper {
   bool is_safe(Cell c) const { return map_->in_bounds(c) && safe_[map_->flat(c)] != 0; }
   bool is_safe(Vec2 p) const { return is_safe(cell_of(p)); }
   int num_safe() const { return num_safe_; }
+  /// The safe ones of the given water indices; all of them when none is safe (a region never
+  /// becomes empty).
+  std::vector<int> safe_subset(const std::vector<int>& water_indices) const;
   Projection project(Vec2 p) const;
   /// New velocity after a projection from `attempted` to `projected` (reflection of the outward
   /// component for kNearestSafe, unchanged for kRowShift).
