@@ -99,8 +99,10 @@ MissionConfig make_mission(Planner planner, Profile profile, int vehicles,
       m.exploit.c4 = 3.6703;
       m.epsilon = {65.0, 135.0, 0.13, 0.95, 0.05};
       m.zone_best = ZoneBestRule::kBestPersonalBest;
+      m.fleet_stream = false;
       break;
     case Profile::kImproved:
+      m.fleet_stream = false;
       m.lambda = 0.3;
       m.zone_best = ZoneBestRule::kBestPersonalBest;
       m.fusion = FusionMode::kBcm;

@@ -21,10 +21,12 @@ VehicleConfig vehicle_config(const MissionConfig& config, int vehicle) {
   vc.lawnmower_step = config.lawnmower_step;
   vc.lawnmower_axis = vehicle % 2;
   vc.lawnmower_first_sample_shifted = config.lawnmower_first_sample_shifted;
+  vc.stream = {config.fleet_stream, config.vehicles, config.stream_skip_first};
   return vc;
 }
 
 std::uint64_t vehicle_seed(const MissionConfig& config, int vehicle) {
+  if (config.fleet_stream) return config.seed;  // every vehicle replays the one fleet stream
   std::uint64_t z = config.seed * 0x9e3779b97f4a7c15ULL + std::uint64_t(vehicle + 1) * 0xbf58476d1ce4e5b9ULL;
   z ^= z >> 31;
   return z;

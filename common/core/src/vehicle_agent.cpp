@@ -8,7 +8,7 @@ namespace aquafel {
 
 VehicleAgent::VehicleAgent(int id, Vec2 start, const WaterKeeper& keeper, VehicleConfig config,
                            std::uint64_t seed, Sensor& sensor)
-    : id_(id), keeper_(&keeper), config_(config), rng_(seed), sensor_(&sensor) {
+    : id_(id), keeper_(&keeper), config_(config), rng_(seed, id, config.stream), sensor_(&sensor) {
   state_.vehicle = id;
   state_.position = keeper.is_safe(start) ? start : keeper.project(start).position;
   // Initial velocity: uniform in [0, vmax) per axis, as in the authors' code.
@@ -33,10 +33,6 @@ VehicleAgent::VehicleAgent(int id, Vec2 start, const WaterKeeper& keeper, Vehicl
   }
 }
 
-double VehicleAgent::uniform(double hi) {
-  return hi * (double(rng_() >> 11) * (1.0 / 9007199254740992.0));
-}
-
 void VehicleAgent::advance_to(Vec2 target) {
   Vec2 from = state_.position;
   Vec2 to = target;
@@ -55,17 +51,22 @@ void VehicleAgent::advance_to(Vec2 target) {
 
 Vec2 VehicleAgent::swarm_target(const Guidance& g) {
   const Vec2 x = state_.position;
-  Vec2 v = state_.velocity * g.inertia;
   const Vec2 un = id_ < static_cast<int>(g.uncertainty_targets.size())
                       ? g.uncertainty_targets[id_]
                       : g.max_uncertainty;
   const Vec2 targets[4] = {state_.pbest, g.gbest, un, g.max_mean};
   const double c[4] = {g.coeff.c1, g.coeff.c2, g.coeff.c3, g.coeff.c4};
+  // The authors' order (REFERENCE §5): draws u1x u1y .. u4x u4y, even when c = 0; the velocity is
+  // (((t1 + t2) + t3) + t4) + w v, summed in that order so the fleet stream replays their floats.
+  rng_.begin_update();
+  Vec2 v{0.0, 0.0};
   for (int j = 0; j < 4; ++j) {
-    const double ux = uniform(c[j]), uy = uniform(c[j]);  // drawn even when c = 0
+    const double ux = uniform(c[j]), uy = uniform(c[j]);
     v.x += ux * (targets[j].x - x.x);
     v.y += uy * (targets[j].y - x.y);
   }
+  v.x += g.inertia * state_.velocity.x;
+  v.y += g.inertia * state_.velocity.y;
   const Vec2 wanted = x + v;  // where the swarm terms point, before the speed clamp
   v.x = std::clamp(v.x, -config_.vmax, config_.vmax);
   v.y = std::clamp(v.y, -config_.vmax, config_.vmax);

@@ -2,9 +2,9 @@
 /// The vehicle role: the swarm step of Eq. egpsovel/egpsopo (or a lawnmower lane), projection
 /// into the water, odometry, the personal best, and sampling. Time is the iteration count.
 #include <cstdint>
-#include <random>
 
 #include "aquafel/core/messages.hpp"
+#include "aquafel/core/random.hpp"
 #include "aquafel/core/water_keeper.hpp"
 
 namespace aquafel {
@@ -29,11 +29,13 @@ struct VehicleConfig {
   /// Authors' lawnmower (REFERENCE §9, reference profile): the first sample's value is recorded
   /// at the coordinates of the first lane step instead of the start cell.
   bool lawnmower_first_sample_shifted = false;
+  StreamConfig stream;
 };
 
 class VehicleAgent {
  public:
-  /// `start` is projected into the safe area. `seed` drives this vehicle's own random stream.
+  /// `start` is projected into the safe area. `seed` drives the vehicle's draws (its own stream,
+  /// or the fleet stream it replays, per `config.stream`).
   VehicleAgent(int id, Vec2 start, const WaterKeeper& keeper, VehicleConfig config,
                std::uint64_t seed, Sensor& sensor);
 
@@ -63,12 +65,12 @@ class VehicleAgent {
   Vec2 swarm_target(const Guidance& g);
   void move_lawnmower();
   void advance_to(Vec2 target);
-  double uniform(double hi);
+  double uniform(double hi) { return rng_.uniform(hi); }
 
   int id_;
   const WaterKeeper* keeper_;
   VehicleConfig config_;
-  std::mt19937_64 rng_;
+  VehicleRandom rng_;
   Sensor* sensor_;
   VehicleState state_;
   std::vector<Vec2> track_;
