@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "aquafel/core/mission.hpp"
+#include "aquafel/core/random.hpp"
 #include "aquafel/core/simulator.hpp"
 #include "aquafel/core/truth.hpp"
 #include "test_maps.hpp"
@@ -152,6 +153,25 @@ TEST_P(PlannerRun, SameConfigGivesIdenticalResults) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllPlanners, PlannerRun, ::testing::ValuesIn(all_cases()), case_name);
+
+// The reference profile's vehicles start with the authors' draws: Python's random.seed(seed),
+// then uniform(0, 3) for x and y, vehicle by vehicle (REFERENCE §3).
+TEST(Planner, ReferenceVehiclesStartWithTheAuthorsDraws) {
+  const MissionConfig c = mission(Planner::kAquafelFederated, Profile::kReference);
+  ASSERT_TRUE(c.fleet_stream);
+  WaterKeeper keeper(lake().map, c.projection);
+  TruthSensor sensor(lake().truth);
+  PyRandom python(c.seed);
+  for (int k = 0; k < c.vehicles; ++k) {
+    const VehicleAgent a(k, c.starts[k], keeper, vehicle_config(c, k), vehicle_seed(c, k), sensor);
+    const double vx = python.uniform(0, 3), vy = python.uniform(0, 3);
+    EXPECT_EQ(a.state().velocity.x, vx) << "vehicle " << k;
+    EXPECT_EQ(a.state().velocity.y, vy) << "vehicle " << k;
+  }
+  const MissionConfig own = mission(Planner::kAquafelFederated, Profile::kImproved);
+  EXPECT_FALSE(own.fleet_stream);
+  EXPECT_NE(vehicle_seed(own, 0), vehicle_seed(own, 1));
+}
 
 TEST(Planner, DifferentSeedsGiveDifferentSwarmRuns) {
   MissionConfig c = mission(Planner::kClassicPso, Profile::kReference);
