@@ -41,7 +41,7 @@ TEST(VehicleRandom, FleetStreamReplaysTheInterleavedSequence) {
     for (int k = 0; k < fleet; ++k)
       for (int d = 0; d < 8; ++d) expected[k].push_back(one.uniform(0, 2.0));
   for (int k = 0; k < fleet; ++k) {
-    VehicleRandom r(77, k, StreamConfig{true, fleet, 0});
+    VehicleRandom r(77, k, StreamConfig{true, fleet});
     std::vector<double> got;
     for (int d = 0; d < 2; ++d) got.push_back(r.uniform(3.0));
     for (int it = 0; it < 5; ++it) {

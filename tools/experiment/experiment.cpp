@@ -25,7 +25,6 @@ std::string apply_override(MissionConfig& m, const std::string& key, const std::
   else if (key == "zone_models_whole_lake") m.zone_models_whole_lake = x != 0;
   else if (key == "zone_memory") m.zone_memory = x != 0;
   else if (key == "fleet_stream") m.fleet_stream = x != 0;
-  else if (key == "stream_skip_first") m.stream_skip_first = int(x);
   else if (key == "safe_targets") m.targets_in_safe_area = x != 0;
   else if (key == "spread_targets") m.spread_uncertainty_targets = x != 0;
   else if (key == "target_separation") m.target_separation = x;

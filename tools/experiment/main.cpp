@@ -45,7 +45,7 @@ What to run:
                        AquaFeL (first --planner of the two AquaFeL ones, default federated) with
                        exploration 5..30 km by 5, total 30 km, lake MSE at 5..30 km
   --set KEY=VALUE      override a mission parameter after the profile (repeatable): lambda,
-                       fusion (replace|bcm|rbcm), zone_models_whole_lake, zone_memory,
+                       fusion (replace|bcm|rbcm), zone_models_whole_lake, zone_memory, fleet_stream,
                        safe_targets, spread_targets, target_separation, projection
                        (row_shift|nearest_safe), margin, check_interval, stuck_leader_stop,
                        clip_to_budget, vmax, inertia, c4, length_scale_max (0/1 for switches)

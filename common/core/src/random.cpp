@@ -59,8 +59,8 @@ double PyRandom::random() {
 VehicleRandom::VehicleRandom(std::uint64_t seed, int vehicle, StreamConfig config)
     : config_(config), vehicle_(vehicle), own_(seed), fleet_(config.fleet_stream ? seed : 0) {
   if (!config_.fleet_stream) return;
-  // The initial velocities (2 draws per vehicle, vehicle by vehicle) follow the skipped prefix.
-  fleet_.discard_random(std::uint64_t(config_.skip_first) + 2u * std::uint64_t(vehicle_));
+  // The stream starts with the initial velocities, 2 draws per vehicle, vehicle by vehicle.
+  fleet_.discard_random(2u * std::uint64_t(vehicle_));
   pending_skip_ = 2u * std::uint64_t(config_.fleet_size - 1 - vehicle_);
 }
 

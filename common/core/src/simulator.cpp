@@ -21,7 +21,7 @@ VehicleConfig vehicle_config(const MissionConfig& config, int vehicle) {
   vc.lawnmower_step = config.lawnmower_step;
   vc.lawnmower_axis = vehicle % 2;
   vc.lawnmower_first_sample_shifted = config.lawnmower_first_sample_shifted;
-  vc.stream = {config.fleet_stream, config.vehicles, config.stream_skip_first};
+  vc.stream = {config.fleet_stream, config.vehicles};
   return vc;
 }
 

@@ -97,7 +97,6 @@ struct MissionConfig {
   /// The authors' single random stream (Python's MT19937 seeded with `seed`, REFERENCE §3, §5)
   /// instead of one independent stream per vehicle; see StreamConfig.
   bool fleet_stream = true;
-  int stream_skip_first = 0;  ///< fleet-stream draws consumed before the initial velocities
   /// Record the estimate's lake MSE when the leading vehicle first reaches these distances (cells).
   std::vector<double> checkpoints;
 

@@ -40,7 +40,6 @@ struct StreamConfig {
   /// vehicles' draws, so separate vehicle processes reproduce the one-process sequence.
   bool fleet_stream = false;
   int fleet_size = 1;
-  int skip_first = 0;  ///< draws consumed before the initial velocities (fleet stream)
 };
 
 class VehicleRandom {
