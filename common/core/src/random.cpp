@@ -3,33 +3,30 @@
 namespace aquafel {
 
 PyRandom::PyRandom(std::uint64_t seed) {
-  // init_genrand(19650218), then init_by_array(key) as in the MT19937 reference code.
+  // init_genrand(19650218), then init_by_array(key) as in the MT19937 reference code; the key
+  // (at most 2 words) is shorter than the state, so the first pass runs kN times.
   mt_[0] = 19650218u;
   for (int i = 1; i < kN; ++i)
     mt_[i] = 1812433253u * (mt_[i - 1] ^ (mt_[i - 1] >> 30)) + std::uint32_t(i);
-  std::uint32_t key[2] = {std::uint32_t(seed & 0xffffffffu), std::uint32_t(seed >> 32)};
+  const std::uint32_t key[2] = {std::uint32_t(seed & 0xffffffffu), std::uint32_t(seed >> 32)};
   const int key_length = key[1] != 0 ? 2 : 1;
-  int i = 1, j = 0;
-  for (int k = kN > key_length ? kN : key_length; k > 0; --k) {
-    mt_[i] = (mt_[i] ^ ((mt_[i - 1] ^ (mt_[i - 1] >> 30)) * 1664525u)) + key[j] + std::uint32_t(j);
-    ++i;
-    ++j;
-    if (i >= kN) {
+  int i = 1;
+  auto advance = [&] {
+    if (++i >= kN) {
       mt_[0] = mt_[kN - 1];
       i = 1;
     }
-    if (j >= key_length) j = 0;
+  };
+  for (int k = 0; k < kN; ++k) {
+    const int j = k % key_length;
+    mt_[i] = (mt_[i] ^ ((mt_[i - 1] ^ (mt_[i - 1] >> 30)) * 1664525u)) + key[j] + std::uint32_t(j);
+    advance();
   }
   for (int k = kN - 1; k > 0; --k) {
     mt_[i] = (mt_[i] ^ ((mt_[i - 1] ^ (mt_[i - 1] >> 30)) * 1566083941u)) - std::uint32_t(i);
-    ++i;
-    if (i >= kN) {
-      mt_[0] = mt_[kN - 1];
-      i = 1;
-    }
+    advance();
   }
   mt_[0] = 0x80000000u;
-  index_ = kN;
 }
 
 void PyRandom::twist() {
