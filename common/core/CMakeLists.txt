@@ -17,6 +17,12 @@ add_library(aquafel_core
   src/zone_node.cpp
   src/server.cpp
   src/simulator.cpp
+  src/protocol.cpp
+  src/codec.cpp
+  src/bus.cpp
+  src/server_role.cpp
+  src/node_role.cpp
+  src/vehicle_role.cpp
 )
 add_library(aquafel::core ALIAS aquafel_core)
 target_include_directories(aquafel_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

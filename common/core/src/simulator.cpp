@@ -3,6 +3,11 @@
 #include <algorithm>
 #include <memory>
 
+#include "aquafel/core/bus.hpp"
+#include "aquafel/core/node_role.hpp"
+#include "aquafel/core/server_role.hpp"
+#include "aquafel/core/vehicle_role.hpp"
+
 namespace aquafel {
 
 std::vector<Vec2> mission_starts(const MissionConfig& config, const WaterKeeper& keeper) {
@@ -32,111 +37,97 @@ std::uint64_t vehicle_seed(const MissionConfig& config, int vehicle) {
   return z;
 }
 
+std::vector<std::unique_ptr<VehicleAgent>> make_fleet(const MissionConfig& config, const WaterKeeper& keeper,
+                                                      Sensor& sensor) {
+  const auto starts = mission_starts(config, keeper);
+  std::vector<std::unique_ptr<VehicleAgent>> fleet;
+  for (int i = 0; i < config.vehicles; ++i)
+    fleet.push_back(std::make_unique<VehicleAgent>(i, starts[i], keeper, vehicle_config(config, i),
+                                                   vehicle_seed(config, i), sensor));
+  return fleet;
+}
+
+void add_mission_roles(InMemoryBus& bus, const LakeMap& map, const MissionConfig& config,
+                       const WaterKeeper& keeper, Sensor& sensor, const ProtocolConfig& protocol,
+                       const MissionRoleHooks& hooks) {
+  ServerRoleConfig sc;
+  sc.protocol = protocol;
+  bus.add({RoleKind::kServer, 0}, [&map, config, sc, hooks](std::uint32_t boot, Journal& j) {
+    ServerRoleConfig c = sc;
+    c.boot = boot;
+    auto r = std::make_unique<ServerRole>(map, config, c, &j);
+    if (hooks.server) hooks.server(*r);
+    return r;
+  });
+  if (config.federated())
+    for (int k = 0; k < config.vehicles; ++k) {
+      bus.add({RoleKind::kNode, k}, [&map, config, protocol, k](std::uint32_t boot, Journal& j) {
+        NodeRoleConfig c;
+        c.protocol = protocol;
+        c.boot = boot;
+        return std::make_unique<NodeRole>(map, config, k, c, &j);
+      });
+    }
+  const auto starts = mission_starts(config, keeper);
+  for (int i = 0; i < config.vehicles; ++i) {
+    bus.add({RoleKind::kVehicle, i}, [&keeper, &sensor, config, protocol, starts, i, hooks](std::uint32_t boot,
+                                                                                              Journal&) {
+      VehicleRoleConfig c;
+      c.protocol = protocol;
+      c.boot = boot;
+      c.zone_memory = config.zone_memory;
+      c.lambda = config.lambda;
+      auto agent = std::make_unique<VehicleAgent>(i, starts[i], keeper, vehicle_config(config, i),
+                                                  vehicle_seed(config, i), sensor);
+      auto r = std::make_unique<VehicleRole>(i, std::move(agent), config.vehicles, config.federated(), c);
+      if (hooks.vehicle) hooks.vehicle(*r);
+      return r;
+    });
+  }
+}
+
 RunResult simulate(const LakeMap& map, const GroundTruth& truth, const MissionConfig& config) {
-  RunResult r;
-  const int v = config.vehicles;
   WaterKeeper keeper(map, config.projection);
   TruthSensor sensor(truth);
-  const auto starts = mission_starts(config, keeper);
-  std::vector<VehicleAgent> fleet;
-  fleet.reserve(v);
-  for (int i = 0; i < v; ++i)
-    fleet.emplace_back(i, starts[i], keeper, vehicle_config(config, i), vehicle_seed(config, i), sensor);
-  MissionServer server(map, config);
-  std::vector<std::unique_ptr<ZoneNode>> nodes;
-  std::vector<VehicleState> states(v);
-  for (int i = 0; i < v; ++i) states[i] = fleet[i].state();
+  InMemoryBus bus(config.seed);
   const std::vector<double> truth_water = truth.on_water(map);
-  std::size_t next_checkpoint = 0;
   std::vector<double> checkpoints = config.checkpoints;
   std::sort(checkpoints.begin(), checkpoints.end());
-
-  auto zone_models = [&]() {
-    std::vector<ZoneModel> models;
-    for (auto& n : nodes) models.push_back(n->model(config.zone_models_whole_lake));
-    return models;
-  };
-  auto record_checkpoints = [&]() {
-    double mx = 0.0;
-    for (const auto& s : states) mx = std::max(mx, s.distance);
-    while (next_checkpoint < checkpoints.size() && mx >= checkpoints[next_checkpoint]) {
-      const auto mean = server.current_mean(zone_models());
-      r.checkpoints.push_back({checkpoints[next_checkpoint], mean_squared_error(truth_water, mean)});
-      ++next_checkpoint;
-    }
-  };
-
-  Step step = server.start(states);
-  while (step != Step::kFinish) {
-    switch (step) {
-      case Step::kSample: {
-        // Zone nodes in zone order, each zone's vehicles in vehicle order (as the authors' code).
-        std::vector<int> order = server.sampling_vehicles();
-        std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-          return server.learner_of(a) < server.learner_of(b);
-        });
-        for (int i : order) {
-          const Sample s = fleet[i].take_sample(server.tick());
-          states[i] = fleet[i].state();
-          ++r.samples;
-          const int learner = server.learner_of(i);
-          if (learner < 0) {
-            server.on_sample(s);
-          } else {
-            nodes[learner]->on_sample(s);
+  std::size_t next_checkpoint = 0;
+  std::vector<Checkpoint> recorded;
+  ServerRole* server = nullptr;
+  MissionRoleHooks hooks;
+  hooks.server = [&](ServerRole& s) {
+    server = &s;
+    if (checkpoints.empty()) return;
+    s.on_iteration = [&](const std::vector<VehicleState>& states) {
+      double mx = 0.0;
+      for (const auto& st : states) mx = std::max(mx, st.distance);
+      while (next_checkpoint < checkpoints.size() && mx >= checkpoints[next_checkpoint]) {
+        std::vector<ZoneModel> models;
+        if (config.federated())
+          for (int k = 0; k < config.vehicles; ++k) {
+            auto* n = dynamic_cast<NodeRole*>(bus.role({RoleKind::kNode, k}));
+            if (n && n->active()) models.push_back(n->model());
           }
-        }
-        for (auto& n : nodes) server.on_fit_report(n->end_sampling_event());
-        step = server.after_sampling();
-        break;
+        recorded.push_back({checkpoints[next_checkpoint], mean_squared_error(truth_water, server->current_mean(models))});
+        ++next_checkpoint;
       }
-      case Step::kMove: {
-        for (int i = 0; i < v; ++i) {
-          const Guidance* g = server.guidance_for(i);
-          if (!g) g = &nodes[server.zone_plan().assignment[i]]->guidance();
-          states[i] = fleet[i].step(*g, server.tick() + 1);
-        }
-        for (auto& n : nodes) n->on_states(states);
-        ++r.iterations;
-        step = server.after_move(states);
-        record_checkpoints();
-        break;
-      }
-      case Step::kSwitch: {
-        r.exploration_mean = server.central().mean_on_lake();
-        r.switch_samples = server.num_switch_samples();
-        for (const auto& st : states) r.switch_distances.push_back(st.distance);
-        for (auto& f : fleet) {
-          f.on_zone_plan(server.zone_plan(), config.zone_memory);
-          states[f.id()] = f.state();
-        }
-        server.on_vehicle_states(states);
-        if (config.federated()) {
-          const ZonePlan& plan = server.zone_plan();
-          for (int k = 0; k < plan.zones.size(); ++k) {
-            nodes.push_back(std::make_unique<ZoneNode>(map, config, k));
-            for (const Sample& s : server.central_samples()) nodes.back()->on_exploration_sample(s);
-            nodes.back()->on_plan(plan);
-            nodes.back()->on_states(states);
-          }
-        }
-        step = Step::kMove;
-        break;
-      }
-      case Step::kFinish:
-        break;
-    }
+    };
+  };
+  add_mission_roles(bus, map, config, keeper, sensor, ProtocolConfig{}, hooks);
+  bus.run(kNever);
+  RunResult r = server->result();
+  if (!server->failure().empty()) r.status = Status::Precondition(server->failure());
+  r.checkpoints = recorded;
+  r.tracks.clear();
+  r.distances.clear();
+  for (int i = 0; i < config.vehicles; ++i) {
+    const auto* v = dynamic_cast<VehicleRole*>(bus.role({RoleKind::kVehicle, i}));
+    r.tracks.push_back(v->agent().track());
+    r.distances.push_back(v->agent().state().distance);
+    r.delivery.taken += v->taken();
   }
-  for (auto& m : zone_models()) server.on_zone_model(m);
-  server.final_map(r.mean, r.stddev);
-  r.plan = server.zone_plan();
-  for (auto& f : fleet) {
-    r.tracks.push_back(f.track());
-    r.distances.push_back(f.state().distance);
-  }
-  r.fits = server.central().num_fits();
-  for (auto& n : nodes) r.fits += n->num_fits();
-  r.rejected_samples = server.rejected_samples();
   return r;
 }
 

@@ -135,18 +135,31 @@ void VehicleAgent::observe_position(Vec2 p, bool count) {
   track_.push_back(p);
 }
 
+void VehicleAgent::resume(const VehicleState& s) {
+  state_.position = s.position;
+  state_.velocity = s.velocity;
+  state_.reading = s.reading;
+  state_.distance = s.distance;
+  state_.pbest = s.pbest;
+  state_.pbest_value = s.pbest_value;
+  state_.done = s.done;
+  state_.tick = s.tick;
+  track_.push_back(s.position);
+}
+
 bool VehicleAgent::in_own_zone(Vec2 p) const {
-  if (!zone_of_) return true;
+  if (zone_of_.empty()) return true;
   const int i = keeper_->map().water_index(cell_of(p));
-  return i >= 0 && (*zone_of_)[i] == zone_;
+  return i >= 0 && zone_of_[i] == zone_;
 }
 
 void VehicleAgent::on_zone_plan(const ZonePlan& plan, bool zone_memory) {
   if (id_ < 0 || id_ >= static_cast<int>(plan.assignment.size())) return;
   zone_ = plan.assignment[id_];
+  state_.zone = zone_;
   zone_memory_ = zone_memory && zone_ >= 0;
   if (!zone_memory_) return;
-  zone_of_ = &plan.zones.zone_of;
+  zone_of_ = plan.zones.zone_of;
   if (in_own_zone(state_.position)) {
     state_.pbest = state_.position;
     state_.pbest_value = state_.reading;

@@ -20,6 +20,7 @@ struct VehicleState {
   Vec2 pbest;
   double pbest_value = 0.0;
   bool done = false;     ///< reached its budget (clip_to_budget) or told to stop
+  int zone = -1;         ///< action zone it exploits (-1 before the zone plan)
 };
 
 /// One water-quality sample. (vehicle, boot, seq) identifies it across restarts.

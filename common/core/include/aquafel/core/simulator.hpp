@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "aquafel/core/metrics.hpp"
+#include "aquafel/core/run_result.hpp"
 #include "aquafel/core/server.hpp"
 #include "aquafel/core/truth.hpp"
 #include "aquafel/core/vehicle_agent.hpp"
@@ -22,34 +23,29 @@ class TruthSensor : public Sensor {
   const GroundTruth* truth_;
 };
 
-struct Checkpoint {
-  double distance = 0.0;  ///< cells (leading vehicle)
-  double mse_lake = 0.0;
-};
-
-struct RunResult {
-  Status status;
-  std::vector<double> mean, stddev;       ///< final map on the water cells
-  std::vector<double> exploration_mean;   ///< central model at the phase switch (AquaFeL)
-  std::vector<std::vector<Vec2>> tracks;  ///< per vehicle
-  std::vector<double> distances;          ///< per vehicle, cells
-  ZonePlan plan;                          ///< AquaFeL only
-  std::vector<Checkpoint> checkpoints;
-  int samples = 0;           ///< samples taken by the fleet
-  int fits = 0;              ///< GP fits (server + nodes)
-  int iterations = 0;
-  int switch_samples = 0;    ///< central data set size at the phase switch
-  std::vector<double> switch_distances;  ///< per vehicle at the phase switch, cells
-  int rejected_samples = 0;
-};
-
 /// Derived vehicle start positions (default table, projected into the safe area).
 std::vector<Vec2> mission_starts(const MissionConfig& config, const WaterKeeper& keeper);
 VehicleConfig vehicle_config(const MissionConfig& config, int vehicle);
 /// Seed of a vehicle's random stream.
 std::uint64_t vehicle_seed(const MissionConfig& config, int vehicle);
 
-/// Runs one mission to the end. Deterministic for a given config (seed included).
+class InMemoryBus;
+class ServerRole;
+class VehicleRole;
+struct ProtocolConfig;
+/// Observers the caller may attach to role instances as the bus creates them (each restart
+/// creates a new instance).
+struct MissionRoleHooks {
+  std::function<void(ServerRole&)> server;
+  std::function<void(VehicleRole&)> vehicle;
+};
+/// Adds the server, the zone nodes (federated: one per possible zone) and the vehicles of a
+/// mission to an in-memory bus. `map`, `keeper` and `sensor` must outlive the bus.
+void add_mission_roles(InMemoryBus& bus, const LakeMap& map, const MissionConfig& config,
+                       const WaterKeeper& keeper, Sensor& sensor, const ProtocolConfig& protocol,
+                       const MissionRoleHooks& hooks = {});
+
+/// Runs one mission to the end over the in-memory bus (no faults). Deterministic for a given config (seed included).
 RunResult simulate(const LakeMap& map, const GroundTruth& truth, const MissionConfig& config);
 
 /// Metrics of a run against the truth (ground-truth zones with the mission's radius).

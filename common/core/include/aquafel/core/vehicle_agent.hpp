@@ -59,6 +59,9 @@ class VehicleAgent {
   /// zone centre, with no value) and only readings inside the zone can replace it.
   void on_zone_plan(const ZonePlan& plan, bool zone_memory);
   int zone() const { return zone_; }
+  /// A restarted vehicle continues from the state the server last had of it (odometry,
+  /// position, velocity, personal best).
+  void resume(const VehicleState& s);
 
  private:
   void move_swarm(const Guidance& g);
@@ -77,7 +80,7 @@ class VehicleAgent {
   std::uint64_t seq_ = 0;
   Vec2 lane_dir_, turn_dir_;
   int zone_ = -1;
-  const std::vector<int>* zone_of_ = nullptr;  ///< per water index (the plan outlives the agent's use)
+  std::vector<int> zone_of_;  ///< per water index: zone (a copy of the plan's)
   bool zone_memory_ = false;
   int stalled_ = 0;  ///< consecutive iterations without progress (kNearestSafe only)
   bool in_own_zone(Vec2 p) const;

@@ -1,0 +1,44 @@
+#pragma once
+/// What a mission produced: the final map, tracks, counters, and the faults the server saw.
+#include <vector>
+
+#include "aquafel/core/messages.hpp"
+#include "aquafel/core/role.hpp"
+#include "aquafel/core/types.hpp"
+
+namespace aquafel {
+
+/// Samples on their way to the learners, as the server and the zone nodes counted them.
+/// `taken` comes from the vehicles' own stores; lost = taken - accepted - rejected.
+struct Delivery {
+  long taken = 0;
+  long accepted = 0;
+  long rejected = 0;
+  long duplicates = 0;
+};
+
+struct Checkpoint {
+  double distance = 0.0;  ///< cells (leading vehicle)
+  double mse_lake = 0.0;
+};
+
+struct RunResult {
+  Status status;
+  std::vector<double> mean, stddev;       ///< final map on the water cells
+  std::vector<double> exploration_mean;   ///< central model at the phase switch (AquaFeL)
+  std::vector<std::vector<Vec2>> tracks;  ///< per vehicle
+  std::vector<double> distances;          ///< per vehicle, cells
+  ZonePlan plan;                          ///< AquaFeL only
+  std::vector<Checkpoint> checkpoints;
+  int samples = 0;           ///< samples taken by the fleet
+  int fits = 0;              ///< GP fits (server + nodes)
+  int iterations = 0;
+  int switch_samples = 0;    ///< central data set size at the phase switch
+  std::vector<double> switch_distances;  ///< per vehicle at the phase switch, cells
+  int rejected_samples = 0;
+  Delivery delivery;
+  std::vector<PeerEvent> events;  ///< lost / back / restarted peers, zone take-overs
+};
+
+
+}  // namespace aquafel

@@ -1,0 +1,161 @@
+#pragma once
+/// The server as a message-driven role: joins the fleet, runs the mission (lock-step commands
+/// with bounded repeats, or real time), detects lost peers, hands a lost zone node's zone over,
+/// journals its inputs (restart = replay), and assembles the run's result.
+///
+/// Decisions of the mission itself (phases, sampling rule, zones, assignment, merge) stay in
+/// MissionServer; this class owns the protocol around it.
+#include <functional>
+#include <map>
+#include <memory>
+#include <set>
+#include <tuple>
+
+#include "aquafel/core/role.hpp"
+#include "aquafel/core/run_result.hpp"
+#include "aquafel/core/server.hpp"
+#include "aquafel/core/zone_node.hpp"
+
+namespace aquafel {
+
+struct ServerRoleConfig {
+  ProtocolConfig protocol;
+  bool lockstep = true;
+  /// Real time: guidance is republished at least this often (the vehicles' failsafe).
+  double guidance_period_s = 0.25;
+  std::uint32_t boot = 1;
+};
+
+class ServerRole : public Role {
+ public:
+  /// `journal` (may be null) holds the inputs of an earlier run of this server: they are
+  /// replayed first, so a restarted server resumes where the killed one was.
+  ServerRole(const LakeMap& map, const MissionConfig& mission, ServerRoleConfig config,
+             Journal* journal = nullptr);
+
+  Address address() const override { return {RoleKind::kServer, 0}; }
+  void start(double now, Outbox& out) override;
+  void on_message(const Message& m, double now, Outbox& out) override;
+  void on_time(double now, Outbox& out) override;
+  double wake_at() const override;
+  bool finished() const override { return stage_ == Stage::kDone; }
+  void stop(double now, Outbox& out) override;
+  std::string failure() const override { return failure_; }
+
+  /// After each completed move (lock-step): the fleet's states (the simulator's checkpoints).
+  std::function<void(const std::vector<VehicleState>&)> on_iteration;
+  /// Progress and fault lines for the edge's log ("" never).
+  std::function<void(const std::string&)> on_log;
+
+  const MissionServer& mission() const { return server_; }
+  /// The run's result (valid once finished()).
+  const RunResult& result() const { return result_; }
+  /// Zone nodes whose zones the server hosts now (lost and not back in time).
+  const std::set<int>& hosted_zones() const { return hosted_zones_; }
+  bool resumed() const { return replayed_; }
+  std::int64_t tick() const { return cmd_; }
+  /// Every water cell's current estimate, fusing the zone models given (checkpoints).
+  std::vector<double> current_mean(const std::vector<ZoneModel>& zone_models) {
+    return server_.current_mean(zone_models);
+  }
+
+ private:
+  enum class Stage { kJoining, kRunning, kShutdown, kDone };
+  struct Peer {
+    bool joined = false;
+    bool lost = false;
+    std::uint32_t boot = 0;
+    double last_heard = -kNever;
+  };
+  /// The command in flight and the answers it has so far.
+  struct Pending {
+    Command cmd;
+    bool active = false;
+    double next_retry = kNever;
+    double period = 0.0;
+    double issued = 0.0;
+    std::map<int, Sample> samples;      ///< vehicle -> its sample of this tick (server-learned)
+    std::map<int, FitReport> reports;   ///< zone -> its node's answer
+    std::map<int, VehicleState> states; ///< vehicle -> its state of this tick
+    std::map<int, ZoneModel> models;    ///< zone -> its model (FINISH)
+    std::set<Address> byes;
+  };
+
+  void handle(const Message& m, double now, Outbox& out);
+  // lock-step
+  void issue(Step step, double now, Outbox& out);
+  void send_command(double now, Outbox& out);
+  bool complete() const;
+  void finish_step(double now, Outbox& out);
+  void apply_step(const Command& c, const std::vector<Sample>& samples,
+                  const std::map<int, FitReport>& reports, const std::vector<VehicleState>& states);
+  // real time
+  void realtime_sample(const SampleMsg& m, double now, Outbox& out);
+  void realtime_time(double now, Outbox& out);
+  void begin_finish(double now, Outbox& out);
+  // both
+  void hear(const Address& from, double now);
+  void check_leases(double now, Outbox& out);
+  void declare_lost(const Address& a, Peer& p, double now);
+  void host_zone(int zone, double now);
+  void on_hello(const Hello& h, double now, Outbox& out);
+  void welcome(const Address& a, Outbox& out);
+  void send_plan(Outbox& out, const Address* only = nullptr);
+  void publish_guidance(std::int64_t stamp, Outbox& out);
+  void accept_sample(const Sample& s, Outbox& out, int learner, bool learn_now);
+  void learn_hosted(int zone, const Sample& s);
+  void start_running(double now, Outbox& out);
+  void done(const std::string& failure);
+  void log(const std::string& line) const {
+    if (on_log) on_log(line);
+  }
+  bool alive(const Address& a) const;
+  bool node_expected(int zone) const;
+  int num_zones() const;
+  int route_of(int vehicle) const;  ///< -1 server (central or hosted), k zone node k
+  std::vector<VehicleState> fleet_states() const;
+  void journal_step(const Command& c, const std::vector<Sample>& samples,
+                    const std::map<int, FitReport>& reports, const std::vector<VehicleState>& states);
+  void journal_event(char tag, const std::vector<int>& ints);
+  void replay();
+  std::int64_t stamp() { return (std::int64_t(config_.boot) << 24) + ++rt_seq_; }
+
+  const LakeMap* map_;
+  MissionConfig mission_;
+  ServerRoleConfig config_;
+  Journal* journal_;
+  MissionServer server_;
+  Stage stage_ = Stage::kJoining;
+  std::map<Address, Peer> peers_;
+  Pending pending_;
+  Step step_ = Step::kSample;
+  std::int64_t cmd_ = 0;
+  double started_ = 0.0;
+  std::vector<VehicleState> last_states_;
+  std::vector<bool> have_state_;
+  std::set<int> lost_vehicles_;
+  std::set<int> lost_nodes_;
+  std::map<int, double> node_lost_at_;
+  std::set<int> hosted_zones_;
+  std::map<int, std::unique_ptr<ZoneNode>> hosted_;
+  std::set<std::tuple<int, std::uint32_t, std::uint64_t>> seen_;  ///< (vehicle, boot, seq) accepted
+  std::vector<Sample> pending_backlog_;  ///< lock-step: samples of other ticks (resent, late)
+  RunResult result_;
+  std::string failure_;
+  bool replayed_ = false;
+  bool replaying_ = false;
+  bool out_suppressed_ = false;  ///< replay: rebuild commands without sending them
+  std::int64_t plan_tick_ = 0;
+  double next_states_journal_ = 0.0;
+  // real time
+  std::int64_t rt_seq_ = 0;
+  double last_guidance_ = -kNever;
+  bool guidance_dirty_ = false;
+  double plan_resend_ = kNever;
+  std::set<Address> plan_acked_;
+  double next_wake_ = kNever;
+  double shutdown_at_ = 0.0;
+  int node_fits_ = 0;
+};
+
+}  // namespace aquafel

@@ -1,0 +1,127 @@
+#pragma once
+/// A vehicle as a message-driven role: joins (and rejoins after a restart, resuming the
+/// server's record of it), answers lock-step commands idempotently, or in real time steps on its
+/// own clock; keeps every sample in an outbox until its learner acknowledges it, resends on
+/// learner restarts and take-overs, and holds position when guidance is stale.
+#include <functional>
+#include <map>
+#include <optional>
+#include <set>
+
+#include "aquafel/core/role.hpp"
+#include "aquafel/core/vehicle_agent.hpp"
+#include "aquafel/core/watchdog.hpp"
+
+namespace aquafel {
+
+/// The boat's own I/O in real time (GPS, autopilot): injected by the edge.
+class VehicleIo {
+ public:
+  virtual ~VehicleIo() = default;
+  /// True when positions come from the boat (GPS) instead of the simulated kinematics.
+  virtual bool has_position_source() const { return false; }
+  /// A new position fix (cells), if one arrived.
+  virtual std::optional<Vec2> poll_position() { return std::nullopt; }
+  /// The next waypoint for the autopilot (cells); `hold` = keep station.
+  virtual void waypoint(Vec2 cells, bool hold) { (void)cells, (void)hold; }
+};
+
+struct VehicleRoleConfig {
+  ProtocolConfig protocol;
+  bool lockstep = true;
+  double time_scale = 1.0;         ///< real time: mission seconds per wall second
+  double speed_mps = 2.0;          ///< real time: boat speed
+  double cell_size_m = 100.0;
+  double guidance_timeout_s = 30;  ///< real time, mission s: older guidance -> hold position
+  double hold_sample_s = 10.0;     ///< real time, mission s: sampling period while holding
+  double resend_s = 1.0;           ///< unacknowledged samples are resent after this (wall s)
+  std::size_t outbox_limit = 20000;///< samples kept for resending; when full, sampling pauses
+  double length_scale = 1.0;       ///< real time: the sampling rule's length-scale before a fit
+  double lambda = 0.375;
+  bool zone_memory = true;
+  std::uint32_t boot = 1;
+};
+
+class VehicleRole : public Role {
+ public:
+  VehicleRole(int id, std::unique_ptr<VehicleAgent> agent, int fleet, bool federated,
+              VehicleRoleConfig config, VehicleIo* io = nullptr);
+
+  Address address() const override { return {RoleKind::kVehicle, id_}; }
+  void start(double now, Outbox& out) override;
+  void on_message(const Message& m, double now, Outbox& out) override;
+  void on_time(double now, Outbox& out) override;
+  double wake_at() const override { return finished_ ? kNever : next_wake_; }
+  bool finished() const override { return finished_; }
+  void stop(double now, Outbox& out) override;
+  std::string failure() const override { return failure_; }
+
+  /// Every sample taken ("sent"), with the mission time (the onboard store).
+  std::function<void(const Sample&, double mission_s)> on_sample_taken;
+  std::function<void(const std::string&)> on_log;
+
+  const VehicleAgent& agent() const { return *agent_; }
+  long taken() const { return taken_; }
+  std::size_t unacknowledged() const { return outbox_.size(); }
+  int failsafe_trips() const { return watchdog_.trips(); }
+
+ private:
+  struct Pending {
+    Sample sample;
+    int learner = -1;
+    double sent = 0.0;
+  };
+  int swarm() const;
+  int learner() const;  ///< where this vehicle's samples go now
+  void take_and_send(std::int64_t tick, double now, Outbox& out);
+  void send_state(Outbox& out);
+  void resend(double now, Outbox& out, bool all);
+  void lockstep_answer(double now, Outbox& out);
+  void realtime_time(double now, Outbox& out);
+  const Guidance* guidance_at_least(std::int64_t tick) const;
+  void log(const std::string& l) const {
+    if (on_log) on_log(l);
+  }
+
+  int id_;
+  std::unique_ptr<VehicleAgent> agent_;
+  int fleet_;
+  bool federated_;
+  VehicleRoleConfig config_;
+  VehicleIo* io_;
+  bool finished_ = false;
+  std::string failure_;
+  bool welcomed_ = false;
+  bool started_ = false;   ///< real time: the mission clock runs
+  std::uint32_t server_boot_ = 0;
+  double server_heard_ = 0.0;
+  double next_hello_ = 0.0, hello_period_ = 0.0;
+  double next_wake_ = 0.0, last_sent_ = -kNever;
+  std::optional<ZonePlan> plan_;
+  std::int64_t plan_tick_ = -1;
+  bool exploiting_ = false;
+  std::set<int> server_zones_;
+  std::set<int> lost_nodes_;
+  std::map<int, std::uint32_t> learner_boot_;          ///< zone node -> boot last seen
+  std::map<int, std::pair<std::int64_t, Guidance>> guidance_;  ///< swarm -> (tick, guidance)
+  std::map<std::uint64_t, Pending> outbox_;            ///< seq -> unacknowledged sample
+  std::vector<Sample> zone_samples_;                   ///< everything sent to the zone learner
+  long taken_ = 0;
+  // lock-step
+  std::optional<Command> cmd_;
+  std::int64_t moved_ = -1, sampled_ = -1, switched_ = -1;
+  std::optional<Sample> last_sample_;
+  // real time
+  double t0_ = 0.0;
+  GuidanceWatchdog watchdog_;
+  double next_step_ = 0.0, last_sample_dist_ = -1e300, last_hold_sample_ = -1e300;
+  double ls_;
+  std::int64_t tick_ = 0;
+  std::int64_t seen_tick_ = -1;
+  std::uint64_t seen_version_ = 0;
+  bool reported_done_ = false;
+  std::set<std::pair<int, int>> held_cells_;  ///< cells sampled while holding (one sample per cell)
+  bool waiting_fix_ = false;
+};
+
+}  // namespace aquafel

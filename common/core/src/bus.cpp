@@ -1,0 +1,164 @@
+#include "aquafel/core/bus.hpp"
+
+#include <algorithm>
+
+namespace aquafel {
+
+InMemoryBus::InMemoryBus(std::uint64_t seed, FaultPlan faults)
+    : rng_(seed ^ 0x5bd1e9955bd1e995ULL), faults_(std::move(faults)), crash_done_(faults_.crashes.size(), false) {}
+
+void InMemoryBus::add(const Address& a, Factory factory) { slots_[a].factory = std::move(factory); }
+
+Role* InMemoryBus::role(const Address& a) {
+  auto it = slots_.find(a);
+  return it == slots_.end() ? nullptr : it->second.role.get();
+}
+
+void InMemoryBus::push(Event e) {
+  e.seq = seq_++;
+  queue_.push(std::move(e));
+}
+
+bool InMemoryBus::partitioned(const Address& a, double t) const {
+  for (const auto& p : faults_.partitions)
+    if (p.who == a && t >= p.from_s && t < p.to_s) return true;
+  return false;
+}
+
+void InMemoryBus::publish(const Address& from, Outbox& out, double now) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (const MessagePtr& m : out.messages()) {
+    ++stats_.published;
+    for (auto& [to, slot] : slots_) {
+      if (to == from || slot.gone) continue;
+      if (partitioned(from, now) || partitioned(to, now)) {
+        ++stats_.dropped;
+        continue;
+      }
+      if (faults_.drop > 0.0 && u(rng_) < faults_.drop) {
+        ++stats_.dropped;
+        continue;
+      }
+      double t = now + faults_.delay_s;
+      if (faults_.jitter_s > 0.0) t += faults_.jitter_s * u(rng_);
+      push({t, 0, 0, to, from, m, -1});
+    }
+  }
+  out.clear();
+}
+
+void InMemoryBus::reschedule(const Address& a, double now) {
+  Slot& s = slots_.at(a);
+  if (!s.role || s.role->finished()) return;
+  const double w = std::max(s.role->wake_at(), now);
+  if (w == kNever || w == s.scheduled_wake) return;
+  s.scheduled_wake = w;
+  push({w, 0, 1, a, a, nullptr, -1});
+}
+
+void InMemoryBus::boot(const Address& a, double now) {
+  Slot& s = slots_.at(a);
+  s.role = s.factory(++s.boot, s.journal);
+  s.crashed = false;
+  s.scheduled_wake = kNever;
+  Outbox out;
+  s.role->start(now, out);
+  publish(a, out, now);
+  reschedule(a, now);
+}
+
+InMemoryBus::Stats InMemoryBus::run(double until_s) {
+  for (auto& [a, s] : slots_) boot(a, 0.0);
+  for (std::size_t i = 0; i < faults_.crashes.size(); ++i)
+    if (!faults_.crashes[i].when) push({faults_.crashes[i].at_s, 0, 2, faults_.crashes[i].who, {}, nullptr, int(i)});
+  double now = 0.0;
+  auto all_finished = [&]() {
+    for (auto& [a, s] : slots_)
+      if (!s.gone && (s.crashed || (s.role && !s.role->finished()))) return false;
+    return true;
+  };
+  while (!queue_.empty() && !all_finished()) {
+    Event e = queue_.top();
+    queue_.pop();
+    if (e.t > until_s) {
+      stats_.timed_out = true;
+      now = until_s;
+      break;
+    }
+    now = e.t;
+    Slot& s = slots_.at(e.to);
+    Outbox out;
+    switch (e.kind) {
+      case 0:
+        if (!s.role || s.role->finished()) break;
+        ++stats_.delivered;
+        s.role->on_message(*e.msg, now, out);
+        break;
+      case 1:
+        if (!s.role || s.role->finished() || e.t != s.scheduled_wake) break;
+        s.scheduled_wake = kNever;
+        if (now >= s.role->wake_at()) s.role->on_time(now, out);
+        break;
+      case 2: {
+        if (!s.role) break;
+        s.role.reset();
+        s.crashed = true;
+        ++stats_.crashes;
+        const double after = faults_.crashes[e.index].restart_after_s;
+        if (after >= 0.0) push({now + after, 0, 3, e.to, {}, nullptr, e.index});
+        else s.gone = true;
+        break;
+      }
+      case 3:
+        ++stats_.restarts;
+        boot(e.to, now);
+        break;
+    }
+    if (s.role) {
+      publish(e.to, out, now);
+      reschedule(e.to, now);
+    }
+    for (std::size_t i = 0; i < faults_.crashes.size(); ++i) {
+      const auto& c = faults_.crashes[i];
+      if (c.when && !crash_done_[i] && c.when()) {
+        crash_done_[i] = true;
+        push({now, 0, 2, c.who, {}, nullptr, int(i)});
+      }
+    }
+    if (after_event) after_event(now);
+  }
+  stats_.end_s = now;
+  return stats_;
+}
+
+std::string run_role(Role& role, Port& port, const std::function<bool()>& stop_requested) {
+  Outbox out;
+  auto flush = [&]() {
+    for (const MessagePtr& m : out.messages()) port.publish(*m);
+    out.clear();
+  };
+  role.start(port.now(), out);
+  flush();
+  Message m;
+  while (!role.finished()) {
+    if (stop_requested && stop_requested()) {
+      role.stop(port.now(), out);
+      flush();
+      break;
+    }
+    // Wake at the role's time, and at least every 100 ms to see a stop request.
+    const double deadline = std::min(role.wake_at(), port.now() + 0.1);
+    if (port.receive(deadline, m)) {
+      role.on_message(m, port.now(), out);
+      flush();
+    }
+    const double now = port.now();
+    if (now >= role.wake_at()) {
+      role.on_time(now, out);
+      flush();
+    }
+  }
+  return role.failure();
+}
+
+}  // namespace aquafel

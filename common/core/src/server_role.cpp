@@ -1,0 +1,832 @@
+#include "aquafel/core/server_role.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "aquafel/core/codec.hpp"
+
+namespace aquafel {
+namespace {
+// Journal record tags.
+constexpr char kStepRecord = 'S';      // a completed lock-step command and every input it used
+constexpr char kSampleRecord = 'R';    // real time: one learned sample
+constexpr char kStatesRecord = 'T';    // real time: the fleet's latest states
+constexpr char kSwitchRecord = 'P';    // real time: the phase switch happened here
+constexpr char kFinishRecord = 'F';    // real time: FINISH was issued
+}  // namespace
+
+ServerRole::ServerRole(const LakeMap& map, const MissionConfig& mission, ServerRoleConfig config,
+                       Journal* journal)
+    : map_(&map),
+      mission_(mission),
+      config_(config),
+      journal_(journal),
+      server_(map, mission),
+      last_states_(mission.vehicles),
+      have_state_(mission.vehicles, false) {
+  auto problems = config_.protocol.validate();
+  if (!problems.empty()) throw std::invalid_argument("protocol: " + join_problems(problems));
+  for (int v = 0; v < mission_.vehicles; ++v) peers_[{RoleKind::kVehicle, v}] = Peer{};
+  if (mission_.federated())
+    for (int k = 0; k < mission_.vehicles; ++k) peers_[{RoleKind::kNode, k}] = Peer{};
+  result_.tracks.resize(mission_.vehicles);
+}
+
+// ---- helpers -------------------------------------------------------------------------------
+
+bool ServerRole::alive(const Address& a) const {
+  auto it = peers_.find(a);
+  return it != peers_.end() && !it->second.lost;
+}
+
+int ServerRole::num_zones() const {
+  return server_.phase() == Phase::kExploration ? 0 : server_.zone_plan().zones.size();
+}
+
+bool ServerRole::node_expected(int zone) const {
+  return mission_.federated() && zone < num_zones() && !hosted_zones_.count(zone) &&
+         alive({RoleKind::kNode, zone});
+}
+
+int ServerRole::route_of(int vehicle) const {
+  const int k = server_.learner_of(vehicle);
+  return k >= 0 && hosted_zones_.count(k) ? -1 : k;
+}
+
+std::vector<VehicleState> ServerRole::fleet_states() const {
+  std::vector<VehicleState> s = last_states_;
+  for (int v = 0; v < mission_.vehicles; ++v) {
+    s[v].vehicle = v;
+    if (lost_vehicles_.count(v)) s[v].done = true;  // a lost vehicle travels no further
+  }
+  return s;
+}
+
+void ServerRole::hear(const Address& from, double now) {
+  auto it = peers_.find(from);
+  if (it == peers_.end()) return;
+  it->second.last_heard = now;
+}
+
+void ServerRole::done(const std::string& failure) {
+  failure_ = failure;
+  stage_ = Stage::kDone;
+  if (!failure.empty()) log("mission failed: " + failure);
+}
+
+// ---- start, joining ------------------------------------------------------------------------
+
+void ServerRole::start(double now, Outbox& out) {
+  started_ = now;
+  if (journal_) replay();
+  if (replayed_) {
+    // A restarted server: every peer it knew is given a fresh lease; the Heartbeat with the new
+    // boot tells them to say Hello again and to resend what was not acknowledged.
+    for (auto& [a, p] : peers_) {
+      p.joined = !p.lost;
+      p.last_heard = now;
+    }
+    log("resumed from the journal at command " + std::to_string(cmd_));
+    stage_ = Stage::kRunning;
+    out.send(Heartbeat{address(), config_.boot});
+    if (config_.lockstep) issue(step_, now, out);
+    next_wake_ = now;
+    return;
+  }
+  out.send(Heartbeat{address(), config_.boot});
+  next_wake_ = now + config_.protocol.retry_max_s;
+}
+
+void ServerRole::on_hello(const Hello& h, double now, Outbox& out) {
+  auto it = peers_.find(h.from);
+  if (it == peers_.end()) return;  // not a member of this mission
+  Peer& p = it->second;
+  const bool restarted = p.joined && p.boot != h.boot;
+  const bool back = p.lost;
+  if (restarted || back)
+    result_.events.push_back({h.from, back ? "back" : "restarted", p.last_heard, now});
+  if (restarted || back) log(to_string(h.from) + (back ? " is back" : " restarted") + " (boot " + std::to_string(h.boot) + ")");
+  p.joined = true;
+  p.boot = h.boot;
+  p.last_heard = now;
+  if (back) {
+    p.lost = false;
+    if (h.from.role == RoleKind::kVehicle) lost_vehicles_.erase(h.from.id);
+    if (h.from.role == RoleKind::kNode && !hosted_zones_.count(h.from.id)) {
+      lost_nodes_.erase(h.from.id);
+      node_lost_at_.erase(h.from.id);
+    }
+  }
+  if (stage_ == Stage::kJoining) {
+    const bool all = std::all_of(peers_.begin(), peers_.end(), [](const auto& kv) { return kv.second.joined; });
+    if (all) start_running(now, out);
+    return;
+  }
+  welcome(h.from, out);
+}
+
+void ServerRole::welcome(const Address& a, Outbox& out) {
+  const Peer& p = peers_.at(a);
+  Welcome w;
+  w.to = a;
+  w.boot = p.boot;
+  w.server_boot = config_.boot;
+  w.tick = cmd_;
+  w.exploiting = server_.phase() != Phase::kExploration;
+  w.server_zones.assign(hosted_zones_.begin(), hosted_zones_.end());
+  if (a.role == RoleKind::kVehicle && have_state_[a.id]) {
+    w.has_state = true;
+    w.state = last_states_[a.id];
+  }
+  out.send(w);
+  if (!w.exploiting) return;
+  send_plan(out, &a);
+  if (config_.lockstep) publish_guidance(cmd_, out);
+}
+
+void ServerRole::start_running(double now, Outbox& out) {
+  stage_ = Stage::kRunning;
+  int joined = 0;
+  for (auto& [a, p] : peers_) {
+    if (p.joined) {
+      joined += a.role == RoleKind::kVehicle;
+      continue;
+    }
+    declare_lost(a, p, now);
+  }
+  log("mission starts: " + std::to_string(joined) + " of " + std::to_string(mission_.vehicles) + " vehicles");
+  for (auto& [a, p] : peers_)
+    if (p.joined) welcome(a, out);
+  if (config_.lockstep) {
+    // The initial states (tick 0) answer the Welcome; repeats re-welcome the missing vehicles.
+    pending_ = Pending{};
+    pending_.active = true;
+    pending_.cmd.tick = 0;
+    pending_.cmd.kind = CommandKind::kMove;
+    pending_.issued = now;
+    pending_.period = config_.protocol.retry_s;
+    pending_.next_retry = now + pending_.period;
+  }
+  next_wake_ = now;
+}
+
+// ---- messages ------------------------------------------------------------------------------
+
+void ServerRole::on_message(const Message& m, double now, Outbox& out) {
+  if (stage_ == Stage::kDone) return;
+  handle(m, now, out);
+  // Lock-step moves on as soon as the command in flight has every answer it waits for.
+  if (stage_ == Stage::kRunning && pending_.active && (config_.lockstep || pending_.cmd.kind == CommandKind::kFinish) &&
+      complete())
+    finish_step(now, out);
+}
+
+void ServerRole::handle(const Message& m, double now, Outbox& out) {
+  if (const auto* h = std::get_if<Hello>(&m)) {
+    on_hello(*h, now, out);
+    return;
+  }
+  if (const auto* hb = std::get_if<Heartbeat>(&m)) {
+    auto it = peers_.find(hb->from);
+    if (it != peers_.end() && it->second.joined && !it->second.lost) hear(hb->from, now);
+    return;
+  }
+  if (const auto* b = std::get_if<Bye>(&m)) {
+    hear(b->from, now);
+    if (stage_ == Stage::kShutdown) pending_.byes.insert(b->from);
+    return;
+  }
+  if (const auto* st = std::get_if<VehicleState>(&m)) {
+    if (st->vehicle < 0 || st->vehicle >= mission_.vehicles) return;
+    const Address a{RoleKind::kVehicle, st->vehicle};
+    if (!peers_.at(a).joined || peers_.at(a).lost) return;
+    hear(a, now);
+    if (config_.lockstep) {
+      if (pending_.active && st->tick == pending_.cmd.tick &&
+          (pending_.cmd.kind == CommandKind::kMove || pending_.cmd.kind == CommandKind::kSwitch))
+        pending_.states[st->vehicle] = *st;
+    } else if (stage_ == Stage::kRunning) {
+      last_states_[st->vehicle] = *st;
+      have_state_[st->vehicle] = true;
+      server_.on_state(*st);
+      auto& t = result_.tracks[st->vehicle];
+      if (t.empty() || !(t.back() == st->position)) t.push_back(st->position);
+      if (st->zone >= 0) plan_acked_.insert(a);
+      guidance_dirty_ = true;
+    }
+    return;
+  }
+  if (const auto* sm = std::get_if<SampleMsg>(&m)) {
+    if (sm->learner != -1) return;
+    const int v = sm->sample.vehicle;
+    if (v >= 0 && v < mission_.vehicles) hear({RoleKind::kVehicle, v}, now);
+    if (config_.lockstep) {
+      accept_sample(sm->sample, out, -1, false);
+    } else if (stage_ == Stage::kRunning) {
+      realtime_sample(*sm, now, out);
+    }
+    return;
+  }
+  if (const auto* fr = std::get_if<FitReportMsg>(&m)) {
+    const int k = fr->report.learner;
+    if (k < 0 || !mission_.federated() || k >= mission_.vehicles) return;
+    const Address a{RoleKind::kNode, k};
+    if (!peers_.at(a).joined || peers_.at(a).lost) return;
+    hear(a, now);
+    if (hosted_zones_.count(k)) return;  // the server learns this zone now
+    if (config_.lockstep) {
+      if (pending_.active && fr->tick == pending_.cmd.tick && pending_.cmd.kind != CommandKind::kFinish)
+        pending_.reports[k] = fr->report;
+    } else if (fr->tick == -1) {
+      plan_acked_.insert(a);  // real time: the node has the plan and its exploration data
+    } else {
+      server_.on_fit_report(fr->report);
+      node_fits_ += fr->report.fits;
+    }
+    return;
+  }
+  if (const auto* zm = std::get_if<ZoneModelMsg>(&m)) {
+    const int k = zm->model.zone;
+    if (k < 0 || k >= mission_.vehicles || !mission_.federated()) return;
+    hear({RoleKind::kNode, k}, now);
+    if (pending_.active && pending_.cmd.kind == CommandKind::kFinish && zm->tick == pending_.cmd.tick &&
+        !hosted_zones_.count(k))
+      pending_.models[k] = zm->model;
+    return;
+  }
+  if (const auto* g = std::get_if<GuidanceMsg>(&m)) {
+    if (g->guidance.swarm >= 0 && mission_.federated()) hear({RoleKind::kNode, g->guidance.swarm}, now);
+    return;
+  }
+}
+
+// A sample for the server (central model, or a zone it hosts). Lock-step keeps it for the
+// step it belongs to; it is learned, journaled and acknowledged when the step completes.
+void ServerRole::accept_sample(const Sample& s, Outbox& out, int /*learner*/, bool /*learn_now*/) {
+  const auto key = std::make_tuple(s.vehicle, s.boot, s.seq);
+  if (seen_.count(key)) {
+    ++result_.delivery.duplicates;
+    // Acknowledge again: the first acknowledgement may have been lost.
+    out.send(SampleAck{-1, s.vehicle, s.boot, {s.seq}});
+    return;
+  }
+  seen_.insert(key);
+  if (pending_.active && pending_.cmd.kind == CommandKind::kSample && s.tick == pending_.cmd.tick &&
+      std::find(pending_.cmd.sample_vehicles.begin(), pending_.cmd.sample_vehicles.end(), s.vehicle) !=
+          pending_.cmd.sample_vehicles.end() &&
+      !pending_.samples.count(s.vehicle)) {
+    pending_.samples[s.vehicle] = s;
+    return;
+  }
+  pending_backlog_.push_back(s);
+}
+
+}  // namespace aquafel
+
+namespace aquafel {
+
+// ---- time: leases, repeats ------------------------------------------------------------------
+
+double ServerRole::wake_at() const {
+  if (stage_ == Stage::kDone) return kNever;
+  return next_wake_;
+}
+
+void ServerRole::on_time(double now, Outbox& out) {
+  const ProtocolConfig& pc = config_.protocol;
+  next_wake_ = now + pc.heartbeat_s;
+  if (stage_ == Stage::kJoining) {
+    if (now - started_ >= pc.join_s) {
+      const bool any = std::any_of(peers_.begin(), peers_.end(), [](const auto& kv) {
+        return kv.first.role == RoleKind::kVehicle && kv.second.joined;
+      });
+      if (!any) return done("no vehicle joined within " + std::to_string(pc.join_s) + " s");
+      start_running(now, out);
+    }
+    out.send(Heartbeat{address(), config_.boot});
+    return;
+  }
+  check_leases(now, out);
+  if (stage_ == Stage::kDone) return;
+  // Zone nodes lost for longer than the take-over time: the server learns their zones.
+  for (auto it = node_lost_at_.begin(); it != node_lost_at_.end();) {
+    if (now - it->second >= pc.node_takeover_s && it->first < num_zones()) {
+      host_zone(it->first, now);
+      it = node_lost_at_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  if (stage_ == Stage::kShutdown) {
+    bool all = true;
+    for (const auto& [a, p] : peers_)
+      if (p.joined && !p.lost && !pending_.byes.count(a)) all = false;
+    if (all || now - shutdown_at_ >= pc.bye_s) {
+      stage_ = Stage::kDone;
+      return;
+    }
+    if (now >= pending_.next_retry) send_command(now, out);
+    next_wake_ = std::min(next_wake_, pending_.next_retry);
+    return;
+  }
+  if (!config_.lockstep) {
+    realtime_time(now, out);
+    return;
+  }
+  if (pending_.active) {
+    if (complete()) {
+      finish_step(now, out);
+      next_wake_ = now;
+      return;
+    }
+    if (now >= pending_.next_retry) send_command(now, out);
+    next_wake_ = std::min(next_wake_, pending_.next_retry);
+  }
+  out.send(Heartbeat{address(), config_.boot});
+}
+
+void ServerRole::check_leases(double now, Outbox& out) {
+  (void)out;
+  for (auto& [a, p] : peers_) {
+    if (!p.joined || p.lost) continue;
+    if (now - p.last_heard > config_.protocol.lease_s) declare_lost(a, p, now);
+  }
+}
+
+void ServerRole::declare_lost(const Address& a, Peer& p, double now) {
+  p.lost = true;
+  result_.events.push_back({a, p.joined ? "lost" : "never joined", p.joined ? p.last_heard : started_, now});
+  log(to_string(a) + (p.joined ? " lost (silent for " + std::to_string(now - p.last_heard) + " s)" : " never joined"));
+  if (a.role == RoleKind::kVehicle) {
+    lost_vehicles_.insert(a.id);
+    if (!config_.lockstep && have_state_[a.id]) {
+      VehicleState s = last_states_[a.id];
+      s.done = true;  // real time: the mission ends without it
+      server_.on_state(s);
+    }
+  } else if (a.role == RoleKind::kNode) {
+    lost_nodes_.insert(a.id);
+    node_lost_at_[a.id] = now;
+  }
+}
+
+// The documented rule for a zone node that does not come back: the server becomes the zone's
+// learner. It starts a zone model from the central data set and the plan, exactly as the node
+// did; the zone's vehicles resend every sample they took for the zone to the server.
+void ServerRole::host_zone(int zone, double now) {
+  if (hosted_zones_.count(zone) || zone >= num_zones()) return;
+  auto node = std::make_unique<ZoneNode>(*map_, mission_, zone);
+  for (const Sample& s : server_.central_samples()) node->on_exploration_sample(s);
+  node->on_plan(server_.zone_plan());
+  node->on_states(fleet_states());
+  hosted_[zone] = std::move(node);
+  hosted_zones_.insert(zone);
+  lost_nodes_.erase(zone);
+  if (!replaying_) {
+    result_.events.push_back({{RoleKind::kNode, zone}, "zone taken over by the server", now, now});
+    log("zone " + std::to_string(zone) + ": its node did not come back; the server learns the zone now");
+  }
+}
+
+void ServerRole::learn_hosted(int zone, const Sample& s) {
+  auto& node = hosted_.at(zone);
+  if (!node->on_sample(s)) {
+    ++result_.delivery.rejected;
+    result_.rejected_samples++;
+  } else {
+    ++result_.delivery.accepted;
+  }
+}
+
+// ---- lock-step ------------------------------------------------------------------------------
+
+void ServerRole::issue(Step step, double now, Outbox& out) {
+  pending_ = Pending{};
+  pending_.active = true;
+  Command& c = pending_.cmd;
+  c.tick = ++cmd_;
+  switch (step) {
+    case Step::kSample:
+      c.kind = CommandKind::kSample;
+      for (int v : server_.sampling_vehicles())
+        if (!lost_vehicles_.count(v)) c.sample_vehicles.push_back(v);
+      break;
+    case Step::kMove: c.kind = CommandKind::kMove; break;
+    case Step::kSwitch:
+      c.kind = CommandKind::kSwitch;
+      c.count = static_cast<std::int64_t>(server_.central_samples().size());
+      break;
+    case Step::kFinish: c.kind = CommandKind::kFinish; break;
+  }
+  if (step == Step::kSwitch) {
+    result_.exploration_mean = server_.central().mean_on_lake();
+    result_.switch_samples = server_.num_switch_samples();
+    result_.switch_distances.clear();
+    for (const auto& st : last_states_) result_.switch_distances.push_back(st.distance);
+    log("phase switch at command " + std::to_string(c.tick) + ": " + std::to_string(num_zones()) + " zones");
+  }
+  pending_.issued = now;
+  pending_.period = config_.protocol.retry_s;
+  if (step == Step::kSwitch) plan_tick_ = c.tick;
+  if (out_suppressed_) return;  // replay: the command is only rebuilt
+  if (step == Step::kSwitch) send_plan(out);
+  send_command(now, out);
+}
+
+void ServerRole::send_command(double now, Outbox& out) {
+  Command& c = pending_.cmd;
+  if (pending_.next_retry != kNever && now >= pending_.next_retry) {
+    ++c.attempt;
+    pending_.period = std::min(pending_.period * 2.0, config_.protocol.retry_max_s);
+  }
+  c.lost_vehicles.assign(lost_vehicles_.begin(), lost_vehicles_.end());
+  c.lost_nodes.assign(lost_nodes_.begin(), lost_nodes_.end());
+  c.server_zones.assign(hosted_zones_.begin(), hosted_zones_.end());
+  if (c.tick == 0) {
+    // Start: re-welcome the vehicles whose initial state is missing.
+    for (const auto& [a, p] : peers_)
+      if (a.role == RoleKind::kVehicle && p.joined && !p.lost && !pending_.states.count(a.id)) welcome(a, out);
+  } else {
+    if (c.attempt > 0) {
+      publish_guidance(c.tick - 1, out);
+      if (c.kind == CommandKind::kSwitch) send_plan(out);
+    }
+    out.send(c);
+  }
+  pending_.next_retry = now + pending_.period;
+}
+
+bool ServerRole::complete() const {
+  const Command& c = pending_.cmd;
+  if (c.tick == 0 || c.kind == CommandKind::kMove || c.kind == CommandKind::kSwitch) {
+    for (int v = 0; v < mission_.vehicles; ++v)
+      if (alive({RoleKind::kVehicle, v}) && !pending_.states.count(v)) return false;
+    if (c.tick == 0) return true;
+  }
+  if (c.kind == CommandKind::kSample)
+    for (int v : c.sample_vehicles)
+      if (alive({RoleKind::kVehicle, v}) && route_of(v) < 0 && !pending_.samples.count(v)) return false;
+  for (int k = 0; k < num_zones(); ++k) {
+    if (!node_expected(k)) continue;
+    if (c.kind == CommandKind::kFinish ? !pending_.models.count(k) : !pending_.reports.count(k)) return false;
+  }
+  return true;
+}
+
+void ServerRole::finish_step(double now, Outbox& out) {
+  const Command c = pending_.cmd;
+  std::vector<Sample> samples = std::move(pending_backlog_);
+  pending_backlog_.clear();
+  for (auto& [v, s] : pending_.samples) samples.push_back(s);
+  std::vector<VehicleState> states;
+  for (auto& [v, s] : pending_.states) states.push_back(s);
+  std::map<int, FitReport> reports = pending_.reports;
+  if (c.kind == CommandKind::kFinish) {
+    for (auto& [k, m] : pending_.models) server_.on_zone_model(m);
+  }
+  journal_step(c, samples, reports, states);
+  apply_step(c, samples, reports, states);
+  // Acknowledge what was learned (it is in the journal now).
+  std::map<std::pair<int, std::uint32_t>, std::vector<std::uint64_t>> acks;
+  for (const Sample& s : samples) acks[{s.vehicle, s.boot}].push_back(s.seq);
+  for (auto& [key, seqs] : acks) out.send(SampleAck{-1, key.first, key.second, seqs});
+  pending_.active = false;
+  if (c.kind == CommandKind::kFinish) {
+    pending_ = Pending{};
+    pending_.active = true;
+    pending_.cmd.tick = ++cmd_;
+    pending_.cmd.kind = CommandKind::kShutdown;
+    pending_.period = config_.protocol.retry_max_s / 2;
+    stage_ = Stage::kShutdown;
+    shutdown_at_ = now;
+    send_command(now, out);
+    log("mission finished at command " + std::to_string(c.tick));
+    return;
+  }
+  publish_guidance(c.tick, out);
+  issue(step_, now, out);
+}
+
+void ServerRole::apply_step(const Command& c, const std::vector<Sample>& samples,
+                            const std::map<int, FitReport>& reports,
+                            const std::vector<VehicleState>& in_states) {
+  for (const Sample& s : samples) {
+    const int k = server_.learner_of(s.vehicle);
+    if (k >= 0 && hosted_zones_.count(k)) {
+      learn_hosted(k, s);
+    } else if (server_.on_sample(s)) {
+      ++result_.delivery.accepted;
+    } else {
+      ++result_.delivery.rejected;
+      log("sample rejected: " + server_.last_rejection());
+    }
+    seen_.insert(std::make_tuple(s.vehicle, s.boot, s.seq));
+  }
+  for (const VehicleState& s : in_states) {
+    last_states_[s.vehicle] = s;
+    have_state_[s.vehicle] = true;
+  }
+  const std::vector<VehicleState> states = fleet_states();
+  auto record_tracks = [&]() {
+    for (const auto& s : in_states) {
+      auto& t = result_.tracks[s.vehicle];
+      if (t.empty() || !(t.back() == s.position)) t.push_back(s.position);
+    }
+  };
+  if (c.tick == 0) {
+    record_tracks();
+    step_ = server_.start(states);
+    return;
+  }
+  switch (c.kind) {
+    case CommandKind::kSample: {
+      result_.samples += static_cast<int>(c.sample_vehicles.size());
+      for (int k = 0; k < num_zones(); ++k) {
+        FitReport r;
+        if (hosted_zones_.count(k)) {
+          r = hosted_.at(k)->end_sampling_event();
+        } else {
+          auto it = reports.find(k);
+          if (it == reports.end()) continue;
+          r = it->second;
+        }
+        node_fits_ += r.fits;
+        server_.on_fit_report(r);
+      }
+      step_ = server_.after_sampling();
+      break;
+    }
+    case CommandKind::kMove: {
+      for (auto& [k, n] : hosted_) n->on_states(states);
+      record_tracks();
+      ++result_.iterations;
+      step_ = server_.after_move(states);
+      if (on_iteration && !replaying_) on_iteration(states);
+      break;
+    }
+    case CommandKind::kSwitch:
+      for (auto& [k, n] : hosted_) n->on_states(states);
+      server_.on_vehicle_states(states);
+      step_ = Step::kMove;
+      break;
+    case CommandKind::kFinish: {
+      for (auto& [k, n] : hosted_) server_.on_zone_model(n->model(mission_.zone_models_whole_lake));
+      server_.final_map(result_.mean, result_.stddev);
+      result_.plan = server_.zone_plan();
+      result_.distances = server_.distances();
+      result_.fits = server_.central().num_fits() + node_fits_;
+      for (auto& [k, n] : hosted_) result_.fits += n->num_fits();
+      result_.rejected_samples = server_.rejected_samples();
+      for (auto& [k, n] : hosted_) result_.rejected_samples += n->rejected_samples();
+      step_ = Step::kFinish;
+      break;
+    }
+    case CommandKind::kShutdown: break;
+  }
+}
+
+void ServerRole::publish_guidance(std::int64_t stamp, Outbox& out) {
+  for (const Guidance& g : server_.guidance()) {
+    if (server_.phase() != Phase::kExploration && g.swarm < 0) continue;
+    if (server_.phase() != Phase::kExploration && mission_.federated()) continue;
+    out.send(GuidanceMsg{stamp, g});
+  }
+  for (auto& [k, n] : hosted_) out.send(GuidanceMsg{stamp, n->guidance()});
+}
+
+void ServerRole::send_plan(Outbox& out, const Address* only) {
+  const std::int64_t tick = plan_tick_;
+  if (!only || only->role == RoleKind::kVehicle || only->role == RoleKind::kNode)
+    out.send(PlanMsg{tick, server_.zone_plan()});
+  if (!mission_.federated()) return;
+  for (int k = 0; k < num_zones(); ++k) {
+    if (hosted_zones_.count(k)) continue;
+    if (only && !(only->role == RoleKind::kNode && only->id == k)) continue;
+    out.send(ExplorationData{k, tick, server_.central_samples()});
+  }
+}
+
+void ServerRole::stop(double now, Outbox& out) {
+  (void)now;
+  out.send(Bye{address(), config_.boot});
+  if (stage_ != Stage::kDone) done(result_.mean.empty() ? "stopped before the mission ended" : "");
+}
+
+}  // namespace aquafel
+
+namespace aquafel {
+
+// ---- real time ------------------------------------------------------------------------------
+
+void ServerRole::realtime_sample(const SampleMsg& m, double now, Outbox& out) {
+  (void)now;
+  const Sample& s = m.sample;
+  const auto key = std::make_tuple(s.vehicle, s.boot, s.seq);
+  if (seen_.count(key)) {
+    ++result_.delivery.duplicates;
+    out.send(SampleAck{-1, s.vehicle, s.boot, {s.seq}});
+    return;
+  }
+  seen_.insert(key);
+  const int k = server_.learner_of(s.vehicle);
+  double ls = 0.0;
+  bool ok = true;
+  if (k >= 0 && hosted_zones_.count(k)) {
+    auto& node = hosted_.at(k);
+    ok = node->on_sample(s);
+    const FitReport r = node->end_sampling_event();
+    if (!r.length_scales.empty()) ls = r.length_scales.back();
+    result_.fits += r.fits;
+  } else {
+    ok = server_.on_sample(s);
+    ls = server_.central().length_scale();
+  }
+  if (!ok) {
+    ++result_.delivery.rejected;
+    ++result_.rejected_samples;
+    log("sample rejected: " + (k >= 0 && hosted_zones_.count(k) ? hosted_.at(k)->last_rejection() : server_.last_rejection()));
+  } else {
+    ++result_.delivery.accepted;
+  }
+  if (journal_ && !replaying_) {
+    codec::Writer w;
+    w.put(kSampleRecord);
+    w.put(s);
+    journal_->append(w.str());
+  }
+  if (replaying_) return;
+  out.send(SampleAck{-1, s.vehicle, s.boot, {s.seq}});
+  if (!ok) return;
+  ++result_.samples;
+  FitReport r;
+  r.learner = -1;
+  r.vehicles = {s.vehicle};
+  r.length_scales = {ls};
+  r.fits = 1;
+  out.send(FitReportMsg{stamp(), r});
+  server_.refresh_guidance();
+  guidance_dirty_ = true;
+}
+
+void ServerRole::begin_finish(double now, Outbox& out) {
+  pending_ = Pending{};
+  pending_.active = true;
+  pending_.cmd.tick = stamp();
+  pending_.cmd.kind = CommandKind::kFinish;
+  pending_.issued = now;
+  pending_.period = config_.protocol.retry_s;
+  log("every vehicle reached its budget (or is lost): collecting the zone models");
+  send_command(now, out);
+}
+
+void ServerRole::realtime_time(double now, Outbox& out) {
+  const ProtocolConfig& pc = config_.protocol;
+  if (pending_.active) {  // FINISH in flight
+    if (complete()) {
+      finish_step(now, out);
+      next_wake_ = now;
+      return;
+    }
+    if (now >= pending_.next_retry) send_command(now, out);
+    next_wake_ = std::min(next_wake_, pending_.next_retry);
+    return;
+  }
+  if (server_.exploration_over()) {
+    server_.begin_exploitation();
+    plan_tick_ = stamp();
+    result_.exploration_mean = server_.central().mean_on_lake();
+    result_.switch_samples = server_.num_switch_samples();
+    for (const auto& st : last_states_) result_.switch_distances.push_back(st.distance);
+    if (journal_) {
+      codec::Writer w;
+      w.put(kSwitchRecord);
+      w.put(plan_tick_);
+      journal_->append(w.str());
+    }
+    log("phase switch: " + std::to_string(num_zones()) + " zones from " +
+        std::to_string(server_.central().num_samples()) + " exploration samples");
+    send_plan(out);
+    plan_resend_ = now + pc.retry_max_s;
+    guidance_dirty_ = true;
+  }
+  if (num_zones() > 0 && now >= plan_resend_) {
+    bool all = true;
+    for (const auto& [a, p] : peers_) {
+      if (!p.joined || p.lost || plan_acked_.count(a)) continue;
+      if (a.role == RoleKind::kNode && (a.id >= num_zones() || hosted_zones_.count(a.id))) continue;
+      all = false;
+    }
+    if (!all) {
+      send_plan(out);
+      plan_resend_ = now + pc.retry_max_s;
+    } else {
+      plan_resend_ = kNever;
+    }
+  }
+  for (auto& [k, n] : hosted_) n->on_states(fleet_states());
+  if ((guidance_dirty_ && now - last_guidance_ >= 0.02) || now - last_guidance_ >= config_.guidance_period_s) {
+    publish_guidance(stamp(), out);
+    last_guidance_ = now;
+    guidance_dirty_ = false;
+  }
+  if (journal_ && now >= next_states_journal_) {
+    codec::Writer w;
+    w.put(kStatesRecord);
+    std::vector<VehicleState> known;
+    for (int v = 0; v < mission_.vehicles; ++v)
+      if (have_state_[v]) known.push_back(last_states_[v]);
+    w.put<std::uint64_t>(known.size());
+    for (const auto& s : known) w.put(s);
+    journal_->append(w.str());
+    next_states_journal_ = now + 1.0;
+  }
+  if (server_.all_done()) {
+    begin_finish(now, out);
+    next_wake_ = now;
+    return;
+  }
+  next_wake_ = std::min({next_wake_, last_guidance_ + (guidance_dirty_ ? 0.02 : config_.guidance_period_s),
+                         plan_resend_});
+}
+
+// ---- journal --------------------------------------------------------------------------------
+
+void ServerRole::journal_step(const Command& c, const std::vector<Sample>& samples,
+                              const std::map<int, FitReport>& reports,
+                              const std::vector<VehicleState>& states) {
+  if (!journal_ || replaying_ || !config_.lockstep || c.kind == CommandKind::kFinish) return;
+  codec::Writer w;
+  w.put(kStepRecord);
+  w.put(c.tick);
+  w.put<std::int32_t>(static_cast<std::int32_t>(c.kind));
+  w.put_vector(c.sample_vehicles);
+  w.put<std::uint64_t>(samples.size());
+  for (const auto& s : samples) w.put(s);
+  w.put<std::uint64_t>(reports.size());
+  for (const auto& [k, r] : reports) w.put(r);
+  w.put<std::uint64_t>(states.size());
+  for (const auto& s : states) w.put(s);
+  w.put_vector(std::vector<int>(hosted_zones_.begin(), hosted_zones_.end()));
+  w.put_vector(std::vector<int>(lost_vehicles_.begin(), lost_vehicles_.end()));
+  journal_->append(w.str());
+}
+
+void ServerRole::replay() {
+  const std::vector<std::string> records = journal_->records();
+  if (records.empty()) return;
+  replaying_ = true;
+  out_suppressed_ = true;
+  Outbox sink;
+  for (const std::string& rec : records) {
+    codec::Reader r(rec);
+    const char tag = r.get<char>("tag");
+    if (tag == kStepRecord) {
+      Command c;
+      c.tick = r.get<std::int64_t>("tick");
+      c.kind = static_cast<CommandKind>(r.get<std::int32_t>("kind"));
+      c.sample_vehicles = r.get_vector<int>("sample_vehicles");
+      std::vector<Sample> samples(r.get<std::uint64_t>("samples"));
+      for (auto& s : samples) s = r.sample();
+      std::map<int, FitReport> reports;
+      const auto nr = r.get<std::uint64_t>("reports");
+      for (std::uint64_t i = 0; i < nr; ++i) {
+        FitReport fr = r.report();
+        reports[fr.learner] = fr;
+      }
+      std::vector<VehicleState> states(r.get<std::uint64_t>("states"));
+      for (auto& s : states) s = r.state();
+      const auto hosted = r.get_vector<int>("hosted");
+      const auto lost = r.get_vector<int>("lost");
+      if (c.tick != 0) {
+        issue(step_, 0.0, sink);
+        if (pending_.cmd.tick != c.tick || pending_.cmd.kind != c.kind)
+          throw std::runtime_error("journal: command " + std::to_string(c.tick) +
+                                   " does not match this mission (another scenario's journal?)");
+      }
+      cmd_ = c.tick;
+      for (int k : hosted) host_zone(k, 0.0);
+      lost_vehicles_ = std::set<int>(lost.begin(), lost.end());
+      apply_step(c, samples, reports, states);
+    } else if (tag == kSampleRecord) {
+      realtime_sample(SampleMsg{-1, r.sample()}, 0.0, sink);
+    } else if (tag == kStatesRecord) {
+      const auto n = r.get<std::uint64_t>("states");
+      for (std::uint64_t i = 0; i < n; ++i) {
+        const VehicleState s = r.state();
+        last_states_[s.vehicle] = s;
+        have_state_[s.vehicle] = true;
+        server_.on_state(s);
+      }
+    } else if (tag == kSwitchRecord) {
+      plan_tick_ = r.get<std::int64_t>("plan tick");
+      server_.begin_exploitation();
+    }
+  }
+  for (int v : lost_vehicles_) peers_[{RoleKind::kVehicle, v}].lost = true;
+  pending_ = Pending{};
+  replaying_ = false;
+  out_suppressed_ = false;
+  replayed_ = true;
+}
+
+}  // namespace aquafel

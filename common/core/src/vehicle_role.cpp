@@ -1,0 +1,361 @@
+#include "aquafel/core/vehicle_role.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace aquafel {
+
+VehicleRole::VehicleRole(int id, std::unique_ptr<VehicleAgent> agent, int fleet, bool federated,
+                         VehicleRoleConfig config, VehicleIo* io)
+    : id_(id),
+      agent_(std::move(agent)),
+      fleet_(fleet),
+      federated_(federated),
+      config_(config),
+      io_(io),
+      watchdog_(config.guidance_timeout_s),
+      ls_(config.length_scale) {
+  if (id < 0 || id >= fleet)
+    throw std::invalid_argument("vehicle id " + std::to_string(id) + " is outside the fleet of " +
+                                std::to_string(fleet) + " (ids 0.." + std::to_string(fleet - 1) + ")");
+}
+
+int VehicleRole::swarm() const { return exploiting_ && plan_ ? plan_->assignment.at(id_) : -1; }
+
+int VehicleRole::learner() const {
+  const int k = swarm();
+  if (!federated_ || k < 0 || server_zones_.count(k)) return -1;
+  return k;
+}
+
+void VehicleRole::start(double now, Outbox& out) {
+  out.send(Hello{address(), config_.boot});
+  hello_period_ = config_.protocol.retry_s;
+  next_hello_ = now + hello_period_;
+  server_heard_ = now;
+  last_sent_ = now;
+  next_wake_ = next_hello_;
+}
+
+void VehicleRole::stop(double now, Outbox& out) {
+  (void)now;
+  out.send(Bye{address(), config_.boot});
+  finished_ = true;
+}
+
+void VehicleRole::send_state(Outbox& out) {
+  VehicleState s = agent_->state();
+  s.tick = config_.lockstep ? s.tick : tick_;
+  s.zone = exploiting_ ? swarm() : -1;
+  out.send(s);
+}
+
+void VehicleRole::take_and_send(std::int64_t tick, double now, Outbox& out) {
+  if (outbox_.size() >= config_.outbox_limit) {
+    if (outbox_.size() == config_.outbox_limit)
+      log("outbox full (" + std::to_string(outbox_.size()) + " unacknowledged samples): sampling pauses");
+    return;
+  }
+  Sample s = agent_->take_sample(tick);
+  s.boot = config_.boot;
+  ++taken_;
+  const int l = learner();
+  outbox_[s.seq] = Pending{s, l, now};
+  if (l >= 0 || (exploiting_ && federated_)) zone_samples_.push_back(s);
+  last_sample_ = s;
+  last_sample_dist_ = agent_->state().distance;
+  if (on_sample_taken) on_sample_taken(s, config_.lockstep ? double(tick) : (now - t0_) * config_.time_scale);
+  out.send(SampleMsg{l, s});
+}
+
+void VehicleRole::resend(double now, Outbox& out, bool all) {
+  int budget = all ? 1 << 30 : 64;
+  for (auto& [seq, p] : outbox_) {
+    if (budget <= 0) break;
+    if (!all && now - p.sent < config_.resend_s) continue;
+    // A sample of the zone follows its zone's learner (the server after a take-over).
+    if (p.learner >= 0 && server_zones_.count(p.learner)) p.learner = -1;
+    p.sent = now;
+    out.send(SampleMsg{p.learner, p.sample});
+    --budget;
+  }
+}
+
+const Guidance* VehicleRole::guidance_at_least(std::int64_t tick) const {
+  auto it = guidance_.find(swarm());
+  if (it != guidance_.end() && it->second.first >= tick) return &it->second.second;
+  return nullptr;
+}
+
+void VehicleRole::on_message(const Message& m, double now, Outbox& out) {
+  if (finished_) return;
+  if (const auto* hb = std::get_if<Heartbeat>(&m)) {
+    if (hb->from.role == RoleKind::kServer) {
+      server_heard_ = now;
+      if (welcomed_ && hb->boot != server_boot_) {  // the server restarted: join again
+        log("the server restarted: joining again");
+        welcomed_ = false;
+        out.send(Hello{address(), config_.boot});
+        hello_period_ = config_.protocol.retry_s;
+        next_hello_ = now + hello_period_;
+      }
+    }
+    return;
+  }
+  if (const auto* h = std::get_if<Hello>(&m)) {
+    if (h->from.role != RoleKind::kNode) return;
+    auto& b = learner_boot_[h->from.id];
+    const bool restarted = b != 0 && b != h->boot;
+    b = h->boot;
+    if (restarted && learner() == h->from.id) resend(now, out, true);  // it lost what it had not stored
+    return;
+  }
+  if (const auto* w = std::get_if<Welcome>(&m)) {
+    server_heard_ = now;
+    if (w->to != address() || w->boot != config_.boot) return;
+    const bool first = !welcomed_ && server_boot_ == 0;
+    welcomed_ = true;
+    server_boot_ = w->server_boot;
+    server_zones_ = std::set<int>(w->server_zones.begin(), w->server_zones.end());
+    if (first && w->has_state) {
+      agent_->resume(w->state);
+      log("rejoined: resuming at " + std::to_string(w->state.distance) + " cells travelled");
+    }
+    if (config_.lockstep) {
+      if (w->tick == 0 || (first && w->has_state)) send_state(out);
+    } else if (!started_) {
+      started_ = true;
+      t0_ = now;
+      tick_ = agent_->state().tick;
+      if (io_ && io_->has_position_source()) {
+        waiting_fix_ = true;
+      } else {
+        take_and_send(tick_, now, out);
+        send_state(out);
+      }
+    }
+    resend(now, out, true);
+    return;
+  }
+  if (const auto* p = std::get_if<PlanMsg>(&m)) {
+    server_heard_ = now;
+    if (p->tick <= plan_tick_) return;
+    plan_ = p->plan;
+    plan_tick_ = p->tick;
+    if (!config_.lockstep && !exploiting_) {
+      agent_->on_zone_plan(*plan_, config_.zone_memory);
+      exploiting_ = true;
+      seen_tick_ = -1;
+      log("assigned to zone " + std::to_string(swarm()));
+      send_state(out);
+    } else if (config_.lockstep && exploiting_) {
+      // Rejoined after the switch: the plan in force.
+      agent_->on_zone_plan(*plan_, config_.zone_memory);
+    } else if (config_.lockstep && switched_ < 0 && moved_ < 0 && sampled_ < 0 && welcomed_) {
+      // A vehicle that (re)joins after the switch without having seen it.
+      agent_->on_zone_plan(*plan_, config_.zone_memory);
+      exploiting_ = true;
+    }
+  } else if (const auto* g = std::get_if<GuidanceMsg>(&m)) {
+    if (g->guidance.version == 0) return;  // a learner's placeholder before it has targets
+    auto& slot = guidance_[g->guidance.swarm];
+    if (g->tick >= slot.first || slot.second.version == 0) slot = {g->tick, g->guidance};
+  } else if (const auto* a = std::get_if<SampleAck>(&m)) {
+    if (a->vehicle != id_ || a->boot != config_.boot) return;
+    for (auto seq : a->seqs) outbox_.erase(seq);
+    return;
+  } else if (const auto* fr = std::get_if<FitReportMsg>(&m)) {
+    for (std::size_t i = 0; i < fr->report.vehicles.size() && i < fr->report.length_scales.size(); ++i)
+      if (fr->report.vehicles[i] == id_) ls_ = fr->report.length_scales[i];
+    return;
+  } else if (const auto* c = std::get_if<Command>(&m)) {
+    server_heard_ = now;
+    const std::set<int> zones(c->server_zones.begin(), c->server_zones.end());
+    const int k = swarm();
+    if (k >= 0 && zones.count(k) && !server_zones_.count(k)) {
+      server_zones_ = zones;
+      log("zone " + std::to_string(k) + " is learned by the server now: resending its samples");
+      for (const Sample& s : zone_samples_) out.send(SampleMsg{-1, s});
+    }
+    server_zones_ = zones;
+    lost_nodes_ = std::set<int>(c->lost_nodes.begin(), c->lost_nodes.end());
+    if (c->kind == CommandKind::kShutdown) {
+      log("mission over: " + std::to_string(agent_->state().distance) + " cells travelled, " +
+          std::to_string(taken_) + " samples taken, " + std::to_string(outbox_.size()) + " unacknowledged");
+      out.send(Bye{address(), config_.boot});
+      finished_ = true;
+      return;
+    }
+    if (!cmd_ || c->tick >= cmd_->tick) cmd_ = *c;
+  } else {
+    return;
+  }
+  if (config_.lockstep) lockstep_answer(now, out);
+  if (!out.empty()) last_sent_ = now;
+}
+
+void VehicleRole::lockstep_answer(double now, Outbox& out) {
+  if (!cmd_ || !welcomed_) return;
+  Command& c = *cmd_;
+  const bool repeat = c.attempt > 0;
+  switch (c.kind) {
+    case CommandKind::kSample: {
+      if (std::find(c.sample_vehicles.begin(), c.sample_vehicles.end(), id_) == c.sample_vehicles.end()) return;
+      if (sampled_ == c.tick) {
+        if (repeat && last_sample_ && outbox_.count(last_sample_->seq))
+          out.send(SampleMsg{outbox_.at(last_sample_->seq).learner, *last_sample_});
+      } else {
+        take_and_send(c.tick, now, out);
+        sampled_ = c.tick;
+      }
+      break;
+    }
+    case CommandKind::kMove: {
+      if (moved_ == c.tick) {
+        if (repeat) send_state(out);
+        break;
+      }
+      const Guidance* g = guidance_at_least(c.tick - 1);
+      const int k = swarm();
+      if (!g && k >= 0 && lost_nodes_.count(k)) {
+        // The zone's learner is lost: go on with the newest guidance there is.
+        auto it = guidance_.find(k);
+        if (it == guidance_.end()) it = guidance_.find(-1);
+        if (it != guidance_.end()) g = &it->second.second;
+      }
+      if (!g) return;  // wait for it
+      agent_->step(*g, c.tick);
+      moved_ = c.tick;
+      send_state(out);
+      break;
+    }
+    case CommandKind::kSwitch: {
+      if (switched_ == c.tick) {
+        if (repeat) send_state(out);
+        break;
+      }
+      if (!plan_ || plan_tick_ != c.tick) return;
+      agent_->on_zone_plan(*plan_, config_.zone_memory);
+      exploiting_ = true;
+      switched_ = c.tick;
+      log("assigned to zone " + std::to_string(swarm()));
+      VehicleState s = agent_->state();
+      s.tick = c.tick;
+      s.zone = swarm();
+      out.send(s);
+      break;
+    }
+    case CommandKind::kFinish:
+    case CommandKind::kShutdown: break;
+  }
+  c.attempt = 0;  // answered this delivery
+}
+
+void VehicleRole::on_time(double now, Outbox& out) {
+  const ProtocolConfig& pc = config_.protocol;
+  if (finished_) return;
+  if (!welcomed_ && now >= next_hello_) {
+    out.send(Hello{address(), config_.boot});
+    hello_period_ = std::min(hello_period_ * 2.0, pc.retry_max_s);
+    next_hello_ = now + hello_period_;
+  }
+  if (now - server_heard_ > pc.server_gone_s) {
+    failure_ = "the server has been silent for " + std::to_string(pc.server_gone_s) + " s";
+    log(failure_);
+    finished_ = true;
+    return;
+  }
+  if (welcomed_) resend(now, out, false);
+  if (!config_.lockstep && started_) realtime_time(now, out);
+  if (!out.empty()) last_sent_ = now;
+  if (now - last_sent_ >= pc.heartbeat_s) {
+    out.send(Heartbeat{address(), config_.boot});
+    last_sent_ = now;
+  }
+  next_wake_ = last_sent_ + pc.heartbeat_s;
+  if (!welcomed_) next_wake_ = std::min(next_wake_, next_hello_);
+  if (!outbox_.empty()) next_wake_ = std::min(next_wake_, now + config_.resend_s);
+  if (!config_.lockstep && started_ && !agent_->state().done) {
+    const double step_wall = t0_ + next_step_ / config_.time_scale;
+    next_wake_ = std::min(next_wake_, std::max(step_wall, now + 1e-3));
+    next_wake_ = std::min(next_wake_, now + 0.05);  // guidance, failsafe and GPS checks
+  }
+  next_wake_ = std::max(next_wake_, now + 1e-4);
+}
+
+// Real time: a PSO step of d cells takes d * cell / speed mission seconds; the vehicle samples by
+// its own rule (distance since its last sample >= lambda * its learner's latest length-scale),
+// with the latest guidance it has, and holds position when that guidance is too old.
+void VehicleRole::realtime_time(double now, Outbox& out) {
+  const double mission = (now - t0_) * config_.time_scale;
+  const double cell_s = config_.cell_size_m / config_.speed_mps;
+  if (waiting_fix_) {
+    if (auto p = io_->poll_position()) {
+      agent_->observe_position(*p, false);
+      waiting_fix_ = false;
+      log("first fix at (" + std::to_string(p->x) + ", " + std::to_string(p->y) + ") cells");
+      take_and_send(tick_, now, out);
+      send_state(out);
+    }
+    return;
+  }
+  const int k = swarm();
+  auto it = guidance_.find(k);
+  if (it != guidance_.end() && (it->second.first != seen_tick_ || it->second.second.version != seen_version_)) {
+    seen_tick_ = it->second.first;
+    seen_version_ = it->second.second.version;
+    const bool was_holding = watchdog_.state() == GuidanceWatchdog::State::kHolding;
+    watchdog_.on_guidance(mission);
+    if (was_holding) {
+      log("failsafe cleared: guidance is back; resending " + std::to_string(outbox_.size()) + " samples");
+      held_cells_.clear();
+      resend(now, out, true);
+    }
+  }
+  bool moved = false;
+  if (io_ && io_->has_position_source())
+    if (auto p = io_->poll_position()) agent_->observe_position(*p), moved = true;
+  if (agent_->state().done) {
+    if (!reported_done_) {
+      ++tick_;
+      send_state(out);
+      reported_done_ = true;
+    }
+    return;
+  }
+  const auto state = watchdog_.update(mission);
+  if (state == GuidanceWatchdog::State::kHolding) {
+    if (mission - last_hold_sample_ >= config_.hold_sample_s) {
+      if (held_cells_.empty())
+        log("failsafe: guidance " + std::to_string(watchdog_.age(mission)) + " s old: holding position");
+      if (io_) io_->waypoint(agent_->state().position, true);
+      const Cell c = cell_of(agent_->state().position);
+      // At most one sample per cell while holding: a boat keeping station adds no information.
+      if (held_cells_.insert({c.x, c.y}).second) take_and_send(tick_, now, out);
+      send_state(out);
+      last_hold_sample_ = mission;
+    }
+    return;
+  }
+  if (moved && state == GuidanceWatchdog::State::kNormal) {
+    if (agent_->state().distance - last_sample_dist_ >= config_.lambda * ls_) take_and_send(tick_, now, out);
+    ++tick_;
+    send_state(out);
+  }
+  if (state != GuidanceWatchdog::State::kNormal || mission < next_step_ || it == guidance_.end()) return;
+  const double before = agent_->state().distance;
+  if (io_ && io_->has_position_source()) {
+    const Vec2 wp = agent_->plan_step(it->second.second);
+    io_->waypoint(wp, false);
+    next_step_ = std::max(next_step_, mission) + std::max(1.0, distance(agent_->state().position, wp)) * cell_s;
+  } else {
+    agent_->step(it->second.second, tick_ + 1);
+    if (io_) io_->waypoint(agent_->state().position, false);
+    next_step_ = std::max(next_step_, mission) + std::max(0.25, agent_->state().distance - before) * cell_s;
+  }
+  ++tick_;
+  if (agent_->state().distance - last_sample_dist_ >= config_.lambda * ls_) take_and_send(tick_, now, out);
+  send_state(out);
+}
+
+}  // namespace aquafel
