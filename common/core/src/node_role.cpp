@@ -9,6 +9,7 @@ namespace aquafel {
 namespace {
 constexpr char kSampleRecord = 'Z';  // a zone sample, learned
 constexpr char kEventRecord = 'E';   // end of a sampling event: tick, report
+constexpr char kStatesRecord = 'M';  // the fleet's states a move or switch was answered with
 }  // namespace
 
 NodeRole::NodeRole(const LakeMap& map, const MissionConfig& mission, int zone, NodeRoleConfig config,
@@ -71,6 +72,10 @@ void NodeRole::activate(const ZonePlan& plan, const ExplorationData& data, doubl
       node_.on_sample(s);
       seen_.insert(std::make_tuple(s.vehicle, s.boot, s.seq));
       learned_.insert({s.vehicle, s.tick});
+    } else if (tag == kStatesRecord) {
+      std::vector<VehicleState> st(r.get<std::uint64_t>("states"));
+      for (auto& x : st) x = r.state();
+      node_.on_states(st);
     } else if (tag == kEventRecord) {
       const auto tick = r.get<std::int64_t>("tick");
       reports_[tick] = node_.end_sampling_event();
@@ -199,6 +204,11 @@ void NodeRole::try_answer(double now, Outbox& out) {
     }
     return;
   }
+  if (c.attempt > 0 && active_ && answered_ >= 0 && c.tick > answered_) {
+    // A repeat of a command we cannot answer yet: a vehicle may be waiting for our last guidance.
+    out.send(GuidanceMsg{answered_, node_.guidance()});
+    cmd_->attempt = 0;
+  }
   if (c.tick < answered_ || !active_) {
     if (c.kind == CommandKind::kSwitch && idle_) answered_ = c.tick;
     return;
@@ -248,6 +258,13 @@ void NodeRole::try_answer(double now, Outbox& out) {
     case CommandKind::kSwitch:
       if (!states_complete()) return;
       node_.on_states(states_);
+      if (journal_) {
+        codec::Writer w;
+        w.put(kStatesRecord);
+        w.put<std::uint64_t>(states_.size());
+        for (const auto& st : states_) w.put(st);
+        journal_->append(w.str());
+      }
       answer(c.tick, FitReport{}, out);
       break;
     case CommandKind::kFinish:

@@ -84,6 +84,7 @@ void ServerRole::start(double now, Outbox& out) {
     // boot tells them to say Hello again and to resend what was not acknowledged.
     for (auto& [a, p] : peers_) {
       p.joined = !p.lost;
+      p.boot = 0;  // unknown until its Hello
       p.last_heard = now;
     }
     log("resumed from the journal at command " + std::to_string(cmd_));
@@ -101,7 +102,7 @@ void ServerRole::on_hello(const Hello& h, double now, Outbox& out) {
   auto it = peers_.find(h.from);
   if (it == peers_.end()) return;  // not a member of this mission
   Peer& p = it->second;
-  const bool restarted = p.joined && p.boot != h.boot;
+  const bool restarted = p.joined && p.boot != 0 && p.boot != h.boot;
   const bool back = p.lost;
   if (restarted || back)
     result_.events.push_back({h.from, back ? "back" : "restarted", p.last_heard, now});
@@ -293,6 +294,11 @@ double ServerRole::wake_at() const {
 }
 
 void ServerRole::on_time(double now, Outbox& out) {
+  tick_time(now, out);
+  next_wake_ = std::max(next_wake_, now + 1e-4);  // never wake in the past (no busy loop)
+}
+
+void ServerRole::tick_time(double now, Outbox& out) {
   const ProtocolConfig& pc = config_.protocol;
   next_wake_ = now + pc.heartbeat_s;
   if (stage_ == Stage::kJoining) {
@@ -314,6 +320,7 @@ void ServerRole::on_time(double now, Outbox& out) {
       host_zone(it->first, now);
       it = node_lost_at_.erase(it);
     } else {
+      if (it->first < num_zones()) next_wake_ = std::min(next_wake_, it->second + pc.node_takeover_s);
       ++it;
     }
   }
@@ -334,13 +341,9 @@ void ServerRole::on_time(double now, Outbox& out) {
     return;
   }
   if (pending_.active) {
-    if (complete()) {
-      finish_step(now, out);
-      next_wake_ = now;
-      return;
-    }
-    if (now >= pending_.next_retry) send_command(now, out);
-    next_wake_ = std::min(next_wake_, pending_.next_retry);
+    if (complete()) finish_step(now, out);
+    if (pending_.active && now >= pending_.next_retry) send_command(now, out);
+    if (pending_.active) next_wake_ = std::min(next_wake_, pending_.next_retry);
   }
   out.send(Heartbeat{address(), config_.boot});
 }
@@ -471,6 +474,23 @@ bool ServerRole::complete() const {
     if (c.kind == CommandKind::kFinish ? !pending_.models.count(k) : !pending_.reports.count(k)) return false;
   }
   return true;
+}
+
+std::string ServerRole::waiting_for() const {
+  if (!pending_.active) return "";
+  const Command& c = pending_.cmd;
+  std::string w = std::string(to_string(c.kind)) + " " + std::to_string(c.tick) + " attempt " + std::to_string(c.attempt) + ":";
+  if (c.tick == 0 || c.kind == CommandKind::kMove || c.kind == CommandKind::kSwitch)
+    for (int v = 0; v < mission_.vehicles; ++v)
+      if (alive({RoleKind::kVehicle, v}) && !pending_.states.count(v)) w += " state of vehicle/" + std::to_string(v);
+  if (c.kind == CommandKind::kSample)
+    for (int v : c.sample_vehicles)
+      if (alive({RoleKind::kVehicle, v}) && route_of(v) < 0 && !pending_.samples.count(v))
+        w += " sample of vehicle/" + std::to_string(v);
+  for (int k = 0; k < num_zones(); ++k)
+    if (node_expected(k) && (c.kind == CommandKind::kFinish ? !pending_.models.count(k) : !pending_.reports.count(k)))
+      w += " answer of node/" + std::to_string(k);
+  return w;
 }
 
 void ServerRole::finish_step(double now, Outbox& out) {
@@ -684,7 +704,6 @@ void ServerRole::realtime_time(double now, Outbox& out) {
   if (pending_.active) {  // FINISH in flight
     if (complete()) {
       finish_step(now, out);
-      next_wake_ = now;
       return;
     }
     if (now >= pending_.next_retry) send_command(now, out);
@@ -742,7 +761,6 @@ void ServerRole::realtime_time(double now, Outbox& out) {
   }
   if (server_.all_done()) {
     begin_finish(now, out);
-    next_wake_ = now;
     return;
   }
   next_wake_ = std::min({next_wake_, last_guidance_ + (guidance_dirty_ ? 0.02 : config_.guidance_period_s),

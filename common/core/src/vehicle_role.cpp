@@ -45,7 +45,7 @@ void VehicleRole::stop(double now, Outbox& out) {
 
 void VehicleRole::send_state(Outbox& out) {
   VehicleState s = agent_->state();
-  s.tick = config_.lockstep ? s.tick : tick_;
+  s.tick = config_.lockstep ? answer_tick_ : tick_;
   s.zone = exploiting_ ? swarm() : -1;
   out.send(s);
 }
@@ -119,6 +119,7 @@ void VehicleRole::on_message(const Message& m, double now, Outbox& out) {
     server_zones_ = std::set<int>(w->server_zones.begin(), w->server_zones.end());
     if (first && w->has_state) {
       agent_->resume(w->state);
+      answer_tick_ = w->state.tick;
       log("rejoined: resuming at " + std::to_string(w->state.distance) + " cells travelled");
     }
     if (config_.lockstep) {
@@ -226,6 +227,7 @@ void VehicleRole::lockstep_answer(double now, Outbox& out) {
       if (!g) return;  // wait for it
       agent_->step(*g, c.tick);
       moved_ = c.tick;
+      answer_tick_ = c.tick;
       send_state(out);
       break;
     }
@@ -238,11 +240,9 @@ void VehicleRole::lockstep_answer(double now, Outbox& out) {
       agent_->on_zone_plan(*plan_, config_.zone_memory);
       exploiting_ = true;
       switched_ = c.tick;
+      answer_tick_ = c.tick;
       log("assigned to zone " + std::to_string(swarm()));
-      VehicleState s = agent_->state();
-      s.tick = c.tick;
-      s.zone = swarm();
-      out.send(s);
+      send_state(out);
       break;
     }
     case CommandKind::kFinish:

@@ -53,6 +53,8 @@ class ServerRole : public Role {
   /// Zone nodes whose zones the server hosts now (lost and not back in time).
   const std::set<int>& hosted_zones() const { return hosted_zones_; }
   bool resumed() const { return replayed_; }
+  /// What the command in flight still waits for ("" = nothing in flight).
+  std::string waiting_for() const;
   std::int64_t tick() const { return cmd_; }
   /// Every water cell's current estimate, fusing the zone models given (checkpoints).
   std::vector<double> current_mean(const std::vector<ZoneModel>& zone_models) {
@@ -82,6 +84,7 @@ class ServerRole : public Role {
   };
 
   void handle(const Message& m, double now, Outbox& out);
+  void tick_time(double now, Outbox& out);
   // lock-step
   void issue(Step step, double now, Outbox& out);
   void send_command(double now, Outbox& out);

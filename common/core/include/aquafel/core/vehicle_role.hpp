@@ -110,6 +110,7 @@ class VehicleRole : public Role {
   // lock-step
   std::optional<Command> cmd_;
   std::int64_t moved_ = -1, sampled_ = -1, switched_ = -1;
+  std::int64_t answer_tick_ = 0;  ///< tick of the state this vehicle last answered with
   std::optional<Sample> last_sample_;
   // real time
   double t0_ = 0.0;

@@ -1,0 +1,238 @@
+// Faults on the in-memory bus: every scenario runs the real roles on virtual time with seeded
+// drops, partitions, crashes and restarts, and checks that the mission completes with no
+// accepted sample lost. No sockets, no sleeps; the same seed gives the same run.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+
+#include "aquafel/core/bus.hpp"
+#include "aquafel/core/metrics.hpp"
+#include "aquafel/core/node_role.hpp"
+#include "aquafel/core/server_role.hpp"
+#include "aquafel/core/simulator.hpp"
+#include "aquafel/core/vehicle_role.hpp"
+#include "test_maps.hpp"
+
+namespace aquafel {
+namespace {
+
+struct Lake {
+  LakeMap map = test::ellipse_map(60, 90);
+  GroundTruth truth = shekel_truth(map, {{18.0, 25.0, 40.0}, {42.0, 66.0, 90.0}});
+};
+const Lake& lake() {
+  static const Lake l;
+  return l;
+}
+
+MissionConfig mission(Planner planner = Planner::kAquafelFederated) {
+  MissionConfig c = make_mission(planner, Profile::kImproved, 4, 60.0);
+  c.total_distance = 60;
+  c.exploration_distance = 30;
+  c.starts = {{20.5, 30.5}, {40.5, 30.5}, {20.5, 60.5}, {40.5, 60.5}};
+  c.seed = 7;
+  return c;
+}
+
+/// One mission on the in-memory bus with faults; what the server and the vehicles report.
+struct Outcome {
+  RunResult result;
+  std::string failure;
+  InMemoryBus::Stats stats;
+  long taken = 0;            ///< every sample every vehicle instance took
+  double mse = 0.0;
+  bool finished = false;
+};
+
+struct Harness {
+  MissionConfig config = mission();
+  FaultPlan faults;
+  ProtocolConfig protocol;
+  std::uint64_t seed = 11;
+  /// Crash condition helpers read the live server.
+  InMemoryBus* bus = nullptr;
+
+  double progress() const {  // leading vehicle's distance / budget
+    auto* s = bus ? dynamic_cast<ServerRole*>(bus->role({RoleKind::kServer, 0})) : nullptr;
+    if (!s) return 0.0;
+    const auto& d = s->mission().distances();
+    return *std::max_element(d.begin(), d.end()) / config.total_distance;
+  }
+  void crash_at(Address who, double fraction, double restart_after_s = -1.0) {
+    FaultPlan::Crash c;
+    c.who = who;
+    c.restart_after_s = restart_after_s;
+    c.when = [this, fraction]() { return progress() >= fraction; };
+    faults.crashes.push_back(c);
+  }
+
+  Outcome run() {
+    const Lake& l = lake();
+    WaterKeeper keeper(l.map, config.projection);
+    TruthSensor sensor(l.truth);
+    InMemoryBus b(seed, faults);
+    bus = &b;
+    Outcome o;
+    ServerRole* server = nullptr;
+    MissionRoleHooks hooks;
+    hooks.server = [&](ServerRole& s) {
+      server = &s;
+      if (std::getenv("AQUAFEL_TEST_LOG")) s.on_log = [](const std::string& l) { std::fprintf(stderr, "server: %s\n", l.c_str()); };
+    };
+    std::map<std::pair<int, std::uint32_t>, long> taken;  // per vehicle instance
+    hooks.vehicle = [&](VehicleRole& v) {
+      const int id = v.address().id;
+      v.on_sample_taken = [&taken, id, &v](const Sample& s, double) {
+        (void)v;
+        ++taken[{id, s.boot}];
+      };
+    };
+    add_mission_roles(b, l.map, config, keeper, sensor, protocol, hooks);
+    o.stats = b.run(3600.0);
+    bus = nullptr;
+    for (auto& [k, n] : taken) o.taken += n;
+    auto* s = dynamic_cast<ServerRole*>(b.role({RoleKind::kServer, 0}));
+    o.finished = s && s->finished() && s->failure().empty() && !s->result().mean.empty();
+    if (s) {
+      o.result = s->result();
+      o.failure = s->failure();
+      if (o.stats.timed_out) o.failure += " still waiting: " + s->waiting_for();
+      if (!o.result.mean.empty()) o.mse = mean_squared_error(l.truth.on_water(l.map), o.result.mean);
+    }
+    (void)server;
+    return o;
+  }
+};
+
+/// Every sample taken was learned (one fit each) or refused: none lost.
+void expect_none_lost(const Outcome& o) { EXPECT_EQ(o.result.fits + o.result.rejected_samples, o.taken); }
+
+Outcome clean_run() {
+  Harness h;
+  h.faults.delay_s = 0.001;
+  return h.run();
+}
+
+TEST(Faults, CleanRunOnTheBusEqualsTheSimulator) {
+  const Outcome o = clean_run();
+  ASSERT_TRUE(o.finished) << o.failure;
+  const RunResult sim = simulate(lake().map, lake().truth, mission());
+  EXPECT_EQ(o.result.mean, sim.mean);  // latency does not change a lock-step mission
+  EXPECT_EQ(o.result.samples, sim.samples);
+  expect_none_lost(o);
+  EXPECT_EQ(o.result.delivery.duplicates, 0);
+  EXPECT_TRUE(o.result.events.empty());
+}
+
+TEST(Faults, TwentyPercentLossCompletesWithTheCleanResultAndNoSampleTwice) {
+  const Outcome clean = clean_run();
+  for (std::uint64_t seed : {1, 2, 3}) {
+    Harness h;
+    h.seed = seed;
+    h.faults.delay_s = 0.001;
+    h.faults.jitter_s = 0.002;
+    h.faults.drop = 0.2;
+    const Outcome o = h.run();
+    ASSERT_TRUE(o.finished) << "seed " << seed << ": " << o.failure << " end " << o.stats.end_s << " timed out " << o.stats.timed_out << " tick " << o.result.iterations;
+    EXPECT_GT(o.stats.dropped, 0);
+    // Repeats and idempotent answers: the lock-step mission learns the same data in the same order.
+    EXPECT_EQ(o.result.mean, clean.result.mean) << "seed " << seed;
+    EXPECT_EQ(o.result.fits, clean.result.fits);
+    EXPECT_EQ(o.taken, clean.taken);  // every sample taken once, and each learned once
+    EXPECT_TRUE(o.result.events.empty()) << "a peer was declared lost under 20 % loss";
+    expect_none_lost(o);
+  }
+}
+
+TEST(Faults, SameSeedSameRun) {
+  Harness a, b;
+  for (Harness* h : {&a, &b}) {
+    h->faults.delay_s = 0.001;
+    h->faults.jitter_s = 0.003;
+    h->faults.drop = 0.3;
+  }
+  const Outcome x = a.run(), y = b.run();
+  ASSERT_TRUE(x.finished && y.finished);
+  EXPECT_EQ(x.stats.dropped, y.stats.dropped);
+  EXPECT_EQ(x.stats.end_s, y.stats.end_s);
+  EXPECT_EQ(x.result.mean, y.result.mean);
+}
+
+TEST(Faults, LostVehicleIsDetectedWithinFiveSecondsAndTheMissionCompletesWithoutIt) {
+  for (double at : {0.3, 0.7}) {  // in exploration, and in exploitation
+    Harness h;
+    h.faults.delay_s = 0.001;
+    h.crash_at({RoleKind::kVehicle, 2}, at);
+    const Outcome o = h.run();
+    ASSERT_TRUE(o.finished) << "crash at " << at << ": " << o.failure;
+    ASSERT_FALSE(o.result.events.empty());
+    const PeerEvent& e = o.result.events.front();
+    EXPECT_EQ(to_string(e.peer), "vehicle/2");
+    EXPECT_EQ(e.what, "lost");
+    EXPECT_LE(e.detected - e.last_heard, 5.0);
+    expect_none_lost(o);  // what the lost vehicle took before it went is still in the model
+    EXPECT_LT(o.mse, 0.05);
+  }
+}
+
+TEST(Faults, LostZoneNodeIsTakenOverByTheServerAndItsSamplesResent) {
+  Harness h;
+  h.faults.delay_s = 0.001;
+  h.protocol.node_takeover_s = 0.005;  // this lake's exploitation lasts ~30 ms of bus time
+  h.crash_at({RoleKind::kNode, 0}, 0.55);
+  const Outcome o = h.run();
+  ASSERT_TRUE(o.finished) << o.failure;
+  bool lost = false, taken_over = false;
+  for (const auto& e : o.result.events) {
+    lost |= to_string(e.peer) == "node/0" && e.what == "lost";
+    taken_over |= to_string(e.peer) == "node/0" && e.what == "zone taken over by the server";
+  }
+  EXPECT_EQ(o.stats.crashes, 1);
+  EXPECT_TRUE(lost);
+  EXPECT_TRUE(taken_over);
+  const Outcome clean = clean_run();
+  EXPECT_LT(o.mse, 1.5 * clean.mse + 1e-4);
+}
+
+TEST(Faults, ZoneNodeRestartRebuildsFromItsJournal) {
+  Harness h;
+  h.faults.delay_s = 0.001;
+  h.protocol.node_takeover_s = 30.0;
+  h.crash_at({RoleKind::kNode, 0}, 0.7, 1.0);
+  const Outcome o = h.run();
+  ASSERT_TRUE(o.finished) << o.failure;
+  EXPECT_EQ(o.stats.restarts, 1);
+  expect_none_lost(o);
+  const Outcome clean = clean_run();
+  EXPECT_EQ(o.result.fits, clean.result.fits);
+  EXPECT_LT(o.mse, 1.5 * clean.mse + 1e-4);
+}
+
+TEST(Faults, ServerRestartResumesFromItsJournalWithTheCleanResult) {
+  for (double at : {0.3, 0.7}) {
+    Harness h;
+    h.faults.delay_s = 0.001;
+    h.crash_at({RoleKind::kServer, 0}, at, 3.0);
+    const Outcome o = h.run();
+    ASSERT_TRUE(o.finished) << "crash at " << at << ": " << o.failure;
+    EXPECT_EQ(o.stats.restarts, 1);
+    const Outcome clean = clean_run();
+    EXPECT_EQ(o.result.mean, clean.result.mean) << "replaying the journal rebuilds the same mission";
+  }
+}
+
+TEST(Faults, PartitionedVehicleRejoinsAfterThirtySeconds) {
+  Harness h;
+  h.faults.delay_s = 0.001;
+  h.faults.partitions.push_back({{RoleKind::kVehicle, 1}, 0.5, 30.5});
+  const Outcome o = h.run();
+  ASSERT_TRUE(o.finished) << o.failure;
+  const Outcome clean = clean_run();
+  EXPECT_LT(o.mse, 1.5 * clean.mse + 1e-4);
+}
+
+}  // namespace
+}  // namespace aquafel
