@@ -196,6 +196,26 @@ TEST(TruthsJsonl, OtherStructuralErrorsNameTheLine) {
   EXPECT_TRUE(contains(error_of([] { parse_truths_jsonl("\n \n", "gt.jsonl"); }), "gt.jsonl"));
 }
 
+/// Fuzzing: nlohmann's get<int>() read 4294967300 as 4 (and get<uint64_t>() -1 as 2^64 - 1).
+TEST(TruthsJsonl, IntegerOutOfRangeNamesTheLineAndKey) {
+  const std::string peaks = R"("peaks": [{"x": 1, "y": 2, "c": 3}])";
+  const std::string e = error_of([&] {
+    parse_truths_jsonl("{\"vehicles\": 4294967300, \"seed\": 1, " + peaks + "}", "gt.jsonl");
+  });
+  EXPECT_TRUE(contains(e, "gt.jsonl:1: \"vehicles\" = 4294967300 is out of range (1..2147483647)"))
+      << e;
+  const std::string neg = error_of(
+      [&] { parse_truths_jsonl("\n{\"vehicles\": 4, \"seed\": -1, " + peaks + "}", "gt.jsonl"); });
+  EXPECT_TRUE(contains(neg, "gt.jsonl:2: \"seed\" = -1 is out of range")) << neg;
+  const std::string zero = error_of(
+      [&] { parse_truths_jsonl("{\"vehicles\": 0, \"seed\": 1, " + peaks + "}", "gt.jsonl"); });
+  EXPECT_TRUE(contains(zero, "gt.jsonl:1: \"vehicles\" = 0 is out of range")) << zero;
+  const auto big = parse_truths_jsonl(
+      "{\"vehicles\": 2147483647, \"seed\": 18446744073709551615, " + peaks + "}", "gt.jsonl");
+  EXPECT_EQ(big[0].vehicles, 2147483647);
+  EXPECT_EQ(big[0].seed, 18446744073709551615u);
+}
+
 /// The reference directory: $AQUAFEL_REFERENCE_DIR, else <source>/../shared/reference.
 std::string reference_dir() {
   if (const char* d = std::getenv("AQUAFEL_REFERENCE_DIR")) return d;

@@ -1,10 +1,13 @@
 #include "aquafel/io/formats.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
 #include "aquafel/io/geojson.hpp"
 
@@ -45,6 +48,28 @@ std::vector<std::vector<double>> parse_grid(const std::string& text, const std::
   }
   if (rows.empty()) fail(source, n, "no data");
   return rows;
+}
+/// The integer member `key` of a JSON object, range-checked for T and >= `min` (nlohmann's
+/// get<int>() silently wraps 4294967300 to 4, get<uint64_t>() wraps -1).
+template <typename T>
+T integer_member(const nlohmann::json& j, const char* key, T min, const std::string& source,
+                 int line) {
+  const auto it = j.find(key);
+  if (it == j.end() || !it->is_number_integer())
+    fail(source, line, std::string("missing integer \"") + key + "\"");
+  bool fits;
+  if (it->is_number_unsigned()) {
+    fits = it->get<std::uint64_t>() <= std::uint64_t(std::numeric_limits<T>::max());
+  } else {
+    const auto v = it->get<std::int64_t>();
+    fits = v >= 0 ? std::uint64_t(v) <= std::uint64_t(std::numeric_limits<T>::max())
+                  : std::is_signed_v<T> && v >= std::int64_t(std::numeric_limits<T>::min());
+  }
+  if (!fits || it->get<T>() < min)
+    fail(source, line,
+         std::string("\"") + key + "\" = " + it->dump() + " is out of range (" +
+             std::to_string(min) + ".." + std::to_string(std::numeric_limits<T>::max()) + ")");
+  return it->get<T>();
 }
 }  // namespace
 
@@ -111,15 +136,10 @@ std::vector<TruthRecord> parse_truths_jsonl(const std::string& text, const std::
     r.line = n;
     try {
       if (!j.is_object()) fail(source, n, "expected a JSON object");
-      if (!j.contains("vehicles") || !j["vehicles"].is_number_integer())
-        fail(source, n, "missing integer \"vehicles\"");
-      if (!j.contains("seed") || !j["seed"].is_number_integer())
-        fail(source, n, "missing integer \"seed\"");
       if (!j.contains("peaks") || !j["peaks"].is_array() || j["peaks"].empty())
         fail(source, n, "missing non-empty array \"peaks\"");
-      r.vehicles = j["vehicles"].get<int>();
-      r.seed = j["seed"].get<std::uint64_t>();
-      if (r.vehicles < 1) fail(source, n, "\"vehicles\" must be >= 1");
+      r.vehicles = integer_member<int>(j, "vehicles", 1, source, n);
+      r.seed = integer_member<std::uint64_t>(j, "seed", 0, source, n);
       int k = 0;
       for (const auto& p : j["peaks"]) {
         for (const char* f : {"x", "y", "c"})
