@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "aquafel/core/truth.hpp"
+#include "aquafel/io/scenario.hpp"
 
 namespace aquafel::io {
 namespace {
@@ -214,6 +215,107 @@ TEST(TruthsJsonl, IntegerOutOfRangeNamesTheLineAndKey) {
       "{\"vehicles\": 2147483647, \"seed\": 18446744073709551615, " + peaks + "}", "gt.jsonl");
   EXPECT_EQ(big[0].vehicles, 2147483647);
   EXPECT_EQ(big[0].seed, 18446744073709551615u);
+}
+
+/// A valid scenario; `extra` lines are appended (later keys are added, not replaced).
+std::string scenario_text(const std::string& replace_key = "", const std::string& with = "") {
+  std::string t =
+      "name: fuzz\n"
+      "map: pond.csv\n"
+      "cell_size_m: 100\n"
+      "vehicles: 4\n"
+      "planner: aquafel_federated\n"
+      "distances_km: {exploration: 10, total: 20}\n"
+      "truth:\n"
+      "  peaks: [{x: 1, y: 2, c: 3}]\n"
+      "seed: 1\n";
+  if (!replace_key.empty()) {
+    const auto at = t.find(replace_key + ":");
+    const auto end = t.find('\n', at);
+    t.replace(at, end - at, with);
+  }
+  return t;
+}
+
+TEST(Scenario, ValidTextParses) {
+  const Scenario s = parse_scenario(scenario_text(), "dir/fuzz.yaml");
+  EXPECT_EQ(s.mission.vehicles, 4);
+  EXPECT_EQ(s.map_path, "dir/pond.csv");
+  EXPECT_DOUBLE_EQ(s.mission.total_distance, 200.0);
+}
+
+TEST(Scenario, IntegerOutOfRangeNamesTheFileLineAndKey) {
+  const std::string v =
+      error_of([] { parse_scenario(scenario_text("vehicles", "vehicles: 4294967300"), "s.yaml"); });
+  EXPECT_TRUE(contains(v, "s.yaml:4: 'vehicles' = 4294967300 is out of range")) << v;
+  const std::string neg =
+      error_of([] { parse_scenario(scenario_text("seed", "seed: -1"), "s.yaml"); });
+  EXPECT_TRUE(contains(neg, "s.yaml:9: 'seed' = -1 is out of range")) << neg;
+  const std::string huge = error_of(
+      [] { parse_scenario(scenario_text("seed", "seed: 18446744073709551616"), "s.yaml"); });
+  EXPECT_TRUE(contains(huge, "s.yaml:9: 'seed' = 18446744073709551616 is out of range")) << huge;
+  const std::string dds =
+      error_of([] { parse_scenario(scenario_text() + "dds: {domain: 4294967307}\n", "s.yaml"); });
+  EXPECT_TRUE(contains(dds, "s.yaml:10: 'dds.domain' = 4294967307 is out of range")) << dds;
+}
+
+TEST(Scenario, DuplicateKeysAreRefusedNamingBothLines) {
+  const std::string top =
+      error_of([] { parse_scenario(scenario_text() + "vehicles: 8\n", "s.yaml"); });
+  EXPECT_TRUE(contains(top, "s.yaml:10: duplicate key 'vehicles' (first at line 4)")) << top;
+  const std::string nested = error_of([] {
+    parse_scenario(scenario_text("distances_km", "distances_km: {total: 20, total: 5}"), "s.yaml");
+  });
+  EXPECT_TRUE(contains(nested, "s.yaml:6: duplicate key 'distances_km.total'")) << nested;
+  const std::string in_list = error_of([] {
+    parse_scenario(scenario_text("  peaks", "  peaks: [{x: 1, y: 2, c: 3, x: 9}]"), "s.yaml");
+  });
+  EXPECT_TRUE(contains(in_list, "s.yaml:8: duplicate key 'truth.peaks[0].x'")) << in_list;
+}
+
+TEST(Scenario, KeyWithoutAValueIsRefused) {
+  for (const char* v : {"cell_size_m: null", "cell_size_m:", "cell_size_m: ~"}) {
+    const std::string e =
+        error_of([&] { parse_scenario(scenario_text("cell_size_m", v), "s.yaml"); });
+    EXPECT_TRUE(contains(e, "s.yaml:3: 'cell_size_m' has no value")) << v << ": " << e;
+  }
+  const std::string total = error_of([] {
+    parse_scenario(scenario_text("distances_km", "distances_km: {exploration: 10, total: }"),
+                   "s.yaml");
+  });
+  EXPECT_TRUE(contains(total, "s.yaml:6: 'distances_km.total' has no value")) << total;
+  const std::string peaks =
+      error_of([] { parse_scenario(scenario_text("  peaks", "  peaks: []"), "s.yaml"); });
+  EXPECT_TRUE(contains(peaks, "s.yaml:8: 'truth.peaks' must be a non-empty list")) << peaks;
+  const std::string scalar =
+      error_of([] { parse_scenario(scenario_text("  peaks", "  peaks: [1]"), "s.yaml"); });
+  EXPECT_TRUE(contains(scalar, "s.yaml:8: each peak needs")) << scalar;
+}
+
+TEST(Scenario, DistancesMustBeFiniteAndBounded) {
+  for (const char* total : {"1e308", "4294967296", "1001", ".inf", ".nan", "0", "-5"}) {
+    const std::string e = error_of([&] {
+      parse_scenario(scenario_text("distances_km", std::string("distances_km: {exploration: 10, "
+                                                               "total: ") +
+                                                       total + "}"),
+                     "s.yaml");
+    });
+    EXPECT_TRUE(contains(e, "s.yaml:6: 'distances_km.total' must be")) << total << ": " << e;
+  }
+  const std::string expl = error_of([] {
+    parse_scenario(scenario_text("distances_km", "distances_km: {exploration: 30, total: 20}"),
+                   "s.yaml");
+  });
+  EXPECT_TRUE(contains(expl,
+                       "s.yaml:6: 'distances_km.exploration' must be > 0 and < "
+                       "distances_km.total, not 30"))
+      << expl;
+  const Scenario longest = parse_scenario(
+      scenario_text("distances_km", "distances_km: {exploration: 10, total: 1000}"), "s.yaml");
+  EXPECT_DOUBLE_EQ(longest.mission.total_distance, 1e4);
+  const std::string lambda =
+      error_of([] { parse_scenario(scenario_text() + "mission: {lambda: .inf}\n", "s.yaml"); });
+  EXPECT_TRUE(contains(lambda, "s.yaml:10: 'mission.lambda' must be a finite number")) << lambda;
 }
 
 /// The reference directory: $AQUAFEL_REFERENCE_DIR, else <source>/../shared/reference.

@@ -1,5 +1,7 @@
 #include "aquafel/core/mission.hpp"
 
+#include <cmath>
+
 namespace aquafel {
 
 const std::vector<Planner>& all_planners() {
@@ -58,11 +60,13 @@ std::vector<std::string> MissionConfig::validate() const {
                 std::to_string(vehicles) + " vehicles");
   for (const auto& s : starts)
     if (!std::isfinite(s.x) || !std::isfinite(s.y)) p.push_back("a start position is not finite");
-  if (!(total_distance > 0)) p.push_back("total_distance must be > 0");
+  // A second line of defence behind the loaders: a larger budget (or inf, NaN) never ends.
+  if (!(total_distance > 0 && total_distance <= 1e6))
+    p.push_back("total_distance must be in (0, 1e6] cells");
   if (two_phase() && !(exploration_distance > 0 && exploration_distance < total_distance))
     p.push_back("exploration_distance must be in (0, total_distance)");
-  if (!(lambda > 0)) p.push_back("lambda must be > 0");
-  if (!(vmax > 0)) p.push_back("vmax must be > 0");
+  if (!(lambda > 0 && std::isfinite(lambda))) p.push_back("lambda must be finite and > 0");
+  if (!(vmax > 0 && std::isfinite(vmax))) p.push_back("vmax must be finite and > 0");
   if (!(check_interval >= 0)) p.push_back("check_interval must be >= 0");
   if (!(lawnmower_step > 0)) p.push_back("lawnmower_step must be > 0");
   for (auto& s : zones.validate()) p.push_back(s);

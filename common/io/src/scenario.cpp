@@ -2,10 +2,16 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <limits>
+#include <map>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
 #include "aquafel/io/formats.hpp"
 
@@ -23,11 +29,44 @@ struct Ctx {
   }
 };
 
-void check_keys(Ctx& c, const YAML::Node& map, const std::string& where,
+std::string join_lines(const std::vector<std::string>& lines) {
+  std::string all;
+  for (const auto& l : lines) all += (all.empty() ? "" : "\n") + l;
+  return all;
+}
+
+/// Reports every key that appears twice in a mapping, at any depth (yaml-cpp 0.7 keeps both and
+/// `node[key]` silently takes the first), and keys that are not plain scalars.
+void check_duplicates(Ctx& c, const YAML::Node& n, const std::string& where) {
+  if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i)
+      check_duplicates(c, n[i], where + "[" + std::to_string(i) + "]");
+    return;
+  }
+  if (!n.IsMap()) return;
+  std::map<std::string, int> first_line;
+  for (const auto& kv : n) {
+    if (!kv.first.IsScalar()) {
+      c.add(kv.first, "a key in " + (where.empty() ? std::string("the scenario") : where) +
+                          " is not a plain name");
+      continue;
+    }
+    const std::string k = kv.first.Scalar();
+    const std::string path = where.empty() ? k : where + "." + k;
+    const auto [it, fresh] = first_line.emplace(k, kv.first.Mark().line + 1);
+    if (!fresh)
+      c.add(kv.first,
+            "duplicate key '" + path + "' (first at line " + std::to_string(it->second) + ")");
+    check_duplicates(c, kv.second, path);
+  }
+}
+
+/// Reports unknown keys; false (and a problem) when `map` is not a mapping.
+bool check_keys(Ctx& c, const YAML::Node& map, const std::string& where,
                 const std::set<std::string>& allowed) {
   if (!map.IsMap()) {
     c.add(map, where + " must be a mapping");
-    return;
+    return false;
   }
   for (const auto& kv : map) {
     const std::string k = kv.first.as<std::string>();
@@ -37,17 +76,53 @@ void check_keys(Ctx& c, const YAML::Node& map, const std::string& where,
       c.add(kv.first, "unknown key '" + k + "' in " + where + " (allowed: " + list + ")");
     }
   }
+  return true;
 }
 
+bool finite_value(double v) { return std::isfinite(v); }
+bool finite_value(const std::vector<double>& v) {
+  return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+}
 template <typename T>
-bool get(Ctx& c, const YAML::Node& parent, const std::string& key, T* out) {
+bool finite_value(const T&) {
+  return true;
+}
+
+/// Reads `section.key` (or `key` at the top level) when present. A key given without a value
+/// (null or empty), an integer out of the type's range and a non-finite number are problems.
+template <typename T>
+bool get(Ctx& c, const YAML::Node& parent, const std::string& key, T* out,
+         const std::string& section = "") {
+  if (!parent.IsMap()) return false;  // reported by check_keys
   const YAML::Node n = parent[key];
-  if (!n.IsDefined() || n.IsNull()) return false;
+  const std::string name = "'" + (section.empty() ? key : section + "." + key) + "'";
+  if (!n.IsDefined()) return false;
+  if (n.IsNull()) {  // an empty value's mark is the next token's: report at the key
+    for (const auto& kv : parent)
+      if (kv.first.IsScalar() && kv.first.Scalar() == key)
+        c.add(kv.first, name + " has no value (give one or leave the key out)");
+    return false;
+  }
+  const std::string text = n.IsScalar() ? n.Scalar() : "...";
   try {
-    *out = n.as<T>();
+    const T v = n.as<T>();
+    if (!finite_value(v)) {
+      c.add(n, name + " must be a finite number, not '" + text + "'");
+      return false;
+    }
+    *out = v;
     return true;
   } catch (const YAML::Exception&) {
-    c.add(n, "'" + key + "' has an invalid value '" + (n.IsScalar() ? n.Scalar() : "...") + "'");
+    if constexpr (std::is_integral_v<T>) {
+      static const std::regex kInteger("[-+]?[0-9]+");
+      if (std::regex_match(text, kInteger)) {
+        c.add(n, name + " = " + text + " is out of range (" +
+                     std::to_string(std::numeric_limits<T>::min()) + ".." +
+                     std::to_string(std::numeric_limits<T>::max()) + ")");
+        return false;
+      }
+    }
+    c.add(n, name + " has an invalid value '" + text + "'");
     return false;
   }
 }
@@ -64,6 +139,8 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   Scenario s;
   s.path = source;
   if (!root.IsMap()) throw std::runtime_error(source + ": a scenario must be a YAML mapping");
+  check_duplicates(c, root, "");
+  if (!c.problems.empty()) throw std::runtime_error(join_lines(c.problems));
   check_keys(c, root, "the scenario",
              {"name", "description", "map", "cell_size_m", "vehicles", "planner", "profile",
               "distances_km", "truth", "seed", "starts", "clock", "dds", "mission"});
@@ -95,9 +172,26 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   double expl_km = 10.0, total_km = 20.0;
   if (root["distances_km"].IsDefined()) {
     const auto d = root["distances_km"];
-    check_keys(c, d, "distances_km", {"exploration", "total"});
-    get(c, d, "exploration", &expl_km);
-    get(c, d, "total", &total_km);
+    if (check_keys(c, d, "distances_km", {"exploration", "total"})) {
+      // Out of bounds is reported here and the default kept, so validate() does not repeat it.
+      double v = 0;
+      if (get(c, d, "total", &v, "distances_km")) {
+        if (v > 0 && v <= kMaxDistanceKm)
+          total_km = v;
+        else
+          c.add(d["total"], "'distances_km.total' must be in (0, " +
+                                std::to_string(int(kMaxDistanceKm)) + "] km, not " +
+                                d["total"].Scalar());
+      }
+      if (get(c, d, "exploration", &v, "distances_km")) {
+        if (!s.mission.two_phase() || (v > 0 && v < total_km))
+          expl_km = v;
+        else
+          c.add(d["exploration"],
+                "'distances_km.exploration' must be > 0 and < distances_km.total, not " +
+                    d["exploration"].Scalar());
+      }
+    }
   }
   s.mission.total_distance = total_km * km;
   s.mission.exploration_distance = s.mission.two_phase() ? expl_km * km : s.mission.total_distance;
@@ -123,8 +217,17 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   if (!t.IsDefined()) {
     c.add(root, "missing 'truth' (peaks, generate or grid)");
   } else {
-    check_keys(c, t, "truth", {"peaks", "generate", "grid", "file", "seed_line"});
-    if (t["peaks"].IsDefined()) {
+    const bool is_map =
+        check_keys(c, t, "truth", {"peaks", "generate", "grid", "file", "seed_line"});
+    int sources = 0;
+    for (const char* k : {"peaks", "generate", "grid", "file"})
+      sources += is_map && t[k].IsDefined();
+    if (sources > 1) c.add(t, "'truth' needs exactly one of peaks, generate, grid, file");
+    if (!is_map) {
+      // reported by check_keys
+    } else if (t["peaks"].IsDefined()) {
+      if (!t["peaks"].IsSequence() || t["peaks"].size() == 0)
+        c.add(t["peaks"], "'truth.peaks' must be a non-empty list of {x, y, c}");
       for (const auto& p : t["peaks"]) {
         ShekelPeak k;
         if (!get(c, p, "x", &k.x) || !get(c, p, "y", &k.y) || !get(c, p, "c", &k.c) || !(k.c > 0))
@@ -134,17 +237,17 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     } else if (t["generate"].IsDefined()) {
       check_keys(c, t["generate"], "truth.generate", {"seed"});
       std::uint64_t ts = 1;
-      get(c, t["generate"], "seed", &ts);
+      get(c, t["generate"], "seed", &ts, "truth.generate");
       s.truth_seed = ts;
     } else if (t["grid"].IsDefined()) {
       std::string g;
-      get(c, t, "grid", &g);
+      get(c, t, "grid", &g, "truth");
       s.truth_grid_path = std::filesystem::path(g).is_absolute() ? g : (base / g).string();
     } else if (t["file"].IsDefined()) {
       std::string f;
-      get(c, t, "file", &f);
+      get(c, t, "file", &f, "truth");
       std::uint64_t want = 0;
-      get(c, t, "seed_line", &want);
+      get(c, t, "seed_line", &want, "truth");
       const std::string path = std::filesystem::path(f).is_absolute() ? f : (base / f).string();
       try {
         for (const auto& r : load_truths_jsonl(path))
@@ -164,22 +267,22 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     const auto k = root["clock"];
     check_keys(c, k, "clock", {"mode", "time_scale", "speed_mps", "guidance_timeout_s"});
     std::string mode = "lockstep";
-    get(c, k, "mode", &mode);
+    get(c, k, "mode", &mode, "clock");
     if (mode == "lockstep") s.clock.mode = ClockMode::kLockStep;
     else if (mode == "realtime") s.clock.mode = ClockMode::kRealTime;
     else c.add(k["mode"], "clock.mode must be lockstep or realtime, not '" + mode + "'");
-    get(c, k, "time_scale", &s.clock.time_scale);
-    get(c, k, "speed_mps", &s.clock.speed_mps);
-    get(c, k, "guidance_timeout_s", &s.clock.guidance_timeout_s);
+    get(c, k, "time_scale", &s.clock.time_scale, "clock");
+    get(c, k, "speed_mps", &s.clock.speed_mps, "clock");
+    get(c, k, "guidance_timeout_s", &s.clock.guidance_timeout_s, "clock");
     if (!(s.clock.time_scale > 0)) c.add(k["time_scale"], "clock.time_scale must be > 0");
     if (!(s.clock.speed_mps > 0)) c.add(k["speed_mps"], "clock.speed_mps must be > 0");
   }
   if (root["dds"].IsDefined()) {
     const auto d = root["dds"];
     check_keys(c, d, "dds", {"domain", "transport", "profiles_file"});
-    get(c, d, "domain", &s.dds.domain);
-    get(c, d, "transport", &s.dds.transport);
-    get(c, d, "profiles_file", &s.dds.profiles_file);
+    get(c, d, "domain", &s.dds.domain, "dds");
+    get(c, d, "transport", &s.dds.transport, "dds");
+    get(c, d, "profiles_file", &s.dds.profiles_file, "dds");
     if (s.dds.domain < 0 || s.dds.domain > 232) c.add(d["domain"], "dds.domain must be in 0..232");
   }
   if (root["mission"].IsDefined()) {
@@ -188,36 +291,32 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
                {"lambda", "vmax", "inertia", "check_interval_km", "fusion", "zone_threshold",
                 "zone_length_km", "length_scale", "length_scale_bounds", "noise"});
     MissionConfig& mc = s.mission;
-    get(c, m, "lambda", &mc.lambda);
-    get(c, m, "vmax", &mc.vmax);
-    get(c, m, "inertia", &mc.inertia);
+    get(c, m, "lambda", &mc.lambda, "mission");
+    get(c, m, "vmax", &mc.vmax, "mission");
+    get(c, m, "inertia", &mc.inertia, "mission");
     double ci = mc.check_interval / km;
-    if (get(c, m, "check_interval_km", &ci)) mc.check_interval = ci * km;
+    if (get(c, m, "check_interval_km", &ci, "mission")) mc.check_interval = ci * km;
     std::string fusion;
-    if (get(c, m, "fusion", &fusion) && !parse_fusion_mode(fusion, &mc.fusion))
+    if (get(c, m, "fusion", &fusion, "mission") && !parse_fusion_mode(fusion, &mc.fusion))
       c.add(m["fusion"], "mission.fusion must be replace, bcm or rbcm");
-    get(c, m, "zone_threshold", &mc.zones.threshold_fraction);
+    get(c, m, "zone_threshold", &mc.zones.threshold_fraction, "mission");
     double zl = 0;
-    if (get(c, m, "zone_length_km", &zl)) {
+    if (get(c, m, "zone_length_km", &zl, "mission")) {
       mc.zones.length_cells = zl * km;
       s.zone_length_given = true;
     }
-    get(c, m, "length_scale", &mc.gp.length_scale);
-    if (m["length_scale_bounds"].IsDefined()) {
+    get(c, m, "length_scale", &mc.gp.length_scale, "mission");
+    if (m.IsMap() && m["length_scale_bounds"].IsDefined()) {
       std::vector<double> b;
-      if (get(c, m, "length_scale_bounds", &b) && b.size() == 2) {
+      if (get(c, m, "length_scale_bounds", &b, "mission") && b.size() == 2) {
         mc.gp.length_scale_min = b[0];
         mc.gp.length_scale_max = b[1];
       } else c.add(m["length_scale_bounds"], "length_scale_bounds must be [min, max]");
     }
-    get(c, m, "noise", &mc.gp.noise);
+    get(c, m, "noise", &mc.gp.noise, "mission");
   }
   for (const auto& p : s.mission.validate()) c.add(root, p);
-  if (!c.problems.empty()) {
-    std::string all;
-    for (const auto& p : c.problems) all += (all.empty() ? "" : "\n") + p;
-    throw std::runtime_error(all);
-  }
+  if (!c.problems.empty()) throw std::runtime_error(join_lines(c.problems));
   return s;
 }
 

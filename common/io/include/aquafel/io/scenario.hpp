@@ -10,6 +10,10 @@
 
 namespace aquafel::io {
 
+/// Longest distance a vehicle may be given (distances_km.total): a sanity bound against absurd
+/// or overflowing values. The dense GP's capacity (aquafel/core/capacity.hpp) is usually tighter.
+constexpr double kMaxDistanceKm = 1000.0;
+
 enum class ClockMode { kLockStep, kRealTime };
 
 struct ClockConfig {
@@ -41,7 +45,9 @@ struct Scenario {
 };
 
 /// Parses and validates; throws std::runtime_error naming the file, the line and the key for
-/// every problem (unknown keys are errors, so typos do not pass silently).
+/// every problem (unknown and duplicate keys are errors, so typos do not pass silently; so are
+/// keys without a value, integers out of range, non-finite numbers and distances outside
+/// (0, kMaxDistanceKm]).
 Scenario parse_scenario(const std::string& yaml_text, const std::string& source);
 Scenario load_scenario(const std::string& path);
 
