@@ -5,12 +5,14 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <stdexcept>
 #include <string>
 
 #include "aquafel/core/polygon.hpp"
+#include "aquafel/io/formats.hpp"
 
 namespace aquafel::io {
 namespace {
@@ -240,6 +242,41 @@ TEST(GeoJson, BundledYpacaraiAreaIsAbout60SquareKilometres) {
   EXPECT_LT(km2, 65.0);
   EXPECT_GE(o.polygons[0].outer.size(), 40u);
   EXPECT_LE(o.polygons[0].outer.size(), 70u);
+}
+
+/// The bundled outline with one vertex moved to latitude 0 (fuzzing found it rasterised into a
+/// 2,800 km long map with a 136,763-cell spike, and a mission ran on it).
+TEST(GeoJson, VertexAtLatitudeZeroIsRefusedNamingIt) {
+  std::string text = read_file(kBundled);
+  const std::string vertex = "[-57.375339, -25.307644]";
+  const auto at = text.find(vertex);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, vertex.size(), "[-57.375339, 0]");
+  const std::string path = ::testing::TempDir() + "aquafel_ypacarai_lat0.geojson";
+  std::ofstream(path, std::ios::binary) << text;
+  const std::string e = error_of([&] { load_lake_geojson(path, 100.0); });
+  std::remove(path.c_str());
+  EXPECT_TRUE(contains(e, path + ": ")) << e;
+  EXPECT_TRUE(contains(e, "feature 0 (Polygon) outer ring position 17 [-57.375339, 0]")) << e;
+  EXPECT_TRUE(contains(e, "200 km")) << e;
+}
+
+TEST(GeoJson, OutlineWiderThanTheMaximumExtentIsRefused) {
+  const std::string e = error_of([] {
+    parse_lake_geojson(R"({"type": "FeatureCollection", "aquafel:units": "metres", "features": [
+      {"type": "Feature", "properties": {}, "geometry": {"type": "MultiPolygon", "coordinates": [
+        [[[0, 0], [1000, 0], [1000, 1000], [0, 1000], [0, 0]]],
+        [[[0, 0], [1000, 0], [1000, 1000], [0, 1000], [0, 0]]],
+        [[[0, 0], [300000, 0], [1000, 1000], [0, 0]]]]}}]})",
+                       "wide.geojson");
+  });
+  EXPECT_TRUE(contains(e, "wide.geojson: ")) << e;
+  EXPECT_TRUE(contains(e, "feature 0 (MultiPolygon) polygon 2 outer ring position 1 [300000, 0]"))
+      << e;
+  const LakeOutline ok = parse_lake_geojson(R"({"type": "FeatureCollection",
+    "aquafel:units": "metres", "features": [{"type": "Feature", "properties": {}, "geometry":
+    {"type": "Polygon", "coordinates": [[[0, 0], [199000, 0], [0, 1000], [0, 0]]]}}]})");
+  EXPECT_EQ(ok.polygons.size(), 1u);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -82,6 +83,45 @@ Polygon read_polygon(const json& rings, bool lonlat, const Context& ctx,
   return p;
 }
 
+std::string km(double metres) {
+  std::ostringstream o;
+  o << std::setprecision(4) << metres / 1000.0 << " km";
+  return o.str();
+}
+
+/// Refuses outer rings whose bounding box spans more than kMaxLakeExtentM (usually one vertex
+/// typed wrong, e.g. a latitude of 0): names the vertex farthest from the median of all outer
+/// vertices. `metres` are the projected rings, `given` the same rings as in the file.
+void check_extent(const std::vector<Polygon>& metres, const std::vector<std::vector<Vec2>>& given,
+                  const std::vector<std::string>& where, const Context& ctx) {
+  std::vector<double> xs, ys;
+  for (const auto& p : metres)
+    for (const Vec2 v : p.outer) xs.push_back(v.x), ys.push_back(v.y);
+  const auto [x0, x1] = std::minmax_element(xs.begin(), xs.end());
+  const auto [y0, y1] = std::minmax_element(ys.begin(), ys.end());
+  const double w = *x1 - *x0, h = *y1 - *y0;
+  if (w <= kMaxLakeExtentM && h <= kMaxLakeExtentM) return;
+  const auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  const double mx = median(xs), my = median(ys);
+  std::size_t pi = 0, vi = 0;
+  double far = -1.0;
+  for (std::size_t i = 0; i < metres.size(); ++i)
+    for (std::size_t k = 0; k < metres[i].outer.size(); ++k) {
+      const Vec2 v = metres[i].outer[k];
+      const double d = std::max(std::abs(v.x - mx), std::abs(v.y - my));
+      if (d > far) far = d, pi = i, vi = k;
+    }
+  std::ostringstream pos;
+  pos << std::setprecision(9) << "[" << given[pi][vi].x << ", " << given[pi][vi].y << "]";
+  ctx.fail("the lake outline spans " + km(w) + " east-west x " + km(h) +
+           " north-south, more than the " + km(kMaxLakeExtentM) +
+           " a lake map may span: " + where[pi] + " outer ring position " + std::to_string(vi) +
+           " " + pos.str() + " lies " + km(far) + " from the middle of the other vertices");
+}
+
 std::string default_name(const std::string& source) {
   if (source.empty() || source.front() == '<') return "lake";
   const std::string stem = std::filesystem::path(source).stem().string();
@@ -124,6 +164,7 @@ LakeOutline parse_lake_geojson(const std::string& text, const std::string& sourc
   else
     out.name = default_name(source);
 
+  std::vector<std::string> polygon_where;  ///< per polygon, its feature for error messages
   for (std::size_t i = 0; i < features->size(); ++i) {
     const json& f = (*features)[i];
     const std::string fi = "feature " + std::to_string(i);
@@ -144,12 +185,14 @@ LakeOutline parse_lake_geojson(const std::string& text, const std::string& sourc
 
     if (gtype == "Polygon") {
       out.polygons.push_back(read_polygon(*coords, lonlat, ctx, where));
+      polygon_where.push_back(where);
     } else if (gtype == "MultiPolygon") {
       if (!coords->is_array() || coords->empty())
         ctx.fail(where + " coordinates must be a non-empty array of polygons");
-      for (std::size_t k = 0; k < coords->size(); ++k)
-        out.polygons.push_back(
-            read_polygon((*coords)[k], lonlat, ctx, where + " polygon " + std::to_string(k)));
+      for (std::size_t k = 0; k < coords->size(); ++k) {
+        polygon_where.push_back(where + " polygon " + std::to_string(k));
+        out.polygons.push_back(read_polygon((*coords)[k], lonlat, ctx, polygon_where.back()));
+      }
     } else {  // Point
       const Vec2 p = read_position(*coords, lonlat, ctx, where + " position");
       const auto props = f.find("properties");
@@ -160,6 +203,8 @@ LakeOutline parse_lake_geojson(const std::string& text, const std::string& sourc
     }
   }
   if (out.polygons.empty()) ctx.fail("no Polygon or MultiPolygon feature: the lake is missing");
+  std::vector<std::vector<Vec2>> given;  ///< outer rings in the file's units
+  for (const auto& p : out.polygons) given.push_back(p.outer);
 
   if (lonlat) {
     double min_lon = std::numeric_limits<double>::infinity(), max_lon = -min_lon;
@@ -185,6 +230,7 @@ LakeOutline parse_lake_geojson(const std::string& text, const std::string& sourc
     }
     for (auto& p : out.points_m) project(p.position);
   }
+  check_extent(out.polygons, given, polygon_where, ctx);
   return out;
 }
 

@@ -20,6 +20,8 @@
 /// A top-level foreign member "aquafel:units": "metres" (or "meters") means positions are already
 /// local metres (x east, y north) and are used as they are; "degrees" is the default.
 /// A top-level "name" string names the lake; otherwise the file's stem does.
+/// Outer rings spanning more than kMaxLakeExtentM (200 km) are an error naming the vertex
+/// farthest from the others.
 #include <string>
 #include <vector>
 
@@ -31,6 +33,9 @@ namespace aquafel::io {
 
 /// Mean Earth radius (IUGG) used by the projection.
 constexpr double kEarthRadiusM = 6371008.8;
+/// Largest east-west or north-south extent of the lake polygons' outer rings: a larger outline
+/// is refused (almost always a vertex typed wrong, e.g. a latitude of 0); crop larger lakes.
+constexpr double kMaxLakeExtentM = 200e3;
 
 struct LakeOutline {
   std::vector<Polygon> polygons;      ///< local metres, x east, y north; rings stored open
