@@ -10,6 +10,7 @@ add_library(aquafel_core
   src/metrics.cpp
   src/fusion.cpp
   src/mission.cpp
+  src/capacity.cpp
   src/random.cpp
   src/vehicle_agent.cpp
   src/learner.cpp

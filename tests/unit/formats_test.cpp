@@ -318,6 +318,33 @@ TEST(Scenario, DistancesMustBeFiniteAndBounded) {
   EXPECT_TRUE(contains(lambda, "s.yaml:10: 'mission.lambda' must be a finite number")) << lambda;
 }
 
+TEST_F(FormatsOnDisk, ShippedScenariosFitTheDenseGp) {
+  int n = 0;
+  for (const auto& f : fs::directory_iterator(std::string(AQUAFEL_SOURCE_DIR) + "/scenarios")) {
+    if (f.path().extension() != ".yaml") continue;
+    const Scenario s = load_scenario(f.path().string());
+    const LakeMap map = scenario_map(s);
+    EXPECT_NO_THROW(scenario_mission(s, map)) << f.path();
+    ++n;
+  }
+  EXPECT_GT(n, 0);
+}
+
+/// Fuzzing: a 1000 x 1000 all-water grid ran for minutes with GBs of memory.
+TEST_F(FormatsOnDisk, LakeBeyondTheDenseGpIsRefusedNamingTheFiles) {
+  std::string row;
+  for (int x = 0; x < 1000; ++x) row += x ? ",1" : "1";
+  std::string grid;
+  for (int y = 0; y < 1000; ++y) grid += row + "\n";
+  const std::string csv = write("pond.csv", grid);
+  const std::string yaml = write("big.yaml", scenario_text());
+  const Scenario s = load_scenario(yaml);
+  const LakeMap map = scenario_map(s);
+  const std::string e = error_of([&] { scenario_mission(s, map); });
+  EXPECT_TRUE(contains(e, yaml + ": map " + csv + ": the lake has 1000000 water cells")) << e;
+  EXPECT_TRUE(contains(e, "gmrf")) << e;
+}
+
 /// The reference directory: $AQUAFEL_REFERENCE_DIR, else <source>/../shared/reference.
 std::string reference_dir() {
   if (const char* d = std::getenv("AQUAFEL_REFERENCE_DIR")) return d;

@@ -8,6 +8,7 @@
 #include <iostream>
 #include <string>
 
+#include "aquafel/core/capacity.hpp"
 #include "experiment/experiment.hpp"
 #include "experiment/report.hpp"
 
@@ -76,6 +77,20 @@ void progress_bar(int done, int total, const std::string& label) {
                width - fill, "", done, total, label.c_str());
   if (done == total) std::fprintf(stderr, "\n");
   std::fflush(stderr);
+}
+/// Refuses, before any run, a mission that is invalid or beyond the dense GP's capacity (a worker
+/// thread must not find out, nor run for hours).
+void check_missions(const std::string& map_path, const LakeMap& map,
+                    const tools::ExperimentSpec& spec, const std::vector<Planner>& planners,
+                    const std::vector<double>& exploration_km) {
+  for (Planner p : planners)
+    for (double e : exploration_km) {
+      const MissionConfig m = tools::mission_for(spec, p, 1, e, map);
+      std::string problem = join_problems(m.validate());
+      if (problem.empty()) problem = dense_gp_capacity_problem(map.num_water(), m);
+      if (!problem.empty())
+        throw std::runtime_error(map_path + ": " + to_string(p) + ": " + problem);
+    }
 }
 }  // namespace
 
@@ -192,12 +207,14 @@ int main(int argc, char** argv) {
       spec.total_km = 30.0;
       spec.checkpoints_km = {5, 10, 15, 20, 25, 30};
       const std::vector<double> expl{5, 10, 15, 20, 25};
+      check_missions(map_path, map, spec, {p}, expl);
       const auto recs = tools::run_sweep(map, spec, p, expl, progress);
       const std::string table = tools::sweep_table(spec, expl, recs);
       tools::write_text(out + "/sweep.md", table);
       tools::write_runs_csv(out + "/sweep_runs.csv", recs);
       std::cout << table;
     } else {
+      check_missions(map_path, map, spec, spec.planners, {spec.exploration_km});
       const auto recs = tools::run_experiment(map, spec, progress);
       const auto stats = tools::planner_stats(spec.planners, recs);
       tools::write_summary_json(out + "/summary.json", spec, stats, recs);

@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "aquafel/core/capacity.hpp"
 #include "aquafel/io/formats.hpp"
 
 namespace aquafel::io {
@@ -327,6 +328,8 @@ LakeMap scenario_map(const Scenario& s) { return load_map(s.map_path, s.cell_siz
 MissionConfig scenario_mission(const Scenario& s, const LakeMap& map) {
   MissionConfig m = s.mission;
   if (!s.zone_length_given) m.zones.length_cells = std::min(map.width(), map.height());
+  const std::string too_big = dense_gp_capacity_problem(map.num_water(), m);
+  if (!too_big.empty()) throw std::runtime_error(s.path + ": map " + s.map_path + ": " + too_big);
   return m;
 }
 

@@ -54,6 +54,8 @@ Scenario load_scenario(const std::string& path);
 /// Loads the scenario's map and builds its ground truth.
 LakeMap scenario_map(const Scenario& s);
 /// The mission for this map: the zone radius's lake length defaults to the map's shorter side.
+/// Throws std::runtime_error naming the scenario and the map when the mission is beyond the
+/// dense GP's capacity (dense_gp_capacity_problem).
 MissionConfig scenario_mission(const Scenario& s, const LakeMap& map);
 GroundTruth scenario_truth(const Scenario& s, const LakeMap& map);
 
