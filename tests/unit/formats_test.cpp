@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "aquafel/core/truth.hpp"
+#include "aquafel/io/scenario.hpp"
 
 namespace aquafel::io {
 namespace {
@@ -194,6 +195,154 @@ TEST(TruthsJsonl, OtherStructuralErrorsNameTheLine) {
       error_of([] { parse_truths_jsonl(R"({"seed": 1, "peaks": [{"x": 1, "y": 2, "c": 3}]})", "gt.jsonl"); }),
       "vehicles"));
   EXPECT_TRUE(contains(error_of([] { parse_truths_jsonl("\n \n", "gt.jsonl"); }), "gt.jsonl"));
+}
+
+/// Fuzzing: nlohmann's get<int>() read 4294967300 as 4 (and get<uint64_t>() -1 as 2^64 - 1).
+TEST(TruthsJsonl, IntegerOutOfRangeNamesTheLineAndKey) {
+  const std::string peaks = R"("peaks": [{"x": 1, "y": 2, "c": 3}])";
+  const std::string e = error_of([&] {
+    parse_truths_jsonl("{\"vehicles\": 4294967300, \"seed\": 1, " + peaks + "}", "gt.jsonl");
+  });
+  EXPECT_TRUE(contains(e, "gt.jsonl:1: \"vehicles\" = 4294967300 is out of range (1..2147483647)"))
+      << e;
+  const std::string neg = error_of(
+      [&] { parse_truths_jsonl("\n{\"vehicles\": 4, \"seed\": -1, " + peaks + "}", "gt.jsonl"); });
+  EXPECT_TRUE(contains(neg, "gt.jsonl:2: \"seed\" = -1 is out of range")) << neg;
+  const std::string zero = error_of(
+      [&] { parse_truths_jsonl("{\"vehicles\": 0, \"seed\": 1, " + peaks + "}", "gt.jsonl"); });
+  EXPECT_TRUE(contains(zero, "gt.jsonl:1: \"vehicles\" = 0 is out of range")) << zero;
+  const auto big = parse_truths_jsonl(
+      "{\"vehicles\": 2147483647, \"seed\": 18446744073709551615, " + peaks + "}", "gt.jsonl");
+  EXPECT_EQ(big[0].vehicles, 2147483647);
+  EXPECT_EQ(big[0].seed, 18446744073709551615u);
+}
+
+/// A valid scenario; `extra` lines are appended (later keys are added, not replaced).
+std::string scenario_text(const std::string& replace_key = "", const std::string& with = "") {
+  std::string t =
+      "name: fuzz\n"
+      "map: pond.csv\n"
+      "cell_size_m: 100\n"
+      "vehicles: 4\n"
+      "planner: aquafel_federated\n"
+      "distances_km: {exploration: 10, total: 20}\n"
+      "truth:\n"
+      "  peaks: [{x: 1, y: 2, c: 3}]\n"
+      "seed: 1\n";
+  if (!replace_key.empty()) {
+    const auto at = t.find(replace_key + ":");
+    const auto end = t.find('\n', at);
+    t.replace(at, end - at, with);
+  }
+  return t;
+}
+
+TEST(Scenario, ValidTextParses) {
+  const Scenario s = parse_scenario(scenario_text(), "dir/fuzz.yaml");
+  EXPECT_EQ(s.mission.vehicles, 4);
+  EXPECT_EQ(s.map_path, "dir/pond.csv");
+  EXPECT_DOUBLE_EQ(s.mission.total_distance, 200.0);
+}
+
+TEST(Scenario, IntegerOutOfRangeNamesTheFileLineAndKey) {
+  const std::string v =
+      error_of([] { parse_scenario(scenario_text("vehicles", "vehicles: 4294967300"), "s.yaml"); });
+  EXPECT_TRUE(contains(v, "s.yaml:4: 'vehicles' = 4294967300 is out of range")) << v;
+  const std::string neg =
+      error_of([] { parse_scenario(scenario_text("seed", "seed: -1"), "s.yaml"); });
+  EXPECT_TRUE(contains(neg, "s.yaml:9: 'seed' = -1 is out of range")) << neg;
+  const std::string huge = error_of(
+      [] { parse_scenario(scenario_text("seed", "seed: 18446744073709551616"), "s.yaml"); });
+  EXPECT_TRUE(contains(huge, "s.yaml:9: 'seed' = 18446744073709551616 is out of range")) << huge;
+  const std::string dds =
+      error_of([] { parse_scenario(scenario_text() + "dds: {domain: 4294967307}\n", "s.yaml"); });
+  EXPECT_TRUE(contains(dds, "s.yaml:10: 'dds.domain' = 4294967307 is out of range")) << dds;
+}
+
+TEST(Scenario, DuplicateKeysAreRefusedNamingBothLines) {
+  const std::string top =
+      error_of([] { parse_scenario(scenario_text() + "vehicles: 8\n", "s.yaml"); });
+  EXPECT_TRUE(contains(top, "s.yaml:10: duplicate key 'vehicles' (first at line 4)")) << top;
+  const std::string nested = error_of([] {
+    parse_scenario(scenario_text("distances_km", "distances_km: {total: 20, total: 5}"), "s.yaml");
+  });
+  EXPECT_TRUE(contains(nested, "s.yaml:6: duplicate key 'distances_km.total'")) << nested;
+  const std::string in_list = error_of([] {
+    parse_scenario(scenario_text("  peaks", "  peaks: [{x: 1, y: 2, c: 3, x: 9}]"), "s.yaml");
+  });
+  EXPECT_TRUE(contains(in_list, "s.yaml:8: duplicate key 'truth.peaks[0].x'")) << in_list;
+}
+
+TEST(Scenario, KeyWithoutAValueIsRefused) {
+  for (const char* v : {"cell_size_m: null", "cell_size_m:", "cell_size_m: ~"}) {
+    const std::string e =
+        error_of([&] { parse_scenario(scenario_text("cell_size_m", v), "s.yaml"); });
+    EXPECT_TRUE(contains(e, "s.yaml:3: 'cell_size_m' has no value")) << v << ": " << e;
+  }
+  const std::string total = error_of([] {
+    parse_scenario(scenario_text("distances_km", "distances_km: {exploration: 10, total: }"),
+                   "s.yaml");
+  });
+  EXPECT_TRUE(contains(total, "s.yaml:6: 'distances_km.total' has no value")) << total;
+  const std::string peaks =
+      error_of([] { parse_scenario(scenario_text("  peaks", "  peaks: []"), "s.yaml"); });
+  EXPECT_TRUE(contains(peaks, "s.yaml:8: 'truth.peaks' must be a non-empty list")) << peaks;
+  const std::string scalar =
+      error_of([] { parse_scenario(scenario_text("  peaks", "  peaks: [1]"), "s.yaml"); });
+  EXPECT_TRUE(contains(scalar, "s.yaml:8: each peak needs")) << scalar;
+}
+
+TEST(Scenario, DistancesMustBeFiniteAndBounded) {
+  for (const char* total : {"1e308", "4294967296", "1001", ".inf", ".nan", "0", "-5"}) {
+    const std::string e = error_of([&] {
+      parse_scenario(scenario_text("distances_km", std::string("distances_km: {exploration: 10, "
+                                                               "total: ") +
+                                                       total + "}"),
+                     "s.yaml");
+    });
+    EXPECT_TRUE(contains(e, "s.yaml:6: 'distances_km.total' must be")) << total << ": " << e;
+  }
+  const std::string expl = error_of([] {
+    parse_scenario(scenario_text("distances_km", "distances_km: {exploration: 30, total: 20}"),
+                   "s.yaml");
+  });
+  EXPECT_TRUE(contains(expl,
+                       "s.yaml:6: 'distances_km.exploration' must be > 0 and < "
+                       "distances_km.total, not 30"))
+      << expl;
+  const Scenario longest = parse_scenario(
+      scenario_text("distances_km", "distances_km: {exploration: 10, total: 1000}"), "s.yaml");
+  EXPECT_DOUBLE_EQ(longest.mission.total_distance, 1e4);
+  const std::string lambda =
+      error_of([] { parse_scenario(scenario_text() + "mission: {lambda: .inf}\n", "s.yaml"); });
+  EXPECT_TRUE(contains(lambda, "s.yaml:10: 'mission.lambda' must be a finite number")) << lambda;
+}
+
+TEST_F(FormatsOnDisk, ShippedScenariosFitTheDenseGp) {
+  int n = 0;
+  for (const auto& f : fs::directory_iterator(std::string(AQUAFEL_SOURCE_DIR) + "/scenarios")) {
+    if (f.path().extension() != ".yaml") continue;
+    const Scenario s = load_scenario(f.path().string());
+    const LakeMap map = scenario_map(s);
+    EXPECT_NO_THROW(scenario_mission(s, map)) << f.path();
+    ++n;
+  }
+  EXPECT_GT(n, 0);
+}
+
+/// Fuzzing: a 1000 x 1000 all-water grid ran for minutes with GBs of memory.
+TEST_F(FormatsOnDisk, LakeBeyondTheDenseGpIsRefusedNamingTheFiles) {
+  std::string row;
+  for (int x = 0; x < 1000; ++x) row += x ? ",1" : "1";
+  std::string grid;
+  for (int y = 0; y < 1000; ++y) grid += row + "\n";
+  const std::string csv = write("pond.csv", grid);
+  const std::string yaml = write("big.yaml", scenario_text());
+  const Scenario s = load_scenario(yaml);
+  const LakeMap map = scenario_map(s);
+  const std::string e = error_of([&] { scenario_mission(s, map); });
+  EXPECT_TRUE(contains(e, yaml + ": map " + csv + ": the lake has 1000000 water cells")) << e;
+  EXPECT_TRUE(contains(e, "gmrf")) << e;
 }
 
 /// The reference directory: $AQUAFEL_REFERENCE_DIR, else <source>/../shared/reference.
