@@ -6,6 +6,7 @@ add_library(aquafel_app
   src/results.cpp
   src/id_claim.cpp
   src/role_run.cpp
+  src/journal_file.cpp
 )
 add_library(aquafel::app ALIAS aquafel_app)
 target_include_directories(aquafel_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -6,6 +6,7 @@ if(NOT TARGET aquafel_idl)
 endif()
 
 add_library(aquafel_dds
+  src/bus.cpp
   src/convert.cpp
   src/endpoint.cpp
   src/participant.cpp

@@ -257,18 +257,65 @@ TEST(DdsConvert, CommandRoundTrip) {
     c.tick = 1234;
     c.kind = k;
     c.sample_vehicles = {0, 3, 4};
+    c.attempt = 3;
+    c.lost_vehicles = {2};
+    c.lost_nodes = {1};
+    c.server_zones = {0, 1};
     const Command r = from_idl(to_idl(c));
     EXPECT_EQ(r.tick, c.tick);
     EXPECT_EQ(r.kind, c.kind);
     EXPECT_EQ(r.sample_vehicles, c.sample_vehicles);
+    EXPECT_EQ(r.attempt, 3);
+    EXPECT_EQ(r.lost_vehicles, c.lost_vehicles);
+    EXPECT_EQ(r.lost_nodes, c.lost_nodes);
+    EXPECT_EQ(r.server_zones, c.server_zones);
   }
-  EXPECT_EQ(command_kind(Step::kMove), CommandKind::kMove);
-  EXPECT_EQ(command_kind(Step::kSample), CommandKind::kSample);
-  EXPECT_EQ(command_kind(Step::kSwitch), CommandKind::kSwitch);
-  EXPECT_EQ(command_kind(Step::kFinish), CommandKind::kFinish);
   aquafel_idl::Command bad;
   bad.kind(static_cast<aquafel_idl::CommandKind>(17));
   EXPECT_THROW(from_idl(bad), std::invalid_argument);
+}
+
+TEST(DdsConvert, SessionMessagesRoundTrip) {
+  const Hello h = from_idl(to_idl(Hello{{RoleKind::kNode, 3}, 77}));
+  EXPECT_EQ(to_string(h.from), "node/3");
+  EXPECT_EQ(h.boot, 77u);
+  Welcome w;
+  w.to = {RoleKind::kVehicle, 2};
+  w.boot = 5;
+  w.server_boot = 9;
+  w.tick = 41;
+  w.exploiting = true;
+  w.has_state = true;
+  w.state.vehicle = 2;
+  w.state.distance = 12.5;
+  w.state.zone = 1;
+  w.server_zones = {1};
+  const Welcome rw = from_idl(to_idl(w));
+  EXPECT_EQ(to_string(rw.to), "vehicle/2");
+  EXPECT_EQ(rw.server_boot, 9u);
+  EXPECT_EQ(rw.tick, 41);
+  EXPECT_TRUE(rw.has_state);
+  EXPECT_EQ(rw.state.distance, 12.5);
+  EXPECT_EQ(rw.state.zone, 1);
+  EXPECT_EQ(rw.server_zones, w.server_zones);
+  const SampleAck a = from_idl(to_idl(SampleAck{2, 1, 8, {4, 5, 9}}));
+  EXPECT_EQ(a.learner, 2);
+  EXPECT_EQ(a.vehicle, 1);
+  EXPECT_EQ(a.seqs, (std::vector<std::uint64_t>{4, 5, 9}));
+  ExplorationData d;
+  d.zone = 1;
+  d.tick = 17;
+  Sample s;
+  s.vehicle = 3;
+  s.seq = 2;
+  s.value = 0.25;
+  d.samples = {s, s};
+  const ExplorationData rd = from_idl(to_idl(d));
+  EXPECT_EQ(rd.samples.size(), 2u);
+  EXPECT_EQ(rd.samples[1].value, 0.25);
+  aquafel_idl::Heartbeat bad_hb;
+  bad_hb.id(-4);
+  EXPECT_THROW(from_idl(bad_hb), std::invalid_argument);
 }
 
 TEST(DdsConvert, MissionRoundTrip) {
@@ -332,7 +379,7 @@ TEST(DdsConvert, StatusAndTrafficCounters) {
 }
 
 TEST(DdsTopics, RegistryIsConsistent) {
-  ASSERT_EQ(all_topics().size(), 10u);
+  ASSERT_EQ(all_topics().size(), 16u);
   for (std::size_t i = 0; i < all_topics().size(); ++i) {
     const TopicSpec& s = all_topics()[i];
     EXPECT_EQ(static_cast<std::size_t>(s.topic), i);

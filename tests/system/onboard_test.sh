@@ -32,7 +32,10 @@ case "$case" in
     grep -q "failsafe: guidance" "$work/vehicle.log" || fail "the failsafe did not trip"
     grep -q "failsafe cleared" "$work/vehicle.log" || fail "the failsafe did not clear"
     held=$(grep -c ",held$" "$work/vehicle/samples.csv" || true)
-    [ "$held" -ge 3 ] || fail "only $held samples taken while holding"
+    [ "$held" -ge 1 ] || fail "no sample taken while holding"
+    # A holding vehicle does not flood the model: at most one sample per cell while holding.
+    cells=$(awk -F, '$10=="held" { c[int($5)","int($6)]=1 } END { print length(c) }' "$work/vehicle/samples.csv")
+    [ "$cells" -eq "$held" ] || fail "$held samples held in only $cells cells"
     # Holding means not moving: every held sample at the same cell as the one before it.
     awk -F, 'NR>1 { if ($10=="held" && prev!="" && $5","$6!=prev) bad=1; prev=$5","$6 } END { exit bad }' \
       "$work/vehicle/samples.csv" || fail "the vehicle moved while holding"

@@ -80,12 +80,12 @@ struct Harness {
     MissionRoleHooks hooks;
     hooks.server = [&](ServerRole& s) {
       server = &s;
-      if (std::getenv("AQUAFEL_TEST_LOG")) s.on_log = [](const std::string& l) { std::fprintf(stderr, "server: %s\n", l.c_str()); };
+      if (std::getenv("AQUAFEL_TEST_LOG")) s.on_log = [](const std::string& line) { std::fprintf(stderr, "server: %s\n", line.c_str()); };
     };
     std::map<std::pair<int, std::uint32_t>, long> taken;  // per vehicle instance
     hooks.vehicle = [&](VehicleRole& v) {
       const int id = v.address().id;
-      v.on_sample_taken = [&taken, id, &v](const Sample& s, double) {
+      v.on_sample_taken = [&taken, id, &v](const Sample& s, double, bool) {
         (void)v;
         ++taken[{id, s.boot}];
       };

@@ -33,6 +33,13 @@ void write_run_result(const std::string& path, const RunResult& r) {
   j["iterations"] = r.iterations;
   j["switch_samples"] = r.switch_samples;
   j["rejected_samples"] = r.rejected_samples;
+  j["delivery"] = {{"accepted", r.delivery.accepted}, {"rejected", r.delivery.rejected},
+                   {"duplicates", r.delivery.duplicates}};
+  nlohmann::json events = nlohmann::json::array();
+  for (const auto& e : r.events)
+    events.push_back({{"peer", to_string(e.peer)}, {"what", e.what}, {"last_heard_s", e.last_heard},
+                      {"detected_s", e.detected}});
+  j["events"] = events;
   j["plan"] = {{"radius", r.plan.zones.radius},      {"centre", r.plan.zones.centre},
                {"peak", r.plan.zones.peak},          {"cells", r.plan.zones.cells},
                {"priority", r.plan.zones.priority},  {"assignment", r.plan.assignment}};
@@ -56,6 +63,21 @@ RunResult read_run_result(const std::string& path) {
     r.iterations = j.at("iterations").get<int>();
     r.switch_samples = j.at("switch_samples").get<int>();
     r.rejected_samples = j.at("rejected_samples").get<int>();
+    if (j.contains("delivery")) {
+      const auto& d = j.at("delivery");
+      r.delivery.accepted = d.at("accepted").get<long>();
+      r.delivery.rejected = d.at("rejected").get<long>();
+      r.delivery.duplicates = d.at("duplicates").get<long>();
+    }
+    if (j.contains("events"))
+      for (const auto& e : j.at("events")) {
+        PeerEvent pe;
+        if (!parse_address(e.at("peer").get<std::string>(), &pe.peer)) throw std::runtime_error("bad peer in events");
+        pe.what = e.at("what").get<std::string>();
+        pe.last_heard = e.at("last_heard_s").get<double>();
+        pe.detected = e.at("detected_s").get<double>();
+        r.events.push_back(pe);
+      }
     const auto& p = j.at("plan");
     r.plan.zones.radius = p.at("radius").get<double>();
     r.plan.zones.centre = p.at("centre").get<std::vector<int>>();

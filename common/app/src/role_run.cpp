@@ -1,63 +1,47 @@
 #include "aquafel/app/role_run.hpp"
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
 #include <filesystem>
+#include <mutex>
 #include <stdexcept>
 
 #include "aquafel/app/results.hpp"
-#include "aquafel/dds/convert.hpp"
 
 namespace aquafel::app {
+namespace {
+std::atomic<bool> g_stop{false};
+extern "C" void on_stop_signal(int) { g_stop = true; }
+}  // namespace
 
-std::vector<VehicleState> collect_states(dds::Reader<aquafel_idl::VehicleState>& reader, int v,
-                                         std::int64_t tick, std::chrono::milliseconds timeout,
-                                         spdlog::logger& log) {
-  std::vector<VehicleState> states(v);
-  std::vector<bool> have(v, false);
-  int got = 0;
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  std::vector<aquafel_idl::VehicleState> in;
-  while (got < v) {
-    if (!reader.wait(std::chrono::milliseconds(200)) && std::chrono::steady_clock::now() > deadline)
-      throw std::runtime_error("timed out waiting for vehicle states of tick " + std::to_string(tick) + " (" +
-                               std::to_string(got) + "/" + std::to_string(v) + ")");
-    in.clear();
-    reader.take(in);
-    for (const auto& m : in) {
-      if (m.tick() != tick) continue;
-      if (m.vehicle() < 0 || m.vehicle() >= v) {
-        log.warn("state from unknown vehicle {} ignored", m.vehicle());
-        continue;
-      }
-      if (have[m.vehicle()]) continue;
-      try {
-        states[m.vehicle()] = dds::from_idl(m);
-      } catch (const std::exception& e) {
-        log.warn("malformed state dropped: {}", e.what());
-        continue;
-      }
-      have[m.vehicle()] = true;
-      ++got;
-    }
-  }
-  return states;
+ProtocolConfig protocol_config(const RoleOptions& o) {
+  ProtocolConfig p;
+  p.join_s = o.timeout_s;
+  p.server_gone_s = o.timeout_s;
+  return p;
 }
 
-ZonePlan wait_zone_plan(dds::Reader<aquafel_idl::ZonePlan>& reader, std::int64_t tick,
-                        std::chrono::milliseconds timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  std::vector<aquafel_idl::ZonePlan> in;
-  for (;;) {
-    in.clear();
-    reader.take_n(in, 1, std::chrono::milliseconds(200));
-    for (const auto& p : in)
-      if (p.tick() == tick) return dds::from_idl(p);
-    if (std::chrono::steady_clock::now() > deadline)
-      throw std::runtime_error("no zone plan for the switch at tick " + std::to_string(tick));
-  }
+bool stop_requested() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    std::signal(SIGTERM, on_stop_signal);
+    std::signal(SIGINT, on_stop_signal);
+  });
+  return g_stop;
+}
+
+std::uint32_t boot_id() {
+  // Tenths of a second since 2026-01-01, so restarts a second apart differ and boots grow.
+  const auto ds = std::chrono::duration_cast<std::chrono::milliseconds>(
+                      std::chrono::system_clock::now().time_since_epoch()).count() / 100 - 17672832000LL;
+  return static_cast<std::uint32_t>(std::max<long long>(1, ds));
 }
 
 int run_role(const RoleOptions& o, spdlog::logger& log, const std::string& role, int id,
              const dds::Participant& participant, const std::function<int()>& body) {
+  stop_requested();  // handlers in place before the role starts
   int code = 0;
   try {
     code = body();

@@ -131,7 +131,8 @@ InMemoryBus::Stats InMemoryBus::run(double until_s) {
   return stats_;
 }
 
-std::string run_role(Role& role, Port& port, const std::function<bool()>& stop_requested) {
+std::string run_role(Role& role, Port& port, const std::function<bool()>& stop_requested,
+                     const std::function<void()>& idle) {
   Outbox out;
   auto flush = [&]() {
     for (const MessagePtr& m : out.messages()) port.publish(*m);
@@ -141,6 +142,7 @@ std::string run_role(Role& role, Port& port, const std::function<bool()>& stop_r
   flush();
   Message m;
   while (!role.finished()) {
+    if (idle) idle();
     if (stop_requested && stop_requested()) {
       role.stop(port.now(), out);
       flush();

@@ -188,7 +188,6 @@ void NodeRole::on_message(const Message& m, double now, Outbox& out) {
   } else if (active_) {
     realtime_time(now, out);
   }
-  if (!out.empty()) last_sent_ = now;
 }
 
 void NodeRole::try_answer(double now, Outbox& out) {
@@ -320,7 +319,7 @@ void NodeRole::on_time(double now, Outbox& out) {
     return;
   }
   if (!config_.lockstep && active_) realtime_time(now, out);
-  if (!out.empty()) last_sent_ = now;
+  // A heartbeat every period, whatever else was sent: the server may read none of the rest.
   if (now - last_sent_ >= pc.heartbeat_s) {
     out.send(Heartbeat{address(), config_.boot});
     last_sent_ = now;

@@ -243,6 +243,7 @@ void ServerRole::handle(const Message& m, double now, Outbox& out) {
     } else {
       server_.on_fit_report(fr->report);
       node_fits_ += fr->report.fits;
+      result_.samples += static_cast<int>(fr->report.vehicles.size());
     }
     return;
   }

@@ -64,7 +64,9 @@ void VehicleRole::take_and_send(std::int64_t tick, double now, Outbox& out) {
   if (l >= 0 || (exploiting_ && federated_)) zone_samples_.push_back(s);
   last_sample_ = s;
   last_sample_dist_ = agent_->state().distance;
-  if (on_sample_taken) on_sample_taken(s, config_.lockstep ? double(tick) : (now - t0_) * config_.time_scale);
+  if (on_sample_taken)
+    on_sample_taken(s, config_.lockstep ? double(tick) : (now - t0_) * config_.time_scale,
+                    watchdog_.state() == GuidanceWatchdog::State::kHolding);
   out.send(SampleMsg{l, s});
 }
 
@@ -192,7 +194,6 @@ void VehicleRole::on_message(const Message& m, double now, Outbox& out) {
     return;
   }
   if (config_.lockstep) lockstep_answer(now, out);
-  if (!out.empty()) last_sent_ = now;
 }
 
 void VehicleRole::lockstep_answer(double now, Outbox& out) {
@@ -267,7 +268,7 @@ void VehicleRole::on_time(double now, Outbox& out) {
   }
   if (welcomed_) resend(now, out, false);
   if (!config_.lockstep && started_) realtime_time(now, out);
-  if (!out.empty()) last_sent_ = now;
+  // A heartbeat every period, whatever else was sent: the server may read none of the rest.
   if (now - last_sent_ >= pc.heartbeat_s) {
     out.send(Heartbeat{address(), config_.boot});
     last_sent_ = now;
@@ -289,6 +290,7 @@ void VehicleRole::on_time(double now, Outbox& out) {
 void VehicleRole::realtime_time(double now, Outbox& out) {
   const double mission = (now - t0_) * config_.time_scale;
   const double cell_s = config_.cell_size_m / config_.speed_mps;
+  if (io_) io_->mission_time(mission);
   if (waiting_fix_) {
     if (auto p = io_->poll_position()) {
       agent_->observe_position(*p, false);

@@ -35,27 +35,6 @@ float narrow(double v) {
 
 // ---- commands, status --------------------------------------------------------------------
 
-CommandKind command_kind(Step step) {
-  switch (step) {
-    case Step::kMove: return CommandKind::kMove;
-    case Step::kSample: return CommandKind::kSample;
-    case Step::kSwitch: return CommandKind::kSwitch;
-    case Step::kFinish: return CommandKind::kFinish;
-  }
-  throw std::invalid_argument("command_kind: unknown Step");
-}
-
-const char* to_string(CommandKind kind) {
-  switch (kind) {
-    case CommandKind::kMove: return "move";
-    case CommandKind::kSample: return "sample";
-    case CommandKind::kSwitch: return "switch";
-    case CommandKind::kFinish: return "finish";
-    case CommandKind::kShutdown: return "shutdown";
-  }
-  return "?";
-}
-
 void add_traffic_counters(const TrafficReport& report, RoleStatus& status) {
   for (const auto& [topic, e] : report.topics) {
     status.counters.emplace_back(topic + "/tx_messages", static_cast<std::int64_t>(e.sent_messages));
@@ -101,6 +80,7 @@ aquafel_idl::VehicleState to_idl(const VehicleState& s) {
   o.pbest_y(s.pbest.y);
   o.pbest_value(s.pbest_value);
   o.done(s.done);
+  o.zone(s.zone);
   return o;
 }
 
@@ -115,6 +95,7 @@ VehicleState from_idl(const aquafel_idl::VehicleState& s) {
   o.pbest = {s.pbest_x(), s.pbest_y()};
   o.pbest_value = s.pbest_value();
   o.done = s.done();
+  o.zone = s.zone();
   return o;
 }
 
@@ -366,6 +347,10 @@ aquafel_idl::Command to_idl(const Command& c) {
   }
   o.sample_vehicles(to_i32(c.sample_vehicles));
   o.count(c.count);
+  o.attempt(c.attempt);
+  o.lost_vehicles(to_i32(c.lost_vehicles));
+  o.lost_nodes(to_i32(c.lost_nodes));
+  o.server_zones(to_i32(c.server_zones));
   return o;
 }
 
@@ -382,6 +367,118 @@ Command from_idl(const aquafel_idl::Command& c) {
   }
   o.sample_vehicles = from_i32(c.sample_vehicles());
   o.count = c.count();
+  o.attempt = c.attempt();
+  o.lost_vehicles = from_i32(c.lost_vehicles());
+  o.lost_nodes = from_i32(c.lost_nodes());
+  o.server_zones = from_i32(c.server_zones());
+  return o;
+}
+
+// ---- session: hello, welcome, heartbeat, bye, acks, exploration data ---------------------------
+
+aquafel_idl::RoleKind to_idl(RoleKind r) {
+  switch (r) {
+    case RoleKind::kServer: return aquafel_idl::ROLE_SERVER;
+    case RoleKind::kNode: return aquafel_idl::ROLE_NODE;
+    case RoleKind::kVehicle: return aquafel_idl::ROLE_VEHICLE;
+  }
+  return aquafel_idl::ROLE_SERVER;
+}
+
+RoleKind from_idl(aquafel_idl::RoleKind r) {
+  switch (r) {
+    case aquafel_idl::ROLE_SERVER: return RoleKind::kServer;
+    case aquafel_idl::ROLE_NODE: return RoleKind::kNode;
+    case aquafel_idl::ROLE_VEHICLE: return RoleKind::kVehicle;
+  }
+  bad("unknown role kind " + std::to_string(static_cast<unsigned>(r)));
+}
+
+namespace {
+template <class Idl>
+Address address_of(const Idl& m) {
+  if (m.id() < 0) bad("negative role id " + std::to_string(m.id()));
+  return {from_idl(m.role()), m.id()};
+}
+template <class Idl>
+Idl with_address(const Address& a, std::uint32_t boot) {
+  Idl o;
+  o.role(to_idl(a.role));
+  o.id(a.id);
+  o.boot(boot);
+  return o;
+}
+}  // namespace
+
+aquafel_idl::Hello to_idl(const Hello& m) { return with_address<aquafel_idl::Hello>(m.from, m.boot); }
+Hello from_idl(const aquafel_idl::Hello& m) { return {address_of(m), m.boot()}; }
+aquafel_idl::Heartbeat to_idl(const Heartbeat& m) { return with_address<aquafel_idl::Heartbeat>(m.from, m.boot); }
+Heartbeat from_idl(const aquafel_idl::Heartbeat& m) { return {address_of(m), m.boot()}; }
+aquafel_idl::Bye to_idl(const Bye& m) { return with_address<aquafel_idl::Bye>(m.from, m.boot); }
+Bye from_idl(const aquafel_idl::Bye& m) { return {address_of(m), m.boot()}; }
+
+aquafel_idl::Welcome to_idl(const Welcome& m) {
+  aquafel_idl::Welcome o;
+  o.to_role(to_idl(m.to.role));
+  o.to_id(m.to.id);
+  o.boot(m.boot);
+  o.server_boot(m.server_boot);
+  o.tick(m.tick);
+  o.exploiting(m.exploiting);
+  o.has_state(m.has_state);
+  o.state(to_idl(m.state));
+  o.server_zones(to_i32(m.server_zones));
+  return o;
+}
+
+Welcome from_idl(const aquafel_idl::Welcome& m) {
+  Welcome o;
+  if (m.to_id() < 0) bad("Welcome: negative id");
+  o.to = {from_idl(m.to_role()), m.to_id()};
+  o.boot = m.boot();
+  o.server_boot = m.server_boot();
+  o.tick = m.tick();
+  o.exploiting = m.exploiting();
+  o.has_state = m.has_state();
+  if (o.has_state) o.state = from_idl(m.state());
+  o.server_zones = from_i32(m.server_zones());
+  return o;
+}
+
+aquafel_idl::SampleAck to_idl(const SampleAck& m) {
+  aquafel_idl::SampleAck o;
+  o.vehicle(m.vehicle);
+  o.learner(m.learner);
+  o.boot(m.boot);
+  o.seqs(std::vector<uint64_t>(m.seqs.begin(), m.seqs.end()));
+  return o;
+}
+
+SampleAck from_idl(const aquafel_idl::SampleAck& m) {
+  SampleAck o;
+  o.vehicle = m.vehicle();
+  o.learner = m.learner();
+  o.boot = m.boot();
+  o.seqs.assign(m.seqs().begin(), m.seqs().end());
+  return o;
+}
+
+aquafel_idl::ExplorationData to_idl(const ExplorationData& m) {
+  aquafel_idl::ExplorationData o;
+  o.zone(m.zone);
+  o.tick(m.tick);
+  o.samples().reserve(m.samples.size());
+  for (const Sample& s : m.samples) o.samples().push_back(to_idl(s, -1));
+  return o;
+}
+
+ExplorationData from_idl(const aquafel_idl::ExplorationData& m) {
+  ExplorationData o;
+  if (m.zone() < 0) bad("ExplorationData: negative zone");
+  o.zone = m.zone();
+  o.tick = m.tick();
+  o.samples.reserve(m.samples().size());
+  for (const auto& s : m.samples()) o.samples.push_back(from_idl(s));
   return o;
 }
 

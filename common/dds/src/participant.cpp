@@ -5,6 +5,7 @@
 #include "aquafel_idl/statusTypeObject.h"
 #include "aquafel_idl/vehicleTypeObject.h"
 #include "aquafel_idl/zonesTypeObject.h"
+#include "aquafel_idl/sessionTypeObject.h"
 #include <arpa/inet.h>
 
 #include <algorithm>
@@ -27,6 +28,7 @@
 #include "aquafel_idl/guidancePubSubTypes.h"
 #include "aquafel_idl/missionPubSubTypes.h"
 #include "aquafel_idl/modelPubSubTypes.h"
+#include "aquafel_idl/sessionPubSubTypes.h"
 #include "aquafel_idl/statusPubSubTypes.h"
 #include "aquafel_idl/vehiclePubSubTypes.h"
 #include "aquafel_idl/zonesPubSubTypes.h"
@@ -230,6 +232,12 @@ fdds::TypeSupport make_type(Topic t) {
     case Topic::kModel: return fdds::TypeSupport(new aquafel_idl::ModelGridPubSubType());
     case Topic::kStatus: return fdds::TypeSupport(new aquafel_idl::StatusPubSubType());
     case Topic::kWaypoint: return fdds::TypeSupport(new aquafel_idl::WaypointPubSubType());
+    case Topic::kHello: return fdds::TypeSupport(new aquafel_idl::HelloPubSubType());
+    case Topic::kWelcome: return fdds::TypeSupport(new aquafel_idl::WelcomePubSubType());
+    case Topic::kHeartbeat: return fdds::TypeSupport(new aquafel_idl::HeartbeatPubSubType());
+    case Topic::kBye: return fdds::TypeSupport(new aquafel_idl::ByePubSubType());
+    case Topic::kSampleAck: return fdds::TypeSupport(new aquafel_idl::SampleAckPubSubType());
+    case Topic::kExploration: return fdds::TypeSupport(new aquafel_idl::ExplorationDataPubSubType());
   }
   throw std::invalid_argument("make_type: unknown topic");
 }
@@ -247,6 +255,7 @@ void register_type_objects() {
     registerstatusTypes();
     registervehicleTypes();
     registerzonesTypes();
+    registersessionTypes();
   });
 }
 }  // namespace

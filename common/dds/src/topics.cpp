@@ -26,6 +26,12 @@ const std::vector<TopicSpec> kTopics = {
   {Topic::kModel,        "aquafel/model",        "aquafel_idl::ModelGrid",    true,  R::kReliable,   D::kTransientLocal, H::kKeepLast, 1,   0,          0,       0,           kHb},
   {Topic::kStatus,       "aquafel/status",       "aquafel_idl::Status",       true,  R::kBestEffort, D::kVolatile,       H::kKeepLast, 1,   0,          0,       0,           kHb},
   {Topic::kWaypoint,     "aquafel/waypoint",     "aquafel_idl::Waypoint",     true,  R::kReliable,   D::kVolatile,       H::kKeepLast, 1,   0,          0,       0,           kHb},
+  {Topic::kHello,        "aquafel/hello",        "aquafel_idl::Hello",        true,  R::kReliable,   D::kVolatile,       H::kKeepLast, 4,   0,          0,       0,           kHb},
+  {Topic::kWelcome,      "aquafel/welcome",      "aquafel_idl::Welcome",      true,  R::kReliable,   D::kVolatile,       H::kKeepLast, 4,   0,          0,       0,           kHb},
+  {Topic::kHeartbeat,    "aquafel/heartbeat",    "aquafel_idl::Heartbeat",    true,  R::kBestEffort, D::kVolatile,       H::kKeepLast, 1,   0,          0,       0,           kHb},
+  {Topic::kBye,          "aquafel/bye",          "aquafel_idl::Bye",          true,  R::kReliable,   D::kVolatile,       H::kKeepLast, 1,   0,          0,       0,           kHb},
+  {Topic::kSampleAck,    "aquafel/sample_ack",   "aquafel_idl::SampleAck",    true,  R::kReliable,   D::kVolatile,       H::kKeepLast, 8,   0,          0,       0,           kHb},
+  {Topic::kExploration,  "aquafel/exploration",  "aquafel_idl::ExplorationData", true, R::kReliable, D::kTransientLocal,  H::kKeepLast, 1,   0,          0,       0,           kHb},
 };
 // clang-format on
 

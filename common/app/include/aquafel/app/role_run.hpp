@@ -1,31 +1,25 @@
 #pragma once
-/// What every role executable does around its loop: collect one state per vehicle for a tick
-/// (lock-step), and run the loop with errors logged and traffic counters written.
-#include <chrono>
+/// What every role executable does around its role: the protocol's timers from the options, a
+/// stop flag set by SIGTERM / SIGINT, and the run with errors logged and traffic written.
 #include <functional>
-#include <memory>
 #include <string>
-#include <vector>
 
 #include <spdlog/spdlog.h>
 
 #include "aquafel/app/role_options.hpp"
-#include "aquafel/core/messages.hpp"
-#include "aquafel/dds/endpoint.hpp"
-#include "aquafel/dds/idl.hpp"
+#include "aquafel/core/protocol.hpp"
 #include "aquafel/dds/participant.hpp"
 
 namespace aquafel::app {
 
-/// One state per vehicle (ids 0..vehicles-1) with this tick; states of other ticks are dropped,
-/// unknown vehicles logged. Throws std::runtime_error after `timeout` without all of them.
-std::vector<VehicleState> collect_states(dds::Reader<aquafel_idl::VehicleState>& reader, int vehicles,
-                                         std::int64_t tick, std::chrono::milliseconds timeout,
-                                         spdlog::logger& log);
+/// Protocol timers: joining and the server's silence are bounded by --timeout.
+ProtocolConfig protocol_config(const RoleOptions& options);
 
-/// The zone plan published for this tick (lock-step switch); throws after `timeout`.
-ZonePlan wait_zone_plan(dds::Reader<aquafel_idl::ZonePlan>& reader, std::int64_t tick,
-                        std::chrono::milliseconds timeout);
+/// Installs the SIGTERM / SIGINT handlers (systemctl stop, Ctrl-C) once; true once one arrived.
+bool stop_requested();
+
+/// A boot id for (vehicle, boot, seq): the wall clock in seconds at start, distinct per restart.
+std::uint32_t boot_id();
 
 /// Runs `body` (returns the exit code); an exception is logged and gives exit code 1. Then, with
 /// --out, writes the participant's traffic counters to OUT/traffic.json.

@@ -106,7 +106,8 @@ class Port {
 };
 
 /// Runs one role over a port until it finishes or `stop_requested()` (then the role stops
-/// cleanly). Returns the role's failure ("" = none).
-std::string run_role(Role& role, Port& port, const std::function<bool()>& stop_requested);
+/// cleanly). `idle` (optional) runs at least every 100 ms. Returns the role's failure ("" = none).
+std::string run_role(Role& role, Port& port, const std::function<bool()>& stop_requested,
+                     const std::function<void()>& idle = {});
 
 }  // namespace aquafel

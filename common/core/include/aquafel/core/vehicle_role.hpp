@@ -24,6 +24,8 @@ class VehicleIo {
   virtual std::optional<Vec2> poll_position() { return std::nullopt; }
   /// The next waypoint for the autopilot (cells); `hold` = keep station.
   virtual void waypoint(Vec2 cells, bool hold) { (void)cells, (void)hold; }
+  /// The mission clock (s) before each real-time step (a replayed sensor reads by it).
+  virtual void mission_time(double s) { (void)s; }
 };
 
 struct VehicleRoleConfig {
@@ -56,8 +58,9 @@ class VehicleRole : public Role {
   void stop(double now, Outbox& out) override;
   std::string failure() const override { return failure_; }
 
-  /// Every sample taken ("sent"), with the mission time (the onboard store).
-  std::function<void(const Sample&, double mission_s)> on_sample_taken;
+  /// Every sample taken, with the mission time and whether the vehicle was holding (the
+  /// onboard store).
+  std::function<void(const Sample&, double mission_s, bool holding)> on_sample_taken;
   std::function<void(const std::string&)> on_log;
 
   const VehicleAgent& agent() const { return *agent_; }

@@ -13,6 +13,7 @@
 #include "aquafel/core/fusion.hpp"
 #include "aquafel/core/messages.hpp"
 #include "aquafel/core/mission.hpp"
+#include "aquafel/core/protocol.hpp"
 #include "aquafel/dds/idl.hpp"
 #include "aquafel/dds/traffic.hpp"
 
@@ -41,18 +42,9 @@ struct MissionInfo {
   std::int64_t tick = 0;
 };
 
-enum class CommandKind { kMove, kSample, kSwitch, kFinish, kShutdown };
-/// The command of a server step (kMove -> kMove, ...).
-CommandKind command_kind(Step step);
-const char* to_string(CommandKind kind);
-
-/// A lock-step command (topic "aquafel/command").
-struct Command {
-  std::int64_t tick = 0;
-  CommandKind kind = CommandKind::kMove;
-  std::vector<int> sample_vehicles;  ///< kSample: MissionServer::sampling_vehicles()
-  std::int64_t count = 0;            ///< kSwitch: number of exploration samples nodes start from
-};
+/// The protocol's command and its kinds (aquafel/core/protocol.hpp) on topic "aquafel/command".
+using aquafel::Command;
+using aquafel::CommandKind;
 
 /// A role's status (topic "aquafel/status").
 struct RoleStatus {
@@ -97,6 +89,21 @@ ModelEncoding encoding_of(const aquafel_idl::ModelGrid& m);
 
 aquafel_idl::Command to_idl(const Command& c);
 Command from_idl(const aquafel_idl::Command& c);
+
+aquafel_idl::RoleKind to_idl(RoleKind r);
+RoleKind from_idl(aquafel_idl::RoleKind r);
+aquafel_idl::Hello to_idl(const Hello& m);
+Hello from_idl(const aquafel_idl::Hello& m);
+aquafel_idl::Welcome to_idl(const Welcome& m);
+Welcome from_idl(const aquafel_idl::Welcome& m);
+aquafel_idl::Heartbeat to_idl(const Heartbeat& m);
+Heartbeat from_idl(const aquafel_idl::Heartbeat& m);
+aquafel_idl::Bye to_idl(const Bye& m);
+Bye from_idl(const aquafel_idl::Bye& m);
+aquafel_idl::SampleAck to_idl(const SampleAck& m);
+SampleAck from_idl(const aquafel_idl::SampleAck& m);
+aquafel_idl::ExplorationData to_idl(const ExplorationData& m);
+ExplorationData from_idl(const aquafel_idl::ExplorationData& m);
 
 aquafel_idl::Mission to_idl(const MissionInfo& m);
 MissionInfo from_idl(const aquafel_idl::Mission& m);

@@ -5,6 +5,7 @@
 #include "aquafel_idl/guidance.h"
 #include "aquafel_idl/mission.h"
 #include "aquafel_idl/model.h"
+#include "aquafel_idl/session.h"
 #include "aquafel_idl/status.h"
 #include "aquafel_idl/vehicle.h"
 #include "aquafel_idl/zones.h"

@@ -18,6 +18,12 @@ class ZonePlan;
 class ModelGrid;
 class Status;
 class Waypoint;
+class Hello;
+class Welcome;
+class Heartbeat;
+class Bye;
+class SampleAck;
+class ExplorationData;
 }  // namespace aquafel_idl
 
 namespace aquafel::dds {
@@ -33,6 +39,12 @@ enum class Topic {
   kModel,
   kStatus,
   kWaypoint,
+  kHello,
+  kWelcome,
+  kHeartbeat,
+  kBye,
+  kSampleAck,
+  kExploration,
 };
 
 enum class Reliability { kBestEffort, kReliable };
@@ -85,5 +97,11 @@ template <> struct TopicOf<aquafel_idl::ZonePlan> { static constexpr Topic value
 template <> struct TopicOf<aquafel_idl::ModelGrid> { static constexpr Topic value = Topic::kModel; };
 template <> struct TopicOf<aquafel_idl::Status> { static constexpr Topic value = Topic::kStatus; };
 template <> struct TopicOf<aquafel_idl::Waypoint> { static constexpr Topic value = Topic::kWaypoint; };
+template <> struct TopicOf<aquafel_idl::Hello> { static constexpr Topic value = Topic::kHello; };
+template <> struct TopicOf<aquafel_idl::Welcome> { static constexpr Topic value = Topic::kWelcome; };
+template <> struct TopicOf<aquafel_idl::Heartbeat> { static constexpr Topic value = Topic::kHeartbeat; };
+template <> struct TopicOf<aquafel_idl::Bye> { static constexpr Topic value = Topic::kBye; };
+template <> struct TopicOf<aquafel_idl::SampleAck> { static constexpr Topic value = Topic::kSampleAck; };
+template <> struct TopicOf<aquafel_idl::ExplorationData> { static constexpr Topic value = Topic::kExploration; };
 
 }  // namespace aquafel::dds

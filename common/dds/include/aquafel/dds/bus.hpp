@@ -1,0 +1,44 @@
+#pragma once
+/// The DDS bus: one role's Port (aquafel/core/bus.hpp) over the typed topics of the registry.
+/// Each message alternative travels on its own topic; the port writes what its role sends and
+/// reads what its role listens to (samples through the content filter of their learner), and
+/// hands every message it reads to the role in arrival order. It decides nothing.
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+
+#include "aquafel/core/bus.hpp"
+#include "aquafel/dds/participant.hpp"
+
+namespace aquafel::dds {
+
+struct PortOptions {
+  bool model_float32 = true;  ///< zone models on the wire as float32 (MissionConfig::model_float32)
+};
+
+class DdsPort : public Port {
+ public:
+  DdsPort(const Participant& participant, const Address& self, PortOptions options = {});
+  ~DdsPort() override;
+  DdsPort(const DdsPort&) = delete;
+  DdsPort& operator=(const DdsPort&) = delete;
+
+  /// Seconds on the steady clock since the port was made.
+  double now() override;
+  void publish(const Message& m) override;
+  bool receive(double deadline, Message& out) override;
+
+  /// Edge fault injection (tests): outgoing messages for which this returns true are not sent.
+  std::function<bool(const Message&)> drop_outgoing;
+  /// Received messages that did not convert (malformed), and writes Fast DDS refused.
+  long malformed() const;
+  long refused() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace aquafel::dds

@@ -1,0 +1,186 @@
+#include "aquafel/dds/bus.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <optional>
+
+#include "aquafel/dds/convert.hpp"
+#include "aquafel/dds/endpoint.hpp"
+
+namespace aquafel::dds {
+namespace idl = aquafel_idl;
+
+struct DdsPort::Impl {
+  const Participant* participant;
+  Address self;
+  PortOptions options;
+  std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::deque<Message> queue;
+  std::atomic<long> malformed{0}, refused{0};
+  // Writers of what this role sends (null = it never sends that).
+  std::unique_ptr<Writer<idl::Command>> command;
+  std::unique_ptr<Writer<idl::Hello>> hello;
+  std::unique_ptr<Writer<idl::Welcome>> welcome;
+  std::unique_ptr<Writer<idl::Heartbeat>> heartbeat;
+  std::unique_ptr<Writer<idl::Bye>> bye;
+  std::unique_ptr<Writer<idl::VehicleState>> state;
+  std::unique_ptr<Writer<idl::Sample>> sample;
+  std::unique_ptr<Writer<idl::SampleAck>> ack;
+  std::unique_ptr<Writer<idl::Guidance>> guidance;
+  std::unique_ptr<Writer<idl::FitReport>> report;
+  std::unique_ptr<Writer<idl::ZonePlan>> plan;
+  std::unique_ptr<Writer<idl::ExplorationData>> exploration;
+  std::unique_ptr<Writer<idl::ModelGrid>> model;
+  std::vector<std::unique_ptr<detail::ReaderCore>> readers;
+
+  void push(Message&& m) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      queue.push_back(std::move(m));
+    }
+    cv.notify_one();
+  }
+
+  /// A reader whose samples are converted to the core's message and queued.
+  template <class Idl, class Convert>
+  void read(Convert convert, const ReaderOptions& ro = {}) {
+    readers.push_back(std::make_unique<detail::ReaderCore>(
+        *participant, TopicOf<Idl>::value, ro, [this, convert](void* p) {
+          try {
+            push(Message(convert(*static_cast<const Idl*>(p))));
+          } catch (const std::exception&) {
+            ++malformed;
+          }
+        }));
+  }
+
+  template <class Idl>
+  void write(std::unique_ptr<Writer<Idl>>& w, const Idl& m) {
+    if (!w) {
+      ++refused;  // this role has no writer for it: a protocol bug, counted
+      return;
+    }
+    if (!w->write(m)) ++refused;
+  }
+};
+
+DdsPort::DdsPort(const Participant& participant, const Address& self, PortOptions options)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.participant = &participant;
+  m.self = self;
+  m.options = options;
+  const Participant& p = participant;
+  auto hello = [](const idl::Hello& x) { return from_idl(x); };
+  auto heartbeat = [](const idl::Heartbeat& x) { return from_idl(x); };
+  auto bye = [](const idl::Bye& x) { return from_idl(x); };
+  auto welcome = [](const idl::Welcome& x) { return from_idl(x); };
+  auto command = [](const idl::Command& x) { return from_idl(x); };
+  auto state = [](const idl::VehicleState& x) { return from_idl(x); };
+  auto sample = [](const idl::Sample& x) { return SampleMsg{x.learner(), from_idl(x)}; };
+  auto ack = [](const idl::SampleAck& x) { return from_idl(x); };
+  auto guidance = [](const idl::Guidance& x) { return GuidanceMsg{x.tick(), from_idl(x)}; };
+  auto report = [](const idl::FitReport& x) { return FitReportMsg{x.tick(), from_idl(x)}; };
+  auto plan = [](const idl::ZonePlan& x) { return PlanMsg{x.tick(), from_idl(x)}; };
+  auto exploration = [](const idl::ExplorationData& x) { return from_idl(x); };
+  auto model = [](const idl::ModelGrid& x) { return ZoneModelMsg{x.tick(), from_idl(x)}; };
+  const std::string id = std::to_string(self.id);
+  switch (self.role) {
+    case RoleKind::kServer:
+      m.command = std::make_unique<Writer<idl::Command>>(p);
+      m.welcome = std::make_unique<Writer<idl::Welcome>>(p);
+      m.guidance = std::make_unique<Writer<idl::Guidance>>(p);
+      m.report = std::make_unique<Writer<idl::FitReport>>(p);
+      m.plan = std::make_unique<Writer<idl::ZonePlan>>(p);
+      m.exploration = std::make_unique<Writer<idl::ExplorationData>>(p);
+      m.ack = std::make_unique<Writer<idl::SampleAck>>(p);
+      m.read<idl::Hello>(hello);
+      m.read<idl::Heartbeat>(heartbeat);
+      m.read<idl::Bye>(bye);
+      m.read<idl::VehicleState>(state);
+      m.read<idl::Sample>(sample, ReaderOptions{"", "learner = %0", {"-1"}});
+      m.read<idl::FitReport>(report);
+      m.read<idl::ModelGrid>(model);
+      break;
+    case RoleKind::kNode:
+      m.hello = std::make_unique<Writer<idl::Hello>>(p);
+      m.guidance = std::make_unique<Writer<idl::Guidance>>(p);
+      m.report = std::make_unique<Writer<idl::FitReport>>(p);
+      m.ack = std::make_unique<Writer<idl::SampleAck>>(p);
+      m.model = std::make_unique<Writer<idl::ModelGrid>>(p);
+      m.read<idl::Heartbeat>(heartbeat);
+      m.read<idl::Welcome>(welcome);
+      m.read<idl::Command>(command);
+      m.read<idl::VehicleState>(state);
+      m.read<idl::Sample>(sample, ReaderOptions{"", "learner = %0", {id}});
+      m.read<idl::ZonePlan>(plan);
+      // No content filter here: Fast DDS 2.9 cannot send a filtered sample in fragments.
+      m.read<idl::ExplorationData>(exploration);
+      break;
+    case RoleKind::kVehicle:
+      m.hello = std::make_unique<Writer<idl::Hello>>(p);
+      m.state = std::make_unique<Writer<idl::VehicleState>>(p);
+      m.sample = std::make_unique<Writer<idl::Sample>>(p);
+      m.read<idl::Heartbeat>(heartbeat);
+      m.read<idl::Welcome>(welcome);
+      m.read<idl::Hello>(hello);
+      m.read<idl::Command>(command);
+      m.read<idl::ZonePlan>(plan);
+      m.read<idl::Guidance>(guidance);
+      m.read<idl::SampleAck>(ack, ReaderOptions{"", "vehicle = %0", {id}});
+      m.read<idl::FitReport>(report);
+      break;
+  }
+  m.heartbeat = std::make_unique<Writer<idl::Heartbeat>>(p);
+  m.bye = std::make_unique<Writer<idl::Bye>>(p);
+}
+
+DdsPort::~DdsPort() = default;
+
+double DdsPort::now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - impl_->t0).count();
+}
+
+long DdsPort::malformed() const { return impl_->malformed; }
+long DdsPort::refused() const { return impl_->refused; }
+
+void DdsPort::publish(const Message& msg) {
+  if (drop_outgoing && drop_outgoing(msg)) return;
+  Impl& m = *impl_;
+  std::visit(
+      [&m](const auto& x) {
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, Command>) m.write(m.command, to_idl(x));
+        else if constexpr (std::is_same_v<T, Hello>) m.write(m.hello, to_idl(x));
+        else if constexpr (std::is_same_v<T, Welcome>) m.write(m.welcome, to_idl(x));
+        else if constexpr (std::is_same_v<T, Heartbeat>) m.write(m.heartbeat, to_idl(x));
+        else if constexpr (std::is_same_v<T, Bye>) m.write(m.bye, to_idl(x));
+        else if constexpr (std::is_same_v<T, VehicleState>) m.write(m.state, to_idl(x));
+        else if constexpr (std::is_same_v<T, SampleMsg>) m.write(m.sample, to_idl(x.sample, x.learner));
+        else if constexpr (std::is_same_v<T, SampleAck>) m.write(m.ack, to_idl(x));
+        else if constexpr (std::is_same_v<T, GuidanceMsg>) m.write(m.guidance, to_idl(x.guidance, x.tick));
+        else if constexpr (std::is_same_v<T, FitReportMsg>) m.write(m.report, to_idl(x.report, x.tick));
+        else if constexpr (std::is_same_v<T, PlanMsg>) m.write(m.plan, to_idl(x.plan, x.tick));
+        else if constexpr (std::is_same_v<T, ExplorationData>) m.write(m.exploration, to_idl(x));
+        else if constexpr (std::is_same_v<T, ZoneModelMsg>)
+          m.write(m.model, to_idl(x.model, m.options.model_float32 ? ModelEncoding::kFloat32 : ModelEncoding::kFloat64,
+                                  1, x.tick));
+      },
+      msg);
+}
+
+bool DdsPort::receive(double deadline, Message& out) {
+  Impl& m = *impl_;
+  std::unique_lock<std::mutex> lock(m.mutex);
+  const double wait = deadline - now();
+  if (m.queue.empty() && wait > 0)
+    m.cv.wait_for(lock, std::chrono::duration<double>(std::min(wait, 3600.0)), [&m] { return !m.queue.empty(); });
+  if (m.queue.empty()) return false;
+  out = std::move(m.queue.front());
+  m.queue.pop_front();
+  return true;
+}
+
+}  // namespace aquafel::dds
