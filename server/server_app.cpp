@@ -68,15 +68,29 @@ struct ServerApp::Impl {
               realtime() ? "real time" : "lock-step");
 
     dds::DdsPort port(participant, role.address(), {mission.model_float32});
+    const double start = port.now();
     if (opt.pause_guidance_at_s >= 0) {  // fault injection for tests: no guidance for a while
-      port.drop_outgoing = [this, &port](const Message& m) {
-        const double t = port.now();
+      port.drop_outgoing = [this, &port, start](const Message& m) {
+        const double t = port.now() - start;
         return std::holds_alternative<GuidanceMsg>(m) && t >= opt.pause_guidance_at_s &&
                t < opt.pause_guidance_at_s + opt.pause_guidance_for_s;
       };
     }
     app::IdBroker broker(participant, mission.vehicles, mission.federated() ? mission.vehicles : 0);
-    const std::string failure = run_role(role, port, app::stop_requested, [&broker]() { broker.serve(); });
+    // Progress for supervisors (aquafel-run's faults at a fraction of the mission).
+    double last_progress = -1.0, progress_at = 0.0;
+    auto progress = [&]() {
+      const auto& d = role.mission().distances();
+      const double f = *std::max_element(d.begin(), d.end()) / mission.total_distance;
+      if (opt.out.empty() || f == last_progress || port.now() - progress_at < 0.05) return;
+      last_progress = f;
+      progress_at = port.now();
+      app::write_progress(opt.out + "/progress.json", f, role.tick());
+    };
+    const std::string failure = run_role(role, port, app::stop_requested, [&]() {
+      broker.serve();
+      progress();
+    });
     if (!failure.empty()) throw std::runtime_error(failure);
     const RunResult& r = role.result();
     if (r.mean.empty()) {

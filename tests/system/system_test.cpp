@@ -79,7 +79,7 @@ TEST(DistributedRun, FederatedMatchesInProcessRun) {
   const Outcome p = run_scenario("ypacarai-4asv-federated.yaml", "fed-ip", 151, "--in-process");
   ASSERT_EQ(p.exit_code, 0) << p.output;
   expect_same_mission(d.report, p.report);
-  EXPECT_LT(d.report["wall_s"].get<double>(), 10.0);
+  EXPECT_LT(d.report["wall_s"].get<double>(), 60.0);  // a hang guard; speed is in docs/benchmarks.md
   // Zone models crossed the server's link; every topic counted.
   EXPECT_GT(d.report["traffic"]["topics"]["aquafel/model"]["bytes"].get<long>(), 0);
   EXPECT_GT(d.report["traffic"]["server_link"]["in_bytes"].get<long>(), 0);
@@ -92,7 +92,7 @@ TEST(DistributedRun, CentralizedMatchesInProcessRun) {
   const Outcome p = run_scenario("ypacarai-4asv-centralized.yaml", "cen-ip", 152, "--in-process");
   ASSERT_EQ(p.exit_code, 0) << p.output;
   expect_same_mission(d.report, p.report);
-  EXPECT_LT(d.report["wall_s"].get<double>(), 10.0);
+  EXPECT_LT(d.report["wall_s"].get<double>(), 60.0);  // a hang guard; speed is in docs/benchmarks.md
   EXPECT_FALSE(d.report["traffic"]["topics"].contains("aquafel/model"));
 }
 

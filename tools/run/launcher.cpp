@@ -32,7 +32,7 @@ namespace {
 volatile std::sig_atomic_t g_interrupted = 0;
 void on_signal(int) { g_interrupted = 1; }
 
-pid_t spawn(const ProcessSpec& s) {
+pid_t spawn(const ProcessSpec& s, bool append = false) {
     std::vector<std::string> args = s.argv;
     if (!s.netns.empty()) args.insert(args.begin(), {"/usr/bin/ip", "netns", "exec", s.netns});
     std::vector<char*> argv;
@@ -40,7 +40,7 @@ pid_t spawn(const ProcessSpec& s) {
     argv.push_back(nullptr);
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, s.log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, s.log_path.c_str(), O_WRONLY | O_CREAT | (append ? O_APPEND : O_TRUNC), 0644);
     posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
     posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
     pid_t pid = -1;
@@ -64,7 +64,34 @@ void stop_process(pid_t pid) {
   waitpid(pid, nullptr, 0);
 }
 
-std::vector<ProcessResult> run_processes(const std::vector<ProcessSpec>& specs, double timeout_s) {
+namespace {
+class Control : public ProcessControl {
+ public:
+  Control(const std::vector<ProcessSpec>& specs, std::vector<ProcessResult>& out, std::size_t& running)
+      : specs_(&specs), out_(&out), running_(&running) {}
+  void kill(int i) override {
+    auto& r = out_->at(i);
+    if (r.exit_code == -1 && r.pid > 0) ::kill(r.pid, SIGKILL);
+  }
+  void restart(int i) override {
+    auto& r = out_->at(i);
+    if (r.exit_code == -1) return;  // still running
+    r.pid = spawn(specs_->at(i), true);
+    r.exit_code = -1;
+    ++r.restarts;
+    ++*running_;
+  }
+  bool running(int i) const override { return out_->at(i).exit_code == -1; }
+
+ private:
+  const std::vector<ProcessSpec>* specs_;
+  std::vector<ProcessResult>* out_;
+  std::size_t* running_;
+};
+}  // namespace
+
+std::vector<ProcessResult> run_processes(const std::vector<ProcessSpec>& specs, double timeout_s,
+                                         const Supervisor& supervise) {
   // Ctrl-C / SIGTERM end the children and return normally, so the caller still cleans up
   // (network namespaces) and reports.
   std::signal(SIGINT, on_signal);
@@ -78,8 +105,10 @@ std::vector<ProcessResult> run_processes(const std::vector<ProcessSpec>& specs, 
       throw;
     }
   }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto deadline = t0 + std::chrono::duration<double>(timeout_s);
   std::size_t running = out.size();
+  Control control(specs, out, running);
   while (running > 0) {
     int status = 0;
     const pid_t pid = waitpid(-1, &status, WNOHANG);
@@ -91,9 +120,13 @@ std::vector<ProcessResult> run_processes(const std::vector<ProcessSpec>& specs, 
         }
       continue;
     }
+    if (supervise) supervise(control, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     if (g_interrupted || std::chrono::steady_clock::now() > deadline) {
       for (auto& r : out)
-        if (r.exit_code == -1) kill(r.pid, SIGKILL);
+        if (r.exit_code == -1) {
+          r.orphan = !g_interrupted;
+          kill(r.pid, SIGKILL);
+        }
       for (auto& r : out)
         if (r.exit_code == -1) waitpid(r.pid, &status, 0);  // reap; exit_code stays -1 (timeout)
       break;

@@ -1,5 +1,6 @@
 #pragma once
 /// Starting the roles as separate OS processes and waiting for them (bounded).
+#include <functional>
 #include <string>
 #include <sys/types.h>
 #include <vector>
@@ -18,12 +19,29 @@ struct ProcessResult {
   std::string role;
   int id = 0;
   pid_t pid = -1;
-  int exit_code = -1;  ///< -1 = killed on timeout, 128 + n = killed by signal n
+  int exit_code = -1;  ///< -1 = killed on timeout, 128 + n = killed by signal n (last instance)
+  int restarts = 0;    ///< times the supervisor started it again
+  bool orphan = false; ///< still running at the timeout (killed then)
 };
 
-/// Starts every process; waits until all ended or `timeout_s` passed (then kills the rest).
+/// What a supervisor may do to the running processes (scripted faults), by index in the specs.
+class ProcessControl {
+ public:
+  virtual ~ProcessControl() = default;
+  /// SIGKILL by PID (no-op when it is not running).
+  virtual void kill(int index) = 0;
+  /// Starts it again with the same command line; its log is appended to.
+  virtual void restart(int index) = 0;
+  virtual bool running(int index) const = 0;
+};
+/// Called every few milliseconds with the seconds since the start.
+using Supervisor = std::function<void(ProcessControl&, double elapsed_s)>;
+
+/// Starts every process; waits until all ended or `timeout_s` passed (then kills the rest and
+/// marks them orphans). `supervise` (optional) may kill and restart processes meanwhile.
 /// Throws std::runtime_error if a process cannot be started.
-std::vector<ProcessResult> run_processes(const std::vector<ProcessSpec>& specs, double timeout_s);
+std::vector<ProcessResult> run_processes(const std::vector<ProcessSpec>& specs, double timeout_s,
+                                         const Supervisor& supervise = {});
 
 /// Starts one background process (a service such as the discovery server); stop_process() ends it.
 pid_t start_process(const ProcessSpec& spec);

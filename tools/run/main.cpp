@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -12,6 +13,7 @@
 #include "aquafel/io/formats.hpp"
 #include "aquafel/io/scenario.hpp"
 #include "experiment/report.hpp"
+#include "run/faults.hpp"
 #include "run/launcher.hpp"
 #include "run/netns.hpp"
 
@@ -39,6 +41,14 @@ end, and gathers into DIR: report.json (metrics, processes, traffic), figures/*.
   --domain N       DDS domain id (default: the scenario's dds.domain)
   --timeout S      stop every process after S seconds (default 120)
   --no-figures     skip the PNG figures
+  --fault SPEC     a scripted fault, repeatable, as in the scenario's faults: list (a YAML flow
+                   mapping): '{at: 0.4, kill: vehicle/2}', '{at: 0.6, kill: server,
+                   restart_after_s: 3}', '{at_s: 5, kill: node/1, restart_after_s: 2}',
+                   '{loss: 0.2}' and '{at: 0.3, partition: vehicle/1, for_s: 30}' (these two
+                   need --isolate). at = fraction of the mission (leading vehicle's distance /
+                   budget), at_s = wall seconds after the start. Kills are SIGKILL by PID;
+                   restarts use the same command line. The report lists each fault with when
+                   it was detected and recovered, and the delivery counts.
   -h, --help       this text
 
 Exit status: 0 when every process exited 0 and the mission finished; 1 otherwise (or on an
@@ -57,6 +67,7 @@ int main(int argc, char** argv) {
   bool figures = true, in_process = false, isolate = false;
   int domain = -1;
   std::string dds_profile;
+  std::vector<std::string> fault_texts;
   double timeout_s = 120.0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -76,6 +87,7 @@ int main(int argc, char** argv) {
     else if (a == "--no-figures") figures = false;
     else if (a == "--domain") domain = std::atoi(value().c_str());
     else if (a == "--dds-profile") dds_profile = value();
+    else if (a == "--fault") fault_texts.push_back(value());
     else if (a == "--timeout") timeout_s = std::atof(value().c_str());
     else if (!a.empty() && a[0] == '-') {
       std::fprintf(stderr, "aquafel-run: unknown option '%s' (see --help)\n", a.c_str());
@@ -103,6 +115,10 @@ int main(int argc, char** argv) {
     const LakeMap map = io::scenario_map(sc);
     const GroundTruth truth = io::scenario_truth(sc, map);
     const MissionConfig mission = io::scenario_mission(sc, map);
+    std::vector<io::FaultSpec> faults = sc.faults;
+    for (const auto& t : fault_texts) faults.push_back(io::parse_fault(t, mission.vehicles, mission.federated()));
+    if (!faults.empty() && in_process)
+      throw std::runtime_error("faults need the separate processes (the in-process run has none to kill)");
     namespace fs = std::filesystem;
     fs::create_directories(out);
     const std::string dir = fs::absolute(out).string();
@@ -161,10 +177,25 @@ int main(int argc, char** argv) {
                                                      "aquafel-container"});
         }
       }
-      const auto procs = tools::run_processes(specs, timeout_s);
+      auto index_of = [&](const Address& a) {
+        for (std::size_t i = 0; i < specs.size(); ++i)
+          if (specs[i].role == to_string(a.role) && (a.role == RoleKind::kServer || specs[i].id == a.id)) return int(i);
+        throw std::runtime_error("no process for " + to_string(a));
+      };
+      tools::FaultScript script(faults, index_of, net.get(), dir + "/roles/server/progress.json");
+      const auto procs = tools::run_processes(specs, timeout_s, [&script](tools::ProcessControl& c, double t) {
+        script.tick(c, t);
+      });
+      j["orphans"] = nlohmann::json::array();
       for (const auto& p : procs) {
-        j["processes"].push_back({{"role", p.role}, {"id", p.id}, {"pid", p.pid}, {"exit_code", p.exit_code}});
-        if (p.exit_code != 0) {
+        j["processes"].push_back({{"role", p.role}, {"id", p.id}, {"pid", p.pid}, {"exit_code", p.exit_code},
+                                  {"restarts", p.restarts}, {"orphan", p.orphan}});
+        if (p.orphan) {
+          j["orphans"].push_back(p.role + (p.role == "server" ? "" : "/" + std::to_string(p.id)));
+          std::fprintf(stderr, "aquafel-run: orphan: %s %d was still running at the timeout\n", p.role.c_str(), p.id);
+        }
+        const bool expected = script.killed(int(&p - procs.data()));  // a scripted kill
+        if (p.exit_code != 0 && !expected) {
           ok = false;
           std::fprintf(stderr, "aquafel-run: %s %d %s (log: %s/logs/)\n", p.role.c_str(), p.id,
                        p.exit_code < 0 ? "was killed at the timeout" : ("exited with " + std::to_string(p.exit_code)).c_str(),
@@ -199,6 +230,7 @@ int main(int argc, char** argv) {
           j["traffic"]["interfaces"][net->host(i).name] = {{"tx_bytes", c.first}, {"rx_bytes", c.second}};
         }
         j["traffic"]["leaked_packets"] = net->leaked_packets();
+        j["traffic"]["dropped_packets"] = net->dropped_packets();
       }
       const std::string result = dir + "/roles/server/result.json";
       if (!fs::exists(result)) {
@@ -207,6 +239,22 @@ int main(int argc, char** argv) {
       } else {
         rec.result = app::read_run_result(result);
       }
+      // Delivery: what the vehicles' own stores say they took against what the learners kept.
+      long taken = 0;
+      for (const auto& sp : specs) {
+        if (sp.role != "vehicle") continue;
+        std::ifstream in(dir + "/roles/vehicle-" + std::to_string(sp.id) + "/samples.csv");
+        std::string line;
+        for (bool header = true; std::getline(in, line); header = false)
+          if (!header && !line.empty()) ++taken;
+      }
+      const auto& d = rec.result.delivery;
+      j["delivery"] = {{"taken", taken}, {"accepted", d.accepted}, {"rejected", d.rejected},
+                       {"duplicates", d.duplicates}, {"lost", taken - d.accepted - d.rejected}};
+      j["faults"] = script.report(rec.result);
+      nlohmann::json events = nlohmann::json::array();
+      for (const auto& e : rec.result.events) events.push_back({{"peer", to_string(e.peer)}, {"what", e.what}});
+      j["events"] = events;
     }
     rec.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     j["wall_s"] = rec.wall_s;

@@ -37,12 +37,17 @@ IsolatedNetwork::IsolatedNetwork(int hosts, const std::string& subnet, int first
     run("ip netns exec " + switch_ns_ + " nft add table bridge aqf");
     run("ip netns exec " + switch_ns_ +
         " nft add chain bridge aqf watch '{ type filter hook forward priority 0; }'");
+    // Scripted faults: partitions, then random loss, before the watch counter.
+    run("ip netns exec " + switch_ns_ +
+        " nft add chain bridge aqf part '{ type filter hook forward priority -20; }'");
+    run("ip netns exec " + switch_ns_ +
+        " nft add chain bridge aqf loss '{ type filter hook forward priority -10; }'");
     run("ip netns exec " + switch_ns_ + " nft add rule bridge aqf watch ip daddr != " + subnet_ +
         ".0/24 counter");
     for (int i = 0; i < hosts; ++i) {
-      Host h{"h" + std::to_string(i), prefix_ + "-h" + std::to_string(i),
-             subnet_ + "." + std::to_string(i + first)};
       const std::string veth = "v" + std::to_string(getpid() % 100000) + "x" + std::to_string(i);
+      Host h{"h" + std::to_string(i), prefix_ + "-h" + std::to_string(i),
+             subnet_ + "." + std::to_string(i + first), veth};
       run("ip netns add " + h.netns);
       run("ip -n " + h.netns + " link set lo up");
       run("ip link add " + veth + " netns " + switch_ns_ + " type veth peer name eth0 netns " + h.netns);
@@ -50,6 +55,7 @@ IsolatedNetwork::IsolatedNetwork(int hosts, const std::string& subnet, int first
       run("ip -n " + h.netns + " addr add " + h.address + "/24 dev eth0");
       run("ip -n " + h.netns + " link set eth0 up");
       hosts_.push_back(h);
+      cut_.push_back(false);
     }
   } catch (...) {
     teardown();
@@ -86,6 +92,40 @@ unsigned long long IsolatedNetwork::leaked_packets() const {
     if (item.contains("rule"))
       for (const auto& e : item["rule"].at("expr"))
         if (e.contains("counter")) n += e["counter"].at("packets").get<unsigned long long>();
+  return n;
+}
+
+}  // namespace aquafel::tools
+
+namespace aquafel::tools {
+
+void IsolatedNetwork::set_loss(double p) {
+  if (!(p > 0.0 && p < 1.0)) throw std::runtime_error("--isolate: loss must be in (0, 1)");
+  run("ip netns exec " + switch_ns_ + " nft flush chain bridge aqf loss");
+  const int per_mille = static_cast<int>(p * 1000.0 + 0.5);
+  run("ip netns exec " + switch_ns_ + " nft add rule bridge aqf loss numgen random mod 1000 lt " +
+      std::to_string(per_mille) + " counter drop");
+}
+
+void IsolatedNetwork::partition(int i, bool cut) {
+  cut_.at(i) = cut;
+  run("ip netns exec " + switch_ns_ + " nft flush chain bridge aqf part");
+  for (int k = 0; k < size(); ++k) {
+    if (!cut_[k]) continue;
+    run("ip netns exec " + switch_ns_ + " nft add rule bridge aqf part iifname " + hosts_[k].veth + " counter drop");
+    run("ip netns exec " + switch_ns_ + " nft add rule bridge aqf part oifname " + hosts_[k].veth + " counter drop");
+  }
+}
+
+unsigned long long IsolatedNetwork::dropped_packets() const {
+  unsigned long long n = 0;
+  for (const char* chain : {"loss", "part"}) {
+    const auto j = nlohmann::json::parse(run("ip netns exec " + switch_ns_ + " nft -j list chain bridge aqf " + chain));
+    for (const auto& item : j.at("nftables"))
+      if (item.contains("rule"))
+        for (const auto& e : item["rule"].at("expr"))
+          if (e.contains("counter")) n += e["counter"].at("packets").get<unsigned long long>();
+  }
   return n;
 }
 

@@ -16,6 +16,7 @@ class IsolatedNetwork {
     std::string name;     ///< h0, h1, ...
     std::string netns;    ///< namespace name
     std::string address;  ///< IPv4 address of its interface
+    std::string veth;     ///< its port on the bridge (switch namespace)
   };
   /// Throws std::runtime_error naming the failing command (and removes what it made).
   /// `subnet` = the first three octets ("" = a free 10.231.N), host i gets .(first + i).
@@ -32,6 +33,12 @@ class IsolatedNetwork {
   std::pair<unsigned long long, unsigned long long> counters(int i) const;
   /// Packets the bridge saw addressed outside the subnet.
   unsigned long long leaked_packets() const;
+  /// Drops every frame crossing the bridge with probability p (nftables numgen), both ways.
+  void set_loss(double p);
+  /// Cuts host i off the bridge (both ways) or reconnects it.
+  void partition(int i, bool cut);
+  /// Frames dropped by set_loss / partition so far.
+  unsigned long long dropped_packets() const;
 
  private:
   void teardown();
@@ -39,6 +46,7 @@ class IsolatedNetwork {
   std::string subnet_;
   std::string switch_ns_;
   std::vector<Host> hosts_;
+  std::vector<bool> cut_;
 };
 
 }  // namespace aquafel::tools

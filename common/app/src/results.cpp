@@ -1,5 +1,6 @@
 #include "aquafel/app/results.hpp"
 
+#include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <nlohmann/json.hpp>
@@ -92,6 +93,12 @@ RunResult read_run_result(const std::string& path) {
     throw std::runtime_error(path + ": not a run result: " + e.what());
   }
   return r;
+}
+
+void write_progress(const std::string& path, double fraction, std::int64_t tick) {
+  const std::string tmp = path + ".tmp";
+  write_json(tmp, {{"fraction", fraction}, {"tick", tick}});
+  std::rename(tmp.c_str(), path.c_str());
 }
 
 void write_traffic(const std::string& path, const std::string& role, int id,

@@ -64,6 +64,7 @@ void NodeRole::activate(const ZonePlan& plan, const ExplorationData& data, doubl
   node_.on_plan(plan);
   active_ = true;
   // A restarted node: learn again what it had learned (and acknowledged) before.
+  std::set<std::tuple<int, std::uint32_t, std::uint64_t>> replayed;
   for (const std::string& rec : replay_) {
     codec::Reader r(rec);
     const char tag = r.get<char>("tag");
@@ -71,6 +72,7 @@ void NodeRole::activate(const ZonePlan& plan, const ExplorationData& data, doubl
       const Sample s = r.sample();
       node_.on_sample(s);
       seen_.insert(std::make_tuple(s.vehicle, s.boot, s.seq));
+      replayed.insert(std::make_tuple(s.vehicle, s.boot, s.seq));
       learned_.insert({s.vehicle, s.tick});
     } else if (tag == kStatesRecord) {
       std::vector<VehicleState> st(r.get<std::uint64_t>("states"));
@@ -82,6 +84,12 @@ void NodeRole::activate(const ZonePlan& plan, const ExplorationData& data, doubl
       reports_[tick].learner = zone_;
     }
   }
+  // Samples that arrived before the journal was replayed may be ones it already holds.
+  const auto before = mine_.size();
+  mine_.erase(std::remove_if(mine_.begin(), mine_.end(),
+                             [&](const Sample& s) { return replayed.count({s.vehicle, s.boot, s.seq}) > 0; }),
+              mine_.end());
+  duplicates_ += static_cast<long>(before - mine_.size());
   if (!replay_.empty()) log("rebuilt from the journal: " + std::to_string(node_.num_samples()) + " samples");
   replay_.clear();
   log("zone " + std::to_string(zone_) + ": " + std::to_string(node_.members().size()) + " vehicles, " +

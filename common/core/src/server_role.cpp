@@ -12,7 +12,7 @@ constexpr char kStepRecord = 'S';      // a completed lock-step command and ever
 constexpr char kSampleRecord = 'R';    // real time: one learned sample
 constexpr char kStatesRecord = 'T';    // real time: the fleet's latest states
 constexpr char kSwitchRecord = 'P';    // real time: the phase switch happened here
-constexpr char kFinishRecord = 'F';    // real time: FINISH was issued
+constexpr char kEventRecord = 'V';     // a fault the server saw (the report's list)
 }  // namespace
 
 ServerRole::ServerRole(const LakeMap& map, const MissionConfig& mission, ServerRoleConfig config,
@@ -88,6 +88,7 @@ void ServerRole::start(double now, Outbox& out) {
       p.last_heard = now;
     }
     log("resumed from the journal at command " + std::to_string(cmd_));
+    record_event({address(), "resumed from the journal", now, now});
     stage_ = Stage::kRunning;
     out.send(Heartbeat{address(), config_.boot});
     if (config_.lockstep) issue(step_, now, out);
@@ -104,8 +105,7 @@ void ServerRole::on_hello(const Hello& h, double now, Outbox& out) {
   Peer& p = it->second;
   const bool restarted = p.joined && p.boot != 0 && p.boot != h.boot;
   const bool back = p.lost;
-  if (restarted || back)
-    result_.events.push_back({h.from, back ? "back" : "restarted", p.last_heard, now});
+  if (restarted || back) record_event({h.from, back ? "back" : "restarted", p.last_heard, now});
   if (restarted || back) log(to_string(h.from) + (back ? " is back" : " restarted") + " (boot " + std::to_string(h.boot) + ")");
   p.joined = true;
   p.boot = h.boot;
@@ -244,6 +244,8 @@ void ServerRole::handle(const Message& m, double now, Outbox& out) {
       server_.on_fit_report(fr->report);
       node_fits_ += fr->report.fits;
       result_.samples += static_cast<int>(fr->report.vehicles.size());
+      result_.delivery.accepted += fr->report.fits;
+      node_accepted_[k] += fr->report.fits;
     }
     return;
   }
@@ -359,7 +361,7 @@ void ServerRole::check_leases(double now, Outbox& out) {
 
 void ServerRole::declare_lost(const Address& a, Peer& p, double now) {
   p.lost = true;
-  result_.events.push_back({a, p.joined ? "lost" : "never joined", p.joined ? p.last_heard : started_, now});
+  record_event({a, p.joined ? "lost" : "never joined", p.joined ? p.last_heard : started_, now});
   log(to_string(a) + (p.joined ? " lost (silent for " + std::to_string(now - p.last_heard) + " s)" : " never joined"));
   if (a.role == RoleKind::kVehicle) {
     lost_vehicles_.insert(a.id);
@@ -385,9 +387,12 @@ void ServerRole::host_zone(int zone, double now) {
   node->on_states(fleet_states());
   hosted_[zone] = std::move(node);
   hosted_zones_.insert(zone);
+  // The lost node's model is gone: its samples count again when the vehicles resend them.
+  result_.delivery.accepted -= node_accepted_[zone];
+  node_accepted_[zone] = 0;
   lost_nodes_.erase(zone);
   if (!replaying_) {
-    result_.events.push_back({{RoleKind::kNode, zone}, "zone taken over by the server", now, now});
+    record_event({{RoleKind::kNode, zone}, "zone taken over by the server", now, now});
     log("zone " + std::to_string(zone) + ": its node did not come back; the server learns the zone now");
   }
 }
@@ -570,6 +575,8 @@ void ServerRole::apply_step(const Command& c, const std::vector<Sample>& samples
           auto it = reports.find(k);
           if (it == reports.end()) continue;
           r = it->second;
+          result_.delivery.accepted += r.fits;  // learned by the zone node
+          node_accepted_[k] += r.fits;
         }
         node_fits_ += r.fits;
         server_.on_fit_report(r);
@@ -770,6 +777,20 @@ void ServerRole::realtime_time(double now, Outbox& out) {
 
 // ---- journal --------------------------------------------------------------------------------
 
+void ServerRole::record_event(const PeerEvent& e) {
+  result_.events.push_back(e);
+  if (!journal_ || replaying_) return;
+  codec::Writer w;
+  w.put(kEventRecord);
+  w.put<std::int32_t>(static_cast<std::int32_t>(e.peer.role));
+  w.put<std::int32_t>(e.peer.id);
+  w.put<std::uint64_t>(e.what.size());
+  for (char ch : e.what) w.put(ch);
+  w.put(e.last_heard);
+  w.put(e.detected);
+  journal_->append(w.str());
+}
+
 void ServerRole::journal_step(const Command& c, const std::vector<Sample>& samples,
                               const std::map<int, FitReport>& reports,
                               const std::vector<VehicleState>& states) {
@@ -836,6 +857,15 @@ void ServerRole::replay() {
         have_state_[s.vehicle] = true;
         server_.on_state(s);
       }
+    } else if (tag == kEventRecord) {
+      PeerEvent e;
+      e.peer.role = static_cast<RoleKind>(r.get<std::int32_t>("event role"));
+      e.peer.id = r.get<std::int32_t>("event id");
+      const auto chars = r.get_vector<char>("event text");
+      e.what.assign(chars.begin(), chars.end());
+      e.last_heard = r.get<double>("last heard");
+      e.detected = r.get<double>("detected");
+      result_.events.push_back(e);
     } else if (tag == kSwitchRecord) {
       plan_tick_ = r.get<std::int64_t>("plan tick");
       server_.begin_exploitation();

@@ -15,6 +15,9 @@ struct DdsPort::Impl {
   Address self;
   PortOptions options;
   std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
+  /// Unix time at t0: the port's clock is monotonic but reads as Unix seconds, so the times a
+  /// role records (faults) compare across processes and restarts.
+  double unix0 = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   std::mutex mutex;
   std::condition_variable cv;
   std::deque<Message> queue;
@@ -140,7 +143,7 @@ DdsPort::DdsPort(const Participant& participant, const Address& self, PortOption
 DdsPort::~DdsPort() = default;
 
 double DdsPort::now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - impl_->t0).count();
+  return impl_->unix0 + std::chrono::duration<double>(std::chrono::steady_clock::now() - impl_->t0).count();
 }
 
 long DdsPort::malformed() const { return impl_->malformed; }

@@ -127,7 +127,82 @@ bool get(Ctx& c, const YAML::Node& parent, const std::string& key, T* out,
     return false;
   }
 }
+
+/// One entry of `faults:` (see FaultSpec).
+FaultSpec fault_from(Ctx& c, const YAML::Node& f, int vehicles, bool federated) {
+  FaultSpec spec;
+  YAML::Emitter e;
+  e << YAML::Flow << f;
+  spec.text = e.c_str();
+  if (!f.IsMap()) {
+    c.add(f, "a fault must be a mapping such as {at: 0.4, kill: vehicle/2}");
+    return spec;
+  }
+  check_keys(c, f, "fault", {"at", "at_s", "kill", "restart_after_s", "loss", "partition", "for_s"});
+  const int kinds = f["kill"].IsDefined() + f["loss"].IsDefined() + f["partition"].IsDefined();
+  if (kinds != 1) {
+    c.add(f, "fault " + spec.text + ": give exactly one of kill, loss, partition");
+    return spec;
+  }
+  get(c, f, "at", &spec.at, "fault");
+  get(c, f, "at_s", &spec.at_s, "fault");
+  if (f["at"].IsDefined() && f["at_s"].IsDefined()) c.add(f, "fault " + spec.text + ": give at or at_s, not both");
+  if (f["at"].IsDefined() && !(spec.at >= 0.0 && spec.at <= 1.0))
+    c.add(f["at"], "fault.at is a fraction of the mission in [0, 1]");
+  if (f["at_s"].IsDefined() && !(spec.at_s >= 0.0 && spec.at_s <= 86400.0))
+    c.add(f["at_s"], "fault.at_s must be in [0, 86400] seconds");
+  auto target = [&](const char* key) {
+    std::string who;
+    get(c, f, key, &who, "fault");
+    if (!parse_address(who, &spec.target)) {
+      c.add(f[key], std::string("fault.") + key + " must be server, node/K or vehicle/N, not '" + who + "'");
+      return;
+    }
+    const int id = spec.target.id;
+    if (spec.target.role == RoleKind::kVehicle && id >= vehicles)
+      c.add(f[key], "fault: no " + who + " in a fleet of " + std::to_string(vehicles));
+    if (spec.target.role == RoleKind::kNode && (!federated || id >= vehicles))
+      c.add(f[key], "fault: no " + who + (federated ? " (zones 0.." + std::to_string(vehicles - 1) + ")"
+                                                     : " (a centralized mission has no zone nodes)"));
+    if (!f["at"].IsDefined() && !f["at_s"].IsDefined()) c.add(f, "fault " + spec.text + ": needs at or at_s");
+  };
+  if (f["kill"].IsDefined()) {
+    spec.kind = FaultSpec::Kind::kKill;
+    target("kill");
+    if (get(c, f, "restart_after_s", &spec.restart_after_s, "fault") &&
+        !(spec.restart_after_s >= 0.0 && spec.restart_after_s <= 3600.0))
+      c.add(f["restart_after_s"], "fault.restart_after_s must be in [0, 3600] seconds");
+  } else if (f["partition"].IsDefined()) {
+    spec.kind = FaultSpec::Kind::kPartition;
+    target("partition");
+    if (!get(c, f, "for_s", &spec.for_s, "fault") || !(spec.for_s > 0.0 && spec.for_s <= 3600.0))
+      c.add(f, "fault " + spec.text + ": a partition needs for_s in (0, 3600] seconds");
+  } else {
+    spec.kind = FaultSpec::Kind::kLoss;
+    if (!get(c, f, "loss", &spec.loss, "fault") || !(spec.loss > 0.0 && spec.loss < 1.0))
+      c.add(f, "fault " + spec.text + ": loss is a drop probability in (0, 1)");
+  }
+  if (f["restart_after_s"].IsDefined() && spec.kind != FaultSpec::Kind::kKill)
+    c.add(f["restart_after_s"], "fault.restart_after_s goes with kill");
+  if (f["for_s"].IsDefined() && spec.kind != FaultSpec::Kind::kPartition)
+    c.add(f["for_s"], "fault.for_s goes with partition");
+  return spec;
+}
 }  // namespace
+
+FaultSpec parse_fault(const std::string& text, int vehicles, bool federated) {
+  YAML::Node n;
+  try {
+    n = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw std::runtime_error("--fault '" + text + "': invalid YAML: " + e.msg);
+  }
+  Ctx c{"--fault '" + text + "'", {}};
+  check_duplicates(c, n, "");
+  FaultSpec f = fault_from(c, n, vehicles, federated);
+  if (!c.problems.empty()) throw std::runtime_error(join_lines(c.problems));
+  return f;
+}
 
 Scenario parse_scenario(const std::string& text, const std::string& source) {
   YAML::Node root;
@@ -144,7 +219,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   if (!c.problems.empty()) throw std::runtime_error(join_lines(c.problems));
   check_keys(c, root, "the scenario",
              {"name", "description", "map", "cell_size_m", "vehicles", "planner", "profile",
-              "distances_km", "truth", "seed", "starts", "clock", "dds", "mission"});
+              "distances_km", "truth", "seed", "starts", "clock", "dds", "mission", "faults"});
   get(c, root, "name", &s.name);
   if (s.name.empty()) s.name = std::filesystem::path(source).stem().string();
   std::string map;
@@ -315,6 +390,12 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
       } else c.add(m["length_scale_bounds"], "length_scale_bounds must be [min, max]");
     }
     get(c, m, "noise", &mc.gp.noise, "mission");
+  }
+  if (root["faults"].IsDefined()) {
+    const auto fl = root["faults"];
+    if (!fl.IsSequence()) c.add(fl, "'faults' must be a list such as [{at: 0.4, kill: vehicle/2}]");
+    else
+      for (const auto& f : fl) s.faults.push_back(fault_from(c, f, s.mission.vehicles, s.mission.federated()));
   }
   for (const auto& p : s.mission.validate()) c.add(root, p);
   if (!c.problems.empty()) throw std::runtime_error(join_lines(c.problems));

@@ -14,6 +14,10 @@ void write_run_result(const std::string& path, const RunResult& run);
 /// Reads what write_run_result wrote (throws std::runtime_error naming the file on a problem).
 RunResult read_run_result(const std::string& path);
 
+/// {"fraction": leading vehicle's distance / budget, "tick"}, replaced atomically (a
+/// supervisor reads it to apply faults at a fraction of the mission).
+void write_progress(const std::string& path, double fraction, std::int64_t tick);
+
 /// {"role", "id", "topics": {name: {sent_messages, sent_bytes, received_messages, received_bytes}}}
 void write_traffic(const std::string& path, const std::string& role, int id,
                    const dds::TrafficReport& report);

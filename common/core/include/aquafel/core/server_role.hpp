@@ -121,6 +121,7 @@ class ServerRole : public Role {
                     const std::map<int, FitReport>& reports, const std::vector<VehicleState>& states);
   void journal_event(char tag, const std::vector<int>& ints);
   void replay();
+  void record_event(const PeerEvent& e);
   std::int64_t stamp() { return (std::int64_t(config_.boot) << 24) + ++rt_seq_; }
 
   const LakeMap* map_;
@@ -159,6 +160,7 @@ class ServerRole : public Role {
   double next_wake_ = kNever;
   double shutdown_at_ = 0.0;
   int node_fits_ = 0;
+  std::map<int, long> node_accepted_;  ///< samples each zone node reported learned
 };
 
 }  // namespace aquafel

@@ -25,7 +25,7 @@ class DdsPort : public Port {
   DdsPort(const DdsPort&) = delete;
   DdsPort& operator=(const DdsPort&) = delete;
 
-  /// Seconds on the steady clock since the port was made.
+  /// Seconds: monotonic, reading as Unix time (the Unix time at construction + steady elapsed).
   double now() override;
   void publish(const Message& m) override;
   bool receive(double deadline, Message& out) override;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "aquafel/core/mission.hpp"
+#include "aquafel/core/protocol.hpp"
 #include "aquafel/core/truth.hpp"
 
 namespace aquafel::io {
@@ -29,6 +30,23 @@ struct DdsConfig {
   std::string profiles_file;            ///< optional Fast DDS XML profiles file
 };
 
+/// A scripted fault (scenario `faults:` list, or aquafel-run --fault with the same YAML flow
+/// mapping), e.g. {at: 0.4, kill: vehicle/2}, {at: 0.6, kill: server, restart_after_s: 3},
+/// {loss: 0.2}, {at: 0.3, partition: vehicle/1, for_s: 30}.
+struct FaultSpec {
+  enum class Kind { kKill, kLoss, kPartition };
+  Kind kind = Kind::kKill;
+  std::string text;              ///< the spec as written (for the report)
+  double at = -1.0;              ///< fraction of the mission: leading vehicle's distance / budget
+  double at_s = -1.0;            ///< or wall seconds after the start
+  Address target;                ///< kill / partition
+  double restart_after_s = -1.0; ///< kill: restart with the same command line (< 0: never)
+  double for_s = 0.0;            ///< partition: how long
+  double loss = 0.0;             ///< loss: drop probability on every link, whole run
+  /// Loss and partitions are made with nftables in the runner's namespaces.
+  bool needs_isolation() const { return kind != Kind::kKill; }
+};
+
 struct Scenario {
   std::string name;
   std::string path;      ///< the file it was read from
@@ -42,7 +60,12 @@ struct Scenario {
   ClockConfig clock;
   DdsConfig dds;
   bool zone_length_given = false;  ///< mission.zone_length_km was set explicitly
+  std::vector<FaultSpec> faults;
 };
+
+/// One fault from its YAML flow mapping (aquafel-run --fault); throws std::runtime_error naming
+/// the problem. `vehicles` / `federated` check the target exists.
+FaultSpec parse_fault(const std::string& yaml_flow, int vehicles, bool federated);
 
 /// Parses and validates; throws std::runtime_error naming the file, the line and the key for
 /// every problem (unknown and duplicate keys are errors, so typos do not pass silently; so are
