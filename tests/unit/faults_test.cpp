@@ -224,6 +224,27 @@ TEST(Faults, ServerRestartResumesFromItsJournalWithTheCleanResult) {
   }
 }
 
+TEST(Faults, RestartedVehicleResumesItsOdometryAndZone) {
+  for (double at : {0.3, 0.7}) {
+    Harness h;
+    h.faults.delay_s = 0.001;
+    h.crash_at({RoleKind::kVehicle, 1}, at, 1.0);  // back within the lease: not even lost
+    const Outcome o = h.run();
+    ASSERT_TRUE(o.finished) << "crash at " << at << ": " << o.failure;
+    EXPECT_EQ(o.stats.restarts, 1);
+    bool restarted = false;
+    for (const auto& e : o.result.events) restarted |= to_string(e.peer) == "vehicle/1" && e.what == "restarted";
+    EXPECT_TRUE(restarted);
+    // It went on from the server's record of it, not from its start: the fleet's budget is spent.
+    EXPECT_GE(o.result.distances.at(1), 0.9 * h.config.total_distance) << "crash at " << at;
+    EXPECT_EQ(o.result.rejected_samples, 0);
+    // Its swarm draws start again, so its path differs from the clean run's; on this small lake
+    // (33 commands in all) a different exploration path alone changes the MSE by up to ~3x.
+    const Outcome clean = clean_run();
+    EXPECT_LT(o.mse, 5.0 * clean.mse) << "crash at " << at;
+  }
+}
+
 TEST(Faults, PartitionedVehicleRejoinsAfterThirtySeconds) {
   Harness h;
   h.faults.delay_s = 0.001;

@@ -60,6 +60,7 @@ std::vector<std::string> ProtocolConfig::validate() const {
   };
   positive(heartbeat_s, "heartbeat_s");
   positive(lease_s, "lease_s");
+  positive(answer_s, "answer_s");
   positive(retry_s, "retry_s");
   positive(retry_max_s, "retry_max_s");
   positive(join_s, "join_s");

@@ -345,6 +345,13 @@ void ServerRole::tick_time(double now, Outbox& out) {
   }
   if (pending_.active) {
     if (complete()) finish_step(now, out);
+    // A peer that is heard but does not answer for answer_s is lost all the same (bounded
+    // repeats: the step goes on without it).
+    if (pending_.active && now - pending_.issued > pc.answer_s) {
+      for (const Address& a : missing())
+        declare_lost(a, peers_.at(a), now);
+      if (complete()) finish_step(now, out);
+    }
     if (pending_.active && now >= pending_.next_retry) send_command(now, out);
     if (pending_.active) next_wake_ = std::min(next_wake_, pending_.next_retry);
   }
@@ -480,6 +487,23 @@ bool ServerRole::complete() const {
     if (c.kind == CommandKind::kFinish ? !pending_.models.count(k) : !pending_.reports.count(k)) return false;
   }
   return true;
+}
+
+std::vector<Address> ServerRole::missing() const {
+  std::vector<Address> m;
+  if (!pending_.active) return m;
+  const Command& c = pending_.cmd;
+  if (c.tick == 0 || c.kind == CommandKind::kMove || c.kind == CommandKind::kSwitch)
+    for (int v = 0; v < mission_.vehicles; ++v)
+      if (alive({RoleKind::kVehicle, v}) && !pending_.states.count(v)) m.push_back({RoleKind::kVehicle, v});
+  if (c.kind == CommandKind::kSample)
+    for (int v : c.sample_vehicles)
+      if (alive({RoleKind::kVehicle, v}) && route_of(v) < 0 && !pending_.samples.count(v))
+        m.push_back({RoleKind::kVehicle, v});
+  for (int k = 0; k < num_zones(); ++k)
+    if (node_expected(k) && (c.kind == CommandKind::kFinish ? !pending_.models.count(k) : !pending_.reports.count(k)))
+      m.push_back({RoleKind::kNode, k});
+  return m;
 }
 
 std::string ServerRole::waiting_for() const {

@@ -124,6 +124,11 @@ void VehicleRole::on_message(const Message& m, double now, Outbox& out) {
       answer_tick_ = w->state.tick;
       log("rejoined: resuming at " + std::to_string(w->state.distance) + " cells travelled");
     }
+    welcome_exploiting_ = w->exploiting;
+    if (config_.lockstep && w->exploiting && plan_ && !exploiting_) {  // rejoined after the switch
+      agent_->on_zone_plan(*plan_, config_.zone_memory);
+      exploiting_ = true;
+    }
     if (config_.lockstep) {
       if (w->tick == 0 || (first && w->has_state)) send_state(out);
     } else if (!started_) {
@@ -154,8 +159,8 @@ void VehicleRole::on_message(const Message& m, double now, Outbox& out) {
     } else if (config_.lockstep && exploiting_) {
       // Rejoined after the switch: the plan in force.
       agent_->on_zone_plan(*plan_, config_.zone_memory);
-    } else if (config_.lockstep && switched_ < 0 && moved_ < 0 && sampled_ < 0 && welcomed_) {
-      // A vehicle that (re)joins after the switch without having seen it.
+    } else if (config_.lockstep && welcome_exploiting_ && !exploiting_) {
+      // A vehicle that (re)joined after the switch: the plan in force.
       agent_->on_zone_plan(*plan_, config_.zone_memory);
       exploiting_ = true;
     }

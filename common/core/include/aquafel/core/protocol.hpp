@@ -148,6 +148,7 @@ class Outbox {
 struct ProtocolConfig {
   double heartbeat_s = 0.5;   ///< a silent role sends a Heartbeat this often
   double lease_s = 4.0;       ///< a peer silent this long is lost (detection within 5 s)
+  double answer_s = 15.0;     ///< a peer heard but not answering a command this long is lost too
   double retry_s = 0.03;      ///< first repeat of an unanswered command / hello
   double retry_max_s = 0.5;   ///< repeats back off (doubling) up to this period
   double join_s = 60.0;       ///< the server starts without peers that did not join by then

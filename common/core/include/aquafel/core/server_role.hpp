@@ -84,6 +84,7 @@ class ServerRole : public Role {
   };
 
   void handle(const Message& m, double now, Outbox& out);
+  std::vector<Address> missing() const;  ///< peers whose answer the command in flight lacks
   void tick_time(double now, Outbox& out);
   // lock-step
   void issue(Step step, double now, Outbox& out);

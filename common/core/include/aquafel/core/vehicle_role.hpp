@@ -103,6 +103,7 @@ class VehicleRole : public Role {
   std::optional<ZonePlan> plan_;
   std::int64_t plan_tick_ = -1;
   bool exploiting_ = false;
+  bool welcome_exploiting_ = false;  ///< the server's welcome said a plan is in force
   std::set<int> server_zones_;
   std::set<int> lost_nodes_;
   std::map<int, std::uint32_t> learner_boot_;          ///< zone node -> boot last seen
