@@ -4,7 +4,9 @@
 #   failsafe: the server withholds guidance for a while (fault injection); the vehicle must hold
 #             position, sample into its local store, and recover when guidance returns;
 #   replay:   the water sensor replays a recorded log by mission time;
-#   gpsd:     the position comes from gpsd fed by gpsfake with a recorded NMEA track.
+#   gpsd:     the position comes from gpsd fed by gpsfake with a recorded NMEA track;
+#   autoid:   four vehicles claim ids; sigterm: every role stops cleanly on SIGTERM;
+#   server-gone: vehicles and nodes give up by themselves when their server is gone.
 # Usage: onboard_test.sh BUILD_DIR SOURCE_DIR CASE
 set -euo pipefail
 build=${1:?}; src=${2:?}; case=${3:?}
@@ -141,6 +143,41 @@ PY
     ids=$(grep -ho "as vehicle [0-9]" "$work"/vehicle*.log | sort | uniq | wc -l)
     [ "$ids" -eq 4 ] || fail "ids handed out: $(grep -h 'as vehicle' "$work"/vehicle*.log)"
     grep -q "mission finished" "$work/server.log" || fail "the mission did not finish"
+    ;;
+  sigterm)
+    # systemctl stop: SIGTERM makes every role stop cleanly, write its counters and exit 0.
+    scen="$src/scenarios/ypacarai-4asv-realtime.yaml"
+    "$build/server/aquafel-server" --scenario "$scen" --domain 186 --timeout 40 --out "$work/server" \
+      > "$work/server.log" 2>&1 & s=$!
+    "$build/node/aquafel-node" --scenario "$scen" --domain 186 --id 0 --timeout 40 --out "$work/node" \
+      > "$work/node.log" 2>&1 & n=$!
+    "$build/vehicle/aquafel-vehicle" --scenario "$scen" --domain 186 --id 0 --timeout 40 --out "$work/vehicle" \
+      > "$work/vehicle.log" 2>&1 & v=$!
+    pids+=("$s" "$n" "$v")
+    sleep 3
+    kill -TERM "$v" "$n" "$s"
+    for p in "$v" "$n" "$s"; do
+      for i in $(seq 1 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
+      kill -0 "$p" 2>/dev/null && fail "process $p still running 5 s after SIGTERM"
+      wait "$p" || fail "process $p exited with $? after SIGTERM"
+    done
+    for r in server node vehicle; do [ -s "$work/$r/traffic.json" ] || fail "$r wrote no traffic.json"; done
+    ;;
+  server-gone)
+    # Lifetimes: with the server gone for good, a vehicle and a node give up by themselves
+    # within their timeout (here 6 s) instead of running forever.
+    scen="$src/scenarios/ypacarai-4asv-federated.yaml"
+    "$build/server/aquafel-server" --scenario "$scen" --domain 187 --timeout 6 > "$work/server.log" 2>&1 & s=$!
+    "$build/node/aquafel-node" --scenario "$scen" --domain 187 --id 0 --timeout 6 > "$work/node.log" 2>&1 & n=$!
+    "$build/vehicle/aquafel-vehicle" --scenario "$scen" --domain 187 --id 0 --timeout 6 > "$work/vehicle.log" 2>&1 & v=$!
+    pids+=("$s" "$n" "$v")
+    sleep 1
+    kill -KILL "$s"
+    for p in "$v" "$n"; do
+      for i in $(seq 1 120); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
+      kill -0 "$p" 2>/dev/null && fail "process $p still running 12 s after its server died"
+    done
+    grep -q "server has been silent" "$work/vehicle.log" || fail "the vehicle did not say why it stopped"
     ;;
   *) echo "unknown case $case"; exit 2 ;;
 esac

@@ -175,6 +175,62 @@ INSTANTIATE_TEST_SUITE_P(
       return n;
     });
 
+// Scripted faults (scenarios/faults): the mission completes, no sample taken is lost, every
+// lost peer is detected within 5 s, nothing is left running, and the map stays good.
+struct FaultCase {
+  const char* scenario;
+  int domain;
+  bool isolate;
+  double max_mse_lake;
+  bool detected;  ///< the fault must be detected (a peer declared lost)
+};
+
+class FaultScenarios : public ::testing::TestWithParam<FaultCase> {};
+
+TEST_P(FaultScenarios, MissionCompletesWithNoSampleLost) {
+  const FaultCase& c = GetParam();
+  if (c.isolate && geteuid() != 0) GTEST_SKIP() << "needs root for network namespaces (nftables loss)";
+  const Outcome d = run_scenario(std::string("faults/") + c.scenario + ".yaml", c.scenario, c.domain,
+                                 c.isolate ? "--isolate" : "");
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  const auto& r = d.report;
+  ASSERT_TRUE(r.contains("delivery")) << r.dump();
+  EXPECT_EQ(r["delivery"]["lost"].get<long>(), 0) << r["delivery"].dump();
+  EXPECT_GT(r["delivery"]["taken"].get<long>(), 50);
+  EXPECT_TRUE(r["orphans"].empty()) << r["orphans"].dump();
+  EXPECT_LE(r["metrics"]["mse_lake"].get<double>(), c.max_mse_lake);
+  ASSERT_FALSE(r["faults"].empty());
+  for (const auto& f : r["faults"]) {
+    ASSERT_FALSE(f["at_s"].is_null()) << f.dump();
+    if (c.detected) {
+      ASSERT_FALSE(f["detected_after_s"].is_null()) << f.dump();
+      EXPECT_LE(f["detected_after_s"].get<double>(), 5.0) << f.dump();
+    }
+  }
+}
+
+// Thresholds: the clean lock-step run gives MSE lake 0.000545 (restarts and loss must give the
+// same map, bit for bit); losing a vehicle or a zone node for good costs part of a zone.
+INSTANTIATE_TEST_SUITE_P(
+    Faults, FaultScenarios,
+    ::testing::Values(FaultCase{"lockstep-vehicle-lost", 160, false, 0.004, true},
+                      FaultCase{"lockstep-vehicle-restart", 161, false, 0.002, false},
+                      FaultCase{"lockstep-node-lost", 162, false, 0.004, true},
+                      FaultCase{"lockstep-node-restart", 163, false, 0.000546, false},
+                      FaultCase{"lockstep-server-restart", 164, false, 0.000546, false},
+                      FaultCase{"lockstep-loss", 165, true, 0.000546, false},
+                      FaultCase{"realtime-loss", 166, true, 0.003, false},
+                      FaultCase{"realtime-vehicle-lost", 167, false, 0.006, true},
+                      FaultCase{"realtime-node-lost", 168, false, 0.006, true},
+                      FaultCase{"realtime-partition-vehicle", 169, true, 0.01, false},
+                      FaultCase{"realtime-partition-server", 170, true, 0.01, false}),
+    [](const ::testing::TestParamInfo<FaultCase>& i) {
+      std::string n = i.param.scenario;
+      for (char& ch : n)
+        if (ch == '-') ch = '_';
+      return n;
+    });
+
 TEST(BadInput, MalformedScenarioNamesTheLineAndKey) {
   const std::string dir = temp_dir("bad");
   std::ofstream(dir + "/bad.yaml") << "name: x\nmap: " << kSrc

@@ -12,6 +12,7 @@ constexpr char kStepRecord = 'S';      // a completed lock-step command and ever
 constexpr char kSampleRecord = 'R';    // real time: one learned sample
 constexpr char kStatesRecord = 'T';    // real time: the fleet's latest states
 constexpr char kSwitchRecord = 'P';    // real time: the phase switch happened here
+constexpr char kBacklogRecord = 'B';   // lock-step: a sample received during FINISH
 constexpr char kEventRecord = 'V';     // a fault the server saw (the report's list)
 }  // namespace
 
@@ -202,6 +203,11 @@ void ServerRole::handle(const Message& m, double now, Outbox& out) {
     const Address a{RoleKind::kVehicle, st->vehicle};
     if (!peers_.at(a).joined || peers_.at(a).lost) return;
     hear(a, now);
+    if (pending_.active && pending_.cmd.kind == CommandKind::kFinish) {
+      // The answer to FINISH: the vehicle has nothing left unacknowledged.
+      if (st->tick == pending_.cmd.tick) pending_.states[st->vehicle] = *st;
+      return;
+    }
     if (config_.lockstep) {
       if (pending_.active && st->tick == pending_.cmd.tick &&
           (pending_.cmd.kind == CommandKind::kMove || pending_.cmd.kind == CommandKind::kSwitch))
@@ -283,6 +289,17 @@ void ServerRole::accept_sample(const Sample& s, Outbox& out, int /*learner*/, bo
     return;
   }
   pending_backlog_.push_back(s);
+  if (pending_.active && pending_.cmd.kind == CommandKind::kFinish) {
+    // The vehicles answer FINISH once everything is acknowledged: journal and acknowledge
+    // these now; they are learned when FINISH completes.
+    if (journal_ && !replaying_) {
+      codec::Writer w;
+      w.put(kBacklogRecord);
+      w.put(s);
+      journal_->append(w.str());
+    }
+    out.send(SampleAck{-1, s.vehicle, s.boot, {s.seq}});
+  }
 }
 
 }  // namespace aquafel
@@ -380,6 +397,12 @@ void ServerRole::declare_lost(const Address& a, Peer& p, double now) {
   } else if (a.role == RoleKind::kNode) {
     lost_nodes_.insert(a.id);
     node_lost_at_[a.id] = now;
+    // Lock-step goes on at full speed without the node: waiting for it would only leave its
+    // zone unguided, so the server takes the zone over at once. Real time waits node_takeover_s.
+    if (config_.lockstep && a.id < num_zones()) {
+      host_zone(a.id, now);
+      node_lost_at_.erase(a.id);
+    }
   }
 }
 
@@ -401,6 +424,18 @@ void ServerRole::host_zone(int zone, double now) {
   if (!replaying_) {
     record_event({{RoleKind::kNode, zone}, "zone taken over by the server", now, now});
     log("zone " + std::to_string(zone) + ": its node did not come back; the server learns the zone now");
+  }
+}
+
+// The mission is ending: a lost zone node has no time left to come back.
+void ServerRole::take_over_lost_zones(double now) {
+  for (auto it = node_lost_at_.begin(); it != node_lost_at_.end();) {
+    if (it->first < num_zones()) {
+      host_zone(it->first, now);
+      it = node_lost_at_.erase(it);
+    } else {
+      ++it;
+    }
   }
 }
 
@@ -432,7 +467,10 @@ void ServerRole::issue(Step step, double now, Outbox& out) {
       c.kind = CommandKind::kSwitch;
       c.count = static_cast<std::int64_t>(server_.central_samples().size());
       break;
-    case Step::kFinish: c.kind = CommandKind::kFinish; break;
+    case Step::kFinish:
+      c.kind = CommandKind::kFinish;
+      take_over_lost_zones(now);
+      break;
   }
   if (step == Step::kSwitch) {
     result_.exploration_mean = server_.central().mean_on_lake();
@@ -474,7 +512,8 @@ void ServerRole::send_command(double now, Outbox& out) {
 
 bool ServerRole::complete() const {
   const Command& c = pending_.cmd;
-  if (c.tick == 0 || c.kind == CommandKind::kMove || c.kind == CommandKind::kSwitch) {
+  if (c.tick == 0 || c.kind == CommandKind::kMove || c.kind == CommandKind::kSwitch ||
+      c.kind == CommandKind::kFinish) {
     for (int v = 0; v < mission_.vehicles; ++v)
       if (alive({RoleKind::kVehicle, v}) && !pending_.states.count(v)) return false;
     if (c.tick == 0) return true;
@@ -493,7 +532,7 @@ std::vector<Address> ServerRole::missing() const {
   std::vector<Address> m;
   if (!pending_.active) return m;
   const Command& c = pending_.cmd;
-  if (c.tick == 0 || c.kind == CommandKind::kMove || c.kind == CommandKind::kSwitch)
+  if (c.tick == 0 || c.kind == CommandKind::kMove || c.kind == CommandKind::kSwitch || c.kind == CommandKind::kFinish)
     for (int v = 0; v < mission_.vehicles; ++v)
       if (alive({RoleKind::kVehicle, v}) && !pending_.states.count(v)) m.push_back({RoleKind::kVehicle, v});
   if (c.kind == CommandKind::kSample)
@@ -529,7 +568,8 @@ void ServerRole::finish_step(double now, Outbox& out) {
   pending_backlog_.clear();
   for (auto& [v, s] : pending_.samples) samples.push_back(s);
   std::vector<VehicleState> states;
-  for (auto& [v, s] : pending_.states) states.push_back(s);
+  if (c.kind != CommandKind::kFinish)  // FINISH's states only say the vehicles are flushed
+    for (auto& [v, s] : pending_.states) states.push_back(s);
   std::map<int, FitReport> reports = pending_.reports;
   if (c.kind == CommandKind::kFinish) {
     for (auto& [k, m] : pending_.models) server_.on_zone_model(m);
@@ -721,6 +761,7 @@ void ServerRole::realtime_sample(const SampleMsg& m, double now, Outbox& out) {
 }
 
 void ServerRole::begin_finish(double now, Outbox& out) {
+  take_over_lost_zones(now);
   pending_ = Pending{};
   pending_.active = true;
   pending_.cmd.tick = stamp();
@@ -881,6 +922,10 @@ void ServerRole::replay() {
         have_state_[s.vehicle] = true;
         server_.on_state(s);
       }
+    } else if (tag == kBacklogRecord) {
+      const Sample smp = r.sample();
+      seen_.insert(std::make_tuple(smp.vehicle, smp.boot, smp.seq));
+      pending_backlog_.push_back(smp);
     } else if (tag == kEventRecord) {
       PeerEvent e;
       e.peer.role = static_cast<RoleKind>(r.get<std::int32_t>("event role"));

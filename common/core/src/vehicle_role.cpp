@@ -171,6 +171,7 @@ void VehicleRole::on_message(const Message& m, double now, Outbox& out) {
   } else if (const auto* a = std::get_if<SampleAck>(&m)) {
     if (a->vehicle != id_ || a->boot != config_.boot) return;
     for (auto seq : a->seqs) outbox_.erase(seq);
+    answer_finish(out);
     return;
   } else if (const auto* fr = std::get_if<FitReportMsg>(&m)) {
     for (std::size_t i = 0; i < fr->report.vehicles.size() && i < fr->report.length_scales.size(); ++i)
@@ -195,10 +196,27 @@ void VehicleRole::on_message(const Message& m, double now, Outbox& out) {
       return;
     }
     if (!cmd_ || c->tick >= cmd_->tick) cmd_ = *c;
+    if (c->kind == CommandKind::kFinish) {
+      if (finish_tick_ != c->tick) finish_answered_ = false;
+      finish_tick_ = c->tick;
+      if (c->attempt > 0) finish_answered_ = false;  // our answer may have been lost
+    }
   } else {
     return;
   }
   if (config_.lockstep) lockstep_answer(now, out);
+  answer_finish(out);
+}
+
+// FINISH is answered (with a state stamped with its tick) once every sample this vehicle took
+// is acknowledged: the mission cannot end with a sample still on its way.
+void VehicleRole::answer_finish(Outbox& out) {
+  if (finish_tick_ < 0 || finish_answered_ || !outbox_.empty()) return;
+  VehicleState s = agent_->state();
+  s.tick = finish_tick_;
+  s.zone = exploiting_ ? swarm() : -1;
+  out.send(s);
+  finish_answered_ = true;
 }
 
 void VehicleRole::lockstep_answer(double now, Outbox& out) {

@@ -153,7 +153,7 @@ struct ProtocolConfig {
   double retry_max_s = 0.5;   ///< repeats back off (doubling) up to this period
   double join_s = 60.0;       ///< the server starts without peers that did not join by then
   double server_gone_s = 60.0;///< vehicles and nodes give up this long after the server went silent
-  double node_takeover_s = 8.0;  ///< a lost zone node not back by then: the server takes its zone
+  double node_takeover_s = 8.0;  ///< real time: a lost zone node not back by then: the server takes its zone (lock-step: at once)
   double bye_s = 1.0;         ///< the server waits this long for the Byes after SHUTDOWN
   /// Every problem at once; empty when valid.
   std::vector<std::string> validate() const;

@@ -102,6 +102,7 @@ class ServerRole : public Role {
   void check_leases(double now, Outbox& out);
   void declare_lost(const Address& a, Peer& p, double now);
   void host_zone(int zone, double now);
+  void take_over_lost_zones(double now);
   void on_hello(const Hello& h, double now, Outbox& out);
   void welcome(const Address& a, Outbox& out);
   void send_plan(Outbox& out, const Address* only = nullptr);

@@ -80,6 +80,7 @@ class VehicleRole : public Role {
   void send_state(Outbox& out);
   void resend(double now, Outbox& out, bool all);
   void lockstep_answer(double now, Outbox& out);
+  void answer_finish(Outbox& out);
   void realtime_time(double now, Outbox& out);
   const Guidance* guidance_at_least(std::int64_t tick) const;
   void log(const std::string& l) const {
@@ -115,6 +116,8 @@ class VehicleRole : public Role {
   std::optional<Command> cmd_;
   std::int64_t moved_ = -1, sampled_ = -1, switched_ = -1;
   std::int64_t answer_tick_ = 0;  ///< tick of the state this vehicle last answered with
+  std::int64_t finish_tick_ = -1;
+  bool finish_answered_ = false;
   std::optional<Sample> last_sample_;
   // real time
   double t0_ = 0.0;

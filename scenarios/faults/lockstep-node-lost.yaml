@@ -1,0 +1,15 @@
+# Issue 8 B.4: a zone node is SIGKILLed in exploitation and never comes back: the server takes its zone over (lock-step).
+name: lockstep-node-lost
+map: ../maps/ypacarai.geojson
+cell_size_m: 100
+vehicles: 4
+planner: aquafel_federated
+profile: reference
+distances_km: {exploration: 10, total: 20}
+truth:
+  generate: {seed: 1000001}
+seed: 1
+clock: {mode: lockstep}
+dds: {domain: 62, transport: localhost}
+faults:
+  - {at: 0.6, kill: node/1}

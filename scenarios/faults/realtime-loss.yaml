@@ -1,0 +1,15 @@
+# Issue 8 B.6: 20 % random loss on every link for the whole run (real time at 400x; needs --isolate).
+name: realtime-loss
+map: ../maps/ypacarai.geojson
+cell_size_m: 100
+vehicles: 4
+planner: aquafel_federated
+profile: reference
+distances_km: {exploration: 10, total: 20}
+truth:
+  generate: {seed: 1000001}
+seed: 1
+clock: {mode: realtime, time_scale: 400, speed_mps: 2.0, guidance_timeout_s: 120}
+dds: {domain: 66, transport: localhost}
+faults:
+  - {loss: 0.2}

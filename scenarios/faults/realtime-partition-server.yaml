@@ -1,0 +1,15 @@
+# Issue 8 B.7: the server is cut off for 30 s (real time at 50x, 3 + 3 km; needs --isolate).
+name: realtime-partition-server
+map: ../maps/ypacarai.geojson
+cell_size_m: 100
+vehicles: 4
+planner: aquafel_federated
+profile: reference
+distances_km: {exploration: 3, total: 6}
+truth:
+  generate: {seed: 1000001}
+seed: 1
+clock: {mode: realtime, time_scale: 50, speed_mps: 2.0, guidance_timeout_s: 60}
+dds: {domain: 70, transport: localhost}
+faults:
+  - {at: 0.3, partition: server, for_s: 30}
