@@ -3,6 +3,7 @@ add_executable(aquafel_core_tests
   unit/polygon_test.cpp
   unit/roles_test.cpp
   unit/gp_test.cpp
+  unit/gmrf_test.cpp
   unit/truth_test.cpp
   unit/zones_test.cpp
   unit/water_keeper_test.cpp

@@ -34,6 +34,15 @@ struct GaussianProcess::Factor {
   double trace = 0.0;  ///< tr(K^-1 dK/dlog l) over rows 0..n-1 (maintained for the anchor)
 };
 
+const char* to_string(GpBackend b) { return b == GpBackend::kGmrf ? "gmrf" : "dense"; }
+
+bool parse_gp_backend(const std::string& s, GpBackend* out) {
+  if (s == "dense") *out = GpBackend::kDense;
+  else if (s == "gmrf") *out = GpBackend::kGmrf;
+  else return false;
+  return true;
+}
+
 std::vector<std::string> GpConfig::validate() const {
   std::vector<std::string> p;
   if (!(length_scale_min > 0)) p.push_back("gp.length_scale_min must be > 0");

@@ -20,7 +20,14 @@
 
 namespace aquafel {
 
+/// Which model a Learner runs: this dense GaussianProcess, or the sparse GMRF on the water cells
+/// (gmrf.hpp; CHOLMOD). GaussianProcess itself ignores the field.
+enum class GpBackend { kDense, kGmrf };
+const char* to_string(GpBackend b);
+bool parse_gp_backend(const std::string& s, GpBackend* out);
+
 struct GpConfig {
+  GpBackend backend = GpBackend::kDense;
   double length_scale = 10.0;      ///< initial length-scale, cells (ML-II starts here every fit)
   double length_scale_min = 0.1;   ///< ML-II lower bound, cells
   double length_scale_max = 10.0;  ///< ML-II upper bound, cells

@@ -1,0 +1,116 @@
+#pragma once
+/// Gaussian Markov random field on the water cells: the SPDE/Matérn model of Lindgren, Rue &
+/// Lindström (2011), alpha = 2 in 2-D (nu = 1), discretised on the cell lattice:
+///
+///   Q = tau (kappa^2 I + L)^2,   kappa = sqrt(8 nu) / range,                   (LRL11 Eq. 10)
+///
+/// with L the graph Laplacian of the 4-neighbour water lattice (cell spacing 1). Shore: land
+/// neighbours are simply absent (degree = number of water neighbours), a Neumann (zero-flux)
+/// boundary. It inflates the marginal variance near the shore: about 2x on a straight shore,
+/// about 4x in a convex corner, more at the tip of a one-cell inlet (test
+/// `ShoreVarianceIsInflatedByTheNeumannBoundary`). tau is set so that the marginal variance of the
+/// infinite lattice equals `variance` (exact lattice integral, tends to 1/(4 pi kappa^2 tau) for
+/// long ranges), so `variance` is the interior marginal variance.
+///
+/// Observations land on cells: y = A x + e, e ~ N(0, variance * r I) with r = noise / variance
+/// fixed at the configured ratio, so the posterior precision (1/variance)(Q1 + A^T A / r), Q1 the
+/// unit-variance precision, differs from the prior only on the diagonal. CHOLMOD keeps one
+/// symbolic analysis (the pattern never changes); each evaluation is a numeric refactorisation.
+/// Marginal std: Takahashi selected inversion on the factor's pattern (Takahashi, Fagan & Chen
+/// 1973; Rue & Martino 2007 Eq. 2.4). Hyper-parameters: ML-II on log(range) (coarse log grid,
+/// then golden section), the variance profiled out in closed form (sigma^2 = q / n).
+#include <Eigen/SparseCore>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "aquafel/core/gp.hpp"
+#include "aquafel/core/map.hpp"
+
+namespace aquafel {
+
+/// How a new sample at unchanged hyper-parameters reaches the factor.
+enum class GmrfUpdate {
+  kRefactor,  ///< supernodal numeric refactorisation with the stored symbolic analysis
+  kUpdown,    ///< rank-one update (cholmod_updown) of a simplicial LDL^T factor
+};
+
+struct GmrfConfig {
+  double range = 20.0;       ///< initial practical range sqrt(8 nu) / kappa, cells
+  double range_min = 0.2;    ///< ML-II lower bound, cells
+  double range_max = 20.0;   ///< ML-II upper bound, cells
+  double variance = 1.0;     ///< marginal variance sigma^2 (interior cells), initial or fixed
+  double variance_min = 1e-2;  ///< bounds of the profiled variance
+  double variance_max = 1e2;
+  double noise = 1e-6;       ///< observation noise variance at `variance` (the ratio r is kept)
+  bool optimise = true;      ///< ML-II on log(range); false: keep `range`
+  bool fit_variance = true;  ///< profile sigma^2 = q / n (clamped to the bounds); false: keep it
+  int grid_points = 5;       ///< coarse log-spaced grid over [range_min, range_max]
+  double log_range_tolerance = 0.05;  ///< golden section stops at this width of log(range)
+  int max_evaluations = 20;  ///< likelihood evaluations (numeric factorisations) per fit
+  GmrfUpdate update = GmrfUpdate::kRefactor;
+  /// Every problem at once; empty when valid.
+  std::vector<std::string> validate() const;
+};
+
+struct GmrfFit {
+  FitStatus status = FitStatus::kNoData;
+  double range = 0.0;     ///< cells
+  double variance = 0.0;  ///< profiled or fixed sigma^2
+  double log_marginal_likelihood = 0.0;
+  int evaluations = 0;    ///< numeric factorisations of the posterior precision
+};
+
+class Gmrf {
+ public:
+  /// The field lives on map.water_cells() (water index order). Throws std::invalid_argument on
+  /// an invalid config.
+  Gmrf(const LakeMap& map, GmrfConfig config = {});
+  ~Gmrf();
+  Gmrf(Gmrf&&) noexcept;
+  Gmrf& operator=(Gmrf&&) noexcept;
+
+  const GmrfConfig& config() const { return config_; }
+  int num_cells() const { return n_cells_; }
+  int size() const { return static_cast<int>(obs_cell_.size()); }  ///< samples
+  double range() const { return range_; }
+  double variance() const { return variance_; }
+
+  /// Adds a sample on water index `cell`; an already sampled cell has its value overwritten
+  /// (one value per cell). Returns true when a new cell was observed. Hyper-parameters stay.
+  bool add(int cell, double value);
+  void clear();
+
+  /// ML-II of range (and the profiled variance); keeps the factor at the result.
+  GmrfFit fit();
+  /// Posterior mean on every water cell (sparse solves; the prior mean 0 without data).
+  void mean(double* out);
+  /// Posterior marginal std on every water cell (Takahashi selected inversion).
+  void stddev(double* out);
+
+  /// Profiled log marginal likelihood at `range` (fresh numeric factorisation); the variance it
+  /// implies in `variance` (may be nullptr). False on a numerical failure.
+  bool log_likelihood(double range, double* lml, double* variance);
+
+  /// Q1 + A^T A / r scaled by 1/variance at the current hyper-parameters (full symmetric; for
+  /// tests and diagnostics).
+  Eigen::SparseMatrix<double> posterior_precision() const;
+  /// tau of the unit-variance precision at `range` (lattice-exact, see the file comment).
+  static double unit_tau(double range);
+
+ private:
+  struct Impl;
+  bool factorise(double range, double* lml, double* variance);
+  void ensure_current();
+
+  GmrfConfig config_;
+  int n_cells_ = 0;
+  std::vector<int> obs_cell_;       ///< water index per sample
+  std::vector<double> obs_value_;
+  std::vector<int> obs_of_cell_;    ///< sample index per water cell (-1 = none)
+  double range_ = 0.0;
+  double variance_ = 0.0;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace aquafel

@@ -1,0 +1,158 @@
+#include "aquafel/core/gmrf.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "test_maps.hpp"
+
+namespace aquafel {
+namespace {
+
+GmrfConfig fixed_gmrf(double range, GmrfUpdate update = GmrfUpdate::kRefactor) {
+  GmrfConfig c;
+  c.range = range;
+  c.range_min = 0.5;
+  c.range_max = 50.0;
+  c.optimise = false;
+  c.fit_variance = false;
+  c.update = update;
+  return c;
+}
+
+/// An irregular lake: an ellipse with a one-cell inlet on the west and an island.
+LakeMap irregular_map() {
+  return test::map_from(16, 12, [](int x, int y) {
+    const double u = (x + 0.5 - 9.0) / 6.5, v = (y + 0.5 - 6.0) / 5.0;
+    if (x == 6 && y == 6) return false;  // island
+    if (y == 5 && x >= 0 && x <= 3) return true;  // inlet
+    return u * u + v * v <= 1.0;
+  });
+}
+
+/// Portable normal draws (Box-Muller on the raw engine output).
+std::vector<double> normals(int n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  auto unit = [&]() { return (double(rng() >> 11) + 0.5) * (1.0 / 9007199254740992.0); };
+  std::vector<double> z(n);
+  for (double& v : z) v = std::sqrt(-2.0 * std::log(unit())) * std::cos(6.283185307179586 * unit());
+  return z;
+}
+
+TEST(Gmrf, TakahashiMatchesDenseInverse) {
+  const LakeMap map = irregular_map();
+  for (GmrfUpdate u : {GmrfUpdate::kRefactor, GmrfUpdate::kUpdown}) {
+    Gmrf g(map, fixed_gmrf(4.0, u));
+    for (int k : {0, 7, 30, 55, map.num_water() - 1}) g.add(k, 0.1 * k);
+    std::vector<double> sd(map.num_water());
+    g.stddev(sd.data());
+    const Eigen::MatrixXd cov = Eigen::MatrixXd(g.posterior_precision()).inverse();
+    for (int i = 0; i < map.num_water(); ++i)
+      EXPECT_NEAR(sd[i] * sd[i], cov(i, i), 1e-8 * cov(i, i)) << "cell " << i;
+  }
+}
+
+TEST(Gmrf, MeanMatchesDenseSolve) {
+  const LakeMap map = irregular_map();
+  Gmrf g(map, fixed_gmrf(6.0));
+  const std::vector<int> obs{3, 20, 41, 77};
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(map.num_water());
+  for (int k : obs) {
+    g.add(k, std::sin(0.3 * k));
+    b[k] = std::sin(0.3 * k) / (g.config().noise / g.config().variance);
+  }
+  std::vector<double> mean(map.num_water());
+  g.mean(mean.data());
+  // P = (Q1 + A^T A / r) / variance; mu = (Q1 + A^T A / r)^-1 A^T y / r.
+  const Eigen::VectorXd mu =
+      Eigen::MatrixXd(g.posterior_precision()).ldlt().solve(b) / g.variance();
+  for (int i = 0; i < map.num_water(); ++i) EXPECT_NEAR(mean[i], mu[i], 1e-8);
+}
+
+TEST(Gmrf, InteriorPriorVarianceIsTheConfiguredVariance) {
+  const LakeMap map = test::rectangle_map(61, 61);
+  GmrfConfig c = fixed_gmrf(6.0);
+  c.variance = 2.0;
+  Gmrf g(map, c);
+  std::vector<double> sd(map.num_water());
+  g.stddev(sd.data());
+  const double centre = sd[map.water_index({30, 30})];
+  EXPECT_NEAR(centre * centre, 2.0, 0.02 * 2.0);
+}
+
+TEST(Gmrf, ShoreVarianceIsInflatedByTheNeumannBoundary) {
+  const LakeMap map = test::rectangle_map(61, 61);
+  Gmrf g(map, fixed_gmrf(6.0));
+  std::vector<double> sd(map.num_water());
+  g.stddev(sd.data());
+  auto var = [&](Cell c) { return sd[map.water_index(c)] * sd[map.water_index(c)]; };
+  const double interior = var({30, 30}), edge = var({30, 0}), corner = var({0, 0});
+  EXPECT_GT(edge, 1.6 * interior);
+  EXPECT_LT(edge, 2.6 * interior);
+  EXPECT_GT(corner, 3.0 * interior);
+  EXPECT_GT(corner, edge);
+}
+
+TEST(Gmrf, RefactorAndUpdownGiveTheSameResult) {
+  const LakeMap map = test::ellipse_map(30, 24);
+  Gmrf a(map, fixed_gmrf(5.0, GmrfUpdate::kRefactor));
+  Gmrf b(map, fixed_gmrf(5.0, GmrfUpdate::kUpdown));
+  const int n = map.num_water();
+  std::vector<double> ma(n), mb(n), sa(n), sb(n);
+  for (int k = 0; k < 12; ++k) {
+    const int cell = (37 * k + 11) % n;
+    a.add(cell, 0.05 * k);
+    b.add(cell, 0.05 * k);
+    a.mean(ma.data());
+    b.mean(mb.data());
+    a.stddev(sa.data());
+    b.stddev(sb.data());
+    for (int i = 0; i < n; ++i) {
+      ASSERT_NEAR(ma[i], mb[i], 1e-9) << "sample " << k << " cell " << i;
+      ASSERT_NEAR(sa[i], sb[i], 1e-9) << "sample " << k << " cell " << i;
+    }
+  }
+}
+
+TEST(Gmrf, MlIiPicksASensibleRangeOnDataFromThePrior) {
+  const LakeMap map = test::rectangle_map(60, 60);
+  const double truth = 10.0;
+  Gmrf prior(map, fixed_gmrf(truth));
+  // x ~ N(0, Q^-1): x = L^-T z with Q = L L^T (natural ordering).
+  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>>
+      llt(prior.posterior_precision());
+  ASSERT_EQ(llt.info(), Eigen::Success);
+  const std::vector<double> z = normals(map.num_water(), 7);
+  const Eigen::VectorXd x =
+      llt.matrixU().solve(Eigen::Map<const Eigen::VectorXd>(z.data(), map.num_water()));
+  GmrfConfig c;
+  c.range = 10.0;
+  c.range_min = 1.0;
+  c.range_max = 60.0;
+  Gmrf g(map, c);
+  std::mt19937_64 rng(3);
+  for (int k = 0; k < 400; ++k) {
+    const int cell = int(rng() % std::uint64_t(map.num_water()));
+    g.add(cell, x[cell]);
+  }
+  const GmrfFit f = g.fit();
+  EXPECT_EQ(f.status, FitStatus::kConverged);
+  EXPECT_GT(f.range, 0.6 * truth);
+  EXPECT_LT(f.range, 1.6 * truth);
+  EXPECT_GT(f.variance, 0.5);
+  EXPECT_LT(f.variance, 2.0);
+  // The search found the best of its points: nearby ranges are no better.
+  double l_lo = 0, l_hi = 0;
+  ASSERT_TRUE(g.log_likelihood(f.range * 0.8, &l_lo, nullptr));
+  ASSERT_TRUE(g.log_likelihood(f.range * 1.25, &l_hi, nullptr));
+  EXPECT_GE(f.log_marginal_likelihood, l_lo);
+  EXPECT_GE(f.log_marginal_likelihood, l_hi);
+}
+
+}  // namespace
+}  // namespace aquafel
