@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "aquafel/core/learner.hpp"
 #include "test_maps.hpp"
 
 namespace aquafel {
@@ -152,6 +153,42 @@ TEST(Gmrf, MlIiPicksASensibleRangeOnDataFromThePrior) {
   ASSERT_TRUE(g.log_likelihood(f.range * 1.25, &l_hi, nullptr));
   EXPECT_GE(f.log_marginal_likelihood, l_lo);
   EXPECT_GE(f.log_marginal_likelihood, l_hi);
+}
+
+TEST(Gmrf, LearnerBackendsBothInterpolateAndShrinkVarianceNearSamples) {
+  const LakeMap map = test::ellipse_map(40, 30);
+  for (GpBackend backend : {GpBackend::kDense, GpBackend::kGmrf}) {
+    GpConfig gp;
+    gp.backend = backend;
+    Learner learner(map, gp);
+    const std::vector<Cell> at{{10, 15}, {20, 10}, {28, 18}, {18, 22}};
+    for (std::size_t k = 0; k < at.size(); ++k) {
+      Sample s;
+      s.position = centre_of(at[k]);
+      s.value = 0.2 * double(k + 1);
+      learner.add_and_fit(s);
+    }
+    EXPECT_EQ(learner.num_samples(), 4);
+    EXPECT_EQ(learner.num_fits(), 4);
+    EXPECT_GT(learner.length_scale(), 0.0);
+    std::vector<double> mean, sd;
+    learner.predict_lake(mean, sd);
+    ASSERT_EQ(int(mean.size()), map.num_water());
+    const std::vector<double> mean2 = learner.mean_on_lake();
+    for (std::size_t k = 0; k < at.size(); ++k) {
+      const int i = map.water_index(at[k]);
+      EXPECT_NEAR(mean[i], 0.2 * double(k + 1), 1e-2) << to_string(backend);
+      EXPECT_NEAR(mean2[i], mean[i], 1e-12);
+      EXPECT_LT(sd[i], 0.05) << to_string(backend);
+    }
+    // Farther from a sample, more uncertain (2 and 4 cells west of the first one).
+    const double s1 = sd[map.water_index({8, 15})], s2 = sd[map.water_index({6, 15})];
+    EXPECT_LT(sd[map.water_index(at[0])], s1) << to_string(backend);
+    EXPECT_LT(s1, s2) << to_string(backend);
+    const Learner::Maxima m = learner.update_maxima();
+    EXPECT_GE(m.max_mean, 0);
+    EXPECT_GE(m.max_uncertainty, 0);
+  }
 }
 
 }  // namespace

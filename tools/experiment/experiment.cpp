@@ -20,6 +20,7 @@ std::string apply_override(MissionConfig& m, const std::string& key, const std::
     else return "projection: row_shift or nearest_safe";
     return "";
   }
+  if (key == "backend") return parse_gp_backend(value, &m.gp.backend) ? "" : "backend: dense or gmrf";
   if (!num) return need_num();
   if (key == "lambda") m.lambda = x;
   else if (key == "zone_models_whole_lake") m.zone_models_whole_lake = x != 0;

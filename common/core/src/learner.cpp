@@ -1,5 +1,11 @@
 #include "aquafel/core/learner.hpp"
 
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+
+#include "aquafel/core/gmrf.hpp"
+
 namespace aquafel {
 namespace {
 std::vector<Cell> cells_of(const LakeMap& map, const std::vector<int>& idx) {
@@ -16,27 +22,182 @@ int argmax(const std::vector<double>& v) {
 }
 }  // namespace
 
-Learner::Learner(const LakeMap& map, GpConfig gp, std::vector<int> region)
-    : map_(&map),
-      gp_(gp),
-      region_(std::move(region)),
-      region_query_(cells_of(map, region_)),
-      lake_query_(map.water_cells()) {}
+/// The model behind a Learner. Region predictions are on the learner's region (the lake if empty).
+class Learner::Backend {
+ public:
+  virtual ~Backend() = default;
+  virtual void add(const Sample& s) = 0;
+  virtual int fit() = 0;  ///< returns the likelihood evaluations
+  virtual int size() const = 0;
+  virtual double length_scale() const = 0;
+  virtual void predict_region(std::vector<double>& mean, std::vector<double>& sd) = 0;
+  virtual void predict_lake(std::vector<double>& mean, std::vector<double>& sd) = 0;
+  virtual void predict_cells(const std::vector<int>& cells, std::vector<double>& mean,
+                             std::vector<double>& sd) = 0;
+  virtual std::vector<double> mean_on_lake() const = 0;
+  virtual const GaussianProcess* dense() const { return nullptr; }
+};
 
-void Learner::add(const Sample& s) { gp_.add(s.cell(), s.value); }
+/// The dense GaussianProcess with cached queries on the region and the lake.
+class Learner::DenseBackend final : public Learner::Backend {
+ public:
+  DenseBackend(const LakeMap& map, const GpConfig& gp, const std::vector<int>& region)
+      : map_(&map),
+        gp_(gp),
+        whole_lake_(region.empty()),
+        region_query_(cells_of(map, region)),
+        lake_query_(map.water_cells()) {}
+  void add(const Sample& s) override { gp_.add(s.cell(), s.value); }
+  int fit() override { return gp_.fit().evaluations; }
+  int size() const override { return gp_.size(); }
+  double length_scale() const override { return gp_.length_scale(); }
+  void predict_region(std::vector<double>& mean, std::vector<double>& sd) override {
+    GpQuery& q = whole_lake_ ? lake_query_ : region_query_;
+    mean.resize(q.size());
+    sd.resize(q.size());
+    gp_.predict(q, mean.data(), sd.data());
+  }
+  void predict_lake(std::vector<double>& mean, std::vector<double>& sd) override {
+    mean.resize(lake_query_.size());
+    sd.resize(lake_query_.size());
+    gp_.predict(lake_query_, mean.data(), sd.data());
+  }
+  void predict_cells(const std::vector<int>& cells, std::vector<double>& mean,
+                     std::vector<double>& sd) override {
+    GpQuery q(cells_of(*map_, cells));
+    mean.resize(q.size());
+    sd.resize(q.size());
+    gp_.predict(q, mean.data(), sd.data());
+  }
+  std::vector<double> mean_on_lake() const override {
+    std::vector<double> mean(map_->num_water());
+    gp_.predict_mean(map_->water_cells(), mean.data());
+    return mean;
+  }
+  const GaussianProcess* dense() const override { return &gp_; }
+
+ private:
+  const LakeMap* map_;
+  GaussianProcess gp_;
+  bool whole_lake_;
+  GpQuery region_query_;
+  GpQuery lake_query_;
+};
+
+/// The GMRF on every water cell: one solve (mean) and one selected inversion (std) per change,
+/// cached; region and cell predictions are read from the lake's.
+class Learner::GmrfBackend final : public Learner::Backend {
+ public:
+  GmrfBackend(const LakeMap& map, const GpConfig& gp, const std::vector<int>& region)
+      : map_(&map), region_(region), gmrf_(map, gmrf_config(gp)) {}
+  void add(const Sample& s) override {
+    gmrf_.add(water_index(s.cell()), s.value);
+    sd_valid_ = false;
+  }
+  int fit() override {
+    sd_valid_ = false;
+    return gmrf_.fit().evaluations;
+  }
+  int size() const override { return gmrf_.size(); }
+  double length_scale() const override { return 0.5 * gmrf_.range(); }
+  void predict_region(std::vector<double>& mean, std::vector<double>& sd) override {
+    if (region_.empty()) return predict_lake(mean, sd);
+    predict_cells(region_, mean, sd);
+  }
+  void predict_lake(std::vector<double>& mean, std::vector<double>& sd) override {
+    refresh();
+    mean = mean_;
+    sd = sd_;
+  }
+  void predict_cells(const std::vector<int>& cells, std::vector<double>& mean,
+                     std::vector<double>& sd) override {
+    refresh();
+    mean.resize(cells.size());
+    sd.resize(cells.size());
+    for (std::size_t k = 0; k < cells.size(); ++k) {
+      mean[k] = mean_[cells[k]];
+      sd[k] = sd_[cells[k]];
+    }
+  }
+  std::vector<double> mean_on_lake() const override {
+    std::vector<double> mean(map_->num_water());
+    gmrf_.mean(mean.data());
+    return mean;
+  }
+
+ private:
+  static GmrfConfig gmrf_config(const GpConfig& gp) {
+    GmrfConfig c;
+    c.range = 2.0 * gp.length_scale;
+    c.range_min = 2.0 * gp.length_scale_min;
+    c.range_max = 2.0 * gp.length_scale_max;
+    c.variance = gp.signal_variance;
+    c.variance_min = 1e-2 * gp.signal_variance;
+    c.variance_max = 1e2 * gp.signal_variance;
+    c.noise = gp.noise;
+    c.optimise = gp.optimise;
+    return c;
+  }
+  /// Water index of a sample's cell; a cell on land goes to the nearest water cell.
+  int water_index(Cell c) const {
+    const int w = map_->water_index(c);
+    if (w >= 0) return w;
+    int best = 0;
+    double d = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < map_->num_water(); ++i)
+      if (distance(map_->water_cells()[i], c) < d) d = distance(map_->water_cells()[i], c), best = i;
+    return best;
+  }
+  void refresh() {
+    if (sd_valid_) return;
+    mean_.resize(map_->num_water());
+    sd_.resize(map_->num_water());
+    gmrf_.mean(mean_.data());
+    gmrf_.stddev(sd_.data());
+    sd_valid_ = true;
+  }
+
+  const LakeMap* map_;
+  std::vector<int> region_;
+  mutable Gmrf gmrf_;  ///< caches its factor and mean (hence mutable for mean_on_lake)
+  std::vector<double> mean_, sd_;
+  bool sd_valid_ = false;
+};
+
+Learner::Learner(const LakeMap& map, GpConfig gp, std::vector<int> region)
+    : map_(&map), region_(std::move(region)), backend_kind_(gp.backend) {
+  if (gp.backend == GpBackend::kGmrf)
+    model_ = std::make_unique<GmrfBackend>(map, gp, region_);
+  else
+    model_ = std::make_unique<DenseBackend>(map, gp, region_);
+}
+
+Learner::~Learner() = default;
+Learner::Learner(Learner&&) noexcept = default;
+Learner& Learner::operator=(Learner&&) noexcept = default;
+
+int Learner::num_samples() const { return model_->size(); }
+double Learner::length_scale() const { return model_->length_scale(); }
+
+const GaussianProcess& Learner::gp() const {
+  const GaussianProcess* g = model_->dense();
+  if (!g) throw std::logic_error("Learner::gp(): the GMRF backend has no dense GaussianProcess");
+  return *g;
+}
+
+void Learner::add(const Sample& s) { model_->add(s); }
 
 double Learner::add_and_fit(const Sample& s) {
-  gp_.add(s.cell(), s.value);
-  const FitSummary f = gp_.fit();
+  model_->add(s);
+  const int evaluations = model_->fit();
   ++fits_;
-  evaluations_ += f.evaluations;
-  return gp_.length_scale();
+  evaluations_ += evaluations;
+  return model_->length_scale();
 }
 
 Learner::Maxima Learner::update_maxima() {
-  GpQuery& q = region_.empty() ? lake_query_ : region_query_;
-  std::vector<double> mean(q.size()), sd(q.size());
-  gp_.predict(q, mean.data(), sd.data());
+  std::vector<double> mean, sd;
+  model_->predict_region(mean, sd);
   Maxima m;
   const int a = argmax(mean), b = argmax(sd);
   m.max_mean = region_.empty() ? a : region_[a];
@@ -61,24 +222,15 @@ std::vector<Learner::Maxima> Learner::maxima_per_region(
 }
 
 void Learner::predict_lake(std::vector<double>& mean, std::vector<double>& stddev) {
-  mean.resize(lake_query_.size());
-  stddev.resize(lake_query_.size());
-  gp_.predict(lake_query_, mean.data(), stddev.data());
+  model_->predict_lake(mean, stddev);
 }
 
 void Learner::predict_cells(const std::vector<int>& cells, std::vector<double>& mean,
                             std::vector<double>& stddev) {
   if (cells.size() == map_->water_cells().size()) return predict_lake(mean, stddev);
-  GpQuery q(cells_of(*map_, cells));
-  mean.resize(q.size());
-  stddev.resize(q.size());
-  gp_.predict(q, mean.data(), stddev.data());
+  model_->predict_cells(cells, mean, stddev);
 }
 
-std::vector<double> Learner::mean_on_lake() const {
-  std::vector<double> mean(map_->num_water());
-  gp_.predict_mean(map_->water_cells(), mean.data());
-  return mean;
-}
+std::vector<double> Learner::mean_on_lake() const { return model_->mean_on_lake(); }
 
 }  // namespace aquafel

@@ -66,7 +66,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   if (!root.IsMap()) throw std::runtime_error(source + ": a scenario must be a YAML mapping");
   check_keys(c, root, "the scenario",
              {"name", "description", "map", "cell_size_m", "vehicles", "planner", "profile",
-              "distances_km", "truth", "seed", "starts", "clock", "dds", "mission"});
+              "distances_km", "truth", "seed", "starts", "clock", "dds", "mission", "model"});
   get(c, root, "name", &s.name);
   if (s.name.empty()) s.name = std::filesystem::path(source).stem().string();
   std::string map;
@@ -211,6 +211,12 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
       } else c.add(m["length_scale_bounds"], "length_scale_bounds must be [min, max]");
     }
     get(c, m, "noise", &mc.gp.noise);
+  }
+  if (root["model"].IsDefined()) {  // model: {backend: dense | gmrf}
+    check_keys(c, root["model"], "model", {"backend"});
+    std::string b;
+    if (get(c, root["model"], "backend", &b) && !parse_gp_backend(b, &s.mission.gp.backend))
+      c.add(root["model"]["backend"], "model.backend must be dense or gmrf, not '" + b + "'");
   }
   for (const auto& p : s.mission.validate()) c.add(root, p);
   if (!c.problems.empty()) {

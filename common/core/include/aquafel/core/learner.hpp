@@ -1,7 +1,12 @@
 #pragma once
 /// A GP learner over the lake: the server's central model and each zone node's model. It keeps
 /// the samples it was given (one value per cell), refits after every sample as the authors' code
-/// does, and gives the argmax of mean and std over a region of interest.
+/// does, and gives the argmax of mean and std over a region of interest. The model behind it is
+/// GpConfig::backend: the dense GaussianProcess (default) or the sparse Gmrf on the water cells;
+/// the API is the same for both. Under the GMRF, length_scale() is range / 2, the RBF
+/// length-scale with the same correlation (~0.14) at the Matérn practical range, so the sampling
+/// rule (Eq. s) keeps its meaning; the length-scale bounds map to range bounds the same way.
+#include <memory>
 #include <vector>
 
 #include "aquafel/core/gp.hpp"
@@ -14,16 +19,21 @@ class Learner {
  public:
   /// `region` = water indices whose maxima guide the swarm (empty = the whole lake).
   Learner(const LakeMap& map, GpConfig gp, std::vector<int> region = {});
+  ~Learner();
+  Learner(Learner&&) noexcept;
+  Learner& operator=(Learner&&) noexcept;
 
   /// Adds a sample and refits (ML-II). Returns the fitted length-scale.
   double add_and_fit(const Sample& s);
   /// Adds without refitting (e.g. exploration data a zone node starts from).
   void add(const Sample& s);
-  int num_samples() const { return gp_.size(); }
+  int num_samples() const;
   int num_fits() const { return fits_; }
   int num_evaluations() const { return evaluations_; }
-  double length_scale() const { return gp_.length_scale(); }
-  const GaussianProcess& gp() const { return gp_; }
+  double length_scale() const;
+  GpBackend backend() const { return backend_kind_; }
+  /// The dense model; throws std::logic_error under the GMRF backend.
+  const GaussianProcess& gp() const;
 
   /// Predicts mean and std on the region and returns their argmax cells (first on ties).
   struct Maxima {
@@ -41,11 +51,13 @@ class Learner {
   std::vector<double> mean_on_lake() const;
 
  private:
+  class Backend;
+  class DenseBackend;
+  class GmrfBackend;
   const LakeMap* map_;
-  GaussianProcess gp_;
   std::vector<int> region_;
-  GpQuery region_query_;
-  GpQuery lake_query_;
+  GpBackend backend_kind_;
+  std::unique_ptr<Backend> model_;
   int fits_ = 0;
   int evaluations_ = 0;
 };
