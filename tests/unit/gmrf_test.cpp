@@ -153,6 +153,19 @@ TEST(Gmrf, MlIiPicksASensibleRangeOnDataFromThePrior) {
   ASSERT_TRUE(g.log_likelihood(f.range * 1.25, &l_hi, nullptr));
   EXPECT_GE(f.log_marginal_likelihood, l_lo);
   EXPECT_GE(f.log_marginal_likelihood, l_hi);
+  // A warm-started refit after more samples agrees with a cold fit on the same data.
+  GmrfConfig cold_config = c;
+  cold_config.warm_start = false;
+  Gmrf cold(map, cold_config);
+  std::mt19937_64 rng2(3);
+  for (int k = 0; k < 420; ++k) {
+    const int cell = int(rng2() % std::uint64_t(map.num_water()));
+    if (k >= 400) g.add(cell, x[cell]);
+    cold.add(cell, x[cell]);
+  }
+  const GmrfFit warm = g.fit(), full = cold.fit();
+  EXPECT_LT(warm.evaluations, full.evaluations);
+  EXPECT_NEAR(std::log(warm.range), std::log(full.range), 2.0 * c.log_range_tolerance);
 }
 
 TEST(Gmrf, LearnerBackendsBothInterpolateAndShrinkVarianceNearSamples) {

@@ -18,7 +18,9 @@
 /// symbolic analysis (the pattern never changes); each evaluation is a numeric refactorisation.
 /// Marginal std: Takahashi selected inversion on the factor's pattern (Takahashi, Fagan & Chen
 /// 1973; Rue & Martino 2007 Eq. 2.4). Hyper-parameters: ML-II on log(range) (coarse log grid,
-/// then golden section), the variance profiled out in closed form (sigma^2 = q / n).
+/// then golden section; later fits start near the last range), the variance profiled out in
+/// closed form (sigma^2 = q / n, q = y^T (C_A + r I)^-1 y with C_A the prior correlation of the
+/// sampled cells).
 #include <Eigen/SparseCore>
 #include <memory>
 #include <string>
@@ -48,6 +50,9 @@ struct GmrfConfig {
   int grid_points = 5;       ///< coarse log-spaced grid over [range_min, range_max]
   double log_range_tolerance = 0.05;  ///< golden section stops at this width of log(range)
   int max_evaluations = 20;  ///< likelihood evaluations (numeric factorisations) per fit
+  /// After the first fit, search within a factor 2 of the last range first (fewer evaluations);
+  /// the full grid search when the optimum is at that bracket's edge.
+  bool warm_start = true;
   GmrfUpdate update = GmrfUpdate::kRefactor;
   /// Every problem at once; empty when valid.
   std::vector<std::string> validate() const;
@@ -75,6 +80,8 @@ class Gmrf {
   int size() const { return static_cast<int>(obs_cell_.size()); }  ///< samples
   double range() const { return range_; }
   double variance() const { return variance_; }
+  /// Stored entries of the current Cholesky factor (0 before the first factorisation).
+  long factor_nonzeros() const;
 
   /// Adds a sample on water index `cell`; an already sampled cell has its value overwritten
   /// (one value per cell). Returns true when a new cell was observed. Hyper-parameters stay.
@@ -110,6 +117,7 @@ class Gmrf {
   std::vector<int> obs_of_cell_;    ///< sample index per water cell (-1 = none)
   double range_ = 0.0;
   double variance_ = 0.0;
+  bool fitted_ = false;  ///< a fit() with data happened since construction / clear()
   std::unique_ptr<Impl> impl_;
 };
 
