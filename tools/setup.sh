@@ -7,7 +7,7 @@ if [ "${1:-}" = "--runtime" ]; then
   # Runtime libraries only (the container image's second stage).
   export DEBIAN_FRONTEND=noninteractive
   apt-get update -qq
-  apt-get install -y -qq --no-install-recommends libfastrtps2.9 fastdds-tools libspdlog1.10 libyaml-cpp0.7 \
+  apt-get install -y -qq --no-install-recommends libfastrtps2.9 fastdds-tools libspdlog1.10 libyaml-cpp0.7 libcholmod3 \
     libcairo2 libgps28 iproute2 >/dev/null
   rm -rf /var/lib/apt/lists/*
   exit 0
