@@ -377,6 +377,7 @@ void Gmrf::ensure_current() {
   for (int k = 0; k < size(); ++k) bx[obs_cell_[k]] = obs_value_[k] / r;
   cholmod_dense* mu = cholmod_solve(CHOLMOD_A, im.l, b, &im.c);
   cholmod_free_dense(&b, &im.c);
+  if (!mu) return;  // out of memory: mean() leaves the previous values
   const double* mx = static_cast<const double*>(mu->x);
   im.mean.assign(mx, mx + n_cells_);
   cholmod_free_dense(&mu, &im.c);
@@ -385,6 +386,7 @@ void Gmrf::ensure_current() {
 
 void Gmrf::mean(double* out) {
   ensure_current();
+  impl_->mean.resize(n_cells_, 0.0);
   std::copy(impl_->mean.begin(), impl_->mean.end(), out);
 }
 
