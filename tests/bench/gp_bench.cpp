@@ -52,12 +52,18 @@ int main(int argc, char** argv) {
   std::string backend = "gmrf";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i];
-    if (k == "--cells") cells = std::atoi(argv[i + 1]);
-    else if (k == "--samples") samples = std::atoi(argv[i + 1]);
-    else if (k == "--events") events = std::atoi(argv[i + 1]);
-    else if (k == "--backend") backend = argv[i + 1];
-    else if (k == "--fit-evals") fit_evals = std::atoi(argv[i + 1]);
-    else if (k == "--updown") updown = std::atoi(argv[i + 1]);
+    if (k == "--cells")
+      cells = std::atoi(argv[i + 1]);
+    else if (k == "--samples")
+      samples = std::atoi(argv[i + 1]);
+    else if (k == "--events")
+      events = std::atoi(argv[i + 1]);
+    else if (k == "--backend")
+      backend = argv[i + 1];
+    else if (k == "--fit-evals")
+      fit_evals = std::atoi(argv[i + 1]);
+    else if (k == "--updown")
+      updown = std::atoi(argv[i + 1]);
     else {
       std::fprintf(stderr, "usage: %s --cells N --samples n [--backend gmrf|dense] [--events K]\n",
                    argv[0]);
@@ -96,8 +102,10 @@ int main(int argc, char** argv) {
       learner.predict_lake(mean, sd);  // mean and std together (cached V)
       ts.push_back(now_s() - t0);
     }
-    std::printf("dense cells %d samples %d | fit %.4f s (%.0f evals) | mean %.4f s | mean+std %.4f s | l %.2f\n",
-                n, samples, median(tf), median(evals), median(tm), median(ts), ls);
+    std::printf(
+        "dense cells %d samples %d | fit %.4f s (%.0f evals) | mean %.4f s | mean+std %.4f s | l "
+        "%.2f\n",
+        n, samples, median(tf), median(evals), median(tm), median(ts), ls);
     return 0;
   }
   GmrfConfig c;  // the Learner's mapping of the default GpConfig: range = 2 l in [0.2, 20]
@@ -126,10 +134,11 @@ int main(int argc, char** argv) {
     ts.push_back(now_s() - t0);
   }
   const long nnz = g.factor_nonzeros();
-  std::printf("gmrf cells %d samples %d | analyse %.3f s | fit %.3f s (%.0f evals, %.3f s each) | "
-              "mean %.4f s | std %.3f s | nnz(L) %.3g | range %.2f var %.3f\n",
-              n, samples, t_analyse, median(tf), median(evals), median(tf) / std::max(1.0, median(evals)),
-              median(tm), median(ts), double(nnz), g.range(), g.variance());
+  std::printf(
+      "gmrf cells %d samples %d | analyse %.3f s | fit %.3f s (%.0f evals, %.3f s each) | "
+      "mean %.4f s | std %.3f s | nnz(L) %.3g | range %.2f var %.3f\n",
+      n, samples, t_analyse, median(tf), median(evals), median(tf) / std::max(1.0, median(evals)),
+      median(tm), median(ts), double(nnz), g.range(), g.variance());
   std::fflush(stdout);
   if (!updown) return 0;
   // One new sample at fixed hyper-parameters: refactor vs updown (both then solve the mean).
@@ -165,8 +174,9 @@ int main(int argc, char** argv) {
     u.mean(mean.data());
     tu.push_back(now_s() - t0);
   }
-  std::printf("  new sample at fixed hyper-parameters: refactor+solve %.4f s, updown+solve %.4f s "
-              "(simplicial LDL^T first factorisation %.3f s)\n",
-              median(tr), median(tu), t_simplicial);
+  std::printf(
+      "  new sample at fixed hyper-parameters: refactor+solve %.4f s, updown+solve %.4f s "
+      "(simplicial LDL^T first factorisation %.3f s)\n",
+      median(tr), median(tu), t_simplicial);
   return 0;
 }

@@ -30,7 +30,7 @@ GmrfConfig fixed_gmrf(double range, GmrfUpdate update = GmrfUpdate::kRefactor) {
 LakeMap irregular_map() {
   return test::map_from(16, 12, [](int x, int y) {
     const double u = (x + 0.5 - 9.0) / 6.5, v = (y + 0.5 - 6.0) / 5.0;
-    if (x == 6 && y == 6) return false;  // island
+    if (x == 6 && y == 6) return false;           // island
     if (y == 5 && x >= 0 && x <= 3) return true;  // inlet
     return u * u + v * v <= 1.0;
   });
@@ -125,8 +125,8 @@ TEST(Gmrf, MlIiPicksASensibleRangeOnDataFromThePrior) {
   const double truth = 10.0;
   Gmrf prior(map, fixed_gmrf(truth));
   // x ~ N(0, Q^-1): x = L^-T z with Q = L L^T (natural ordering).
-  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>>
-      llt(prior.posterior_precision());
+  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>> llt(
+      prior.posterior_precision());
   ASSERT_EQ(llt.info(), Eigen::Success);
   const std::vector<double> z = normals(map.num_water(), 7);
   const Eigen::VectorXd x =

@@ -29,7 +29,8 @@ Pattern lattice_pattern(const LakeMap& map, bool squared) {
   std::vector<std::vector<int>> nb(n);
   for (int j = 0; j < n; ++j) {
     const Cell c = cells[j];
-    for (Cell d : {Cell{c.x - 1, c.y}, Cell{c.x + 1, c.y}, Cell{c.x, c.y - 1}, Cell{c.x, c.y + 1}}) {
+    for (Cell d :
+         {Cell{c.x - 1, c.y}, Cell{c.x + 1, c.y}, Cell{c.x, c.y - 1}, Cell{c.x, c.y + 1}}) {
       const int k = map.water_index(d);
       if (k >= 0) nb[j].push_back(k);
     }
@@ -109,8 +110,7 @@ double log_det(const cholmod_factor* f) {
     return s;
   }
   const int* p = static_cast<const int*>(f->p);
-  for (std::size_t j = 0; j < f->n; ++j)
-    s += (f->is_ll ? 2.0 : 1.0) * std::log(x[p[j]]);
+  for (std::size_t j = 0; j < f->n; ++j) s += (f->is_ll ? 2.0 : 1.0) * std::log(x[p[j]]);
   return s;
 }
 }  // namespace
@@ -134,18 +134,19 @@ std::vector<std::string> GmrfConfig::validate() const {
 
 struct Gmrf::Impl {
   cholmod_common c;
-  Pattern q, m;  ///< posterior precision (13-point) and kappa^2 I + L (5-point)
+  Pattern q, m;                 ///< posterior precision (13-point) and kappa^2 I + L (5-point)
   cholmod_sparse* a = nullptr;  ///< posterior precision, lower, values refilled per evaluation
   cholmod_sparse* mm = nullptr;
   cholmod_factor* l = nullptr;
   cholmod_factor* lm = nullptr;
-  std::vector<int> iperm;     ///< factor position of each water cell
-  bool valid = false;         ///< l factorises the current data at range_
+  std::vector<int> iperm;  ///< factor position of each water cell
+  bool valid = false;      ///< l factorises the current data at range_
   bool mean_valid = false, sd_valid = false;
   std::vector<double> mean, var;  ///< var: diag of P^-1 (unit variance)
   std::vector<double> sigma;      ///< Takahashi workspace
 
-  Impl(const LakeMap& map, GmrfUpdate update) : q(lattice_pattern(map, true)), m(lattice_pattern(map, false)) {
+  Impl(const LakeMap& map, GmrfUpdate update)
+      : q(lattice_pattern(map, true)), m(lattice_pattern(map, false)) {
     cholmod_start(&c);
     c.print = 0;
     c.supernodal = update == GmrfUpdate::kUpdown ? CHOLMOD_SIMPLICIAL : CHOLMOD_SUPERNODAL;
@@ -331,7 +332,8 @@ GmrfFit Gmrf::fit() {
     if (config_.warm_start && fitted_) {
       // Golden section within a factor 2 of the last fit; accepted unless the optimum sits at
       // the bracket's inner edge (then the full search below).
-      const double a = std::max(lo, best_t - std::log(2.0)), b = std::min(hi, best_t + std::log(2.0));
+      const double a = std::max(lo, best_t - std::log(2.0)),
+                   b = std::min(hi, best_t + std::log(2.0));
       golden(a, b);
       const double edge = 2.0 * config_.log_range_tolerance;
       done = (best_t - a > edge || a <= lo) && (b - best_t > edge || b >= hi);
@@ -348,10 +350,10 @@ GmrfFit Gmrf::fit() {
       golden(lo + (hi - lo) * std::max(bi - 1, 0) / (g - 1),
              lo + (hi - lo) * std::min(bi + 1, g - 1) / (g - 1));
     }
-    s.status = !(best_l > -kInf)            ? FitStatus::kNumericalFailure
+    s.status = !(best_l > -kInf)                            ? FitStatus::kNumericalFailure
                : best_t <= lo + config_.log_range_tolerance ? FitStatus::kAtLowerBound
                : best_t >= hi - config_.log_range_tolerance ? FitStatus::kAtUpperBound
-                                                : FitStatus::kConverged;
+                                                            : FitStatus::kConverged;
   }
   if (s.status == FitStatus::kNumericalFailure) return s;
   range_ = std::exp(best_t);

@@ -145,7 +145,8 @@ class Learner::GmrfBackend final : public Learner::Backend {
     int best = 0;
     double d = std::numeric_limits<double>::infinity();
     for (int i = 0; i < map_->num_water(); ++i)
-      if (distance(map_->water_cells()[i], c) < d) d = distance(map_->water_cells()[i], c), best = i;
+      if (distance(map_->water_cells()[i], c) < d)
+        d = distance(map_->water_cells()[i], c), best = i;
     return best;
   }
   void refresh() {

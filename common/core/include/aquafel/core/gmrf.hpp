@@ -38,10 +38,10 @@ enum class GmrfUpdate {
 };
 
 struct GmrfConfig {
-  double range = 20.0;       ///< initial practical range sqrt(8 nu) / kappa, cells
-  double range_min = 0.2;    ///< ML-II lower bound, cells
-  double range_max = 20.0;   ///< ML-II upper bound, cells
-  double variance = 1.0;     ///< marginal variance sigma^2 (interior cells), initial or fixed
+  double range = 20.0;         ///< initial practical range sqrt(8 nu) / kappa, cells
+  double range_min = 0.2;      ///< ML-II lower bound, cells
+  double range_max = 20.0;     ///< ML-II upper bound, cells
+  double variance = 1.0;       ///< marginal variance sigma^2 (interior cells), initial or fixed
   double variance_min = 1e-2;  ///< bounds of the profiled variance
   double variance_max = 1e2;
   double noise = 1e-6;       ///< observation noise variance at `variance` (the ratio r is kept)
@@ -49,7 +49,7 @@ struct GmrfConfig {
   bool fit_variance = true;  ///< profile sigma^2 = q / n (clamped to the bounds); false: keep it
   int grid_points = 5;       ///< coarse log-spaced grid over [range_min, range_max]
   double log_range_tolerance = 0.05;  ///< golden section stops at this width of log(range)
-  int max_evaluations = 20;  ///< likelihood evaluations (numeric factorisations) per fit
+  int max_evaluations = 20;           ///< likelihood evaluations (numeric factorisations) per fit
   /// After the first fit, search within a factor 2 of the last range first (fewer evaluations);
   /// the full grid search when the optimum is at that bracket's edge.
   bool warm_start = true;
@@ -63,7 +63,7 @@ struct GmrfFit {
   double range = 0.0;     ///< cells
   double variance = 0.0;  ///< profiled or fixed sigma^2
   double log_marginal_likelihood = 0.0;
-  int evaluations = 0;    ///< numeric factorisations of the posterior precision
+  int evaluations = 0;  ///< numeric factorisations of the posterior precision
 };
 
 class Gmrf {
@@ -112,9 +112,9 @@ class Gmrf {
 
   GmrfConfig config_;
   int n_cells_ = 0;
-  std::vector<int> obs_cell_;       ///< water index per sample
+  std::vector<int> obs_cell_;  ///< water index per sample
   std::vector<double> obs_value_;
-  std::vector<int> obs_of_cell_;    ///< sample index per water cell (-1 = none)
+  std::vector<int> obs_of_cell_;  ///< sample index per water cell (-1 = none)
   double range_ = 0.0;
   double variance_ = 0.0;
   bool fitted_ = false;  ///< a fit() with data happened since construction / clear()
