@@ -3,6 +3,7 @@ add_executable(aquafel_core_tests
   unit/polygon_test.cpp
   unit/roles_test.cpp
   unit/gp_test.cpp
+  unit/gmrf_test.cpp
   unit/truth_test.cpp
   unit/zones_test.cpp
   unit/water_keeper_test.cpp
@@ -35,3 +36,4 @@ if(AQUAFEL_BUILD_APPS)
   find_package(nlohmann_json 3 REQUIRED)
   add_subdirectory(system)
 endif()
+add_subdirectory(bench)

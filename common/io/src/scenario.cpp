@@ -219,7 +219,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   if (!c.problems.empty()) throw std::runtime_error(join_lines(c.problems));
   check_keys(c, root, "the scenario",
              {"name", "description", "map", "cell_size_m", "vehicles", "planner", "profile",
-              "distances_km", "truth", "seed", "starts", "clock", "dds", "mission", "faults"});
+              "distances_km", "truth", "seed", "starts", "clock", "dds", "mission", "model", "faults"});
   get(c, root, "name", &s.name);
   if (s.name.empty()) s.name = std::filesystem::path(source).stem().string();
   std::string map;
@@ -396,6 +396,12 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     if (!fl.IsSequence()) c.add(fl, "'faults' must be a list such as [{at: 0.4, kill: vehicle/2}]");
     else
       for (const auto& f : fl) s.faults.push_back(fault_from(c, f, s.mission.vehicles, s.mission.federated()));
+  }
+  if (root["model"].IsDefined()) {  // model: {backend: dense | gmrf}
+    check_keys(c, root["model"], "model", {"backend"});
+    std::string b;
+    if (get(c, root["model"], "backend", &b) && !parse_gp_backend(b, &s.mission.gp.backend))
+      c.add(root["model"]["backend"], "model.backend must be dense or gmrf, not '" + b + "'");
   }
   for (const auto& p : s.mission.validate()) c.add(root, p);
   if (!c.problems.empty()) throw std::runtime_error(join_lines(c.problems));
