@@ -183,6 +183,7 @@ struct FaultCase {
   bool isolate;
   double max_mse_lake;
   bool detected;  ///< the fault must be detected (a peer declared lost)
+  long min_taken = 50;
 };
 
 class FaultScenarios : public ::testing::TestWithParam<FaultCase> {};
@@ -196,7 +197,7 @@ TEST_P(FaultScenarios, MissionCompletesWithNoSampleLost) {
   const auto& r = d.report;
   ASSERT_TRUE(r.contains("delivery")) << r.dump();
   EXPECT_EQ(r["delivery"]["lost"].get<long>(), 0) << r["delivery"].dump();
-  EXPECT_GT(r["delivery"]["taken"].get<long>(), 50);
+  EXPECT_GE(r["delivery"]["taken"].get<long>(), c.min_taken);
   EXPECT_TRUE(r["orphans"].empty()) << r["orphans"].dump();
   EXPECT_LE(r["metrics"]["mse_lake"].get<double>(), c.max_mse_lake);
   ASSERT_FALSE(r["faults"].empty());
@@ -210,7 +211,8 @@ TEST_P(FaultScenarios, MissionCompletesWithNoSampleLost) {
 }
 
 // Thresholds: the clean lock-step run gives MSE lake 0.000545 (restarts and loss must give the
-// same map, bit for bit); losing a vehicle or a zone node for good costs part of a zone.
+// same map, bit for bit); losing a vehicle or a zone node for good costs part of a zone. The
+// partition scenarios (3 + 3 km at 50x) give 0.0172 clean (aquafel-run --no-faults): 1.5x that.
 INSTANTIATE_TEST_SUITE_P(
     Faults, FaultScenarios,
     ::testing::Values(FaultCase{"lockstep-vehicle-lost", 160, false, 0.004, true},
@@ -222,8 +224,8 @@ INSTANTIATE_TEST_SUITE_P(
                       FaultCase{"realtime-loss", 166, true, 0.003, false},
                       FaultCase{"realtime-vehicle-lost", 167, false, 0.006, true},
                       FaultCase{"realtime-node-lost", 168, false, 0.006, true},
-                      FaultCase{"realtime-partition-vehicle", 169, true, 0.01, false},
-                      FaultCase{"realtime-partition-server", 170, true, 0.01, false}),
+                      FaultCase{"realtime-partition-vehicle", 169, true, 0.026, false, 20},
+                      FaultCase{"realtime-partition-server", 170, true, 0.026, false, 20}),
     [](const ::testing::TestParamInfo<FaultCase>& i) {
       std::string n = i.param.scenario;
       for (char& ch : n)

@@ -41,6 +41,7 @@ end, and gathers into DIR: report.json (metrics, processes, traffic), figures/*.
   --domain N       DDS domain id (default: the scenario's dds.domain)
   --timeout S      stop every process after S seconds (default 120)
   --no-figures     skip the PNG figures
+  --no-faults      ignore the scenario's faults: list (its clean twin)
   --fault SPEC     a scripted fault, repeatable, as in the scenario's faults: list (a YAML flow
                    mapping): '{at: 0.4, kill: vehicle/2}', '{at: 0.6, kill: server,
                    restart_after_s: 3}', '{at_s: 5, kill: node/1, restart_after_s: 2}',
@@ -68,6 +69,7 @@ int main(int argc, char** argv) {
   int domain = -1;
   std::string dds_profile;
   std::vector<std::string> fault_texts;
+  bool no_faults = false;
   double timeout_s = 120.0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -88,6 +90,7 @@ int main(int argc, char** argv) {
     else if (a == "--domain") domain = std::atoi(value().c_str());
     else if (a == "--dds-profile") dds_profile = value();
     else if (a == "--fault") fault_texts.push_back(value());
+    else if (a == "--no-faults") no_faults = true;
     else if (a == "--timeout") timeout_s = std::atof(value().c_str());
     else if (!a.empty() && a[0] == '-') {
       std::fprintf(stderr, "aquafel-run: unknown option '%s' (see --help)\n", a.c_str());
@@ -115,7 +118,7 @@ int main(int argc, char** argv) {
     const LakeMap map = io::scenario_map(sc);
     const GroundTruth truth = io::scenario_truth(sc, map);
     const MissionConfig mission = io::scenario_mission(sc, map);
-    std::vector<io::FaultSpec> faults = sc.faults;
+    std::vector<io::FaultSpec> faults = no_faults ? std::vector<io::FaultSpec>{} : sc.faults;
     for (const auto& t : fault_texts) faults.push_back(io::parse_fault(t, mission.vehicles, mission.federated()));
     if (!faults.empty() && in_process)
       throw std::runtime_error("faults need the separate processes (the in-process run has none to kill)");

@@ -127,6 +127,37 @@ void ServerRole::on_hello(const Hello& h, double now, Outbox& out) {
   welcome(h.from, out);
 }
 
+// A peer declared lost is heard again with the same boot (a partition healed): it is back, and
+// its welcome tells it what changed meanwhile (plan, zones the server took over).
+void ServerRole::revive(const Address& a, double now, Outbox& out) {
+  Peer& p = peers_.at(a);
+  record_event({a, "back", p.last_heard, now});
+  log(to_string(a) + " is back after " + std::to_string(now - p.last_heard) + " s");
+  p.lost = false;
+  p.last_heard = now;
+  if (a.role == RoleKind::kVehicle) lost_vehicles_.erase(a.id);
+  if (a.role == RoleKind::kNode && !hosted_zones_.count(a.id)) {
+    lost_nodes_.erase(a.id);
+    node_lost_at_.erase(a.id);
+  }
+  welcome(a, out);
+}
+
+bool ServerRole::fleet_gone(double now) {
+  bool any = false;
+  for (const auto& [a, p] : peers_)
+    if (a.role == RoleKind::kVehicle && !p.lost) any = true;
+  if (any) {
+    all_lost_since_ = kNever;
+    return false;
+  }
+  if (all_lost_since_ == kNever) {
+    all_lost_since_ = now;
+    log("every vehicle is lost: waiting up to " + std::to_string(config_.protocol.server_gone_s) + " s for one to come back");
+  }
+  return now - all_lost_since_ < config_.protocol.server_gone_s;
+}
+
 void ServerRole::welcome(const Address& a, Outbox& out) {
   const Peer& p = peers_.at(a);
   Welcome w;
@@ -179,7 +210,7 @@ void ServerRole::on_message(const Message& m, double now, Outbox& out) {
   handle(m, now, out);
   // Lock-step moves on as soon as the command in flight has every answer it waits for.
   if (stage_ == Stage::kRunning && pending_.active && (config_.lockstep || pending_.cmd.kind == CommandKind::kFinish) &&
-      complete())
+      complete() && !fleet_gone(now))
     finish_step(now, out);
 }
 
@@ -190,7 +221,9 @@ void ServerRole::handle(const Message& m, double now, Outbox& out) {
   }
   if (const auto* hb = std::get_if<Heartbeat>(&m)) {
     auto it = peers_.find(hb->from);
-    if (it != peers_.end() && it->second.joined && !it->second.lost) hear(hb->from, now);
+    if (it == peers_.end() || !it->second.joined) return;
+    if (it->second.lost && hb->boot == it->second.boot && stage_ == Stage::kRunning) revive(hb->from, now, out);
+    if (!it->second.lost) hear(hb->from, now);
     return;
   }
   if (const auto* b = std::get_if<Bye>(&m)) {
@@ -357,11 +390,12 @@ void ServerRole::tick_time(double now, Outbox& out) {
     return;
   }
   if (!config_.lockstep) {
+    out.send(Heartbeat{address(), config_.boot});
     realtime_time(now, out);
     return;
   }
   if (pending_.active) {
-    if (complete()) finish_step(now, out);
+    if (!fleet_gone(now) && complete()) finish_step(now, out);
     // A peer that is heard but does not answer for answer_s is lost all the same (bounded
     // repeats: the step goes on without it).
     if (pending_.active && now - pending_.issued > pc.answer_s) {
@@ -701,7 +735,11 @@ void ServerRole::send_plan(Outbox& out, const Address* only) {
 void ServerRole::stop(double now, Outbox& out) {
   (void)now;
   out.send(Bye{address(), config_.boot});
-  if (stage_ != Stage::kDone) done(result_.mean.empty() ? "stopped before the mission ended" : "");
+  // Not a failure: the journal keeps the mission for a restart.
+  if (stage_ != Stage::kDone) {
+    log(result_.mean.empty() ? "stopped before the mission ended" : "stopped");
+    stage_ = Stage::kDone;
+  }
 }
 
 }  // namespace aquafel
@@ -832,7 +870,7 @@ void ServerRole::realtime_time(double now, Outbox& out) {
     journal_->append(w.str());
     next_states_journal_ = now + 1.0;
   }
-  if (server_.all_done()) {
+  if (server_.all_done() && !fleet_gone(now)) {
     begin_finish(now, out);
     return;
   }

@@ -340,6 +340,17 @@ void VehicleRole::realtime_time(double now, Outbox& out) {
   bool moved = false;
   if (io_ && io_->has_position_source())
     if (auto p = io_->poll_position()) agent_->observe_position(*p), moved = true;
+  if (arriving_) {
+    // The simulated boat reaches its waypoint only after the travel time: report (and sample)
+    // on arrival, so the fleet's odometry grows at the boat's speed, not a step ahead.
+    if (mission < next_step_) return;
+    arriving_ = false;
+    ++tick_;
+    if (agent_->state().distance - last_sample_dist_ >= config_.lambda * ls_) take_and_send(tick_, now, out);
+    send_state(out);
+    reported_done_ = agent_->state().done;
+    return;
+  }
   if (agent_->state().done) {
     if (!reported_done_) {
       ++tick_;
@@ -373,14 +384,15 @@ void VehicleRole::realtime_time(double now, Outbox& out) {
     const Vec2 wp = agent_->plan_step(it->second.second);
     io_->waypoint(wp, false);
     next_step_ = std::max(next_step_, mission) + std::max(1.0, distance(agent_->state().position, wp)) * cell_s;
+    ++tick_;
+    if (agent_->state().distance - last_sample_dist_ >= config_.lambda * ls_) take_and_send(tick_, now, out);
+    send_state(out);
   } else {
     agent_->step(it->second.second, tick_ + 1);
     if (io_) io_->waypoint(agent_->state().position, false);
     next_step_ = std::max(next_step_, mission) + std::max(0.25, agent_->state().distance - before) * cell_s;
+    arriving_ = true;
   }
-  ++tick_;
-  if (agent_->state().distance - last_sample_dist_ >= config_.lambda * ls_) take_and_send(tick_, now, out);
-  send_state(out);
 }
 
 }  // namespace aquafel

@@ -105,6 +105,9 @@ class ServerRole : public Role {
   void take_over_lost_zones(double now);
   void on_hello(const Hello& h, double now, Outbox& out);
   void welcome(const Address& a, Outbox& out);
+  void revive(const Address& a, double now, Outbox& out);
+  /// Every vehicle is lost, for less than server_gone_s: hold rather than end the mission.
+  bool fleet_gone(double now);
   void send_plan(Outbox& out, const Address* only = nullptr);
   void publish_guidance(std::int64_t stamp, Outbox& out);
   void accept_sample(const Sample& s, Outbox& out, int learner, bool learn_now);
@@ -161,6 +164,7 @@ class ServerRole : public Role {
   std::set<Address> plan_acked_;
   double next_wake_ = kNever;
   double shutdown_at_ = 0.0;
+  double all_lost_since_ = kNever;
   int node_fits_ = 0;
   std::map<int, long> node_accepted_;  ///< samples each zone node reported learned
 };

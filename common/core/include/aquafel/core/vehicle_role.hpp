@@ -128,6 +128,7 @@ class VehicleRole : public Role {
   std::int64_t seen_tick_ = -1;
   std::uint64_t seen_version_ = 0;
   bool reported_done_ = false;
+  bool arriving_ = false;  ///< simulated motion: on the way to the step's end point
   std::set<std::pair<int, int>> held_cells_;  ///< cells sampled while holding (one sample per cell)
   bool waiting_fix_ = false;
 };

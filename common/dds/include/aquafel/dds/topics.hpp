@@ -74,7 +74,7 @@ struct TopicSpec {
 inline constexpr std::chrono::milliseconds kParticipantLease{10000};
 inline constexpr std::chrono::milliseconds kAnnouncementPeriod{1000};
 /// Heartbeat period of reliable writers (Fast DDS default 3 s is tuned for wired LANs).
-inline constexpr std::chrono::milliseconds kHeartbeatPeriod{100};
+inline constexpr std::chrono::milliseconds kHeartbeatPeriod{20};
 
 /// The registry entry of a topic. Throws std::out_of_range for a value outside the enum.
 const TopicSpec& topic_spec(Topic topic);
