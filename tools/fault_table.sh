@@ -18,6 +18,8 @@ for f in scenarios/faults/*.yaml; do
   n=$(basename "$f" .yaml); iso=""
   case $n in *loss*|*partition*) iso=--isolate ;; esac
   run "$n" "$f" $iso
+  # The partition scenarios are shorter (3 + 3 km at 50x): their own clean twin.
+  case $n in *partition*) run "clean-$n" "$f" --no-faults ;; esac
 done
 python3 - "$out" <<'PY'
 import json, os, sys
@@ -34,7 +36,7 @@ for n in sorted(os.listdir(out)):
     r = load(n)
     if r is None:
         print(f"| {n} | | | | | | | | no report |"); continue
-    base = clean["realtime" if n.startswith("realtime") else ("lockstep-isolated" if "loss" in n else "lockstep")]
+    base = load("clean-" + n) or clean["realtime" if n.startswith("realtime") else ("lockstep-isolated" if "loss" in n else "lockstep")]
     f = (r.get("faults") or [{}])[0]
     d = r.get("delivery", {})
     fmt = lambda v: "-" if v is None else f"{v:.2f}"

@@ -108,7 +108,9 @@ nlohmann::json FaultScript::report(const RunResult& r) const {
       const double lost = first({"lost"});
       if (lost >= 0) j["detected_after_s"] = lost;
       double rec = -1.0;
-      if (a.spec.target.role == RoleKind::kServer) rec = first({"resumed from the journal"});
+      if (a.spec.kind == io::FaultSpec::Kind::kPartition && a.spec.target.role == RoleKind::kServer)
+        rec = a.heal_s >= 0 ? a.heal_s - a.at_s : -1.0;
+      else if (a.spec.target.role == RoleKind::kServer) rec = first({"resumed from the journal"});
       else if (a.spec.kind == io::FaultSpec::Kind::kKill)
         rec = a.spec.restart_after_s >= 0 ? first({"restarted", "back"}) : first({"zone taken over by the server"});
       else rec = lost >= 0 ? first({"back"}) : a.heal_s - a.at_s;

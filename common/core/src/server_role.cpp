@@ -135,7 +135,10 @@ void ServerRole::revive(const Address& a, double now, Outbox& out) {
   log(to_string(a) + " is back after " + std::to_string(now - p.last_heard) + " s");
   p.lost = false;
   p.last_heard = now;
-  if (a.role == RoleKind::kVehicle) lost_vehicles_.erase(a.id);
+  if (a.role == RoleKind::kVehicle) {
+    lost_vehicles_.erase(a.id);
+    fleet_changed_ = now;
+  }
   if (a.role == RoleKind::kNode && !hosted_zones_.count(a.id)) {
     lost_nodes_.erase(a.id);
     node_lost_at_.erase(a.id);
@@ -228,7 +231,12 @@ void ServerRole::handle(const Message& m, double now, Outbox& out) {
   }
   if (const auto* b = std::get_if<Bye>(&m)) {
     hear(b->from, now);
-    if (stage_ == Stage::kShutdown) pending_.byes.insert(b->from);
+    if (stage_ != Stage::kShutdown) return;
+    pending_.byes.insert(b->from);
+    bool all = true;
+    for (const auto& [a, p] : peers_)
+      if (p.joined && !p.lost && !pending_.byes.count(a)) all = false;
+    if (all) stage_ = Stage::kDone;  // everyone said goodbye: no need to wait out bye_s
     return;
   }
   if (const auto* st = std::get_if<VehicleState>(&m)) {
@@ -422,6 +430,7 @@ void ServerRole::declare_lost(const Address& a, Peer& p, double now) {
   record_event({a, p.joined ? "lost" : "never joined", p.joined ? p.last_heard : started_, now});
   log(to_string(a) + (p.joined ? " lost (silent for " + std::to_string(now - p.last_heard) + " s)" : " never joined"));
   if (a.role == RoleKind::kVehicle) {
+    fleet_changed_ = now;
     lost_vehicles_.insert(a.id);
     if (!config_.lockstep && have_state_[a.id]) {
       VehicleState s = last_states_[a.id];
@@ -870,7 +879,9 @@ void ServerRole::realtime_time(double now, Outbox& out) {
     journal_->append(w.str());
     next_states_journal_ = now + 1.0;
   }
-  if (server_.all_done() && !fleet_gone(now)) {
+  // A vehicle lost or back in the last answer_s may be one of several behind a healing
+  // partition: give the others time to be heard before ending without them.
+  if (server_.all_done() && !fleet_gone(now) && now - fleet_changed_ >= pc.answer_s) {
     begin_finish(now, out);
     return;
   }

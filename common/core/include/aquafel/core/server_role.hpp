@@ -165,6 +165,7 @@ class ServerRole : public Role {
   double next_wake_ = kNever;
   double shutdown_at_ = 0.0;
   double all_lost_since_ = kNever;
+  double fleet_changed_ = -kNever;  ///< last time a vehicle was declared lost or came back
   int node_fits_ = 0;
   std::map<int, long> node_accepted_;  ///< samples each zone node reported learned
 };
