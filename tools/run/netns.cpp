@@ -85,8 +85,8 @@ std::pair<unsigned long long, unsigned long long> IsolatedNetwork::counters(int 
   return {s.at("tx").at("bytes").get<unsigned long long>(), s.at("rx").at("bytes").get<unsigned long long>()};
 }
 
-unsigned long long IsolatedNetwork::leaked_packets() const {
-  const auto j = nlohmann::json::parse(run("ip netns exec " + switch_ns_ + " nft -j list chain bridge aqf watch"));
+unsigned long long IsolatedNetwork::chain_packets(const std::string& chain) const {
+  const auto j = nlohmann::json::parse(run("ip netns exec " + switch_ns_ + " nft -j list chain bridge aqf " + chain));
   unsigned long long n = 0;
   for (const auto& item : j.at("nftables"))
     if (item.contains("rule"))
@@ -94,6 +94,8 @@ unsigned long long IsolatedNetwork::leaked_packets() const {
         if (e.contains("counter")) n += e["counter"].at("packets").get<unsigned long long>();
   return n;
 }
+
+unsigned long long IsolatedNetwork::leaked_packets() const { return chain_packets("watch"); }
 
 }  // namespace aquafel::tools
 
@@ -117,16 +119,6 @@ void IsolatedNetwork::partition(int i, bool cut) {
   }
 }
 
-unsigned long long IsolatedNetwork::dropped_packets() const {
-  unsigned long long n = 0;
-  for (const char* chain : {"loss", "part"}) {
-    const auto j = nlohmann::json::parse(run("ip netns exec " + switch_ns_ + " nft -j list chain bridge aqf " + chain));
-    for (const auto& item : j.at("nftables"))
-      if (item.contains("rule"))
-        for (const auto& e : item["rule"].at("expr"))
-          if (e.contains("counter")) n += e["counter"].at("packets").get<unsigned long long>();
-  }
-  return n;
-}
+unsigned long long IsolatedNetwork::dropped_packets() const { return chain_packets("loss") + chain_packets("part"); }
 
 }  // namespace aquafel::tools

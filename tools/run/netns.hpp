@@ -42,6 +42,7 @@ class IsolatedNetwork {
 
  private:
   void teardown();
+  unsigned long long chain_packets(const std::string& chain) const;
   std::string prefix_;
   std::string subnet_;
   std::string switch_ns_;

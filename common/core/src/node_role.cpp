@@ -20,6 +20,7 @@ NodeRole::NodeRole(const LakeMap& map, const MissionConfig& mission, int zone, N
       config_(config),
       journal_(journal),
       node_(map, mission, zone),
+      link_({RoleKind::kNode, zone}, config.boot, config.protocol),
       states_(mission.vehicles) {
   if (zone < 0 || zone >= mission.vehicles)
     throw std::invalid_argument("zone " + std::to_string(zone) + " cannot exist with " +
@@ -30,12 +31,8 @@ NodeRole::NodeRole(const LakeMap& map, const MissionConfig& mission, int zone, N
 
 void NodeRole::start(double now, Outbox& out) {
   if (journal_) replay_ = journal_->records();
-  out.send(Hello{address(), config_.boot});
-  hello_period_ = config_.protocol.retry_s;
-  next_hello_ = now + hello_period_;
-  server_heard_ = now;
+  link_.start(now, out);
   next_wake_ = now;
-  last_sent_ = now;
 }
 
 void NodeRole::stop(double now, Outbox& out) {
@@ -118,21 +115,11 @@ void NodeRole::answer(std::int64_t tick, const FitReport& r, Outbox& out) {
 void NodeRole::on_message(const Message& m, double now, Outbox& out) {
   if (finished_) return;
   if (const auto* hb = std::get_if<Heartbeat>(&m)) {
-    if (hb->from.role != RoleKind::kServer) return;
-    server_heard_ = now;
-    if (welcomed_ && hb->boot != server_boot_) {  // the server restarted: join again
-      welcomed_ = false;
-      out.send(Hello{address(), config_.boot});
-      hello_period_ = config_.protocol.retry_s;
-      next_hello_ = now + hello_period_;
-    }
+    if (hb->from.role == RoleKind::kServer) link_.on_heartbeat(*hb, now, out);  // restarted: join again
     return;
   }
   if (const auto* w = std::get_if<Welcome>(&m)) {
-    server_heard_ = now;
-    if (w->to != address() || w->boot != config_.boot) return;
-    welcomed_ = true;
-    server_boot_ = w->server_boot;
+    if (!link_.on_welcome(*w, now)) return;
     if (std::find(w->server_zones.begin(), w->server_zones.end(), zone_) != w->server_zones.end()) {
       log("the server took this zone over while the node was away: leaving");
       finished_ = true;
@@ -141,10 +128,10 @@ void NodeRole::on_message(const Message& m, double now, Outbox& out) {
     return;
   }
   if (const auto* p = std::get_if<PlanMsg>(&m)) {
-    server_heard_ = now;
+    link_.heard(now);
     if (!plan_ || p->tick > plan_->tick) plan_ = *p;
   } else if (const auto* d = std::get_if<ExplorationData>(&m)) {
-    server_heard_ = now;
+    link_.heard(now);
     if (d->zone == zone_ && (!data_ || d->tick > data_->tick)) data_ = *d;
   } else if (const auto* st = std::get_if<VehicleState>(&m)) {
     if (st->vehicle < 0 || st->vehicle >= mission_.vehicles) return;
@@ -163,7 +150,7 @@ void NodeRole::on_message(const Message& m, double now, Outbox& out) {
     seen_.insert(key);
     mine_.push_back(s);
   } else if (const auto* c = std::get_if<Command>(&m)) {
-    server_heard_ = now;
+    link_.heard(now);
     if (std::find(c->server_zones.begin(), c->server_zones.end(), zone_) != c->server_zones.end()) {
       log("the server learns zone " + std::to_string(zone_) + " now: leaving");
       finished_ = true;
@@ -313,26 +300,14 @@ void NodeRole::realtime_time(double now, Outbox& out) {
 }
 
 void NodeRole::on_time(double now, Outbox& out) {
-  const ProtocolConfig& pc = config_.protocol;
   if (finished_) return;
-  if (!welcomed_ && now >= next_hello_) {
-    out.send(Hello{address(), config_.boot});
-    hello_period_ = std::min(hello_period_ * 2.0, pc.retry_max_s);
-    next_hello_ = now + hello_period_;
-  }
-  if (now - server_heard_ > pc.server_gone_s) {
-    failure_ = "the server has been silent for " + std::to_string(pc.server_gone_s) + " s";
+  if (!link_.tick(now, out, &failure_)) {
     log(failure_);
     finished_ = true;
     return;
   }
   if (!config_.lockstep && active_) realtime_time(now, out);
-  // A heartbeat every period, whatever else was sent: the server may read none of the rest.
-  if (now - last_sent_ >= pc.heartbeat_s) {
-    out.send(Heartbeat{address(), config_.boot});
-    last_sent_ = now;
-  }
-  next_wake_ = std::min(last_sent_ + pc.heartbeat_s, welcomed_ ? kNever : next_hello_);
+  next_wake_ = link_.next_wake();
   if (!config_.lockstep && active_) next_wake_ = std::min(next_wake_, last_guidance_ + config_.guidance_period_s);
   next_wake_ = std::max(next_wake_, now + 1e-3);
 }

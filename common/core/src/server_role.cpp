@@ -269,7 +269,7 @@ void ServerRole::handle(const Message& m, double now, Outbox& out) {
     const int v = sm->sample.vehicle;
     if (v >= 0 && v < mission_.vehicles) hear({RoleKind::kVehicle, v}, now);
     if (config_.lockstep) {
-      accept_sample(sm->sample, out, -1, false);
+      accept_sample(sm->sample, out);
     } else if (stage_ == Stage::kRunning) {
       realtime_sample(*sm, now, out);
     }
@@ -313,15 +313,15 @@ void ServerRole::handle(const Message& m, double now, Outbox& out) {
 
 // A sample for the server (central model, or a zone it hosts). Lock-step keeps it for the
 // step it belongs to; it is learned, journaled and acknowledged when the step completes.
-void ServerRole::accept_sample(const Sample& s, Outbox& out, int /*learner*/, bool /*learn_now*/) {
-  const auto key = std::make_tuple(s.vehicle, s.boot, s.seq);
-  if (seen_.count(key)) {
-    ++result_.delivery.duplicates;
-    // Acknowledge again: the first acknowledgement may have been lost.
-    out.send(SampleAck{-1, s.vehicle, s.boot, {s.seq}});
-    return;
-  }
-  seen_.insert(key);
+bool ServerRole::first_time(const Sample& s, Outbox& out) {
+  if (seen_.insert(std::make_tuple(s.vehicle, s.boot, s.seq)).second) return true;
+  ++result_.delivery.duplicates;
+  if (!replaying_) out.send(SampleAck{-1, s.vehicle, s.boot, {s.seq}});  // the first ack may be lost
+  return false;
+}
+
+void ServerRole::accept_sample(const Sample& s, Outbox& out) {
+  if (!first_time(s, out)) return;
   if (pending_.active && pending_.cmd.kind == CommandKind::kSample && s.tick == pending_.cmd.tick &&
       std::find(pending_.cmd.sample_vehicles.begin(), pending_.cmd.sample_vehicles.end(), s.vehicle) !=
           pending_.cmd.sample_vehicles.end() &&
@@ -760,13 +760,7 @@ namespace aquafel {
 void ServerRole::realtime_sample(const SampleMsg& m, double now, Outbox& out) {
   (void)now;
   const Sample& s = m.sample;
-  const auto key = std::make_tuple(s.vehicle, s.boot, s.seq);
-  if (seen_.count(key)) {
-    ++result_.delivery.duplicates;
-    out.send(SampleAck{-1, s.vehicle, s.boot, {s.seq}});
-    return;
-  }
-  seen_.insert(key);
+  if (!first_time(s, out)) return;
   const int k = server_.learner_of(s.vehicle);
   double ls = 0.0;
   bool ok = true;

@@ -13,6 +13,7 @@ VehicleRole::VehicleRole(int id, std::unique_ptr<VehicleAgent> agent, int fleet,
       federated_(federated),
       config_(config),
       io_(io),
+      link_({RoleKind::kVehicle, id}, config.boot, config.protocol),
       watchdog_(config.guidance_timeout_s),
       ls_(config.length_scale) {
   if (id < 0 || id >= fleet)
@@ -29,12 +30,8 @@ int VehicleRole::learner() const {
 }
 
 void VehicleRole::start(double now, Outbox& out) {
-  out.send(Hello{address(), config_.boot});
-  hello_period_ = config_.protocol.retry_s;
-  next_hello_ = now + hello_period_;
-  server_heard_ = now;
-  last_sent_ = now;
-  next_wake_ = next_hello_;
+  link_.start(now, out);
+  next_wake_ = link_.next_wake();
 }
 
 void VehicleRole::stop(double now, Outbox& out) {
@@ -92,16 +89,8 @@ const Guidance* VehicleRole::guidance_at_least(std::int64_t tick) const {
 void VehicleRole::on_message(const Message& m, double now, Outbox& out) {
   if (finished_) return;
   if (const auto* hb = std::get_if<Heartbeat>(&m)) {
-    if (hb->from.role == RoleKind::kServer) {
-      server_heard_ = now;
-      if (welcomed_ && hb->boot != server_boot_) {  // the server restarted: join again
-        log("the server restarted: joining again");
-        welcomed_ = false;
-        out.send(Hello{address(), config_.boot});
-        hello_period_ = config_.protocol.retry_s;
-        next_hello_ = now + hello_period_;
-      }
-    }
+    if (hb->from.role == RoleKind::kServer && link_.on_heartbeat(*hb, now, out))
+      log("the server restarted: joining again");
     return;
   }
   if (const auto* h = std::get_if<Hello>(&m)) {
@@ -113,11 +102,8 @@ void VehicleRole::on_message(const Message& m, double now, Outbox& out) {
     return;
   }
   if (const auto* w = std::get_if<Welcome>(&m)) {
-    server_heard_ = now;
-    if (w->to != address() || w->boot != config_.boot) return;
-    const bool first = !welcomed_ && server_boot_ == 0;
-    welcomed_ = true;
-    server_boot_ = w->server_boot;
+    const bool first = link_.server_boot() == 0;
+    if (!link_.on_welcome(*w, now)) return;
     server_zones_ = std::set<int>(w->server_zones.begin(), w->server_zones.end());
     if (first && w->has_state) {
       agent_->resume(w->state);
@@ -146,7 +132,7 @@ void VehicleRole::on_message(const Message& m, double now, Outbox& out) {
     return;
   }
   if (const auto* p = std::get_if<PlanMsg>(&m)) {
-    server_heard_ = now;
+    link_.heard(now);
     if (p->tick <= plan_tick_) return;
     plan_ = p->plan;
     plan_tick_ = p->tick;
@@ -178,7 +164,7 @@ void VehicleRole::on_message(const Message& m, double now, Outbox& out) {
       if (fr->report.vehicles[i] == id_) ls_ = fr->report.length_scales[i];
     return;
   } else if (const auto* c = std::get_if<Command>(&m)) {
-    server_heard_ = now;
+    link_.heard(now);
     const std::set<int> zones(c->server_zones.begin(), c->server_zones.end());
     const int k = swarm();
     if (k >= 0 && zones.count(k) && !server_zones_.count(k)) {
@@ -220,7 +206,7 @@ void VehicleRole::answer_finish(Outbox& out) {
 }
 
 void VehicleRole::lockstep_answer(double now, Outbox& out) {
-  if (!cmd_ || !welcomed_) return;
+  if (!cmd_ || !link_.welcomed()) return;
   Command& c = *cmd_;
   const bool repeat = c.attempt > 0;
   switch (c.kind) {
@@ -276,28 +262,15 @@ void VehicleRole::lockstep_answer(double now, Outbox& out) {
 }
 
 void VehicleRole::on_time(double now, Outbox& out) {
-  const ProtocolConfig& pc = config_.protocol;
   if (finished_) return;
-  if (!welcomed_ && now >= next_hello_) {
-    out.send(Hello{address(), config_.boot});
-    hello_period_ = std::min(hello_period_ * 2.0, pc.retry_max_s);
-    next_hello_ = now + hello_period_;
-  }
-  if (now - server_heard_ > pc.server_gone_s) {
-    failure_ = "the server has been silent for " + std::to_string(pc.server_gone_s) + " s";
+  if (!link_.tick(now, out, &failure_)) {
     log(failure_);
     finished_ = true;
     return;
   }
-  if (welcomed_) resend(now, out, false);
+  if (link_.welcomed()) resend(now, out, false);
   if (!config_.lockstep && started_) realtime_time(now, out);
-  // A heartbeat every period, whatever else was sent: the server may read none of the rest.
-  if (now - last_sent_ >= pc.heartbeat_s) {
-    out.send(Heartbeat{address(), config_.boot});
-    last_sent_ = now;
-  }
-  next_wake_ = last_sent_ + pc.heartbeat_s;
-  if (!welcomed_) next_wake_ = std::min(next_wake_, next_hello_);
+  next_wake_ = link_.next_wake();
   if (!outbox_.empty()) next_wake_ = std::min(next_wake_, now + config_.resend_s);
   if (!config_.lockstep && started_ && !agent_->state().done) {
     const double step_wall = t0_ + next_step_ / config_.time_scale;

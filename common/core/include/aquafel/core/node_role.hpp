@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "aquafel/core/role.hpp"
+#include "aquafel/core/server_link.hpp"
 #include "aquafel/core/zone_node.hpp"
 
 namespace aquafel {
@@ -59,16 +60,12 @@ class NodeRole : public Role {
   NodeRoleConfig config_;
   Journal* journal_;
   ZoneNode node_;
-  bool welcomed_ = false;
   bool active_ = false;
   bool idle_ = false;  ///< the plan has no zone for this node
   bool finished_ = false;
   std::string failure_;
-  std::uint32_t server_boot_ = 0;
-  double server_heard_ = 0.0;
-  double next_hello_ = 0.0, hello_period_ = 0.0;
+  ServerLink link_;
   double next_wake_ = 0.0;
-  double last_sent_ = -kNever;
   std::optional<PlanMsg> plan_;
   std::optional<ExplorationData> data_;
   std::optional<Command> cmd_;              ///< the latest command

@@ -110,7 +110,9 @@ class ServerRole : public Role {
   bool fleet_gone(double now);
   void send_plan(Outbox& out, const Address* only = nullptr);
   void publish_guidance(std::int64_t stamp, Outbox& out);
-  void accept_sample(const Sample& s, Outbox& out, int learner, bool learn_now);
+  void accept_sample(const Sample& s, Outbox& out);
+  /// Deduplicates on (vehicle, boot, seq); a duplicate is counted and acknowledged again.
+  bool first_time(const Sample& s, Outbox& out);
   void learn_hosted(int zone, const Sample& s);
   void start_running(double now, Outbox& out);
   void done(const std::string& failure);

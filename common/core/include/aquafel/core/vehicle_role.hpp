@@ -9,6 +9,7 @@
 #include <set>
 
 #include "aquafel/core/role.hpp"
+#include "aquafel/core/server_link.hpp"
 #include "aquafel/core/vehicle_agent.hpp"
 #include "aquafel/core/watchdog.hpp"
 
@@ -95,12 +96,9 @@ class VehicleRole : public Role {
   VehicleIo* io_;
   bool finished_ = false;
   std::string failure_;
-  bool welcomed_ = false;
   bool started_ = false;   ///< real time: the mission clock runs
-  std::uint32_t server_boot_ = 0;
-  double server_heard_ = 0.0;
-  double next_hello_ = 0.0, hello_period_ = 0.0;
-  double next_wake_ = 0.0, last_sent_ = -kNever;
+  ServerLink link_;
+  double next_wake_ = 0.0;
   std::optional<ZonePlan> plan_;
   std::int64_t plan_tick_ = -1;
   bool exploiting_ = false;
