@@ -48,10 +48,11 @@ Outcome run(const std::string& cmd, const std::string& out_dir = "") {
 }
 
 Outcome run_scenario(const std::string& scenario, const std::string& tag, int domain,
-                     const std::string& extra = "") {
+                     const std::string& extra = "", int timeout_s = 90) {
   const std::string dir = temp_dir(tag);
   return run(kBin + "/tools/aquafel-run " + kSrc + "/scenarios/" + scenario + " --out " + dir +
-                 " --no-figures --timeout 90 --domain " + std::to_string(domain) + " " + extra,
+                 " --no-figures --timeout " + std::to_string(timeout_s) + " --domain " + std::to_string(domain) +
+                 " " + extra,
              dir);
 }
 
@@ -191,8 +192,9 @@ class FaultScenarios : public ::testing::TestWithParam<FaultCase> {};
 TEST_P(FaultScenarios, MissionCompletesWithNoSampleLost) {
   const FaultCase& c = GetParam();
   if (c.isolate && geteuid() != 0) GTEST_SKIP() << "needs root for network namespaces (nftables loss)";
+  // The partition missions take about 90 s (60 s clean + 30 s holding): a wide bound.
   const Outcome d = run_scenario(std::string("faults/") + c.scenario + ".yaml", c.scenario, c.domain,
-                                 c.isolate ? "--isolate" : "");
+                                 c.isolate ? "--isolate" : "", 240);
   ASSERT_EQ(d.exit_code, 0) << d.output;
   const auto& r = d.report;
   ASSERT_TRUE(r.contains("delivery")) << r.dump();
