@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <stdexcept>
 
+#include "aquafel/app/journal_file.hpp"
 #include "aquafel/app/role_run.hpp"
 #include "aquafel/core/simulator.hpp"
 #include "aquafel/core/vehicle_role.hpp"
@@ -139,7 +140,9 @@ struct VehicleApp::Impl {
     auto agent = std::make_unique<VehicleAgent>(id, starts[id], keeper, vehicle_config(mission, id),
                                                 vehicle_seed(mission, id), *sensor);
     OnboardIo io(position.get(), waypoints.get(), clock);
-    VehicleRole role(id, std::move(agent), mission.vehicles, mission.federated(), c, &io);
+    std::unique_ptr<app::FileJournal> outbox;  // the durable outbox (OUT/vehicle.journal)
+    if (!opt.out.empty()) outbox = std::make_unique<app::FileJournal>(opt.out + "/vehicle.journal");
+    VehicleRole role(id, std::move(agent), mission.vehicles, mission.federated(), c, &io, outbox.get());
     role.on_log = [this](const std::string& l) { log->info("{}", l); };
     role.on_sample_taken = [this](const Sample& s, double t, bool holding) { record(s, t, holding); };
     if (position) log->info("position from {}: waiting for a fix", position->describe());
@@ -151,6 +154,7 @@ struct VehicleApp::Impl {
               role.agent().state().distance * map.cell_size_m() / 1000, role.taken(), role.unacknowledged(),
               role.failsafe_trips());
     if (!failure.empty()) throw std::runtime_error(failure);
+    if (outbox && role.unacknowledged() == 0 && !app::stop_requested()) outbox->remove();  // all delivered
     return 0;
   }
 };

@@ -245,6 +245,46 @@ TEST(Faults, RestartedVehicleResumesItsOdometryAndZone) {
   }
 }
 
+TEST(Faults, RestartedVehicleResendsWhatAnEarlierBootTookFromItsJournal) {
+  // The durable outbox: boot 1 took two samples and crashed before either was acknowledged; boot
+  // 2 reads them back from the journal, sends them to their learner, and drops them once acked.
+  const Lake& l = lake();
+  const MissionConfig m = mission();
+  WaterKeeper keeper(l.map, m.projection);
+  TruthSensor sensor(l.truth);
+  MemoryJournal journal;
+  auto make = [&](std::uint32_t boot) {
+    VehicleRoleConfig c;
+    c.boot = boot;
+    auto agent = std::make_unique<VehicleAgent>(0, Vec2{20.5, 30.5}, keeper, vehicle_config(m, 0), 1, sensor);
+    return std::make_unique<VehicleRole>(0, std::move(agent), 4, true, c, nullptr, &journal);
+  };
+  {
+    auto first = make(1);
+    Outbox out;
+    first->start(0.0, out);
+    first->on_message(Welcome{{RoleKind::kVehicle, 0}, 1, 9, 0, false, false, {}, {}}, 0.0, out);
+    first->on_message(Command{1, CommandKind::kSample, {0}, 0, 0, {}, {}, {}}, 0.0, out);
+    first->on_message(Command{3, CommandKind::kSample, {0}, 0, 0, {}, {}, {}}, 0.0, out);
+    ASSERT_EQ(first->unacknowledged(), 2u);
+  }  // crashed: nothing acknowledged
+  ASSERT_EQ(journal.records().size(), 2u);
+  auto second = make(2);
+  Outbox out;
+  second->start(10.0, out);
+  EXPECT_EQ(second->unacknowledged(), 2u);
+  out.clear();
+  second->on_message(Welcome{{RoleKind::kVehicle, 0}, 2, 9, 5, false, false, {}, {}}, 10.0, out);
+  std::vector<Sample> resent;
+  for (const auto& msg : out.messages())
+    if (const auto* sm = std::get_if<SampleMsg>(msg.get())) resent.push_back(sm->sample);
+  ASSERT_EQ(resent.size(), 2u);
+  EXPECT_EQ(resent[0].boot, 1u);
+  EXPECT_EQ(resent[1].tick, 3);
+  second->on_message(SampleAck{-1, 0, 1, {resent[0].seq, resent[1].seq}}, 10.0, out);
+  EXPECT_EQ(second->unacknowledged(), 0u);
+}
+
 TEST(Faults, PartitionedVehicleRejoinsAfterThirtySeconds) {
   Harness h;
   h.faults.delay_s = 0.001;

@@ -71,7 +71,7 @@ void add_mission_roles(InMemoryBus& bus, const LakeMap& map, const MissionConfig
   const auto starts = mission_starts(config, keeper);
   for (int i = 0; i < config.vehicles; ++i) {
     bus.add({RoleKind::kVehicle, i}, [&keeper, &sensor, config, protocol, starts, i, hooks](std::uint32_t boot,
-                                                                                              Journal&) {
+                                                                                              Journal& j) {
       VehicleRoleConfig c;
       c.protocol = protocol;
       c.boot = boot;
@@ -79,7 +79,7 @@ void add_mission_roles(InMemoryBus& bus, const LakeMap& map, const MissionConfig
       c.lambda = config.lambda;
       auto agent = std::make_unique<VehicleAgent>(i, starts[i], keeper, vehicle_config(config, i),
                                                   vehicle_seed(config, i), sensor);
-      auto r = std::make_unique<VehicleRole>(i, std::move(agent), config.vehicles, config.federated(), c);
+      auto r = std::make_unique<VehicleRole>(i, std::move(agent), config.vehicles, config.federated(), c, nullptr, &j);
       if (hooks.vehicle) hooks.vehicle(*r);
       return r;
     });

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "aquafel/core/codec.hpp"
+
 namespace aquafel {
 
 VehicleRole::VehicleRole(int id, std::unique_ptr<VehicleAgent> agent, int fleet, bool federated,
-                         VehicleRoleConfig config, VehicleIo* io)
+                         VehicleRoleConfig config, VehicleIo* io, Journal* journal)
     : id_(id),
       agent_(std::move(agent)),
       fleet_(fleet),
@@ -16,6 +18,7 @@ VehicleRole::VehicleRole(int id, std::unique_ptr<VehicleAgent> agent, int fleet,
       link_({RoleKind::kVehicle, id}, config.boot, config.protocol),
       watchdog_(config.guidance_timeout_s),
       ls_(config.length_scale) {
+  journal_ = journal;
   if (id < 0 || id >= fleet)
     throw std::invalid_argument("vehicle id " + std::to_string(id) + " is outside the fleet of " +
                                 std::to_string(fleet) + " (ids 0.." + std::to_string(fleet - 1) + ")");
@@ -30,6 +33,17 @@ int VehicleRole::learner() const {
 }
 
 void VehicleRole::start(double now, Outbox& out) {
+  if (journal_) {
+    // The durable outbox: samples an earlier boot took go out again (learners deduplicate and
+    // acknowledge), so a crash between taking a sample and its acknowledgement loses nothing.
+    for (const std::string& rec : journal_->records()) {
+      codec::Reader r(rec);
+      const auto learner = r.get<std::int32_t>("learner");
+      const Sample s = r.sample();
+      if (s.boot != config_.boot) outbox_[{s.boot, s.seq}] = Pending{s, learner, -kNever};
+    }
+    if (!outbox_.empty()) log("resending " + std::to_string(outbox_.size()) + " samples of earlier boots");
+  }
   link_.start(now, out);
   next_wake_ = link_.next_wake();
 }
@@ -57,7 +71,13 @@ void VehicleRole::take_and_send(std::int64_t tick, double now, Outbox& out) {
   s.boot = config_.boot;
   ++taken_;
   const int l = learner();
-  outbox_[s.seq] = Pending{s, l, now};
+  if (journal_) {
+    codec::Writer w;
+    w.put<std::int32_t>(l);
+    w.put(s);
+    journal_->append(w.str());
+  }
+  outbox_[{s.boot, s.seq}] = Pending{s, l, now};
   if (l >= 0 || (exploiting_ && federated_)) zone_samples_.push_back(s);
   last_sample_ = s;
   last_sample_dist_ = agent_->state().distance;
@@ -155,8 +175,8 @@ void VehicleRole::on_message(const Message& m, double now, Outbox& out) {
     auto& slot = guidance_[g->guidance.swarm];
     if (g->tick >= slot.first || slot.second.version == 0) slot = {g->tick, g->guidance};
   } else if (const auto* a = std::get_if<SampleAck>(&m)) {
-    if (a->vehicle != id_ || a->boot != config_.boot) return;
-    for (auto seq : a->seqs) outbox_.erase(seq);
+    if (a->vehicle != id_) return;
+    for (auto seq : a->seqs) outbox_.erase({a->boot, seq});
     answer_finish(out);
     return;
   } else if (const auto* fr = std::get_if<FitReportMsg>(&m)) {
@@ -213,8 +233,8 @@ void VehicleRole::lockstep_answer(double now, Outbox& out) {
     case CommandKind::kSample: {
       if (std::find(c.sample_vehicles.begin(), c.sample_vehicles.end(), id_) == c.sample_vehicles.end()) return;
       if (sampled_ == c.tick) {
-        if (repeat && last_sample_ && outbox_.count(last_sample_->seq))
-          out.send(SampleMsg{outbox_.at(last_sample_->seq).learner, *last_sample_});
+        const std::pair<std::uint32_t, std::uint64_t> key{config_.boot, last_sample_ ? last_sample_->seq : 0};
+        if (repeat && last_sample_ && outbox_.count(key)) out.send(SampleMsg{outbox_.at(key).learner, *last_sample_});
       } else {
         take_and_send(c.tick, now, out);
         sampled_ = c.tick;

@@ -47,8 +47,10 @@ struct VehicleRoleConfig {
 
 class VehicleRole : public Role {
  public:
+  /// `journal` (may be null) is the durable outbox: every sample taken is appended before it is
+  /// sent, and a restarted vehicle resends what an earlier boot took (learners deduplicate).
   VehicleRole(int id, std::unique_ptr<VehicleAgent> agent, int fleet, bool federated,
-              VehicleRoleConfig config, VehicleIo* io = nullptr);
+              VehicleRoleConfig config, VehicleIo* io = nullptr, Journal* journal = nullptr);
 
   Address address() const override { return {RoleKind::kVehicle, id_}; }
   void start(double now, Outbox& out) override;
@@ -107,7 +109,9 @@ class VehicleRole : public Role {
   std::set<int> lost_nodes_;
   std::map<int, std::uint32_t> learner_boot_;          ///< zone node -> boot last seen
   std::map<int, std::pair<std::int64_t, Guidance>> guidance_;  ///< swarm -> (tick, guidance)
-  std::map<std::uint64_t, Pending> outbox_;            ///< seq -> unacknowledged sample
+  /// (boot, seq) -> unacknowledged sample; earlier boots' come back from the journal.
+  std::map<std::pair<std::uint32_t, std::uint64_t>, Pending> outbox_;
+  Journal* journal_ = nullptr;
   std::vector<Sample> zone_samples_;                   ///< everything sent to the zone learner
   long taken_ = 0;
   // lock-step
