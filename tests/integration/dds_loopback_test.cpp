@@ -2,6 +2,8 @@
 // wait bounded. Intraprocess delivery is switched off so samples really cross the transport.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -206,6 +208,11 @@ TEST_F(DdsLoopback, TrafficCountersEqualExactSerializedSizes) {
   std::vector<aquafel_idl::VehicleState> s_got;
   ASSERT_EQ(guidance_reader.take_n(g_got, 5, kDelivery), 5u);
   ASSERT_EQ(state_reader.take_n(s_got, 12, kDelivery), 12u);
+  // One instance per swarm: DDS orders samples within an instance, not across instances (a
+  // transient-local sample sent before the reader matched may come after a later live one).
+  auto by_swarm = [](const aquafel_idl::Guidance& a, const aquafel_idl::Guidance& b) { return a.swarm() < b.swarm(); };
+  std::sort(g_got.begin(), g_got.end(), by_swarm);
+  std::sort(sent.begin(), sent.end(), by_swarm);
   for (int k = 0; k < 5; ++k) EXPECT_TRUE(g_got[k] == sent[k]);
 
   const TrafficReport srv = server.traffic_report();

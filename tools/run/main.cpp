@@ -156,6 +156,11 @@ int main(int argc, char** argv) {
         specs.push_back(p);
       };
       fs::create_directories(dir + "/logs");
+      // A new run: journals left in DIR by an earlier, unfinished run must not be resumed (a
+      // restart within this run, by a scripted fault, does resume).
+      if (fs::exists(dir + "/roles"))
+        for (const auto& e : fs::recursive_directory_iterator(dir + "/roles"))
+          if (e.path().extension() == ".journal") fs::remove(e.path());
       add("server", 0);
       if (mission.federated())
         for (int k = 0; k < mission.vehicles; ++k) add("node", k);
