@@ -1,6 +1,8 @@
 /// aquafel-node: the zone node of one action zone (federated learning, lock-step over Fast DDS).
 #include <cstdio>
 
+#include "aquafel/app/role_run.hpp"
+
 #include "aquafel/app/id_claim.hpp"
 
 #include "node_app.hpp"
@@ -25,7 +27,7 @@ int main(int argc, char** argv) {
     const auto scenario = aquafel::io::load_scenario(opt.scenario);
     if (opt.id == aquafel::app::RoleOptions::kAutoId) opt.id = aquafel::app::claim_id(opt, scenario, "node");
     aquafel::node::NodeApp app(opt, scenario);
-    return app.run();
+    aquafel::app::exit_role(app.run());  // no DDS teardown (see exit_role)
   } catch (const std::exception& e) {
     std::fprintf(stderr, "aquafel-node: %s\n", e.what());
     return 1;

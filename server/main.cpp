@@ -1,6 +1,8 @@
 /// aquafel-server: the central server of a monitoring mission (lock-step over Fast DDS).
 #include <cstdio>
 
+#include "aquafel/app/role_run.hpp"
+
 #include "server_app.hpp"
 
 static const char* kHelp = R"(aquafel-server - central server of an AquaFeL-PSO monitoring mission
@@ -22,7 +24,7 @@ int main(int argc, char** argv) {
   try {
     const auto scenario = aquafel::io::load_scenario(opt.scenario);
     aquafel::server::ServerApp app(opt, scenario);
-    return app.run();
+    aquafel::app::exit_role(app.run());  // no DDS teardown (see exit_role)
   } catch (const std::exception& e) {
     std::fprintf(stderr, "aquafel-server: %s\n", e.what());
     return 1;

@@ -215,6 +215,8 @@ TEST_P(FaultScenarios, MissionCompletesWithNoSampleLost) {
 // Thresholds: the clean lock-step run gives MSE lake 0.000545 (restarts and loss must give the
 // same map, bit for bit); losing a vehicle or a zone node for good costs part of a zone. The
 // partition scenarios (3 + 3 km at 50x) give 0.0172 clean (aquafel-run --no-faults): 1.5x that.
+// A real-time mission that loses a vehicle for good varies run to run (0.0024-0.0083 measured
+// in five runs) with where the lost vehicle's zone lies.
 INSTANTIATE_TEST_SUITE_P(
     Faults, FaultScenarios,
     ::testing::Values(FaultCase{"lockstep-vehicle-lost", 160, false, 0.004, true},
@@ -224,8 +226,8 @@ INSTANTIATE_TEST_SUITE_P(
                       FaultCase{"lockstep-server-restart", 164, false, 0.000546, false},
                       FaultCase{"lockstep-loss", 165, true, 0.000546, false},
                       FaultCase{"realtime-loss", 166, true, 0.003, false},
-                      FaultCase{"realtime-vehicle-lost", 167, false, 0.006, true},
-                      FaultCase{"realtime-node-lost", 168, false, 0.006, true},
+                      FaultCase{"realtime-vehicle-lost", 167, false, 0.012, true},
+                      FaultCase{"realtime-node-lost", 168, false, 0.012, true},
                       FaultCase{"realtime-partition-vehicle", 169, true, 0.026, false, 20},
                       FaultCase{"realtime-partition-server", 170, true, 0.026, false, 20}),
     [](const ::testing::TestParamInfo<FaultCase>& i) {

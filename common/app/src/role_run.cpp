@@ -4,6 +4,8 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <mutex>
 #include <stdexcept>
@@ -37,6 +39,12 @@ std::uint32_t boot_id() {
   const auto ds = std::chrono::duration_cast<std::chrono::milliseconds>(
                       std::chrono::system_clock::now().time_since_epoch()).count() / 100 - 17672832000LL;
   return static_cast<std::uint32_t>(std::max<long long>(1, ds));
+}
+
+void exit_role(int code) {
+  spdlog::apply_all([](const std::shared_ptr<spdlog::logger>& l) { l->flush(); });
+  std::fflush(nullptr);
+  std::_Exit(code);
 }
 
 int run_role(const RoleOptions& o, spdlog::logger& log, const std::string& role, int id,

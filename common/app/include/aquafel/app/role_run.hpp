@@ -21,6 +21,12 @@ bool stop_requested();
 /// A boot id for (vehicle, boot, seq): the wall clock in seconds at start, distinct per restart.
 std::uint32_t boot_id();
 
+/// Ends the process with `code` once the role's files are written, without tearing Fast DDS
+/// down: Fast DDS 2.9.1 can abort (PDP::check_remote_participant_liveliness assertion) when a
+/// participant is destroyed while a SIGKILLed peer's lease expires (seen in CI). Logs and
+/// streams are flushed first.
+[[noreturn]] void exit_role(int code);
+
 /// Runs `body` (returns the exit code); an exception is logged and gives exit code 1. Then, with
 /// --out, writes the participant's traffic counters to OUT/traffic.json.
 int run_role(const RoleOptions& options, spdlog::logger& log, const std::string& role, int id,
