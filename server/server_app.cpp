@@ -52,7 +52,7 @@ struct ServerApp::Impl {
     ServerRoleConfig c;
     c.protocol = app::protocol_config(opt);
     c.lockstep = !realtime();
-    c.guidance_period_s = std::min(0.25, scenario.clock.guidance_timeout_s / scenario.clock.time_scale / 5.0);
+    c.guidance_period_s = app::guidance_period_s(scenario);
     c.boot = app::boot_id();
     std::unique_ptr<app::FileJournal> journal;
     if (!opt.out.empty()) {

@@ -25,6 +25,10 @@ ProtocolConfig protocol_config(const RoleOptions& o) {
   return p;
 }
 
+double guidance_period_s(const io::Scenario& s) {
+  return std::min(0.25, s.clock.guidance_timeout_s / s.clock.time_scale / 5.0);
+}
+
 bool stop_requested() {
   static std::once_flag once;
   std::call_once(once, [] {

@@ -15,6 +15,10 @@ namespace aquafel::app {
 /// Protocol timers: joining and the server's silence are bounded by --timeout.
 ProtocolConfig protocol_config(const RoleOptions& options);
 
+/// Real time: how often a learner republishes guidance, well inside the vehicles' failsafe
+/// timeout at the scenario's time scale (and at most every 0.25 s).
+double guidance_period_s(const io::Scenario& scenario);
+
 /// Installs the SIGTERM / SIGINT handlers (systemctl stop, Ctrl-C) once; true once one arrived.
 bool stop_requested();
 
