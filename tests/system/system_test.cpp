@@ -227,10 +227,8 @@ INSTANTIATE_TEST_SUITE_P(
                       FaultCase{"lockstep-loss", 165, true, 0.000546, false},
                       FaultCase{"realtime-loss", 166, true, 0.003, false},
                       FaultCase{"realtime-vehicle-lost", 167, false, 0.012, true},
-                      // realtime-node-lost is left out of CI: in 2 of about 8 runs the server
-                      // stalled right after taking the zone over in real time (open bug, see
-                      // the closing note of issue 8); the lock-step case and the in-memory
-                      // take-over tests stay.
+                      // 0.00049-0.00073 in six runs after the take-over fix.
+                      FaultCase{"realtime-node-lost", 168, false, 0.003, true},
                       FaultCase{"realtime-partition-vehicle", 169, true, 0.026, false, 20},
                       FaultCase{"realtime-partition-server", 170, true, 0.026, false, 20}),
     [](const ::testing::TestParamInfo<FaultCase>& i) {

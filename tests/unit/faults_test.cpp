@@ -54,6 +54,7 @@ struct Harness {
   std::uint64_t seed = 11;
   /// Crash condition helpers read the live server.
   InMemoryBus* bus = nullptr;
+  MissionRoleHooks extra;  ///< role configuration hooks (real time, boots)
 
   double progress() const {  // leading vehicle's distance / budget
     auto* s = bus ? dynamic_cast<ServerRole*>(bus->role({RoleKind::kServer, 0})) : nullptr;
@@ -77,7 +78,7 @@ struct Harness {
     bus = &b;
     Outcome o;
     ServerRole* server = nullptr;
-    MissionRoleHooks hooks;
+    MissionRoleHooks hooks = extra;
     hooks.server = [&](ServerRole& s) {
       server = &s;
       if (std::getenv("AQUAFEL_TEST_LOG")) s.on_log = [](const std::string& line) { std::fprintf(stderr, "server: %s\n", line.c_str()); };
@@ -293,6 +294,48 @@ TEST(Faults, PartitionedVehicleRejoinsAfterThirtySeconds) {
   ASSERT_TRUE(o.finished) << o.failure;
   const Outcome clean = clean_run();
   EXPECT_LT(o.mse, 1.5 * clean.mse + 1e-4);
+}
+
+// Real time on the in-memory bus (virtual clock). The server takes a lost node's zone over and
+// guides it; the zone's vehicle, holding since its guidance went stale, follows the server's
+// guidance whatever the order of the two learners' boot ids (their guidance stamps start from
+// their boots: a node with the larger boot once made the vehicle ignore the server forever).
+TEST(Faults, RealTimeTakeOverGuidesTheZonesVehicleWhateverTheBootOrder) {
+  auto realtime = [](std::uint32_t node_boot) {
+    MissionRoleHooks rt;
+    rt.server_config = [](ServerRoleConfig& c) { c.lockstep = false; };
+    rt.node_config = [node_boot](int, NodeRoleConfig& c) {
+      c.lockstep = false;
+      c.boot += node_boot;
+    };
+    rt.vehicle_config = [](int, VehicleRoleConfig& c) {
+      c.lockstep = false;
+      c.time_scale = 50.0;  // 6 km at 2 m/s: 60 s of bus time
+      c.guidance_timeout_s = 30.0;
+    };
+    return rt;
+  };
+  Harness clean;
+  clean.faults.delay_s = 0.001;
+  clean.extra = realtime(1);
+  const Outcome c = clean.run();
+  ASSERT_TRUE(c.finished) << c.failure;
+  for (std::uint32_t node_boot : {1u, 1000u}) {
+    Harness h;
+    h.faults.delay_s = 0.001;
+    h.protocol.node_takeover_s = 1.0;
+    h.crash_at({RoleKind::kNode, 0}, 0.55);
+    h.extra = realtime(node_boot);
+    const Outcome o = h.run();
+    ASSERT_TRUE(o.finished) << "node boot " << node_boot << ": " << o.failure;
+    bool taken_over = false;
+    for (const auto& e : o.result.events) taken_over |= e.what == "zone taken over by the server";
+    EXPECT_TRUE(taken_over) << "node boot " << node_boot;
+    EXPECT_EQ(o.stats.crashes, 1);
+    expect_none_lost(o);
+    // The zone was held for the lease and the take-over time, then learned by the server.
+    EXPECT_LT(o.mse, 1.5 * c.mse) << "node boot " << node_boot << ", clean " << c.mse;
+  }
 }
 
 }  // namespace

@@ -106,7 +106,7 @@ void NodeRole::learn(const Sample& s, Outbox& out) {
 void NodeRole::answer(std::int64_t tick, const FitReport& r, Outbox& out) {
   FitReport rep = r;
   rep.learner = zone_;
-  out.send(GuidanceMsg{tick, node_.guidance()});
+  out.send(GuidanceMsg{tick, node_.guidance(), zone_, config_.boot});
   out.send(FitReportMsg{tick, rep});
   last_report_ = rep;
   answered_ = tick;
@@ -200,7 +200,7 @@ void NodeRole::try_answer(double now, Outbox& out) {
   }
   if (c.attempt > 0 && active_ && answered_ >= 0 && c.tick > answered_) {
     // A repeat of a command we cannot answer yet: a vehicle may be waiting for our last guidance.
-    out.send(GuidanceMsg{answered_, node_.guidance()});
+    out.send(GuidanceMsg{answered_, node_.guidance(), zone_, config_.boot});
     cmd_->attempt = 0;
   }
   if (c.tick < answered_ || !active_) {
@@ -293,7 +293,7 @@ void NodeRole::realtime_time(double now, Outbox& out) {
   }
   if (((learned || node_.guidance().version != published_version_) && now - last_guidance_ >= 0.02) ||
       now - last_guidance_ >= config_.guidance_period_s) {
-    out.send(GuidanceMsg{stamp(), node_.guidance()});
+    out.send(GuidanceMsg{stamp(), node_.guidance(), zone_, config_.boot});
     published_version_ = node_.guidance().version;
     last_guidance_ = now;
   }

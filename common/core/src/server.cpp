@@ -99,7 +99,10 @@ void MissionServer::on_fit_report(const FitReport& r) {
 
 std::vector<Vec2> MissionServer::spread_targets(const std::vector<double>& sd) const {
   // Highest-std eligible cells, pairwise >= separation apart (greedy), then matched to vehicles
-  // by repeatedly taking the closest (vehicle, target) pair.
+  // by repeatedly taking the closest (vehicle, target) pair. Before every vehicle's position is
+  // known (real time: a sample may come before the first states) there is nothing to match:
+  // empty targets send every vehicle to the maximum uncertainty.
+  if (states_.size() != static_cast<std::size_t>(v_) || target_cells_.empty()) return {};
   std::vector<int> order = target_cells_;
   std::sort(order.begin(), order.end(), [&](int a, int b) { return sd[a] > sd[b] || (sd[a] == sd[b] && a < b); });
   std::vector<Vec2> picks;

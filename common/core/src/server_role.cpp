@@ -306,7 +306,7 @@ void ServerRole::handle(const Message& m, double now, Outbox& out) {
     return;
   }
   if (const auto* g = std::get_if<GuidanceMsg>(&m)) {
-    if (g->guidance.swarm >= 0 && mission_.federated()) hear({RoleKind::kNode, g->guidance.swarm}, now);
+    if (g->learner >= 0 && mission_.federated()) hear({RoleKind::kNode, g->learner}, now);
     return;
   }
 }
@@ -724,9 +724,9 @@ void ServerRole::publish_guidance(std::int64_t stamp, Outbox& out) {
   for (const Guidance& g : server_.guidance()) {
     if (server_.phase() != Phase::kExploration && g.swarm < 0) continue;
     if (server_.phase() != Phase::kExploration && mission_.federated()) continue;
-    out.send(GuidanceMsg{stamp, g});
+    out.send(GuidanceMsg{stamp, g, -1, config_.boot});
   }
-  for (auto& [k, n] : hosted_) out.send(GuidanceMsg{stamp, n->guidance()});
+  for (auto& [k, n] : hosted_) out.send(GuidanceMsg{stamp, n->guidance(), -1, config_.boot});
 }
 
 void ServerRole::send_plan(Outbox& out, const Address* only) {

@@ -55,16 +55,18 @@ void add_mission_roles(InMemoryBus& bus, const LakeMap& map, const MissionConfig
   bus.add({RoleKind::kServer, 0}, [&map, config, sc, hooks](std::uint32_t boot, Journal& j) {
     ServerRoleConfig c = sc;
     c.boot = boot;
+    if (hooks.server_config) hooks.server_config(c);
     auto r = std::make_unique<ServerRole>(map, config, c, &j);
     if (hooks.server) hooks.server(*r);
     return r;
   });
   if (config.federated())
     for (int k = 0; k < config.vehicles; ++k) {
-      bus.add({RoleKind::kNode, k}, [&map, config, protocol, k](std::uint32_t boot, Journal& j) {
+      bus.add({RoleKind::kNode, k}, [&map, config, protocol, k, hooks](std::uint32_t boot, Journal& j) {
         NodeRoleConfig c;
         c.protocol = protocol;
         c.boot = boot;
+        if (hooks.node_config) hooks.node_config(k, c);
         return std::make_unique<NodeRole>(map, config, k, c, &j);
       });
     }
@@ -77,6 +79,7 @@ void add_mission_roles(InMemoryBus& bus, const LakeMap& map, const MissionConfig
       c.boot = boot;
       c.zone_memory = config.zone_memory;
       c.lambda = config.lambda;
+      if (hooks.vehicle_config) hooks.vehicle_config(i, c);
       auto agent = std::make_unique<VehicleAgent>(i, starts[i], keeper, vehicle_config(config, i),
                                                   vehicle_seed(config, i), sensor);
       auto r = std::make_unique<VehicleRole>(i, std::move(agent), config.vehicles, config.federated(), c, nullptr, &j);

@@ -100,6 +100,38 @@ void VehicleRole::resend(double now, Outbox& out, bool all) {
   }
 }
 
+void VehicleRole::set_server_zones(const std::set<int>& zones, Outbox& out) {
+  const int k = swarm();
+  const bool moved = k >= 0 && zones.count(k) && !server_zones_.count(k);
+  server_zones_ = zones;
+  if (!moved) return;
+  log("zone " + std::to_string(k) + " is learned by the server now: resending its samples");
+  for (const Sample& s : zone_samples_) out.send(SampleMsg{-1, s});
+}
+
+// Only a swarm's current learner guides it. In a federated exploitation the server guides a zone
+// only once it has taken the zone over (its node was lost): its guidance says so, in real time
+// as soon as the first one arrives (lock-step commands say it too). Ticks order the guidance of
+// one learner's boot; a new learner or a new boot replaces what was held.
+void VehicleRole::on_guidance(const GuidanceMsg& g, Outbox& out) {
+  if (g.guidance.version == 0) return;  // a learner's placeholder before it has targets
+  const int k = g.guidance.swarm;
+  if (federated_ && exploiting_ && k >= 0 && g.learner < 0 && !server_zones_.count(k)) {
+    std::set<int> zones = server_zones_;
+    zones.insert(k);
+    set_server_zones(zones, out);
+  }
+  const int current = federated_ && k >= 0 && !server_zones_.count(k) ? k : -1;
+  if (g.learner != current) return;  // a lost node's last words, or a stood-down learner
+  auto& slot = guidance_[k];
+  auto& source = guidance_source_[k];
+  const std::pair<int, std::uint32_t> from{g.learner, g.boot};
+  if (source != from || g.tick >= slot.first || slot.second.version == 0) {
+    slot = {g.tick, g.guidance};
+    source = from;
+  }
+}
+
 const Guidance* VehicleRole::guidance_at_least(std::int64_t tick) const {
   auto it = guidance_.find(swarm());
   if (it != guidance_.end() && it->second.first >= tick) return &it->second.second;
@@ -171,9 +203,7 @@ void VehicleRole::on_message(const Message& m, double now, Outbox& out) {
       exploiting_ = true;
     }
   } else if (const auto* g = std::get_if<GuidanceMsg>(&m)) {
-    if (g->guidance.version == 0) return;  // a learner's placeholder before it has targets
-    auto& slot = guidance_[g->guidance.swarm];
-    if (g->tick >= slot.first || slot.second.version == 0) slot = {g->tick, g->guidance};
+    on_guidance(*g, out);
   } else if (const auto* a = std::get_if<SampleAck>(&m)) {
     if (a->vehicle != id_) return;
     for (auto seq : a->seqs) outbox_.erase({a->boot, seq});
@@ -185,14 +215,7 @@ void VehicleRole::on_message(const Message& m, double now, Outbox& out) {
     return;
   } else if (const auto* c = std::get_if<Command>(&m)) {
     link_.heard(now);
-    const std::set<int> zones(c->server_zones.begin(), c->server_zones.end());
-    const int k = swarm();
-    if (k >= 0 && zones.count(k) && !server_zones_.count(k)) {
-      server_zones_ = zones;
-      log("zone " + std::to_string(k) + " is learned by the server now: resending its samples");
-      for (const Sample& s : zone_samples_) out.send(SampleMsg{-1, s});
-    }
-    server_zones_ = zones;
+    set_server_zones(std::set<int>(c->server_zones.begin(), c->server_zones.end()), out);
     lost_nodes_ = std::set<int>(c->lost_nodes.begin(), c->lost_nodes.end());
     if (c->kind == CommandKind::kShutdown) {
       log("mission over: " + std::to_string(agent_->state().distance) + " cells travelled, " +

@@ -84,7 +84,7 @@ DdsPort::DdsPort(const Participant& participant, const Address& self, PortOption
   auto state = [](const idl::VehicleState& x) { return from_idl(x); };
   auto sample = [](const idl::Sample& x) { return SampleMsg{x.learner(), from_idl(x)}; };
   auto ack = [](const idl::SampleAck& x) { return from_idl(x); };
-  auto guidance = [](const idl::Guidance& x) { return GuidanceMsg{x.tick(), from_idl(x)}; };
+  auto guidance = [](const idl::Guidance& x) { return GuidanceMsg{x.tick(), from_idl(x), x.learner(), x.boot()}; };
   auto report = [](const idl::FitReport& x) { return FitReportMsg{x.tick(), from_idl(x)}; };
   auto plan = [](const idl::ZonePlan& x) { return PlanMsg{x.tick(), from_idl(x)}; };
   auto exploration = [](const idl::ExplorationData& x) { return from_idl(x); };
@@ -163,7 +163,12 @@ void DdsPort::publish(const Message& msg) {
         else if constexpr (std::is_same_v<T, VehicleState>) m.write(m.state, to_idl(x));
         else if constexpr (std::is_same_v<T, SampleMsg>) m.write(m.sample, to_idl(x.sample, x.learner));
         else if constexpr (std::is_same_v<T, SampleAck>) m.write(m.ack, to_idl(x));
-        else if constexpr (std::is_same_v<T, GuidanceMsg>) m.write(m.guidance, to_idl(x.guidance, x.tick));
+        else if constexpr (std::is_same_v<T, GuidanceMsg>) {
+          idl::Guidance g = to_idl(x.guidance, x.tick);
+          g.learner(x.learner);
+          g.boot(x.boot);
+          m.write(m.guidance, g);
+        }
         else if constexpr (std::is_same_v<T, FitReportMsg>) m.write(m.report, to_idl(x.report, x.tick));
         else if constexpr (std::is_same_v<T, PlanMsg>) m.write(m.plan, to_idl(x.plan, x.tick));
         else if constexpr (std::is_same_v<T, ExplorationData>) m.write(m.exploration, to_idl(x));

@@ -87,10 +87,13 @@ struct SampleAck {
   std::vector<std::uint64_t> seqs;
 };
 
-/// Guidance of a swarm. `tick` = the command it follows (lock-step) or a publication counter.
+/// Guidance of a swarm. `tick` = the command it follows (lock-step) or a publication counter of
+/// its learner's boot: ticks order one learner's guidance, not guidance from two learners.
 struct GuidanceMsg {
   std::int64_t tick = 0;
   Guidance guidance;
+  int learner = -1;        ///< who computed it: -1 the server, k zone node k
+  std::uint32_t boot = 0;  ///< that learner's boot
 };
 
 /// A learner's answer to a lock-step command, and in real time its fits for the vehicles'

@@ -33,11 +33,18 @@ class InMemoryBus;
 class ServerRole;
 class VehicleRole;
 struct ProtocolConfig;
+struct ServerRoleConfig;
+struct NodeRoleConfig;
+struct VehicleRoleConfig;
 /// Observers the caller may attach to role instances as the bus creates them (each restart
 /// creates a new instance).
 struct MissionRoleHooks {
   std::function<void(ServerRole&)> server;
   std::function<void(VehicleRole&)> vehicle;
+  /// Before each role is made (each boot): e.g. real time instead of lock-step, or other boot ids.
+  std::function<void(ServerRoleConfig&)> server_config;
+  std::function<void(int zone, NodeRoleConfig&)> node_config;
+  std::function<void(int vehicle, VehicleRoleConfig&)> vehicle_config;
 };
 /// Adds the server, the zone nodes (federated: one per possible zone) and the vehicles of a
 /// mission to an in-memory bus. `map`, `keeper` and `sensor` must outlive the bus.

@@ -86,6 +86,10 @@ class VehicleRole : public Role {
   void answer_finish(Outbox& out);
   void realtime_time(double now, Outbox& out);
   const Guidance* guidance_at_least(std::int64_t tick) const;
+  void on_guidance(const GuidanceMsg& g, Outbox& out);
+  /// The server learns these zones now (their nodes were lost): this vehicle's zone's samples
+  /// go to the server, which has none of them.
+  void set_server_zones(const std::set<int>& zones, Outbox& out);
   void log(const std::string& l) const {
     if (on_log) on_log(l);
   }
@@ -109,6 +113,8 @@ class VehicleRole : public Role {
   std::set<int> lost_nodes_;
   std::map<int, std::uint32_t> learner_boot_;          ///< zone node -> boot last seen
   std::map<int, std::pair<std::int64_t, Guidance>> guidance_;  ///< swarm -> (tick, guidance)
+  /// swarm -> (learner, boot) of the guidance held: ticks order one learner boot's guidance only.
+  std::map<int, std::pair<int, std::uint32_t>> guidance_source_;
   /// (boot, seq) -> unacknowledged sample; earlier boots' come back from the journal.
   std::map<std::pair<std::uint32_t, std::uint64_t>, Pending> outbox_;
   Journal* journal_ = nullptr;
