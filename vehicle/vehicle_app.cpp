@@ -122,6 +122,17 @@ struct VehicleApp::Impl {
     store->flush();
   }
 
+  /// OUT/failsafe.csv: when the failsafe held and when guidance came back (the port's Unix
+  /// clock), so the runner can say how soon guidance resumed after a fault.
+  void record_failsafe(bool holding, double now) {
+    if (opt.out.empty()) return;
+    const std::string path = opt.out + "/failsafe.csv";
+    const bool fresh = !std::filesystem::exists(path);
+    std::ofstream f(path, std::ios::app);
+    if (fresh) f << "unix_s,event\n";
+    f << std::setprecision(15) << now << ',' << (holding ? "hold" : "resume") << '\n';
+  }
+
   int run() {
     const bool realtime = scenario.clock.mode == io::ClockMode::kRealTime;
     VehicleRoleConfig c;
@@ -145,6 +156,7 @@ struct VehicleApp::Impl {
     VehicleRole role(id, std::move(agent), mission.vehicles, mission.federated(), c, &io, outbox.get());
     role.on_log = [this](const std::string& l) { log->info("{}", l); };
     role.on_sample_taken = [this](const Sample& s, double t, bool holding) { record(s, t, holding); };
+    role.on_failsafe = [this](bool holding, double now) { record_failsafe(holding, now); };
     if (position) log->info("position from {}: waiting for a fix", position->describe());
     dds::DdsPort port(participant, role.address(), {mission.model_float32});
     log->info("joining mission {} as vehicle {} at ({:.1f}, {:.1f})", scenario.name, id,

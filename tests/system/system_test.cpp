@@ -209,6 +209,13 @@ TEST_P(FaultScenarios, MissionCompletesWithNoSampleLost) {
       ASSERT_FALSE(f["detected_after_s"].is_null()) << f.dump();
       EXPECT_LE(f["detected_after_s"].get<double>(), 5.0) << f.dump();
     }
+    // Issue 8 B.7: guidance resumes within 5 s of a partition's heal (the vehicles' failsafe
+    // records; the partitions are long enough for the partitioned side to hold).
+    if (f.contains("healed_at_s")) {
+      ASSERT_GE(f["vehicles_holding_at_heal"].get<int>(), 1) << f.dump();
+      ASSERT_FALSE(f["guidance_resumed_after_heal_s"].is_null()) << "a holding vehicle never resumed: " << f.dump();
+      EXPECT_LE(f["guidance_resumed_after_heal_s"].get<double>(), 5.0) << f.dump();
+    }
   }
 }
 

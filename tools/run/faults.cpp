@@ -1,5 +1,6 @@
 #include "run/faults.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -85,7 +86,7 @@ void FaultScript::tick(ProcessControl& control, double elapsed) {
   }
 }
 
-nlohmann::json FaultScript::report(const RunResult& r) const {
+nlohmann::json FaultScript::report(const RunResult& r, const std::map<int, FailsafeLog>& failsafe) const {
   nlohmann::json out = nlohmann::json::array();
   for (const Applied& a : faults_) {
     nlohmann::json j = {{"spec", a.spec.text}, {"at_s", nullptr}, {"detected_after_s", nullptr},
@@ -117,7 +118,27 @@ nlohmann::json FaultScript::report(const RunResult& r) const {
       if (rec >= 0) j["recovered_after_s"] = rec;
     }
     if (a.restart_s >= 0) j["restarted_at_s"] = a.restart_s;
-    if (a.heal_s >= 0) j["healed_at_s"] = a.heal_s;
+    if (a.heal_s >= 0) {
+      j["healed_at_s"] = a.heal_s;
+      // Guidance after the heal: of the vehicles holding when the partition ended, the last one
+      // to have guidance again (null when none was holding).
+      const double heal_unix = a.at_unix + (a.heal_s - a.at_s);
+      double worst = -1.0;
+      int holding = 0;
+      for (const auto& [v, log] : failsafe) {
+        bool held = false;
+        double resumed = -1.0;
+        for (const auto& [t, hold] : log) {
+          if (t <= heal_unix) held = hold;
+          else if (held && !hold && resumed < 0) resumed = t;
+        }
+        if (!held) continue;
+        ++holding;
+        worst = std::max(worst, resumed < 0 ? 1e9 : resumed - heal_unix);
+      }
+      j["vehicles_holding_at_heal"] = holding;
+      if (holding > 0) j["guidance_resumed_after_heal_s"] = worst >= 1e9 ? nlohmann::json(nullptr) : nlohmann::json(worst);
+    }
     out.push_back(j);
   }
   return out;

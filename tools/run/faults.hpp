@@ -3,6 +3,7 @@
 /// fraction of the mission or at a wall time, loss on every link and partitions of one host
 /// (nftables in the runner's namespaces). Also what the report says about them.
 #include <functional>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -24,8 +25,12 @@ class FaultScript {
               IsolatedNetwork* net, std::string progress_path);
   /// Called by the process supervisor.
   void tick(ProcessControl& control, double elapsed_s);
-  /// The report's "faults" list, from the server's recorded events (Unix times).
-  nlohmann::json report(const RunResult& result) const;
+  /// One vehicle's failsafe record (its failsafe.csv): Unix time, true = started holding,
+  /// false = guidance came back.
+  using FailsafeLog = std::vector<std::pair<double, bool>>;
+  /// The report's "faults" list, from the server's recorded events (Unix times) and the
+  /// vehicles' failsafe records (vehicle id -> record).
+  nlohmann::json report(const RunResult& result, const std::map<int, FailsafeLog>& failsafe = {}) const;
   bool empty() const { return faults_.empty(); }
   /// The process's last instance was killed by a fault (its non-zero exit is expected).
   bool killed(int index) const { return killed_.count(index) > 0; }

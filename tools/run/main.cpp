@@ -259,7 +259,22 @@ int main(int argc, char** argv) {
       const auto& d = rec.result.delivery;
       j["delivery"] = {{"taken", taken}, {"accepted", d.accepted}, {"rejected", d.rejected},
                        {"duplicates", d.duplicates}, {"lost", taken - d.accepted - d.rejected}};
-      j["faults"] = script.report(rec.result);
+      std::map<int, tools::FaultScript::FailsafeLog> failsafe;
+      for (const auto& sp : specs) {
+        if (sp.role != "vehicle") continue;
+        std::ifstream in(dir + "/roles/vehicle-" + std::to_string(sp.id) + "/failsafe.csv");
+        std::string line;
+        for (bool header = true; std::getline(in, line); header = false) {
+          const auto comma = line.find(',');
+          if (header || comma == std::string::npos) continue;
+          try {
+            failsafe[sp.id].push_back({std::stod(line.substr(0, comma)), line.substr(comma + 1) == "hold"});
+          } catch (const std::exception&) {
+            std::fprintf(stderr, "aquafel-run: vehicle-%d/failsafe.csv: unreadable line '%s'\n", sp.id, line.c_str());
+          }
+        }
+      }
+      j["faults"] = script.report(rec.result, failsafe);
       nlohmann::json events = nlohmann::json::array();
       for (const auto& e : rec.result.events) events.push_back({{"peer", to_string(e.peer)}, {"what", e.what}});
       j["events"] = events;

@@ -349,6 +349,7 @@ void VehicleRole::realtime_time(double now, Outbox& out) {
     watchdog_.on_guidance(mission);
     if (was_holding) {
       log("failsafe cleared: guidance is back; resending " + std::to_string(outbox_.size()) + " samples");
+      if (on_failsafe) on_failsafe(false, now);
       held_cells_.clear();
       resend(now, out, true);
     }
@@ -378,8 +379,10 @@ void VehicleRole::realtime_time(double now, Outbox& out) {
   const auto state = watchdog_.update(mission);
   if (state == GuidanceWatchdog::State::kHolding) {
     if (mission - last_hold_sample_ >= config_.hold_sample_s) {
-      if (held_cells_.empty())
+      if (held_cells_.empty()) {
         log("failsafe: guidance " + std::to_string(watchdog_.age(mission)) + " s old: holding position");
+        if (on_failsafe) on_failsafe(true, now);
+      }
       if (io_) io_->waypoint(agent_->state().position, true);
       const Cell c = cell_of(agent_->state().position);
       // At most one sample per cell while holding: a boat keeping station adds no information.

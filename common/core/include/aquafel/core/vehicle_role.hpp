@@ -65,6 +65,8 @@ class VehicleRole : public Role {
   /// onboard store).
   std::function<void(const Sample&, double mission_s, bool holding)> on_sample_taken;
   std::function<void(const std::string&)> on_log;
+  /// Real time: the failsafe started holding (true) or guidance came back (false), at `now`.
+  std::function<void(bool holding, double now)> on_failsafe;
 
   const VehicleAgent& agent() const { return *agent_; }
   long taken() const { return taken_; }
