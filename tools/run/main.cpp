@@ -13,6 +13,7 @@
 #include "aquafel/io/formats.hpp"
 #include "aquafel/io/scenario.hpp"
 #include "experiment/report.hpp"
+#include "run/collect.hpp"
 #include "run/faults.hpp"
 #include "run/launcher.hpp"
 #include "run/netns.hpp"
@@ -38,6 +39,11 @@ end, and gathers into DIR: report.json (metrics, processes, traffic), figures/*.
   --dds-profile F  with --isolate: run the container topology with the containers' DDS profile
                    file F (docker/dds-containers.xml): the compose network's subnet
                    172.28.0.0/24, hosts from 172.28.0.2 on, as in docker/compose.yaml
+  --collect        start nothing: DIR/roles/ already holds the role folders of a run started
+                   elsewhere (docker/compose.yaml writes them on its results volume: server,
+                   node-HOST, vehicle-HOST, each with traffic.json and wire.json, the
+                   container's eth0 counters); gather them into the report like a run of ours
+                   (its wall_s is then the gathering's, not the mission's)
   --domain N       DDS domain id (default: the scenario's dds.domain)
   --timeout S      stop every process after S seconds (default 120)
   --no-figures     skip the PNG figures
@@ -65,7 +71,7 @@ double mean(const std::vector<double>& v) {
 
 int main(int argc, char** argv) {
   std::string scenario_path, out;
-  bool figures = true, in_process = false, isolate = false;
+  bool figures = true, in_process = false, isolate = false, collect = false;
   int domain = -1;
   std::string dds_profile;
   std::vector<std::string> fault_texts;
@@ -86,6 +92,7 @@ int main(int argc, char** argv) {
     } else if (a == "--out") out = value();
     else if (a == "--in-process") in_process = true;
     else if (a == "--isolate") isolate = true;
+    else if (a == "--collect") collect = true;
     else if (a == "--no-figures") figures = false;
     else if (a == "--domain") domain = std::atoi(value().c_str());
     else if (a == "--dds-profile") dds_profile = value();
@@ -109,6 +116,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "aquafel-run: --dds-profile needs --isolate\n");
     return 2;
   }
+  if (collect && (in_process || isolate || !fault_texts.empty())) {
+    std::fprintf(stderr, "aquafel-run: --collect gathers a finished run: no --in-process, --isolate or --fault\n");
+    return 2;
+  }
   if (in_process && isolate) {
     std::fprintf(stderr, "aquafel-run: --isolate needs separate processes, not --in-process\n");
     return 2;
@@ -120,6 +131,7 @@ int main(int argc, char** argv) {
     const MissionConfig mission = io::scenario_mission(sc, map);
     std::vector<io::FaultSpec> faults = no_faults ? std::vector<io::FaultSpec>{} : sc.faults;
     for (const auto& t : fault_texts) faults.push_back(io::parse_fault(t, mission.vehicles, mission.federated()));
+    if (collect) faults.clear();  // the run happened elsewhere; its supervisor knows its faults
     if (!faults.empty() && in_process)
       throw std::runtime_error("faults need the separate processes (the in-process run has none to kill)");
     namespace fs = std::filesystem;
@@ -132,7 +144,7 @@ int main(int argc, char** argv) {
     rec.run_seed = mission.seed;
     nlohmann::json j;
     j["scenario"] = sc.name;
-    j["mode"] = in_process ? "in-process" : (isolate ? "distributed-isolated" : "distributed");
+    j["mode"] = in_process ? "in-process" : collect ? "containers" : (isolate ? "distributed-isolated" : "distributed");
     j["processes"] = nlohmann::json::array();
     j["traffic"] = nlohmann::json::object();
     bool ok = true;
@@ -155,67 +167,74 @@ int main(int argc, char** argv) {
         p.log_path = dir + "/logs/" + tag + ".log";
         specs.push_back(p);
       };
-      fs::create_directories(dir + "/logs");
-      // A new run: journals left in DIR by an earlier, unfinished run must not be resumed (a
-      // restart within this run, by a scripted fault, does resume).
-      if (fs::exists(dir + "/roles"))
-        for (const auto& e : fs::recursive_directory_iterator(dir + "/roles"))
-          if (e.path().extension() == ".journal") fs::remove(e.path());
-      add("server", 0);
-      if (mission.federated())
-        for (int k = 0; k < mission.vehicles; ++k) add("node", k);
-      for (int k = 0; k < mission.vehicles; ++k) add("vehicle", k);
+      std::vector<std::string> tags;  ///< the role folders under DIR/roles/
       std::unique_ptr<tools::IsolatedNetwork> net;
-      if (isolate && dds_profile.empty()) {
-        net = std::make_unique<tools::IsolatedNetwork>(static_cast<int>(specs.size()));
-        for (std::size_t i = 0; i < specs.size(); ++i) {
-          specs[i].netns = net->host(int(i)).netns;
-          specs[i].argv.insert(specs[i].argv.end(),
-                               {"--transport", "udp", "--interfaces", net->host(int(i)).address,
-                                "--peers", net->peer_list(int(i)), "--peer-range", "2"});
+      std::unique_ptr<tools::FaultScript> script;
+      if (collect) {
+        tags = tools::role_folders(dir);
+        ok = tools::collect_containers(dir, tags, j) && ok;
+      } else {
+        fs::create_directories(dir + "/logs");
+        // A new run: journals left in DIR by an earlier, unfinished run must not be resumed (a
+        // restart within this run, by a scripted fault, does resume).
+        if (fs::exists(dir + "/roles"))
+          for (const auto& e : fs::recursive_directory_iterator(dir + "/roles"))
+            if (e.path().extension() == ".journal") fs::remove(e.path());
+        add("server", 0);
+        if (mission.federated())
+          for (int k = 0; k < mission.vehicles; ++k) add("node", k);
+        for (int k = 0; k < mission.vehicles; ++k) add("vehicle", k);
+        if (isolate && dds_profile.empty()) {
+          net = std::make_unique<tools::IsolatedNetwork>(static_cast<int>(specs.size()));
+          for (std::size_t i = 0; i < specs.size(); ++i) {
+            specs[i].netns = net->host(int(i)).netns;
+            specs[i].argv.insert(specs[i].argv.end(),
+                                 {"--transport", "udp", "--interfaces", net->host(int(i)).address,
+                                  "--peers", net->peer_list(int(i)), "--peer-range", "2"});
+          }
+        } else if (isolate) {
+          // The containers' topology: the compose network's subnet, hosts from .2 on, every role
+          // with the containers' DDS profile file.
+          const std::string xml = fs::absolute(dds_profile).string();
+          net = std::make_unique<tools::IsolatedNetwork>(static_cast<int>(specs.size()), "172.28.0", 2);
+          for (std::size_t i = 0; i < specs.size(); ++i) {
+            specs[i].netns = net->host(int(i)).netns;
+            specs[i].argv.insert(specs[i].argv.end(), {"--transport", "xml", "--xml", xml, "--xml-profile",
+                                                       "aquafel-container"});
+          }
         }
-      } else if (isolate) {
-        // The containers' topology: the compose network's subnet, hosts from .2 on, every role
-        // with the containers' DDS profile file.
-        const std::string xml = fs::absolute(dds_profile).string();
-        net = std::make_unique<tools::IsolatedNetwork>(static_cast<int>(specs.size()), "172.28.0", 2);
-        for (std::size_t i = 0; i < specs.size(); ++i) {
-          specs[i].netns = net->host(int(i)).netns;
-          specs[i].argv.insert(specs[i].argv.end(), {"--transport", "xml", "--xml", xml, "--xml-profile",
-                                                     "aquafel-container"});
+        auto index_of = [&](const Address& a) {
+          for (std::size_t i = 0; i < specs.size(); ++i)
+            if (specs[i].role == to_string(a.role) && (a.role == RoleKind::kServer || specs[i].id == a.id)) return int(i);
+          throw std::runtime_error("no process for " + to_string(a));
+        };
+        script = std::make_unique<tools::FaultScript>(faults, index_of, net.get(), dir + "/roles/server/progress.json");
+        const auto procs = tools::run_processes(specs, timeout_s, [&script](tools::ProcessControl& c, double t) {
+          script->tick(c, t);
+        });
+        j["orphans"] = nlohmann::json::array();
+        for (const auto& p : procs) {
+          j["processes"].push_back({{"role", p.role}, {"id", p.id}, {"pid", p.pid}, {"exit_code", p.exit_code},
+                                    {"restarts", p.restarts}, {"orphan", p.orphan}});
+          if (p.orphan) {
+            j["orphans"].push_back(p.role + (p.role == "server" ? "" : "/" + std::to_string(p.id)));
+            std::fprintf(stderr, "aquafel-run: orphan: %s %d was still running at the timeout\n", p.role.c_str(), p.id);
+          }
+          const bool expected = script->killed(int(&p - procs.data()));  // a scripted kill
+          if (p.exit_code != 0 && !expected) {
+            ok = false;
+            std::fprintf(stderr, "aquafel-run: %s %d %s (log: %s/logs/)\n", p.role.c_str(), p.id,
+                         p.exit_code < 0 ? "was killed at the timeout" : ("exited with " + std::to_string(p.exit_code)).c_str(),
+                         dir.c_str());
+          }
         }
-      }
-      auto index_of = [&](const Address& a) {
-        for (std::size_t i = 0; i < specs.size(); ++i)
-          if (specs[i].role == to_string(a.role) && (a.role == RoleKind::kServer || specs[i].id == a.id)) return int(i);
-        throw std::runtime_error("no process for " + to_string(a));
-      };
-      tools::FaultScript script(faults, index_of, net.get(), dir + "/roles/server/progress.json");
-      const auto procs = tools::run_processes(specs, timeout_s, [&script](tools::ProcessControl& c, double t) {
-        script.tick(c, t);
-      });
-      j["orphans"] = nlohmann::json::array();
-      for (const auto& p : procs) {
-        j["processes"].push_back({{"role", p.role}, {"id", p.id}, {"pid", p.pid}, {"exit_code", p.exit_code},
-                                  {"restarts", p.restarts}, {"orphan", p.orphan}});
-        if (p.orphan) {
-          j["orphans"].push_back(p.role + (p.role == "server" ? "" : "/" + std::to_string(p.id)));
-          std::fprintf(stderr, "aquafel-run: orphan: %s %d was still running at the timeout\n", p.role.c_str(), p.id);
-        }
-        const bool expected = script.killed(int(&p - procs.data()));  // a scripted kill
-        if (p.exit_code != 0 && !expected) {
-          ok = false;
-          std::fprintf(stderr, "aquafel-run: %s %d %s (log: %s/logs/)\n", p.role.c_str(), p.id,
-                       p.exit_code < 0 ? "was killed at the timeout" : ("exited with " + std::to_string(p.exit_code)).c_str(),
-                       dir.c_str());
-        }
+        for (const auto& sp : specs) tags.push_back(sp.role + (sp.role == "server" ? "" : "-" + std::to_string(sp.id)));
       }
       // Traffic: app payload per topic (as sent), and what crossed the server's link.
       std::map<std::string, std::pair<std::uint64_t, std::uint64_t>> topics;
       std::map<std::string, std::uint64_t> delivered;  ///< payload bytes taken by all readers
       std::uint64_t server_in = 0, server_out = 0;
-      for (const auto& s : specs) {
-        const std::string tag = s.role + (s.role == "server" ? "" : "-" + std::to_string(s.id));
+      for (const auto& tag : tags) {
         const std::string path = dir + "/roles/" + tag + "/traffic.json";
         if (!fs::exists(path)) continue;
         const auto t = nlohmann::json::parse(io::read_file(path));
@@ -223,7 +242,7 @@ int main(int argc, char** argv) {
           topics[name].first += c.at("sent_messages").get<std::uint64_t>();
           topics[name].second += c.at("sent_bytes").get<std::uint64_t>();
           delivered[name] += c.at("received_bytes").get<std::uint64_t>();
-          if (s.role == "server") {
+          if (tag == "server") {
             server_in += c.at("received_bytes").get<std::uint64_t>();
             server_out += c.at("sent_bytes").get<std::uint64_t>();
           }
@@ -249,9 +268,9 @@ int main(int argc, char** argv) {
       }
       // Delivery: what the vehicles' own stores say they took against what the learners kept.
       long taken = 0;
-      for (const auto& sp : specs) {
-        if (sp.role != "vehicle") continue;
-        std::ifstream in(dir + "/roles/vehicle-" + std::to_string(sp.id) + "/samples.csv");
+      for (const auto& tag : tags) {
+        if (tag.rfind("vehicle-", 0) != 0) continue;
+        std::ifstream in(dir + "/roles/" + tag + "/samples.csv");
         std::string line;
         for (bool header = true; std::getline(in, line); header = false)
           if (!header && !line.empty()) ++taken;
@@ -259,9 +278,11 @@ int main(int argc, char** argv) {
       const auto& d = rec.result.delivery;
       j["delivery"] = {{"taken", taken}, {"accepted", d.accepted}, {"rejected", d.rejected},
                        {"duplicates", d.duplicates}, {"lost", taken - d.accepted - d.rejected}};
-      j["faults"] = script.report(rec.result);
+      j["faults"] = script ? script->report(rec.result) : nlohmann::json::array();
       nlohmann::json events = nlohmann::json::array();
-      for (const auto& e : rec.result.events) events.push_back({{"peer", to_string(e.peer)}, {"what", e.what}});
+      for (const auto& e : rec.result.events)
+        events.push_back({{"peer", to_string(e.peer)}, {"what", e.what}, {"last_heard_s", e.last_heard},
+                          {"detected_s", e.detected}});
       j["events"] = events;
     }
     rec.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
