@@ -1,45 +1,63 @@
-# The roles across containers: a shore server, zone nodes and (simulated) vehicles on one user
-# network (172.28.0.0/24), discovering each other by unicast (docker/dds-containers.xml: UDP only,
-# no multicast, initial peers = the network's first addresses); results on a volume.
-#   docker build -f docker/Dockerfile -t aquafel:latest .
-#   docker-compose -f docker/compose.yaml up --scale node=4 --scale vehicle=4
+# The roles across containers: a shore server, zone nodes and (simulated) vehicles, one process
+# per container, on one internal user network (172.28.0.0/24, no route out), discovering each
+# other by unicast (the containers' DDS profile: UDP only, no multicast, initial peers = the
+# network's first addresses). Every role writes into the results volume: roles/server/ (the
+# server's result.json), roles/node-HOST/ and roles/vehicle-HOST/, each with traffic.json and
+# wire.json (its eth0 counters); `aquafel-run SCENARIO --collect DIR` makes the report.
+#   bash tools/containers.sh image       # local/aquafel:latest, no registry (docker/README.md)
+#   docker-compose -f docker/compose.yaml up --scale node=4 --scale vehicle=4 \
+#     --abort-on-container-exit --exit-code-from server
 # Vehicles and nodes take their ids from the server (--id auto), so they scale freely (as many
-# as the scenario's fleet). The same topology runs without Docker, in network namespaces, with
+# as the scenario's fleet). Configuration is mounted, not baked in: the DDS profile is bind-mounted
+# read-only at /etc/aquafel/dds.xml (compose 1.29 ignores `configs:` outside a swarm; DDS Security
+# can add its PKI as file `secrets:`, which it does mount, under /run/secrets). The same topology runs without Docker, in network namespaces, with
 #   sudo aquafel-run scenarios/ypacarai-4asv-federated.yaml --isolate --dds-profile docker/dds-containers.xml --out DIR
+# Environment: AQUAFEL_IMAGE (default local/aquafel:latest), AQUAFEL_SCENARIO (a path in the
+# image's /opt/aquafel/share/aquafel, default the 4-ASV federated mission), AQUAFEL_DOMAIN
+# (default 11, the scenario's).
 version: "3.8"
 
 x-role: &role
-  image: aquafel:latest
+  image: ${AQUAFEL_IMAGE:-local/aquafel:latest}
+  pull_policy: never
+  entrypoint: ["aquafel-entry"]
   environment:
     SKIP_DEFAULT_XML_FILE: "1"
-    SCENARIO: scenarios/ypacarai-4asv-federated.yaml
   networks: [aquafel]
+  volumes:
+    - results:/results
+    - ./dds-containers.xml:/etc/aquafel/dds.xml:ro
 
 services:
   server:
     <<: *role
-    command: ["aquafel-server", "--scenario", "scenarios/ypacarai-4asv-federated.yaml",
-              "--transport", "xml", "--xml", "docker/dds-containers.xml", "--xml-profile", "aquafel-container",
-              "--out", "/results/server"]
-    volumes: ["results:/results"]
+    command: ["server", "--scenario", "${AQUAFEL_SCENARIO:-scenarios/ypacarai-4asv-federated.yaml}",
+              "--domain", "${AQUAFEL_DOMAIN:-11}",
+              "--transport", "xml", "--xml", "/etc/aquafel/dds.xml", "--xml-profile", "aquafel-container"]
 
   node:
     <<: *role
-    command: ["aquafel-node", "--scenario", "scenarios/ypacarai-4asv-federated.yaml", "--id", "auto",
-              "--transport", "xml", "--xml", "docker/dds-containers.xml", "--xml-profile", "aquafel-container"]
+    command: ["node", "--scenario", "${AQUAFEL_SCENARIO:-scenarios/ypacarai-4asv-federated.yaml}", "--id", "auto",
+              "--domain", "${AQUAFEL_DOMAIN:-11}",
+              "--transport", "xml", "--xml", "/etc/aquafel/dds.xml", "--xml-profile", "aquafel-container"]
     deploy:
       replicas: 4
 
   vehicle:
     <<: *role
-    command: ["aquafel-vehicle", "--scenario", "scenarios/ypacarai-4asv-federated.yaml", "--id", "auto",
-              "--transport", "xml", "--xml", "docker/dds-containers.xml", "--xml-profile", "aquafel-container"]
+    command: ["vehicle", "--scenario", "${AQUAFEL_SCENARIO:-scenarios/ypacarai-4asv-federated.yaml}", "--id", "auto",
+              "--domain", "${AQUAFEL_DOMAIN:-11}",
+              "--transport", "xml", "--xml", "/etc/aquafel/dds.xml", "--xml-profile", "aquafel-container"]
     deploy:
       replicas: 4
 
 networks:
   aquafel:
     driver: bridge
+    internal: true
+    driver_opts:
+      com.docker.network.bridge.name: aqf-ctr0
+      com.docker.network.bridge.enable_ip_masquerade: "false"
     ipam:
       config:
         - subnet: 172.28.0.0/24
