@@ -17,3 +17,13 @@ foreach(case failsafe replay gpsd autoid sigterm server-gone)
                                         ${PROJECT_SOURCE_DIR} ${case})
   set_tests_properties(Onboard.${case} PROPERTIES LABELS system TIMEOUT 120)
 endforeach()
+
+# The fleet in real containers (issue 14): a private dockerd, the image built without a registry
+# (cached in /var/lib/aquafel-docker), docker-compose up of docker/compose.yaml; skipped (77)
+# only where Docker cannot run. One engine at a time: the two cases share a resource lock.
+foreach(case mission kill)
+  add_test(NAME Containers.compose_${case} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/container_test.sh
+                                                   ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${case})
+  set_tests_properties(Containers.compose_${case} PROPERTIES LABELS system TIMEOUT 600 SKIP_RETURN_CODE 77
+                       RESOURCE_LOCK aquafel-docker)
+endforeach()

@@ -1,0 +1,142 @@
+#!/usr/bin/env bash
+# The fleet in real containers (issue 14): a private Docker engine (tools/containers.sh), the
+# image built without a registry (cached), `docker-compose up` of docker/compose.yaml with 4
+# nodes and 4 vehicles, one role per container over Fast DDS on the internal compose bridge.
+#   mission: the default lock-step mission; its metrics must equal the in-process run's, every
+#            container exits 0 and reports its eth0 bytes, nothing is sent out of the network;
+#   kill:    `docker kill` of one vehicle container at 40 % of the mission (progress.json): the
+#            server must see it lost (lease, within 5 s) and finish the mission with the rest.
+# Everything is torn down at the end, also on failure: containers, network, volume, the engine
+# and its bridge. Exit 77 (ctest: skipped) only when Docker cannot run here at all: not root,
+# no dockerd / docker-compose / debootstrap, no overlay filesystem.
+# Usage: container_test.sh BUILD_DIR SOURCE_DIR [mission|kill]      (KEEP=1 keeps the work dir)
+set -euo pipefail
+build=$(cd "${1:?usage: container_test.sh BUILD_DIR SOURCE_DIR [CASE]}" && pwd)
+src=$(cd "${2:?}" && pwd)
+case=${3:-mission}
+skip() { echo "SKIP: $* (the container test needs Docker; nothing was run)"; exit 77; }
+[ "$(id -u)" -eq 0 ] || skip "not root: a private dockerd needs root"
+for t in dockerd docker-compose debootstrap; do
+  command -v "$t" >/dev/null || skip "$t is not installed (tools/setup.sh installs docker.io, docker-compose, debootstrap)"
+done
+[ -x /usr/bin/docker ] || skip "/usr/bin/docker (docker.io's client) is missing"
+grep -qw overlay /proc/filesystems || modprobe overlay 2>/dev/null || skip "the kernel has no overlay filesystem"
+
+ctr="$src/tools/containers.sh"
+docker=/usr/bin/docker
+export DOCKER_HOST=unix://${AQUAFEL_DOCKER_RUN:-/run/aquafel-docker}/docker.sock
+proj=aquafel-ci
+scenario=scenarios/ypacarai-4asv-federated.yaml
+[ "$case" = kill ] && scenario=scenarios/faults/lockstep-vehicle-lost.yaml
+export AQUAFEL_SCENARIO=$scenario AQUAFEL_DOMAIN=$([ "$case" = kill ] && echo 158 || echo 157)
+compose=(docker-compose -p "$proj" -f "$src/docker/compose.yaml")
+work=$(mktemp -d)
+# One engine on the data root at a time (two CI runs on one machine wait for each other).
+exec 9> /run/lock/aquafel-containers.lock
+flock -w 900 9 || { echo "FAIL: another container test held the engine for 15 min"; exit 1; }
+
+engine=0
+cleanup() {
+  local rc=$?
+  set +e
+  if [ "$engine" = 1 ]; then
+    timeout 60 "${compose[@]}" down -v --remove-orphans -t 5 > "$work/down.log" 2>&1
+    left=$("$docker" ps -aq --filter "label=com.docker.compose.project=$proj"; "$docker" volume ls -q --filter "label=com.docker.compose.project=$proj"; "$docker" network ls -q --filter "label=com.docker.compose.project=$proj")
+    [ -z "$left" ] || { echo "FAIL: compose left: $left"; rc=1; }
+    bash "$ctr" dockerd-stop
+  fi
+  ip link show aqf-ctr0 >/dev/null 2>&1 && { echo "FAIL: the bridge aqf-ctr0 is still there"; rc=1; }
+  nft list table inet aquafel_ctr >/dev/null 2>&1 && { echo "FAIL: the fence table is still there"; rc=1; }
+  [ -n "${KEEP:-}" ] && echo "kept $work" || rm -rf "$work"
+  exit $rc
+}
+trap cleanup EXIT
+fail() { echo "FAIL ($case): $*"; tail -40 "$work/compose.log" 2>/dev/null; exit 1; }
+now() { date +%s.%N; }
+since() { awk -v a="$1" -v b="$(now)" 'BEGIN { printf "%.1f", b - a }'; }
+
+t0=$(now)
+bash "$ctr" dockerd-start > /dev/null || fail "the private dockerd did not start"
+engine=1
+t=$(now)
+image=$(bash "$ctr" image "$build") || fail "the image did not build"
+export AQUAFEL_IMAGE=$image
+echo "image $image ready in $(since "$t") s"
+results="${AQUAFEL_DOCKER_ROOT:-/var/lib/aquafel-docker}/volumes/${proj}_results/_data"
+
+t=$(now)
+if [ "$case" = mission ]; then
+  timeout 300 "${compose[@]}" up --scale node=4 --scale vehicle=4 --abort-on-container-exit \
+    --exit-code-from server > "$work/compose.log" 2>&1 || fail "compose up exited with $?"
+else
+  timeout 60 "${compose[@]}" up -d --scale node=4 --scale vehicle=4 > "$work/compose.log" 2>&1 ||
+    fail "compose up -d exited with $?"
+  # At 40 % of the mission (the leading vehicle's distance over the budget, server's progress.json).
+  for _ in $(seq 1 3000); do
+    f=$(sed -n 's/.*"fraction": *\([0-9.e-]*\).*/\1/p' "$results/roles/server/progress.json" 2>/dev/null || true)
+    [ -n "$f" ] && awk -v f="$f" 'BEGIN { exit !(f >= 0.4) }' && break
+    sleep 0.02
+  done
+  [ -n "$f" ] || fail "no progress from the server"
+  victim=${proj}_vehicle_3
+  killed_at=$(now)
+  "$docker" kill "$victim" > /dev/null || fail "docker kill $victim"
+  echo "docker kill $victim at mission fraction $f"
+  code=$(timeout 120 "$docker" wait ${proj}_server_1) || fail "the server did not finish within 120 s"
+  "${compose[@]}" logs --no-color > "$work/compose.log" 2>&1 || true
+  [ "$code" = 0 ] || fail "the server exited with $code"
+fi
+compose_s=$(since "$t")
+echo "compose run ($case) took $compose_s s"
+# The results volume, read through the engine (not the host path) so the check is what a user gets.
+mkdir -p "$work/ctr"
+"$docker" run --rm --pull never --network none -v "${proj}_results:/results:ro" "$image" \
+  tar -C /results -c roles | tar -x -C "$work/ctr" || fail "cannot read the results volume"
+leaked=$(bash "$ctr" leaks)
+run="$build/tools/aquafel-run"
+"$run" "$src/$scenario" --collect --no-figures --out "$work/ctr" > "$work/collect.log" 2>&1 ||
+  { cat "$work/collect.log"; fail "aquafel-run --collect failed"; }
+python3 - "$work/ctr/report.json" "$case" "$leaked" "${killed_at:-0}" <<'EOF' || fail "report check"
+import json, sys
+r = json.load(open(sys.argv[1])); case = sys.argv[2]; leaked = int(sys.argv[3]); killed_at = float(sys.argv[4])
+procs = r["processes"]
+bad = [p for p in procs if not p["killed"] and p["exit_code"] != 0]
+killed = [p["tag"] for p in procs if p["killed"]]
+assert len(procs) == 9, f"{len(procs)} role folders, expected 9"
+assert not bad, f"containers that did not exit 0: {bad}"
+ifs = r["traffic"]["interfaces"]
+assert all(c["tx_bytes"] > 0 and c["rx_bytes"] > 0 for c in ifs.values()), ifs
+assert leaked == 0, f"{leaked} packets sent out of the compose network"
+tx = sum(c["tx_bytes"] for c in ifs.values())
+print(f"containers: {len(ifs)} report eth0 counters, {tx / 1e6:.2f} MB sent in all; server "
+      f"{ifs['server']['tx_bytes'] / 1e6:.2f} MB tx / {ifs['server']['rx_bytes'] / 1e6:.2f} MB rx; 0 packets out")
+if case == "mission":
+    assert not killed, killed
+else:
+    assert len(killed) == 1 and killed[0].startswith("vehicle-"), killed
+    lost = [e for e in r["events"] if e["peer"].startswith("vehicle") and e["what"] == "lost"]
+    assert len(lost) == 1, r["events"]
+    e = lost[0]
+    after = e["detected_s"] - killed_at
+    print(f"kill: {killed[0]} killed; server saw {e['peer']} lost {after:.2f} s after the kill "
+          f"(last heard {e['detected_s'] - e['last_heard_s']:.2f} s before); delivery {r['delivery']}")
+    # The lease: silent for 4 s is lost, decided within 5 s of the last message; the kill came
+    # up to one heartbeat (0.5 s) after that message.
+    assert e["detected_s"] - e["last_heard_s"] <= 5.0, e
+    assert after <= 5.5, f"detected {after:.2f} s after the kill"
+    assert r["delivery"]["lost"] == 0, r["delivery"]
+    assert r["metrics"]["mse_lake"] <= 0.004, r["metrics"]
+EOF
+if [ "$case" = mission ]; then
+  "$run" "$src/$scenario" --in-process --no-figures --out "$work/ip" > "$work/ip.log" 2>&1 || fail "in-process run"
+  python3 - "$work/ctr/report.json" "$work/ip/report.json" <<'EOF' || fail "metrics differ from the in-process run"
+import json, sys
+c, p = (json.load(open(f)) for f in sys.argv[1:3])
+for k in ("mse_lake", "peak_error", "mse_zones", "peak_error_per_zone", "mse_zones_per_zone"):
+    assert c["metrics"][k] == p["metrics"][k], (k, c["metrics"][k], p["metrics"][k])
+for k in ("samples", "fits"):
+    assert c[k] == p[k], (k, c[k], p[k])
+print(f"metrics equal to in-process: mse_lake {c['metrics']['mse_lake']}, samples {c['samples']}")
+EOF
+fi
+echo "container test ($case) ok in $(since "$t0") s (image $image, compose $compose_s s)"
