@@ -24,15 +24,21 @@ int claim_id(const RoleOptions& o, const io::Scenario& s, const std::string& rol
     claim.role = "claim-" + role;
     claim.id = token;
     w.write(dds::to_idl(claim));
-    r.wait(std::chrono::milliseconds(300));
-    in.clear();
-    r.take(in);
-    for (const auto& m : in)
-      if (m.role() == "assign-" + role && m.id() == token) {
-        const int id = std::stoi(m.text());
-        if (id < 0) throw std::runtime_error("the server has no free " + role + " id (the fleet is complete)");
-        return id;
-      }
+    // One claim per 300 ms: the reader also takes this claim (the participant hears its own
+    // writer) and the answers to other claimants, so a wait that ended on those would repeat the
+    // claim at once and flood the topic (about 10 000 claims and answers in a container start).
+    const auto next = std::chrono::steady_clock::now() + std::chrono::milliseconds(300);
+    for (auto now = std::chrono::steady_clock::now(); now < next; now = std::chrono::steady_clock::now()) {
+      r.wait(std::chrono::duration_cast<std::chrono::milliseconds>(next - now) + std::chrono::milliseconds(1));
+      in.clear();
+      r.take(in);
+      for (const auto& m : in)
+        if (m.role() == "assign-" + role && m.id() == token) {
+          const int id = std::stoi(m.text());
+          if (id < 0) throw std::runtime_error("the server has no free " + role + " id (the fleet is complete)");
+          return id;
+        }
+    }
   }
   throw std::runtime_error("no server answered the " + role + " id claim");
 }
