@@ -46,10 +46,18 @@ dockerd_start() {
   [ "$(id -u)" -eq 0 ] || { log "the private engine needs root"; return 1; }
   command -v dockerd >/dev/null || { log "dockerd missing (apt-get install docker.io)"; return 1; }
   mkdir -p "$root" "$run"
-  if [ -f "$run/dockerd.pid" ] && kill -0 "$(cat "$run/dockerd.pid")" 2>/dev/null; then
-    log "a private engine already runs (PID $(cat "$run/dockerd.pid")): another run is using $root"
+  if [ -f "$run/dockerd.started" ] && tr '\0' ' ' < "/proc/$(cat "$run/dockerd.started")/cmdline" 2>/dev/null |
+       grep -q -- "dockerd --data-root $root "; then
+    log "a private engine already runs (PID $(cat "$run/dockerd.started")): another run is using $root"
     return 1
   fi
+  # The pool must not overlap a route the host already has (a stale aqf-ctr0 is ours).
+  local clash
+  clash=$(ip -4 route show | grep -v -e '^default' -e ' dev aqf-ctr' | awk '{print $1}' |
+          python3 -c 'import ipaddress, sys
+pool = ipaddress.ip_network(sys.argv[1])
+print(" ".join(r for r in sys.stdin.read().split() if ipaddress.ip_network(r, strict=False).overlaps(pool)))' "$pool")
+  [ -z "$clash" ] || { log "the address pool $pool overlaps the host's routes: $clash"; return 1; }
   fence_up
   # A proxy that refuses: an accidental pull fails at once instead of reaching a registry.
   HTTP_PROXY=http://127.0.0.1:9 HTTPS_PROXY=http://127.0.0.1:9 NO_PROXY= \
@@ -73,6 +81,10 @@ dockerd_start() {
 dockerd_stop() {
   local pid=""
   [ -f "$run/dockerd.started" ] && pid=$(cat "$run/dockerd.started")
+  # Only the engine this script started: the recorded PID, still a dockerd on this data root.
+  if [ -n "$pid" ] && ! tr '\0' ' ' < "/proc/$pid/cmdline" 2>/dev/null | grep -q -- "dockerd --data-root $root "; then
+    pid=""
+  fi
   if [ -n "$pid" ] && kill -0 "$pid" 2>/dev/null; then
     kill -TERM "$pid"
     for _ in $(seq 1 100); do kill -0 "$pid" 2>/dev/null || break; sleep 0.2; done

@@ -52,11 +52,15 @@ cleanup() {
   exit $rc
 }
 trap cleanup EXIT
+trap 'exit 143' TERM INT  # through cleanup
 fail() { echo "FAIL ($case): $*"; tail -40 "$work/compose.log" 2>/dev/null; exit 1; }
 now() { date +%s.%N; }
 since() { awk -v a="$1" -v b="$(now)" 'BEGIN { printf "%.1f", b - a }'; }
 
 t0=$(now)
+# Holding the lock, an engine still recorded as running was left by a run that was killed
+# before its cleanup (ctest's timeout): it serves nobody, so stop it (by its recorded PID).
+bash "$ctr" dockerd-stop
 bash "$ctr" dockerd-start > /dev/null || fail "the private dockerd did not start"
 engine=1
 t=$(now)
