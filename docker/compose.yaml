@@ -19,7 +19,7 @@ version: "3.8"
 
 x-role: &role
   image: ${AQUAFEL_IMAGE:-local/aquafel:latest}
-  pull_policy: never
+  pull_policy: never  # newer compose; 1.29 ignores it (and would pull a missing image: build it first)
   entrypoint: ["aquafel-entry"]
   environment:
     SKIP_DEFAULT_XML_FILE: "1"

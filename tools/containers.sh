@@ -174,12 +174,13 @@ project_image() {
     "$docker" build -q --network none --build-arg "BASE=$base" -t "$image" "$ctx" >/dev/null
     check_runtime_packages "$image" || { "$docker" rmi "$image" >/dev/null; return 1; }
     log "built $image in $((SECONDS - t0)) s"
-    # Older project images go (the base stays): the data root holds one of each.
-    for old in $("$docker" images --format '{{.Repository}}:{{.Tag}}' local/aquafel | grep -v -e ":$hash\$" -e ':latest$'); do
-      "$docker" rmi "$old" >/dev/null 2>&1 || true
-    done
   fi
   "$docker" tag "$image" local/aquafel:latest
+  # Older project images go (the base stays): the data root holds one of each.
+  for old in $("$docker" images --format '{{.Repository}}:{{.Tag}}' local/aquafel | grep -v -e ":$hash\$" -e ':latest$'); do
+    "$docker" rmi "$old" >/dev/null 2>&1 || true
+  done
+  "$docker" image prune -f >/dev/null 2>&1 || true
   echo "$image"
 }
 
