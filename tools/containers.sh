@@ -3,7 +3,7 @@
 #
 #   tools/containers.sh dockerd-start   start the private engine (prints its DOCKER_HOST)
 #   tools/containers.sh dockerd-stop    stop it by the PID it recorded, remove what it left
-#   tools/containers.sh leaks           packets the containers sent out of their network (dropped)
+#   tools/containers.sh leaks           "L M": packets sent out of the network, IPv4 multicast heard
 #   tools/containers.sh base            the base image local/debian:bookworm only (cached)
 #   tools/containers.sh image [BUILD]   base + project image in that engine, cached (prints the name)
 #
@@ -103,24 +103,34 @@ dockerd_stop() {
 # and still gives the containers a default route to the bridge's address: so the host drops,
 # in a table of its own, everything that reaches it from the compose bridge (aqf-ctr0), and
 # counts as leaked what was addressed to the host's MAC, i.e. unicast to the host or through it
-# (with IP forwarding off nothing is routed on in any case). Multicast and broadcast the host
-# hears on the bridge are dropped uncounted. Bridged traffic between containers is untouched.
+# (with IP forwarding off nothing is routed on in any case); IPv4 multicast the host hears on
+# the bridge is counted apart (none expected: the DDS profile has no multicast locators), the
+# rest (broadcast, IPv6 link-local) dropped uncounted. Bridged traffic between containers is untouched.
 fence_up() {
   nft delete table inet aquafel_ctr 2>/dev/null || true
   nft -f - <<NFT
 table inet aquafel_ctr {
   counter leaked { }
+  counter multicast { }
   chain input {
     type filter hook input priority -5; policy accept;
     iifname "aqf-ctr0" meta pkttype host counter name leaked drop
     iifname "aqf-ctr0" drop
   }
+  chain seen {
+    type filter hook prerouting priority -300; policy accept;
+    iifname "aqf-ctr0" ip daddr 224.0.0.0/4 counter name multicast
+  }
 }
 NFT
 }
 
-leaks() {  # packets the containers sent to the host or beyond since the fence went up
-  nft list counter inet aquafel_ctr leaked | awk '/packets/ {for (i = 1; i < NF; i++) if ($i == "packets") print $(i + 1)}'
+leaks() {  # packets the containers sent to the host or beyond since the fence went up, and IPv4
+           # multicast packets the host heard on the bridge (the DDS profile sends none)
+  local c
+  for c in leaked multicast; do
+    nft list counter inet aquafel_ctr "$c" | awk '/packets/ {for (i = 1; i < NF; i++) if ($i == "packets") print $(i + 1)}'
+  done | paste -sd' '
 }
 
 base_image() {

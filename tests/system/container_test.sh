@@ -117,13 +117,14 @@ echo "compose run ($case) took $compose_s s"
 mkdir -p "$work/ctr"
 "$docker" run --rm --pull never --network none -v "${proj}_results:/results:ro" "$image" \
   tar -C /results -c roles | tar -x -C "$work/ctr" || fail "cannot read the results volume"
-leaked=$(bash "$ctr" leaks)
+read -r leaked multicast <<< "$(bash "$ctr" leaks)"
 run="$build/tools/aquafel-run"
 "$run" "$src/$scenario" --collect --no-figures --out "$work/ctr" > "$work/collect.log" 2>&1 ||
   { cat "$work/collect.log"; fail "aquafel-run --collect failed"; }
-python3 - "$work/ctr/report.json" "$case" "$leaked" "${killed_at:-0}" <<'EOF' || fail "report check"
+python3 - "$work/ctr/report.json" "$case" "$leaked" "${killed_at:-0}" "$multicast" <<'EOF' || fail "report check"
 import json, sys
 r = json.load(open(sys.argv[1])); case = sys.argv[2]; leaked = int(sys.argv[3]); killed_at = float(sys.argv[4])
+multicast = int(sys.argv[5])
 def on_failure(kind, value, tb):
     sys.__excepthook__(kind, value, tb)
     print("processes:", json.dumps(r["processes"]), "\nevents:", json.dumps(r.get("events")),
@@ -137,9 +138,10 @@ assert not bad, f"containers that did not exit 0: {bad}"
 ifs = r["traffic"]["interfaces"]
 assert all(c["tx_bytes"] > 0 and c["rx_bytes"] > 0 for c in ifs.values()), ifs
 assert leaked == 0, f"{leaked} packets sent out of the compose network"
+assert multicast == 0, f"{multicast} IPv4 multicast packets on the compose bridge"
 tx = sum(c["tx_bytes"] for c in ifs.values())
 print(f"containers: {len(ifs)} report eth0 counters, {tx / 1e6:.2f} MB sent in all; server "
-      f"{ifs['server']['tx_bytes'] / 1e6:.2f} MB tx / {ifs['server']['rx_bytes'] / 1e6:.2f} MB rx; 0 packets out")
+      f"{ifs['server']['tx_bytes'] / 1e6:.2f} MB tx / {ifs['server']['rx_bytes'] / 1e6:.2f} MB rx; 0 packets out, 0 multicast")
 if case == "mission":
     assert not killed, killed
 else:
