@@ -100,6 +100,7 @@ struct ServerApp::Impl {
     log->info("mission finished in {:.3f} s: {} samples, {} fits, {} rejected, {} duplicates, {} faults seen",
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), r.samples, r.fits,
               r.rejected_samples, r.delivery.duplicates, r.events.size());
+    if (const std::string steps = role.step_summary(); !steps.empty()) log->info("{}", steps);
     if (!opt.out.empty()) {
       app::write_run_result(opt.out + "/result.json", r);
       if (journal) journal->remove();  // nothing to resume

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 #include "aquafel/core/codec.hpp"
 
@@ -251,8 +252,11 @@ void ServerRole::handle(const Message& m, double now, Outbox& out) {
     }
     if (config_.lockstep) {
       if (pending_.active && st->tick == pending_.cmd.tick &&
-          (pending_.cmd.kind == CommandKind::kMove || pending_.cmd.kind == CommandKind::kSwitch))
+          (pending_.cmd.kind == CommandKind::kMove || pending_.cmd.kind == CommandKind::kSwitch)) {
         pending_.states[st->vehicle] = *st;
+        pending_.last = "vehicle state";
+        pending_.last_from = a;
+      }
     } else if (stage_ == Stage::kRunning) {
       last_states_[st->vehicle] = *st;
       have_state_[st->vehicle] = true;
@@ -283,8 +287,11 @@ void ServerRole::handle(const Message& m, double now, Outbox& out) {
     hear(a, now);
     if (hosted_zones_.count(k)) return;  // the server learns this zone now
     if (config_.lockstep) {
-      if (pending_.active && fr->tick == pending_.cmd.tick && pending_.cmd.kind != CommandKind::kFinish)
+      if (pending_.active && fr->tick == pending_.cmd.tick && pending_.cmd.kind != CommandKind::kFinish) {
         pending_.reports[k] = fr->report;
+        pending_.last = "node report";
+        pending_.last_from = a;
+      }
     } else if (fr->tick == -1) {
       plan_acked_.insert(a);  // real time: the node has the plan and its exploration data
     } else {
@@ -327,6 +334,8 @@ void ServerRole::accept_sample(const Sample& s, Outbox& out) {
           pending_.cmd.sample_vehicles.end() &&
       !pending_.samples.count(s.vehicle)) {
     pending_.samples[s.vehicle] = s;
+    pending_.last = "vehicle sample";
+    pending_.last_from = {RoleKind::kVehicle, s.vehicle};
     return;
   }
   pending_backlog_.push_back(s);
@@ -607,6 +616,15 @@ std::string ServerRole::waiting_for() const {
 
 void ServerRole::finish_step(double now, Outbox& out) {
   const Command c = pending_.cmd;
+  if (config_.lockstep && !replaying_ && c.tick > 0) {
+    step_s_.push_back(now - pending_.issued);
+    slowest_step_ = std::max(slowest_step_, {now - pending_.issued, c.tick});
+    repeated_steps_ += c.attempt > 0;
+    ++last_answer_[*pending_.last ? pending_.last : "other"];
+    if (now - pending_.issued > 1.0)
+      log("command " + std::to_string(c.tick) + " took " + std::to_string(now - pending_.issued) + " s (" +
+          std::to_string(c.attempt) + " repeats); the last answer: " + pending_.last + " of " + to_string(pending_.last_from));
+  }
   std::vector<Sample> samples = std::move(pending_backlog_);
   pending_backlog_.clear();
   for (auto& [v, s] : pending_.samples) samples.push_back(s);
@@ -638,6 +656,19 @@ void ServerRole::finish_step(double now, Outbox& out) {
   }
   publish_guidance(c.tick, out);
   issue(step_, now, out);
+}
+
+std::string ServerRole::step_summary() const {
+  if (step_s_.empty()) return "";
+  std::vector<double> s = step_s_;
+  std::sort(s.begin(), s.end());
+  auto ms = [](double x) { return std::to_string(static_cast<int>(std::lround(x * 1e3))); };
+  std::string out = std::to_string(s.size()) + " commands answered in " + ms(s[s.size() / 2]) + " ms (median), " +
+                    ms(s[s.size() * 9 / 10]) + " ms (90 %), slowest " + std::to_string(slowest_step_.second) + " (" +
+                    ms(slowest_step_.first) + " ms), total " + ms(std::accumulate(s.begin(), s.end(), 0.0)) + " ms, " +
+                    std::to_string(repeated_steps_) + " repeated; last answer:";
+  for (const auto& [what, n] : last_answer_) out += " " + what + " " + std::to_string(n);
+  return out;
 }
 
 void ServerRole::apply_step(const Command& c, const std::vector<Sample>& samples,

@@ -55,6 +55,9 @@ class ServerRole : public Role {
   bool resumed() const { return replayed_; }
   /// What the command in flight still waits for ("" = nothing in flight).
   std::string waiting_for() const;
+  /// Lock-step: how long the commands took to be answered (median, 90th percentile, share
+  /// repeated) and which answer came last how often; empty in real time.
+  std::string step_summary() const;
   std::int64_t tick() const { return cmd_; }
   /// Every water cell's current estimate, fusing the zone models given (checkpoints).
   std::vector<double> current_mean(const std::vector<ZoneModel>& zone_models) {
@@ -81,7 +84,13 @@ class ServerRole : public Role {
     std::map<int, VehicleState> states; ///< vehicle -> its state of this tick
     std::map<int, ZoneModel> models;    ///< zone -> its model (FINISH)
     std::set<Address> byes;
+    const char* last = "";              ///< the kind of answer that arrived last
+    Address last_from;                  ///< and who sent it
   };
+  std::vector<double> step_s_;          ///< lock-step: each command's issue-to-complete time
+  int repeated_steps_ = 0;
+  std::pair<double, std::int64_t> slowest_step_{0.0, 0};  ///< (seconds, command)
+  std::map<std::string, int> last_answer_;
 
   void handle(const Message& m, double now, Outbox& out);
   std::vector<Address> missing() const;  ///< peers whose answer the command in flight lacks
