@@ -296,6 +296,25 @@ TEST(Faults, PartitionedVehicleRejoinsAfterThirtySeconds) {
   EXPECT_LT(o.mse, 1.5 * clean.mse + 1e-4);
 }
 
+// Under loss Fast DDS may match a vehicle's hello writer seconds before its state and heartbeat
+// writers (discovery data is repaired at 1 s heartbeats): the server then hears the hello and
+// nothing else for a while. That is discovery, not a lost vehicle: the join lease covers it.
+TEST(Faults, PeerHeardOnlyByItsHelloIsNotLostWhileItsEndpointsAreDiscovered) {
+  const Outcome clean = clean_run();
+  Harness h;
+  h.faults.delay_s = 0.001;
+  h.faults.partitions.push_back({{RoleKind::kVehicle, 2}, 0.0015, 6.0});  // just after its hello, for 6 s
+  const Outcome o = h.run();
+  ASSERT_TRUE(o.finished) << o.failure;
+  EXPECT_TRUE(o.result.events.empty()) << to_string(o.result.events.front().peer) << " " << o.result.events.front().what;
+  EXPECT_EQ(o.result.mean, clean.result.mean);
+  // With the ordinary lease instead, the same vehicle is declared lost.
+  h.protocol.join_lease_s = h.protocol.lease_s;
+  const Outcome short_lease = h.run();
+  ASSERT_FALSE(short_lease.result.events.empty());
+  EXPECT_EQ(short_lease.result.events.front().what, "lost");
+}
+
 // Real time on the in-memory bus (virtual clock). The server takes a lost node's zone over and
 // guides it; the zone's vehicle, holding since its guidance went stale, follows the server's
 // guidance whatever the order of the two learners' boot ids (their guidance stamps start from

@@ -60,6 +60,7 @@ std::vector<std::string> ProtocolConfig::validate() const {
   };
   positive(heartbeat_s, "heartbeat_s");
   positive(lease_s, "lease_s");
+  positive(join_lease_s, "join_lease_s");
   positive(answer_s, "answer_s");
   positive(retry_s, "retry_s");
   positive(retry_max_s, "retry_max_s");
@@ -68,6 +69,7 @@ std::vector<std::string> ProtocolConfig::validate() const {
   positive(node_takeover_s, "node_takeover_s");
   positive(bye_s, "bye_s");
   if (p.empty() && lease_s <= 2 * heartbeat_s) p.push_back("lease_s must exceed two heartbeat periods");
+  if (p.empty() && join_lease_s < lease_s) p.push_back("join_lease_s must be >= lease_s");
   if (p.empty() && retry_max_s < retry_s) p.push_back("retry_max_s must be >= retry_s");
   return p;
 }

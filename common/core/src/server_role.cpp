@@ -68,6 +68,7 @@ void ServerRole::hear(const Address& from, double now) {
   auto it = peers_.find(from);
   if (it == peers_.end()) return;
   it->second.last_heard = now;
+  it->second.settled = true;
 }
 
 void ServerRole::done(const std::string& failure) {
@@ -88,6 +89,7 @@ void ServerRole::start(double now, Outbox& out) {
       p.joined = !p.lost;
       p.boot = 0;  // unknown until its Hello
       p.last_heard = now;
+      p.settled = false;  // this boot's endpoints are being discovered
     }
     log("resumed from the journal at command " + std::to_string(cmd_));
     record_event({address(), "resumed from the journal", now, now});
@@ -110,6 +112,7 @@ void ServerRole::on_hello(const Hello& h, double now, Outbox& out) {
   if (restarted || back) record_event({h.from, back ? "back" : "restarted", p.last_heard, now});
   if (restarted || back) log(to_string(h.from) + (back ? " is back" : " restarted") + " (boot " + std::to_string(h.boot) + ")");
   p.joined = true;
+  if (p.boot != h.boot) p.settled = false;  // a new boot: its endpoints are discovered again
   p.boot = h.boot;
   p.last_heard = now;
   if (back) {
@@ -430,7 +433,8 @@ void ServerRole::check_leases(double now, Outbox& out) {
   (void)out;
   for (auto& [a, p] : peers_) {
     if (!p.joined || p.lost) continue;
-    if (now - p.last_heard > config_.protocol.lease_s) declare_lost(a, p, now);
+    const double lease = p.settled ? config_.protocol.lease_s : config_.protocol.join_lease_s;
+    if (now - p.last_heard > lease) declare_lost(a, p, now);
   }
 }
 

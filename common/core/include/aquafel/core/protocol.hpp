@@ -151,6 +151,11 @@ class Outbox {
 struct ProtocolConfig {
   double heartbeat_s = 0.5;   ///< a silent role sends a Heartbeat this often
   double lease_s = 4.0;       ///< a peer silent this long is lost (detection within 5 s)
+  /// A peer heard only by its Hello so far is lost after this much silence instead: its other
+  /// endpoints may still be in discovery (Fast DDS repairs lost discovery data at 1 s heartbeats:
+  /// at 20 % loss a vehicle's state and heartbeat writers matched the server up to ~6 s after
+  /// its hello, and the 4 s lease declared it lost).
+  double join_lease_s = 15.0;
   double answer_s = 15.0;     ///< a peer heard but not answering a command this long is lost too
   double retry_s = 0.03;      ///< first repeat of an unanswered command / hello
   double retry_max_s = 0.5;   ///< repeats back off (doubling) up to this period

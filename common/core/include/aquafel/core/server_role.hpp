@@ -71,6 +71,7 @@ class ServerRole : public Role {
     bool lost = false;
     std::uint32_t boot = 0;
     double last_heard = -kNever;
+    bool settled = false;  ///< heard by something other than its Hello since it joined
   };
   /// The command in flight and the answers it has so far.
   struct Pending {
