@@ -236,6 +236,9 @@ INSTANTIATE_TEST_SUITE_P(
                       FaultCase{"realtime-vehicle-lost", 167, false, 0.012, true},
                       // 0.00049-0.00073 in six runs after the take-over fix.
                       FaultCase{"realtime-node-lost", 168, false, 0.003, true},
+                      // Restarts in real time: 0.00056 (vehicle) and 0.00073 (server) measured.
+                      FaultCase{"realtime-vehicle-restart", 171, false, 0.003, false},
+                      FaultCase{"realtime-server-restart", 172, false, 0.003, false},
                       FaultCase{"realtime-partition-vehicle", 169, true, 0.026, false, 20},
                       FaultCase{"realtime-partition-server", 170, true, 0.026, false, 20}),
     [](const ::testing::TestParamInfo<FaultCase>& i) {

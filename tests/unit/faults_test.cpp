@@ -315,31 +315,33 @@ TEST(Faults, PeerHeardOnlyByItsHelloIsNotLostWhileItsEndpointsAreDiscovered) {
   EXPECT_EQ(short_lease.result.events.front().what, "lost");
 }
 
+/// Real-time roles on the in-memory bus (virtual clock, 50x); `node_boot` offsets the nodes' boots.
+MissionRoleHooks realtime(std::uint32_t node_boot = 0) {
+  MissionRoleHooks rt;
+  rt.server_config = [](ServerRoleConfig& c) { c.lockstep = false; };
+  rt.node_config = [node_boot](int, NodeRoleConfig& c) {
+    c.lockstep = false;
+    c.boot += node_boot;
+  };
+  rt.vehicle_config = [](int, VehicleRoleConfig& c) {
+    c.lockstep = false;
+    c.time_scale = 50.0;  // 6 km at 2 m/s: 60 s of bus time
+    c.guidance_timeout_s = 30.0;
+  };
+  return rt;
+}
+
 // Real time on the in-memory bus (virtual clock). The server takes a lost node's zone over and
 // guides it; the zone's vehicle, holding since its guidance went stale, follows the server's
 // guidance whatever the order of the two learners' boot ids (their guidance stamps start from
 // their boots: a node with the larger boot once made the vehicle ignore the server forever).
 TEST(Faults, RealTimeTakeOverGuidesTheZonesVehicleWhateverTheBootOrder) {
-  auto realtime = [](std::uint32_t node_boot) {
-    MissionRoleHooks rt;
-    rt.server_config = [](ServerRoleConfig& c) { c.lockstep = false; };
-    rt.node_config = [node_boot](int, NodeRoleConfig& c) {
-      c.lockstep = false;
-      c.boot += node_boot;
-    };
-    rt.vehicle_config = [](int, VehicleRoleConfig& c) {
-      c.lockstep = false;
-      c.time_scale = 50.0;  // 6 km at 2 m/s: 60 s of bus time
-      c.guidance_timeout_s = 30.0;
-    };
-    return rt;
-  };
   Harness clean;
   clean.faults.delay_s = 0.001;
-  clean.extra = realtime(1);
+  clean.extra = realtime();
   const Outcome c = clean.run();
   ASSERT_TRUE(c.finished) << c.failure;
-  for (std::uint32_t node_boot : {1u, 1000u}) {
+  for (std::uint32_t node_boot : {0u, 1000u}) {
     Harness h;
     h.faults.delay_s = 0.001;
     h.protocol.node_takeover_s = 1.0;
@@ -355,6 +357,20 @@ TEST(Faults, RealTimeTakeOverGuidesTheZonesVehicleWhateverTheBootOrder) {
     // The zone was held for the lease and the take-over time, then learned by the server.
     EXPECT_LT(o.mse, 1.5 * c.mse) << "node boot " << node_boot << ", clean " << c.mse;
   }
+}
+
+// Real time: the server is killed after the switch and restarted; its journal holds the samples
+// it learned and the zone nodes' fits, so nothing taken is lost and nothing is counted twice.
+TEST(Faults, RealTimeServerRestartResumesFromItsJournalWithNothingLost) {
+  Harness h;
+  h.faults.delay_s = 0.001;
+  h.crash_at({RoleKind::kServer, 0}, 0.7, 0.5);
+  h.extra = realtime();
+  const Outcome o = h.run();
+  ASSERT_TRUE(o.finished) << o.failure;
+  EXPECT_EQ(o.stats.crashes, 1);
+  expect_none_lost(o);
+  EXPECT_EQ(o.result.delivery.accepted + o.result.delivery.rejected, o.taken);
 }
 
 }  // namespace

@@ -33,6 +33,7 @@ void Writer::put(const FitReport& r) {
   put_vector(r.vehicles);
   put_vector(r.length_scales);
   put<std::int32_t>(r.fits);
+  put<std::int64_t>(r.total);
 }
 
 Sample Reader::sample() {
@@ -71,6 +72,7 @@ FitReport Reader::report() {
   r.vehicles = get_vector<int>("report.vehicles");
   r.length_scales = get_vector<double>("report.length_scales");
   r.fits = get<std::int32_t>("report.fits");
+  r.total = get<std::int64_t>("report.total");
   return r;
 }
 

@@ -277,6 +277,7 @@ void NodeRole::realtime_time(double now, Outbox& out) {
     learn(s, out);
     FitReport r = node_.end_sampling_event();
     r.learner = zone_;
+    r.total = node_.accepted();
     out.send(FitReportMsg{stamp(), r});
     learned = true;
   }

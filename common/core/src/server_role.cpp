@@ -15,6 +15,7 @@ constexpr char kStatesRecord = 'T';    // real time: the fleet's latest states
 constexpr char kSwitchRecord = 'P';    // real time: the phase switch happened here
 constexpr char kBacklogRecord = 'B';   // lock-step: a sample received during FINISH
 constexpr char kEventRecord = 'V';     // a fault the server saw (the report's list)
+constexpr char kFitRecord = 'F';       // real time: a zone node's fits (what it learned)
 }  // namespace
 
 ServerRole::ServerRole(const LakeMap& map, const MissionConfig& mission, ServerRoleConfig config,
@@ -298,11 +299,7 @@ void ServerRole::handle(const Message& m, double now, Outbox& out) {
     } else if (fr->tick == -1) {
       plan_acked_.insert(a);  // real time: the node has the plan and its exploration data
     } else {
-      server_.on_fit_report(fr->report);
-      node_fits_ += fr->report.fits;
-      result_.samples += static_cast<int>(fr->report.vehicles.size());
-      result_.delivery.accepted += fr->report.fits;
-      node_accepted_[k] += fr->report.fits;
+      realtime_fit_report(fr->report);
     }
     return;
   }
@@ -836,6 +833,26 @@ void ServerRole::realtime_sample(const SampleMsg& m, double now, Outbox& out) {
   guidance_dirty_ = true;
 }
 
+// A zone node learned these samples: journaled, so a restarted server still counts them (the
+// node keeps the samples; the server only counts and uses the length-scales).
+void ServerRole::realtime_fit_report(const FitReport& r) {
+  if (journal_ && !replaying_) {
+    codec::Writer w;
+    w.put(kFitRecord);
+    w.put(r);
+    journal_->append(w.str());
+  }
+  server_.on_fit_report(r);
+  // Counted from the node's running total: reports sent while the server was down are lost,
+  // the node's count is not.
+  auto& counted = node_accepted_[r.learner];
+  const long fresh = r.total > 0 ? std::max<long>(0, static_cast<long>(r.total) - counted) : r.fits;
+  node_fits_ += fresh;
+  result_.samples += static_cast<int>(fresh);
+  result_.delivery.accepted += fresh;
+  counted += fresh;
+}
+
 void ServerRole::begin_finish(double now, Outbox& out) {
   take_over_lost_zones(now);
   pending_ = Pending{};
@@ -992,6 +1009,8 @@ void ServerRole::replay() {
       apply_step(c, samples, reports, states);
     } else if (tag == kSampleRecord) {
       realtime_sample(SampleMsg{-1, r.sample()}, 0.0, sink);
+    } else if (tag == kFitRecord) {
+      realtime_fit_report(r.report());
     } else if (tag == kStatesRecord) {
       const auto n = r.get<std::uint64_t>("states");
       for (std::uint64_t i = 0; i < n; ++i) {

@@ -62,6 +62,7 @@ bool ZoneNode::on_sample(const Sample& s) {
   const std::string why = check_sample(*map_, config_.vehicles, s);
   if (!why.empty()) return refuse(why);
   const double ls = learner_->add_and_fit(s);
+  ++accepted_;
   pending_.vehicles.push_back(s.vehicle);
   pending_.length_scales.push_back(ls);
   ++pending_.fits;

@@ -164,6 +164,7 @@ aquafel_idl::FitReport to_idl(const FitReport& r, std::int64_t tick) {
   o.vehicles(to_i32(r.vehicles));
   o.length_scales(r.length_scales);
   o.fits(r.fits);
+  o.total(r.total);
   return o;
 }
 
@@ -177,6 +178,7 @@ FitReport from_idl(const aquafel_idl::FitReport& r) {
   o.vehicles = from_i32(r.vehicles());
   o.length_scales = r.length_scales();
   o.fits = r.fits();
+  o.total = r.total();
   return o;
 }
 

@@ -54,6 +54,9 @@ struct FitReport {
   std::vector<int> vehicles;
   std::vector<double> length_scales;
   int fits = 0;
+  /// Real time: every sample this learner has learned so far (its fits since the start, a
+  /// journal rebuild included), so a restarted server counts what it missed while down.
+  std::int64_t total = 0;
 };
 
 /// The server's decision at the phase switch (sent once).

@@ -105,6 +105,7 @@ class ServerRole : public Role {
                   const std::map<int, FitReport>& reports, const std::vector<VehicleState>& states);
   // real time
   void realtime_sample(const SampleMsg& m, double now, Outbox& out);
+  void realtime_fit_report(const FitReport& r);
   void realtime_time(double now, Outbox& out);
   void begin_finish(double now, Outbox& out);
   // both

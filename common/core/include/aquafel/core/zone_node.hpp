@@ -37,12 +37,15 @@ class ZoneNode {
   /// The zone model on the zone's cells, or every water cell when whole_lake.
   ZoneModel model(bool whole_lake);
   int num_fits() const { return learner_ ? learner_->num_fits() : 0; }
+  /// Zone samples accepted so far (each one fitted).
+  std::int64_t accepted() const { return accepted_; }
   int num_samples() const { return learner_ ? learner_->num_samples() : 0; }
 
  private:
   const LakeMap* map_;
   MissionConfig config_;
   int zone_;
+  std::int64_t accepted_ = 0;
   std::vector<Sample> prior_;
   std::unique_ptr<Learner> learner_;
   std::vector<int> cells_;
