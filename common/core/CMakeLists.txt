@@ -20,6 +20,7 @@ add_library(aquafel_core
   src/vehicle_agent.cpp
   src/learner.cpp
   src/swarm_guide.cpp
+  src/admission.cpp
   src/zone_node.cpp
   src/server.cpp
   src/simulator.cpp

@@ -141,6 +141,7 @@ std::string run_role(Role& role, Port& port, const std::function<bool()>& stop_r
   role.start(port.now(), out);
   flush();
   Message m;
+  Origin origin;
   while (!role.finished()) {
     if (idle) idle();
     if (stop_requested && stop_requested()) {
@@ -150,9 +151,14 @@ std::string run_role(Role& role, Port& port, const std::function<bool()>& stop_r
     }
     // Wake at the role's time, and at least every 100 ms to see a stop request.
     const double deadline = std::min(role.wake_at(), port.now() + 0.1);
-    if (port.receive(deadline, m)) {
-      role.on_message(m, port.now(), out);
-      flush();
+    if (port.receive(deadline, m, origin)) {
+      const std::string refused = check_origin(m, origin);
+      if (refused.empty()) {
+        role.on_message(m, port.now(), out);
+        flush();
+      } else {
+        role.refuse(refused);
+      }
     }
     const double now = port.now();
     if (now >= role.wake_at()) {

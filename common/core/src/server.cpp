@@ -25,7 +25,8 @@ MissionServer::MissionServer(const LakeMap& map, const MissionConfig& config)
       dist_(config.vehicles, 0.0),
       ls_(config.vehicles, 1.0),
       last_sample_dist_(config.vehicles, 0.0),
-      eps_rng_(config.seed ^ 0x9e3779b97f4a7c15ULL) {
+      eps_rng_(config.seed ^ 0x9e3779b97f4a7c15ULL),
+      screen_(plausibility_of(config)) {
   auto problems = config_.validate();
   if (!problems.empty()) throw std::invalid_argument("mission: " + join_problems(problems));
   target_cells_.resize(map.num_water());
@@ -68,25 +69,32 @@ Step MissionServer::start(const std::vector<VehicleState>& initial) {
   return Step::kSample;
 }
 
-std::string check_sample(const LakeMap& map, int vehicles, const Sample& s) {
+std::pair<std::string, std::string> classify_sample(const LakeMap& map, int vehicles, const Sample& s) {
   if (s.vehicle < 0 || s.vehicle >= vehicles)
-    return "sample from unknown vehicle " + std::to_string(s.vehicle) + " (fleet of " +
-           std::to_string(vehicles) + ")";
+    return {reason::kUnknownVehicle, "sample from unknown vehicle " + std::to_string(s.vehicle) + " (fleet of " +
+                                         std::to_string(vehicles) + ")"};
   if (!std::isfinite(s.value) || !std::isfinite(s.position.x) || !std::isfinite(s.position.y))
-    return "non-finite sample from vehicle " + std::to_string(s.vehicle);
+    return {reason::kNonFinite, "non-finite sample from vehicle " + std::to_string(s.vehicle)};
   if (!map.is_water(s.cell()))
-    return "sample off the lake at (" + std::to_string(s.position.x) + ", " +
-           std::to_string(s.position.y) + ") from vehicle " + std::to_string(s.vehicle);
-  return "";
+    return {reason::kOffLake, "sample off the lake at (" + std::to_string(s.position.x) + ", " +
+                                  std::to_string(s.position.y) + ") from vehicle " + std::to_string(s.vehicle)};
+  return {"", ""};
+}
+
+std::string check_sample(const LakeMap& map, int vehicles, const Sample& s) {
+  return classify_sample(map, vehicles, s).second;
 }
 
 bool MissionServer::on_sample(const Sample& s) {
-  const std::string why = check_sample(*map_, v_, s);
-  if (!why.empty()) {
+  auto verdict = classify_sample(*map_, v_, s);
+  if (verdict.first.empty()) verdict = screen_.check(s);
+  if (!verdict.first.empty()) {
     ++rejected_;
-    last_rejection_ = why;
+    ++rejections_[verdict.first];
+    last_rejection_ = verdict.second;
     return false;
   }
+  screen_.accept(s);
   if (phase_ == Phase::kExploration) central_samples_.push_back(s);
   ls_[s.vehicle] = central_->add_and_fit(s);
   return true;

@@ -492,6 +492,13 @@ void ServerRole::learn_hosted(int zone, const Sample& s) {
   }
 }
 
+Rejections ServerRole::rejections() const {
+  Rejections r = refused_;
+  merge_into(r, server_.rejections());
+  for (const auto& [k, n] : hosted_) merge_into(r, n->rejections());
+  return r;
+}
+
 // ---- lock-step ------------------------------------------------------------------------------
 
 void ServerRole::issue(Step step, double now, Outbox& out) {
@@ -713,6 +720,7 @@ void ServerRole::apply_step(const Command& c, const std::vector<Sample>& samples
       for (auto& [k, n] : hosted_) result_.fits += n->num_fits();
       result_.rejected_samples = server_.rejected_samples();
       for (auto& [k, n] : hosted_) result_.rejected_samples += n->rejected_samples();
+      result_.rejections = rejections();
       step_ = Step::kFinish;
       break;
     }

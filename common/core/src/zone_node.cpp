@@ -16,20 +16,26 @@ Vec2 at(const LakeMap& m, int water_index) {
 }  // namespace
 
 ZoneNode::ZoneNode(const LakeMap& map, const MissionConfig& config, int zone)
-    : map_(&map), config_(config), zone_(zone) {
+    : map_(&map), config_(config), zone_(zone), screen_(plausibility_of(config)) {
   guidance_.swarm = zone;
   pending_.learner = zone;
 }
 
-bool ZoneNode::refuse(const std::string& why) {
+bool ZoneNode::refuse(const std::string& code, const std::string& why) {
   ++rejected_;
+  ++rejections_[code];
   last_rejection_ = why;
   return false;
 }
 
 bool ZoneNode::on_exploration_sample(const Sample& s) {
-  const std::string why = check_sample(*map_, config_.vehicles, s);
-  if (!why.empty()) return refuse(why);
+  // The server accepted these already; the range is checked again, the speed is not (the
+  // exploration data set is in the server's arrival order, not per vehicle).
+  auto verdict = classify_sample(*map_, config_.vehicles, s);
+  if (verdict.first.empty()) verdict = SampleScreen(PlausibilityConfig{config_.sensor_range_set, config_.sensor_range_lo,
+                                                                       config_.sensor_range_hi, 0.0, 0.0})
+                                           .check(s);
+  if (!verdict.first.empty()) return refuse(verdict.first, verdict.second);
   prior_.push_back(s);
   return true;
 }
@@ -55,12 +61,14 @@ bool ZoneNode::is_member(int vehicle) const {
 }
 
 bool ZoneNode::on_sample(const Sample& s) {
-  if (!learner_) return refuse("sample before the zone plan from vehicle " + std::to_string(s.vehicle));
+  if (!learner_) return refuse(reason::kBeforePlan, "sample before the zone plan from vehicle " + std::to_string(s.vehicle));
   if (!is_member(s.vehicle))
-    return refuse("sample from vehicle " + std::to_string(s.vehicle) + " which is not in zone " +
-                  std::to_string(zone_));
-  const std::string why = check_sample(*map_, config_.vehicles, s);
-  if (!why.empty()) return refuse(why);
+    return refuse(reason::kNotMember, "sample from vehicle " + std::to_string(s.vehicle) + " which is not in zone " +
+                                          std::to_string(zone_));
+  auto verdict = classify_sample(*map_, config_.vehicles, s);
+  if (verdict.first.empty()) verdict = screen_.check(s);
+  if (!verdict.first.empty()) return refuse(verdict.first, verdict.second);
+  screen_.accept(s);
   const double ls = learner_->add_and_fit(s);
   pending_.vehicles.push_back(s.vehicle);
   pending_.length_scales.push_back(ls);

@@ -219,7 +219,8 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   if (!c.problems.empty()) throw std::runtime_error(join_lines(c.problems));
   check_keys(c, root, "the scenario",
              {"name", "description", "map", "cell_size_m", "vehicles", "planner", "profile",
-              "distances_km", "truth", "seed", "starts", "clock", "dds", "mission", "model", "faults"});
+              "distances_km", "truth", "seed", "starts", "clock", "dds", "mission", "model", "faults",
+              "sensor"});
   get(c, root, "name", &s.name);
   if (s.name.empty()) s.name = std::filesystem::path(source).stem().string();
   std::string map;
@@ -355,8 +356,14 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   }
   if (root["dds"].IsDefined()) {
     const auto d = root["dds"];
-    check_keys(c, d, "dds", {"domain", "transport", "profiles_file"});
+    check_keys(c, d, "dds", {"domain", "transport", "profiles_file", "security"});
     get(c, d, "domain", &s.dds.domain, "dds");
+    std::string security;
+    if (get(c, d, "security", &security, "dds")) {
+      if (security == "on" || security == "true") s.dds.security = true;
+      else if (security == "off" || security == "false") s.dds.security = false;
+      else c.add(d["security"], "dds.security must be on or off (off: INSECURE, any participant is trusted), not '" + security + "'");
+    }
     get(c, d, "transport", &s.dds.transport, "dds");
     get(c, d, "profiles_file", &s.dds.profiles_file, "dds");
     if (s.dds.domain < 0 || s.dds.domain > 232) c.add(d["domain"], "dds.domain must be in 0..232");
@@ -390,6 +397,19 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
       } else c.add(m["length_scale_bounds"], "length_scale_bounds must be [min, max]");
     }
     get(c, m, "noise", &mc.gp.noise, "mission");
+  }
+  if (root["sensor"].IsDefined()) {
+    const auto n = root["sensor"];
+    check_keys(c, n, "sensor", {"range"});
+    if (n.IsMap() && n["range"].IsDefined()) {
+      std::vector<double> r;
+      MissionConfig& mc = s.mission;
+      if (get(c, n, "range", &r, "sensor") && r.size() == 2 && r[0] < r[1]) {
+        mc.sensor_range_set = true;
+        mc.sensor_range_lo = r[0];
+        mc.sensor_range_hi = r[1];
+      } else c.add(n["range"], "sensor.range must be [lo, hi] with lo < hi");
+    }
   }
   if (root["faults"].IsDefined()) {
     const auto fl = root["faults"];

@@ -103,10 +103,16 @@ class Port {
   virtual void publish(const Message& m) = 0;
   /// The next message, waiting at most until `deadline`; false if none came.
   virtual bool receive(double deadline, Message& out) = 0;
+  /// The same, with who wrote it as far as the transport can vouch (default: unchecked).
+  virtual bool receive(double deadline, Message& out, Origin& origin) {
+    origin = Origin{};
+    return receive(deadline, out);
+  }
 };
 
 /// Runs one role over a port until it finishes or `stop_requested()` (then the role stops
-/// cleanly). `idle` (optional) runs at least every 100 ms. Returns the role's failure ("" = none).
+/// cleanly). A message whose origin may not speak for it (check_origin) never reaches the role:
+/// it is counted in the role's rejections. `idle` (optional) runs at least every 100 ms. Returns the role's failure ("" = none).
 std::string run_role(Role& role, Port& port, const std::function<bool()>& stop_requested,
                      const std::function<void()>& idle = {});
 

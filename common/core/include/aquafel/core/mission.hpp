@@ -91,6 +91,9 @@ struct MissionConfig {
   ProjectionConfig projection;
   GpConfig gp;
   double lawnmower_step = 2.0;         ///< cells per iteration (lane spacing)
+  /// The sensor's plausible range (scenario sensor.range): samples outside it are refused.
+  bool sensor_range_set = false;
+  double sensor_range_lo = 0.0, sensor_range_hi = 0.0;
   /// The authors' lawnmower records its first sample at the first lane step's cell (§9).
   bool lawnmower_first_sample_shifted = true;
   std::uint64_t seed = 1;

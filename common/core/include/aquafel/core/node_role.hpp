@@ -35,6 +35,11 @@ class NodeRole : public Role {
   bool finished() const override { return finished_; }
   void stop(double now, Outbox& out) override;
   std::string failure() const override { return failure_; }
+  Rejections rejections() const override {
+    Rejections r = refused_;
+    merge_into(r, node_.rejections());
+    return r;
+  }
 
   std::function<void(const std::string&)> on_log;
   const ZoneNode& node() const { return node_; }

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "aquafel/core/admission.hpp"
 #include "aquafel/core/protocol.hpp"
 
 namespace aquafel {
@@ -30,6 +31,14 @@ class Role {
   virtual void stop(double now, Outbox& out) = 0;
   /// Why the role ended in failure ("" = it did not).
   virtual std::string failure() const { return {}; }
+  /// What this role refused, by reason key: messages whose writer may not speak for them
+  /// (counted by the driver, see run_role) and samples its learners refused.
+  virtual Rejections rejections() const { return refused_; }
+  /// The driver refused a message before the role saw it.
+  void refuse(const std::string& reason_key) { ++refused_[reason_key]; }
+
+ protected:
+  Rejections refused_;
 };
 
 /// Durable state behind a small interface: an append-only log of records that survives a crash

@@ -2,6 +2,7 @@
 /// What a mission produced: the final map, tracks, counters, and the faults the server saw.
 #include <vector>
 
+#include "aquafel/core/admission.hpp"
 #include "aquafel/core/messages.hpp"
 #include "aquafel/core/role.hpp"
 #include "aquafel/core/types.hpp"
@@ -36,6 +37,8 @@ struct RunResult {
   int switch_samples = 0;    ///< central data set size at the phase switch
   std::vector<double> switch_distances;  ///< per vehicle at the phase switch, cells
   int rejected_samples = 0;
+  /// The server's refusals by reason key at the end (lock-step; see Role::rejections()).
+  Rejections rejections;
   Delivery delivery;
   std::vector<PeerEvent> events;  ///< lost / back / restarted peers, zone take-overs
 };

@@ -13,6 +13,7 @@
 #include <random>
 #include <vector>
 
+#include "aquafel/core/admission.hpp"
 #include "aquafel/core/fusion.hpp"
 #include "aquafel/core/learner.hpp"
 #include "aquafel/core/messages.hpp"
@@ -25,6 +26,8 @@ enum class Step { kMove, kSample, kSwitch, kFinish };
 /// Why a sample cannot be learned from ("" = valid): unknown vehicle, non-finite value or
 /// position, or a position off the lake. Shared by the server and the zone nodes.
 std::string check_sample(const LakeMap& map, int vehicles, const Sample& s);
+/// As check_sample, with the reason key (aquafel/core/admission.hpp): {"", ""} when valid.
+std::pair<std::string, std::string> classify_sample(const LakeMap& map, int vehicles, const Sample& s);
 enum class Phase { kExploration, kExploitation, kDone };
 
 class MissionServer {
@@ -75,6 +78,8 @@ class MissionServer {
   const Learner& central() const { return *central_; }
   int rejected_samples() const { return rejected_; }
   const std::string& last_rejection() const { return last_rejection_; }
+  /// Refused samples by reason key (invalid, implausible).
+  const Rejections& rejections() const { return rejections_; }
   std::int64_t tick() const { return tick_; }
   int num_switch_samples() const { return switch_samples_; }
   const std::vector<double>& distances() const { return dist_; }
@@ -115,6 +120,8 @@ class MissionServer {
   std::int64_t tick_ = 0;
   int rejected_ = 0;
   std::string last_rejection_;
+  Rejections rejections_;
+  SampleScreen screen_;
   int switch_samples_ = 0;
   Vec2 max_uncertainty_, max_mean_;
 };

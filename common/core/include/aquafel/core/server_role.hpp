@@ -41,6 +41,8 @@ class ServerRole : public Role {
   bool finished() const override { return stage_ == Stage::kDone; }
   void stop(double now, Outbox& out) override;
   std::string failure() const override { return failure_; }
+  /// Refused messages, and the samples the server and the zones it hosts refused.
+  Rejections rejections() const override;
 
   /// After each completed move (lock-step): the fleet's states (the simulator's checkpoints).
   std::function<void(const std::vector<VehicleState>&)> on_iteration;

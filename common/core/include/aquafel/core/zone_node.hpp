@@ -4,6 +4,7 @@
 #include <memory>
 #include <vector>
 
+#include "aquafel/core/admission.hpp"
 #include "aquafel/core/learner.hpp"
 #include "aquafel/core/messages.hpp"
 
@@ -20,6 +21,8 @@ class ZoneNode {
   bool on_exploration_sample(const Sample& s);
   int rejected_samples() const { return rejected_; }
   const std::string& last_rejection() const { return last_rejection_; }
+  /// Refused samples by reason key.
+  const Rejections& rejections() const { return rejections_; }
   /// The plan: zone cells, members, initial targets (zone centre, global max uncertainty).
   void on_plan(const ZonePlan& plan);
   const std::vector<int>& members() const { return members_; }
@@ -51,7 +54,9 @@ class ZoneNode {
   FitReport pending_;
   int rejected_ = 0;
   std::string last_rejection_;
-  bool refuse(const std::string& why);
+  Rejections rejections_;
+  SampleScreen screen_;
+  bool refuse(const std::string& code, const std::string& why);
 };
 
 }  // namespace aquafel

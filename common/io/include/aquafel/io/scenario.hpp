@@ -28,6 +28,9 @@ struct DdsConfig {
   int domain = 0;
   std::string transport = "localhost";  ///< transport profile name (localhost, shm, udp, ...)
   std::string profiles_file;            ///< optional Fast DDS XML profiles file
+  /// DDS Security (authentication, access control, encryption). `dds: {security: off}` is the
+  /// explicit, INSECURE opt-out: then any participant on the domain is trusted.
+  bool security = true;
 };
 
 /// A scripted fault (scenario `faults:` list, or aquafel-run --fault with the same YAML flow
