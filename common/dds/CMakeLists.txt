@@ -10,10 +10,12 @@ add_library(aquafel_dds
   src/convert.cpp
   src/endpoint.cpp
   src/participant.cpp
+  src/security.cpp
   src/topics.cpp
   src/traffic.cpp
 )
 add_library(aquafel::dds ALIAS aquafel_dds)
 target_include_directories(aquafel_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                        PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(aquafel_dds PUBLIC aquafel::core aquafel::idl PRIVATE aquafel::warnings)
+find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
+target_link_libraries(aquafel_dds PUBLIC aquafel::core aquafel::idl PRIVATE OpenSSL::Crypto aquafel::warnings)

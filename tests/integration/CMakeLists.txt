@@ -16,3 +16,14 @@ target_link_libraries(aquafel_dds_loopback_tests PRIVATE aquafel::dds GTest::gte
 gtest_discover_tests(aquafel_dds_loopback_tests
   PROPERTIES LABELS integration TIMEOUT 60 ENVIRONMENT "SKIP_DEFAULT_XML_FILE=1"
   DISCOVERY_TIMEOUT 30)
+
+# DDS Security with real certificates (aquafel-pki), domains 80-85 (label "integration").
+if(TARGET aquafel-pki)
+  add_executable(aquafel_dds_security_tests dds_security_test.cpp)
+  target_link_libraries(aquafel_dds_security_tests PRIVATE aquafel::dds GTest::gtest_main aquafel::warnings)
+  target_compile_definitions(aquafel_dds_security_tests PRIVATE AQUAFEL_PKI_EXE="$<TARGET_FILE:aquafel-pki>")
+  add_dependencies(aquafel_dds_security_tests aquafel-pki)
+  gtest_discover_tests(aquafel_dds_security_tests
+    PROPERTIES LABELS integration TIMEOUT 120 ENVIRONMENT "SKIP_DEFAULT_XML_FILE=1"
+    DISCOVERY_TIMEOUT 30)
+endif()

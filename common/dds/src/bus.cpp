@@ -10,6 +10,27 @@
 namespace aquafel::dds {
 namespace idl = aquafel_idl;
 
+namespace {
+// The identity a writer's partition stands for (see SecurityOptions::partition).
+Origin origin_of(const WriterFacts& w) {
+  if (!w.secured) return Origin{};
+  Origin o{Origin::Kind::kUnknown, {}};
+  if (!w.known) return o;
+  auto number = [](const std::string& s, int& out) {
+    if (s.empty() || s.size() > 6 || s.find_first_not_of("0123456789") != std::string::npos) return false;
+    out = std::stoi(s);
+    return true;
+  };
+  int id = 0;
+  if (w.partition == "server") o = Origin{Origin::Kind::kKnown, {RoleKind::kServer, 0}};
+  else if (w.partition.rfind("zone.", 0) == 0 && number(w.partition.substr(5), id))
+    o = Origin{Origin::Kind::kKnown, {RoleKind::kNode, id}};
+  else if (w.partition.rfind("vehicle.", 0) == 0 && number(w.partition.substr(8), id))
+    o = Origin{Origin::Kind::kKnown, {RoleKind::kVehicle, id}};
+  return o;
+}
+}  // namespace
+
 struct DdsPort::Impl {
   const Participant* participant;
   Address self;
@@ -20,7 +41,7 @@ struct DdsPort::Impl {
   double unix0 = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   std::mutex mutex;
   std::condition_variable cv;
-  std::deque<Message> queue;
+  std::deque<std::pair<Message, Origin>> queue;
   std::atomic<long> malformed{0}, refused{0};
   // Writers of what this role sends (null = it never sends that).
   std::unique_ptr<Writer<idl::Command>> command;
@@ -38,10 +59,10 @@ struct DdsPort::Impl {
   std::unique_ptr<Writer<idl::ModelGrid>> model;
   std::vector<std::unique_ptr<detail::ReaderCore>> readers;
 
-  void push(Message&& m) {
+  void push(Message&& m, const Origin& o) {
     {
       std::lock_guard<std::mutex> lock(mutex);
-      queue.push_back(std::move(m));
+      queue.emplace_back(std::move(m), o);
     }
     cv.notify_one();
   }
@@ -50,9 +71,9 @@ struct DdsPort::Impl {
   template <class Idl, class Convert>
   void read(Convert convert, const ReaderOptions& ro = {}) {
     readers.push_back(std::make_unique<detail::ReaderCore>(
-        *participant, TopicOf<Idl>::value, ro, [this, convert](void* p) {
+        *participant, TopicOf<Idl>::value, ro, [this, convert](void* p, const WriterFacts& w) {
           try {
-            push(Message(convert(*static_cast<const Idl*>(p))));
+            push(Message(convert(*static_cast<const Idl*>(p))), origin_of(w));
           } catch (const std::exception&) {
             ++malformed;
           }
@@ -175,13 +196,19 @@ void DdsPort::publish(const Message& msg) {
 }
 
 bool DdsPort::receive(double deadline, Message& out) {
+  Origin ignored;
+  return receive(deadline, out, ignored);
+}
+
+bool DdsPort::receive(double deadline, Message& out, Origin& origin) {
   Impl& m = *impl_;
   std::unique_lock<std::mutex> lock(m.mutex);
   const double wait = deadline - now();
   if (m.queue.empty() && wait > 0)
     m.cv.wait_for(lock, std::chrono::duration<double>(std::min(wait, 3600.0)), [&m] { return !m.queue.empty(); });
   if (m.queue.empty()) return false;
-  out = std::move(m.queue.front());
+  out = std::move(m.queue.front().first);
+  origin = m.queue.front().second;
   m.queue.pop_front();
   return true;
 }

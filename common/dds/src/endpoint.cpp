@@ -3,6 +3,7 @@
 
 #include <atomic>
 #include <cstdio>
+#include <sstream>
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
@@ -156,7 +157,15 @@ struct ReaderCore::Impl : fdds::DataReaderListener {
     while (r->take_next_sample(buffer, &info) == ReturnCode::RETCODE_OK) {
       if (!info.valid_data) continue;  // disposal / unregistration notices
       core->traffic.add_received(topic_name, type->getSerializedSizeProvider(buffer)());
-      sink(buffer);
+      WriterFacts writer;
+      if (core->secured) {
+        writer.secured = true;
+        std::ostringstream guid;
+        guid << info.sample_identity.writer_guid();
+        // The writer's discovery may trail its first sample by a moment: wait for it (bounded).
+        writer.known = core->partition_of(guid.str(), writer.partition, std::chrono::milliseconds(1000));
+      }
+      sink(buffer, writer);
     }
   }
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& info) override {

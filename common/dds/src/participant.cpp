@@ -260,9 +260,36 @@ void register_type_objects() {
 }
 }  // namespace
 
+namespace {
+constexpr std::uint32_t kSecuredMessageSize = 8192;
+
+// DDS Security: the builtin plugins with the identity's files (checked first: Fast DDS reports
+// any problem with them only as a failed participant creation).
+void apply_security(const SecurityOptions& o, fdds::DomainParticipantQos& qos) {
+  const auto problems = check_security(o);
+  if (!problems.empty()) {
+    std::string msg = "DDS security: ";
+    for (std::size_t i = 0; i < problems.size(); ++i) msg += (i ? "; " : "") + problems[i];
+    throw std::invalid_argument(msg);
+  }
+  auto& props = qos.properties().properties();
+  auto set = [&props](const std::string& k, const std::string& v) { props.emplace_back(k, v); };
+  const std::string auth = "dds.sec.auth.builtin.PKI-DH.", access = "dds.sec.access.builtin.Access-Permissions.";
+  set("dds.sec.auth.plugin", "builtin.PKI-DH");
+  set(auth + "identity_ca", "file://" + o.identity_ca);
+  set(auth + "identity_certificate", "file://" + o.certificate);
+  set(auth + "private_key", "file://" + o.private_key);
+  set("dds.sec.access.plugin", "builtin.Access-Permissions");
+  set(access + "permissions_ca", "file://" + o.permissions_ca);
+  set(access + "governance", "file://" + o.governance);
+  set(access + "permissions", "file://" + o.permissions);
+  set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+}  // namespace
+
 ParticipantCore::ParticipantCore(int domain_id, const std::string& participant_name,
-                                 const TransportOptions& transport)
-    : domain(domain_id), name(participant_name) {
+                                 const TransportOptions& transport, const SecurityOptions& security)
+    : domain(domain_id), name(participant_name), secured(security.enabled) {
   if (domain_id < 0 || domain_id > 232) {
     throw std::invalid_argument("DDS domain id must be in 0..232, got " + std::to_string(domain_id));
   }
@@ -272,6 +299,19 @@ ParticipantCore::ParticipantCore(int domain_id, const std::string& participant_n
   fdds::DomainParticipantQos qos;  // built from scratch: never from (XML) default profiles
   apply_transport(transport, qos);
   qos.name(participant_name);
+  if (security.enabled) {
+    apply_security(security, qos);
+    // Fast DDS 2.9.1 sends the authentication handshake (certificate, signed permissions,
+    // participant data: about 5 KB) unfragmented, in messages of the participant's largest
+    // message size, so a secured participant's UDP datagrams must hold it (they are
+    // IP-fragmented on the wire; data fragments grow to this size too).
+    for (auto& t : qos.transport().user_transports)
+      if (auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t)) {
+        udp->maxMessageSize = std::max(udp->maxMessageSize, kSecuredMessageSize);
+        udp->sendBufferSize = std::max(udp->sendBufferSize, 4 * kSecuredMessageSize);
+        udp->receiveBufferSize = std::max(udp->receiveBufferSize, 4 * kSecuredMessageSize);
+      }
+  }
   auto& discovery = qos.wire_protocol().builtin.discovery_config;
   discovery.leaseDuration = eprosima::fastrtps::Duration_t(static_cast<double>(kParticipantLease.count()) / 1e3);
   discovery.leaseDuration_announcementperiod =
@@ -282,10 +322,18 @@ ParticipantCore::ParticipantCore(int domain_id, const std::string& participant_n
                                             fdds::StatusMask::none());
   if (participant == nullptr) {
     throw std::runtime_error("Fast DDS create_participant(domain " + std::to_string(domain_id) + ", '" +
-                             participant_name + "', profile '" + transport.profile + "') failed");
+                             participant_name + "', profile '" + transport.profile + "'" +
+                             (security.enabled ? ", secured" : "") + ") failed");
   }
-  publisher = participant->create_publisher(fdds::PublisherQos(), nullptr);
-  subscriber = publisher ? participant->create_subscriber(fdds::SubscriberQos(), nullptr) : nullptr;
+  fdds::PublisherQos pq;
+  fdds::SubscriberQos sq;
+  if (security.enabled) {
+    // Each identity writes in its own partition (granted by its permissions); readers read all.
+    if (!security.partition.empty()) pq.partition().push_back(security.partition.c_str());
+    for (const char* p : {"server", "zone.*", "vehicle.*"}) sq.partition().push_back(p);
+  }
+  publisher = participant->create_publisher(pq, nullptr);
+  subscriber = publisher ? participant->create_subscriber(sq, nullptr) : nullptr;
   if (publisher == nullptr || subscriber == nullptr) {
     destroy();
     throw std::runtime_error(std::string("Fast DDS ") + (publisher ? "create_subscriber" : "create_publisher") +
@@ -386,12 +434,41 @@ void ParticipantCore::Listener::on_participant_discovery(fdds::DomainParticipant
   core->discovery_cv.notify_all();
 }
 
+void ParticipantCore::Listener::on_publisher_discovery(fdds::DomainParticipant*,
+                                                       eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) {
+  if (!core->secured) return;
+  std::ostringstream guid;
+  guid << info.info.guid();
+  using S = eprosima::fastrtps::rtps::WriterDiscoveryInfo;
+  {
+    std::lock_guard<std::mutex> lock(core->discovery_mutex);
+    if (info.status == S::REMOVED_WRITER) {
+      core->writer_partition.erase(guid.str());
+    } else {
+      const auto names = info.info.m_qos.m_partition.names();
+      core->writer_partition[guid.str()] = names.empty() ? std::string() : names.front();
+    }
+  }
+  core->discovery_cv.notify_all();
+}
+
+bool ParticipantCore::partition_of(const std::string& guid, std::string& out, std::chrono::milliseconds wait) {
+  std::unique_lock<std::mutex> lock(discovery_mutex);
+  const bool found =
+      discovery_cv.wait_for(lock, wait, [&] { return writer_partition.count(guid) > 0; });
+  if (found) out = writer_partition.at(guid);
+  return found;
+}
+
 }  // namespace detail
 
 // ---- Participant -----------------------------------------------------------------------------
 
-Participant::Participant(int domain, const std::string& name, const TransportOptions& transport)
-    : core_(std::make_shared<detail::ParticipantCore>(domain, name, transport)) {}
+Participant::Participant(int domain, const std::string& name, const TransportOptions& transport,
+                         const SecurityOptions& security)
+    : core_(std::make_shared<detail::ParticipantCore>(domain, name, transport, security)) {}
+
+bool Participant::secured() const { return core_->secured; }
 
 Participant::~Participant() = default;
 

@@ -1,5 +1,6 @@
 #pragma once
 // Internal to aquafel_dds (includes Fast DDS): the shared state behind a Participant.
+#include <chrono>
 #include <condition_variable>
 #include <map>
 #include <memory>
@@ -29,7 +30,8 @@ void check(const ReturnCode& rc, const std::string& call);
 const char* return_code_name(const ReturnCode& rc);
 
 struct ParticipantCore {
-  ParticipantCore(int domain, const std::string& name, const TransportOptions& transport);
+  ParticipantCore(int domain, const std::string& name, const TransportOptions& transport,
+                  const SecurityOptions& security);
   ~ParticipantCore();
   ParticipantCore(const ParticipantCore&) = delete;
   ParticipantCore& operator=(const ParticipantCore&) = delete;
@@ -55,12 +57,22 @@ struct ParticipantCore {
     explicit Listener(ParticipantCore* c) : core(c) {}
     void on_participant_discovery(fdds::DomainParticipant*,
                                   eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+    void on_publisher_discovery(fdds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
     ParticipantCore* core;
   };
   Listener listener{this};
   mutable std::mutex discovery_mutex;
   mutable std::condition_variable discovery_cv;
   std::set<std::string> remote;  ///< GUID prefixes of alive remote participants
+
+  // Writer partitions (secured participants): DDS access control let each remote writer write
+  // only in the partitions its identity's permissions grant, so a writer's partition says whom
+  // it may speak for.
+  bool secured = false;
+  std::map<std::string, std::string> writer_partition;  ///< writer GUID -> its (first) partition
+  /// The partition of writer `guid`, waiting (bounded) for its discovery; false if unknown.
+  bool partition_of(const std::string& guid, std::string& out, std::chrono::milliseconds wait);
 
  private:
   void destroy() noexcept;

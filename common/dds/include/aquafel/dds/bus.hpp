@@ -29,6 +29,8 @@ class DdsPort : public Port {
   double now() override;
   void publish(const Message& m) override;
   bool receive(double deadline, Message& out) override;
+  /// With the writer's identity when the participant is secured (its partition; see Origin).
+  bool receive(double deadline, Message& out, Origin& origin) override;
 
   /// Edge fault injection (tests): outgoing messages for which this returns true are not sent.
   std::function<bool(const Message&)> drop_outgoing;

@@ -36,6 +36,14 @@ struct ReaderOptions {
   std::vector<std::string> filter_parameters;
 };
 
+/// What a secured participant knows of a received sample's writer: its partition, which DDS
+/// access control granted to the writer's authenticated identity.
+struct WriterFacts {
+  bool secured = false;  ///< the participant is secured (otherwise nothing is known)
+  bool known = false;    ///< the writer's partition was discovered
+  std::string partition;
+};
+
 namespace detail {
 
 class WriterCore {
@@ -61,7 +69,7 @@ class WriterCore {
 class ReaderCore {
  public:
   /// Called on a Fast DDS thread with each valid sample taken; the sink may move from it.
-  using Sink = std::function<void(void* sample)>;
+  using Sink = std::function<void(void* sample, const WriterFacts& writer)>;
   ReaderCore(const Participant& participant, Topic topic, const ReaderOptions& options, Sink sink);
   ~ReaderCore();
   ReaderCore(const ReaderCore&) = delete;
@@ -110,7 +118,7 @@ class Reader {
  public:
   explicit Reader(const Participant& participant, const ReaderOptions& options = {})
       : core_(participant, TopicOf<Idl>::value, options,
-              [this](void* sample) { push(std::move(*static_cast<Idl*>(sample))); }) {}
+              [this](void* sample, const WriterFacts&) { push(std::move(*static_cast<Idl*>(sample))); }) {}
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 

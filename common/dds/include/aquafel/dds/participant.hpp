@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "aquafel/dds/security.hpp"
 #include "aquafel/dds/topics.hpp"
 #include "aquafel/dds/traffic.hpp"
 #include "aquafel/dds/transport.hpp"
@@ -30,7 +31,11 @@ class Participant {
   /// `domain` 0..232. Throws std::invalid_argument for bad transport options (naming the
   /// problem) and std::runtime_error when a Fast DDS call fails (naming the call).
   /// Never loads DEFAULT_FASTRTPS_PROFILES.xml from the working directory.
-  Participant(int domain, const std::string& name, const TransportOptions& transport = {});
+  /// `security.enabled`: DDS Security (PKI-DH, Access-Permissions, AES-GCM-GMAC) with the files
+  /// of `security`, checked first (std::invalid_argument naming each bad file and why); the
+  /// publisher writes in `security.partition`, the subscriber reads every role's partition.
+  Participant(int domain, const std::string& name, const TransportOptions& transport = {},
+              const SecurityOptions& security = {});
   /// Drops this handle; the DDS entities are deleted when the last Writer/Reader created from
   /// the participant is gone too (endpoints keep the participant alive).
   ~Participant();
@@ -44,6 +49,8 @@ class Participant {
 
   /// Remote participants currently discovered (alive).
   std::size_t discovered_participants() const;
+  /// Security is on (readers then know each sample's writer partition).
+  bool secured() const;
   /// Waits (bounded) until at least `n` remote participants are discovered.
   bool wait_for_participants(std::size_t n, std::chrono::milliseconds timeout) const;
 
