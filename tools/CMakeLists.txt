@@ -16,5 +16,10 @@ target_compile_definitions(aquafel-experiment PRIVATE AQUAFEL_DEFAULT_MAP="${PRO
 
 add_executable(aquafel-run run/main.cpp run/launcher.cpp run/netns.cpp run/faults.cpp)
 target_link_libraries(aquafel-run PRIVATE aquafel_experiment_lib aquafel::app aquafel::warnings)
-add_dependencies(aquafel-run aquafel-server aquafel-node aquafel-vehicle)
+add_dependencies(aquafel-run aquafel-server aquafel-node aquafel-vehicle aquafel-pki)
 install(TARGETS aquafel-run aquafel-experiment RUNTIME DESTINATION bin)
+
+# The fleet's PKI for DDS Security (drives the openssl command line).
+add_executable(aquafel-pki pki/main.cpp)
+target_link_libraries(aquafel-pki PRIVATE aquafel::dds Threads::Threads aquafel::warnings)
+install(TARGETS aquafel-pki RUNTIME DESTINATION bin)
