@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
   auto opt = aquafel::app::parse_role_options(argc, argv, "aquafel-node", kHelp, true);
   try {
     const auto scenario = aquafel::io::load_scenario(opt.scenario);
-    if (opt.id == aquafel::app::RoleOptions::kAutoId) opt.id = aquafel::app::claim_id(opt, scenario, "node");
+    if (opt.id == aquafel::app::RoleOptions::kAutoId) opt.id = aquafel::app::auto_id(opt, scenario, "node");
     aquafel::node::NodeApp app(opt, scenario);
     aquafel::app::exit_role(app.run());  // no DDS teardown (see exit_role)
   } catch (const std::exception& e) {

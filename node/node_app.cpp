@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "aquafel/app/journal_file.hpp"
+#include "aquafel/app/results.hpp"
 #include "aquafel/app/role_run.hpp"
 #include "aquafel/core/node_role.hpp"
 #include "aquafel/dds/bus.hpp"
@@ -26,7 +27,8 @@ struct NodeApp::Impl {
         mission(io::scenario_mission(s, map)),
         log(app::make_logger("node-" + std::to_string(o.id), o.log_level)),
         zone(o.id),
-        participant(app::role_domain(o, s), "aquafel-node-" + std::to_string(o.id), app::role_transport(o, s)) {
+        participant(app::role_domain(o, s), "aquafel-node-" + std::to_string(o.id), app::role_transport(o, s),
+                    app::role_security(o, s, "node", o.id, log.get())) {
     if (zone < 0 || zone >= mission.vehicles)
       throw std::invalid_argument("zone " + std::to_string(zone) + " cannot exist with " +
                                   std::to_string(mission.vehicles) + " vehicles (zones 0.." +
@@ -49,6 +51,8 @@ struct NodeApp::Impl {
     dds::DdsPort port(participant, role.address(), {mission.model_float32});
     log->info("zone node {} ready", zone);
     const std::string failure = run_role(role, port, app::stop_requested);
+    if (!opt.out.empty()) app::write_rejections(opt.out + "/rejections.json", role.rejections());
+    for (const auto& [why, n] : role.rejections()) log->warn("refused {} message(s) or sample(s): {}", n, why);
     if (!failure.empty()) throw std::runtime_error(failure);
     if (journal && !app::stop_requested()) journal->remove();  // the mission is over
     return 0;

@@ -29,7 +29,8 @@ struct ServerApp::Impl {
         map(io::scenario_map(s)),
         mission(io::scenario_mission(s, map)),
         log(app::make_logger("server", o.log_level)),
-        participant(app::role_domain(o, s), "aquafel-server", app::role_transport(o, s)) {}
+        participant(app::role_domain(o, s), "aquafel-server", app::role_transport(o, s),
+                    app::role_security(o, s, "server", 0, log.get())) {}
 
   bool realtime() const { return scenario.clock.mode == io::ClockMode::kRealTime; }
 
@@ -91,6 +92,8 @@ struct ServerApp::Impl {
       broker.serve();
       progress();
     });
+    if (!opt.out.empty()) app::write_rejections(opt.out + "/rejections.json", role.rejections());
+    for (const auto& [why, n] : role.rejections()) log->warn("refused {} message(s) or sample(s): {}", n, why);
     if (!failure.empty()) throw std::runtime_error(failure);
     const RunResult& r = role.result();
     if (r.mean.empty()) {

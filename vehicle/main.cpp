@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
   auto opt = aquafel::app::parse_role_options(argc, argv, "aquafel-vehicle", kHelp, true);
   try {
     const auto scenario = aquafel::io::load_scenario(opt.scenario);
-    if (opt.id == aquafel::app::RoleOptions::kAutoId) opt.id = aquafel::app::claim_id(opt, scenario, "vehicle");
+    if (opt.id == aquafel::app::RoleOptions::kAutoId) opt.id = aquafel::app::auto_id(opt, scenario, "vehicle");
     aquafel::vehicle::VehicleApp app(opt, scenario);
     aquafel::app::exit_role(app.run());  // no DDS teardown (see exit_role)
   } catch (const std::exception& e) {

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "aquafel/app/journal_file.hpp"
+#include "aquafel/app/results.hpp"
 #include "aquafel/app/role_run.hpp"
 #include "aquafel/core/simulator.hpp"
 #include "aquafel/core/vehicle_role.hpp"
@@ -69,6 +70,16 @@ class OnboardIo : public VehicleIo {
   MissionClock* clock_;
 };
 
+namespace {
+// Before the participant: a bad id is the first problem to name.
+void check_id(int id, const MissionConfig& mission) {
+  if (id < 0 || id >= mission.vehicles)
+    throw std::invalid_argument("vehicle id " + std::to_string(id) + " is outside the fleet of " +
+                                std::to_string(mission.vehicles) + " (ids 0.." + std::to_string(mission.vehicles - 1) +
+                                ")");
+}
+}  // namespace
+
 struct VehicleApp::Impl {
   app::RoleOptions opt;
   io::Scenario scenario;
@@ -96,7 +107,8 @@ struct VehicleApp::Impl {
         sensor(make_sensor(o.sensor, truth, clock)),
         position(make_position_source(o.position, map)),
         waypoints(o.waypoints == "dds" ? nullptr : make_waypoint_output(o.waypoints, map)),
-        participant(app::role_domain(o, s), "aquafel-vehicle-" + std::to_string(o.id), app::role_transport(o, s)),
+        participant(app::role_domain(o, s), "aquafel-vehicle-" + std::to_string(o.id), app::role_transport(o, s),
+                    (check_id(o.id, mission), app::role_security(o, s, "vehicle", o.id, log.get()))),
         id(o.id) {
     if (id < 0 || id >= mission.vehicles)
       throw std::invalid_argument("vehicle id " + std::to_string(id) + " is outside the fleet of " +
@@ -117,8 +129,8 @@ struct VehicleApp::Impl {
     double lat = NAN, lon = NAN;
     map.lonlat_from_cells(smp.position, &lon, &lat);
     *store << mission_s << ',' << smp.vehicle << ',' << smp.boot << ',' << smp.seq << ',' << smp.position.x << ','
-           << smp.position.y << ',' << std::setprecision(10) << lat << ',' << lon << std::setprecision(6) << ','
-           << smp.value << ',' << (holding ? "held" : "sent") << '\n';
+           << smp.position.y << ',' << std::setprecision(10) << lat << ',' << lon << ','
+           << std::setprecision(17) << smp.value << std::setprecision(6) << ',' << (holding ? "held" : "sent") << '\n';
     store->flush();
   }
 
@@ -153,6 +165,8 @@ struct VehicleApp::Impl {
     log->info("{:.1f} km travelled, {} samples taken, {} unacknowledged, failsafe tripped {} times",
               role.agent().state().distance * map.cell_size_m() / 1000, role.taken(), role.unacknowledged(),
               role.failsafe_trips());
+    if (!opt.out.empty()) app::write_rejections(opt.out + "/rejections.json", role.rejections());
+    for (const auto& [why, n] : role.rejections()) log->warn("refused {} message(s): {}", n, why);
     if (!failure.empty()) throw std::runtime_error(failure);
     if (outbox && role.unacknowledged() == 0 && !app::stop_requested()) outbox->remove();  // all delivered
     return 0;

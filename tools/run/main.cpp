@@ -38,7 +38,12 @@ end, and gathers into DIR: report.json (metrics, processes, traffic), figures/*.
   --dds-profile F  with --isolate: run the container topology with the containers' DDS profile
                    file F (docker/dds-containers.xml): the compose network's subnet
                    172.28.0.0/24, hosts from 172.28.0.2 on, as in docker/compose.yaml
+  --capture F      with --isolate: record every frame crossing the bridge into the pcap file F
+                   (tcpdump), e.g. to check that nothing readable is on the wire
   --domain N       DDS domain id (default: the scenario's dds.domain)
+  --pki DIR        DDS Security: the fleet's PKI (aquafel-pki init DIR --vehicles N); default: a
+                   fresh one for this run in DIR/pki (OUT/pki). Security is on unless the scenario
+                   says dds: {security: off} (INSECURE)
   --timeout S      stop every process after S seconds (default 120)
   --no-figures     skip the PNG figures
   --no-faults      ignore the scenario's faults: list (its clean twin)
@@ -67,7 +72,7 @@ int main(int argc, char** argv) {
   std::string scenario_path, out;
   bool figures = true, in_process = false, isolate = false;
   int domain = -1;
-  std::string dds_profile;
+  std::string dds_profile, pki, capture;
   std::vector<std::string> fault_texts;
   bool no_faults = false;
   double timeout_s = 120.0;
@@ -89,6 +94,8 @@ int main(int argc, char** argv) {
     else if (a == "--no-figures") figures = false;
     else if (a == "--domain") domain = std::atoi(value().c_str());
     else if (a == "--dds-profile") dds_profile = value();
+    else if (a == "--pki") pki = value();
+    else if (a == "--capture") capture = value();
     else if (a == "--fault") fault_texts.push_back(value());
     else if (a == "--no-faults") no_faults = true;
     else if (a == "--timeout") timeout_s = std::atof(value().c_str());
@@ -103,6 +110,10 @@ int main(int argc, char** argv) {
   }
   if (scenario_path.empty() || out.empty()) {
     std::fprintf(stderr, "aquafel-run: need SCENARIO and --out DIR (see --help)\n");
+    return 2;
+  }
+  if (!capture.empty() && !isolate) {
+    std::fprintf(stderr, "aquafel-run: --capture needs --isolate\n");
     return 2;
   }
   if (!dds_profile.empty() && !isolate) {
@@ -156,6 +167,28 @@ int main(int argc, char** argv) {
         specs.push_back(p);
       };
       fs::create_directories(dir + "/logs");
+      // DDS Security: the given fleet PKI, or a fresh one for this run (OUT/pki).
+      nlohmann::json security = {{"enabled", sc.dds.security}};
+      if (sc.dds.security) {
+        if (pki.empty()) {
+          pki = dir + "/pki";
+          const auto p0 = std::chrono::steady_clock::now();
+          const std::string cmd = tools::role_executable("aquafel-pki") + " init '" + pki + "' --force --vehicles " +
+                                  std::to_string(mission.vehicles) + " --nodes " +
+                                  std::to_string(mission.federated() ? mission.vehicles : 0) + " > '" + dir +
+                                  "/logs/pki.log' 2>&1";
+          if (std::system(cmd.c_str()) != 0)
+            throw std::runtime_error("aquafel-pki init failed (see " + dir + "/logs/pki.log)");
+          security["pki_init_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - p0).count();
+          security["pki"] = "fresh for this run: " + pki;
+        } else {
+          pki = fs::absolute(pki).string();
+          security["pki"] = pki;
+        }
+      } else {
+        std::fprintf(stderr, "aquafel-run: DDS security is OFF (scenario dds.security: off): INSECURE\n");
+      }
+      j["security"] = security;
       // A new run: journals left in DIR by an earlier, unfinished run must not be resumed (a
       // restart within this run, by a scripted fault, does resume).
       if (fs::exists(dir + "/roles"))
@@ -165,6 +198,8 @@ int main(int argc, char** argv) {
       if (mission.federated())
         for (int k = 0; k < mission.vehicles; ++k) add("node", k);
       for (int k = 0; k < mission.vehicles; ++k) add("vehicle", k);
+      if (sc.dds.security)
+        for (auto& sp : specs) sp.argv.insert(sp.argv.end(), {"--pki", pki});
       std::unique_ptr<tools::IsolatedNetwork> net;
       if (isolate && dds_profile.empty()) {
         net = std::make_unique<tools::IsolatedNetwork>(static_cast<int>(specs.size()));
@@ -190,10 +225,28 @@ int main(int argc, char** argv) {
           if (specs[i].role == to_string(a.role) && (a.role == RoleKind::kServer || specs[i].id == a.id)) return int(i);
         throw std::runtime_error("no process for " + to_string(a));
       };
+      pid_t tcpdump = -1;
+      if (!capture.empty() && net) {
+        tools::ProcessSpec t;
+        t.role = "tcpdump";
+        t.argv = {"/usr/bin/tcpdump", "-i", "br0", "-U", "-s", "0", "-w", fs::absolute(capture).string()};
+        t.netns = net->switch_netns();
+        t.log_path = dir + "/logs/tcpdump.log";
+        tcpdump = tools::start_process(t);
+        for (int i = 0; i < 100; ++i) {  // until it listens (it says so on stderr)
+          if (io::read_file(t.log_path).find("listening on") != std::string::npos) break;
+          usleep(20000);
+        }
+      }
       tools::FaultScript script(faults, index_of, net.get(), dir + "/roles/server/progress.json");
       const auto procs = tools::run_processes(specs, timeout_s, [&script](tools::ProcessControl& c, double t) {
         script.tick(c, t);
       });
+      if (tcpdump > 0) {
+        usleep(200000);  // the last frames
+        tools::stop_process(tcpdump);
+        j["capture"] = fs::absolute(capture).string();
+      }
       j["orphans"] = nlohmann::json::array();
       for (const auto& p : procs) {
         j["processes"].push_back({{"role", p.role}, {"id", p.id}, {"pid", p.pid}, {"exit_code", p.exit_code},
@@ -260,6 +313,13 @@ int main(int argc, char** argv) {
       j["delivery"] = {{"taken", taken}, {"accepted", d.accepted}, {"rejected", d.rejected},
                        {"duplicates", d.duplicates}, {"lost", taken - d.accepted - d.rejected}};
       j["faults"] = script.report(rec.result);
+      // Refusals of every role (writer identity, plausibility), by reason.
+      std::map<std::string, long> rejections;
+      for (const auto& sp : specs) {
+        const std::string tag = sp.role + (sp.role == "server" ? "" : "-" + std::to_string(sp.id));
+        for (const auto& [k, n] : app::read_rejections(dir + "/roles/" + tag + "/rejections.json")) rejections[k] += n;
+      }
+      j["rejections"] = rejections;
       nlohmann::json events = nlohmann::json::array();
       for (const auto& e : rec.result.events) events.push_back({{"peer", to_string(e.peer)}, {"what", e.what}});
       j["events"] = events;

@@ -26,6 +26,8 @@ class IsolatedNetwork {
   IsolatedNetwork& operator=(const IsolatedNetwork&) = delete;
 
   int size() const { return static_cast<int>(hosts_.size()); }
+  /// The switch namespace (its bridge is br0: every frame between the hosts crosses it).
+  const std::string& switch_netns() const { return switch_ns_; }
   const Host& host(int i) const { return hosts_.at(i); }
   /// Comma-separated addresses of every other host (unicast initial peers).
   std::string peer_list(int i) const;

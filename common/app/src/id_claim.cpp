@@ -11,8 +11,24 @@
 namespace aquafel::app {
 namespace idl = aquafel_idl;
 
+int auto_id(const RoleOptions& o, const io::Scenario& s, const std::string& role) {
+  if (!s.dds.security) return claim_id(o, s, role);
+  const auto ids = pki_role_ids(o, role);
+  if (ids.empty())
+    throw std::invalid_argument("--id auto: the PKI " + role_pki_dir(o) + " holds no " + role +
+                                " identity (aquafel-pki issue DIR " + role + "/N, or aquafel-pki export)");
+  return ids.size() == 1 ? ids.front() : claim_id(o, s, role);
+}
+
 int claim_id(const RoleOptions& o, const io::Scenario& s, const std::string& role) {
-  dds::Participant p(role_domain(o, s), "aquafel-claim-" + role, role_transport(o, s));
+  // Secured: the claim is written with the PKI's first identity of the role (the fleet's PKI,
+  // mounted into every scaled container, holds them all); the id's own identity is used then.
+  dds::SecurityOptions sec;
+  if (s.dds.security) {
+    const auto ids = pki_role_ids(o, role);
+    if (!ids.empty()) sec = role_security(o, s, role, ids.front());
+  }
+  dds::Participant p(role_domain(o, s), "aquafel-claim-" + role, role_transport(o, s), sec);
   dds::Writer<idl::Status> w(p);
   dds::Reader<idl::Status> r(p);
   std::random_device rd;

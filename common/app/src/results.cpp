@@ -95,6 +95,24 @@ RunResult read_run_result(const std::string& path) {
   return r;
 }
 
+void write_rejections(const std::string& path, const Rejections& r) {
+  nlohmann::json j;
+  j["rejections"] = nlohmann::json::object();
+  for (const auto& [k, n] : r) j["rejections"][k] = n;
+  std::ofstream f(path, std::ios::trunc);
+  f << j.dump(2) << "\n";
+}
+
+Rejections read_rejections(const std::string& path) {
+  Rejections r;
+  std::ifstream f(path);
+  if (!f) return r;
+  const auto j = nlohmann::json::parse(f, nullptr, false);
+  if (j.is_discarded() || !j.contains("rejections")) return r;
+  for (const auto& [k, n] : j["rejections"].items()) r[k] = n.get<long>();
+  return r;
+}
+
 void write_progress(const std::string& path, double fraction, std::int64_t tick) {
   const std::string tmp = path + ".tmp";
   write_json(tmp, {{"fraction", fraction}, {"tick", tick}});

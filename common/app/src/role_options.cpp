@@ -4,6 +4,8 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
+#include <filesystem>
 #include <sstream>
 
 namespace aquafel::app {
@@ -29,6 +31,10 @@ const char* common_options_help() {
   --peer-range N       participant ids probed per peer (default 32; 1-2 when each host runs one process)
   --xml FILE           xml: Fast DDS XML profiles file;  --xml-profile NAME: its participant profile
   --out DIR            write this role's results and traffic counters into DIR
+  --pki DIR            DDS Security: the fleet's PKI folder (aquafel-pki init / export); default
+                       $AQUAFEL_PKI, else /etc/aquafel/pki. Security is on unless the scenario
+                       says dds: {security: off} (INSECURE: any participant is trusted)
+  --identity NAME      the identity to use from the PKI (default: this role's own, e.g. vehicle/3)
   --timeout S          give up when a peer is silent for S seconds (default 60)
   --log-level L        trace, debug, info (default), warn, error
   -h, --help           this text
@@ -91,6 +97,8 @@ RoleOptions parse_role_options(int argc, char** argv, const char* program, const
     }
     else if (a == "--xml-profile") o.transport.xml_profile = value(i);
     else if (a == "--out") o.out = value(i);
+    else if (a == "--pki") o.pki = value(i);
+    else if (a == "--identity") o.identity = value(i);
     else if (a == "--log-level") o.log_level = value(i);
     else if (a == "--timeout") {
       const std::string s = value(i);
@@ -127,6 +135,64 @@ dds::TransportOptions role_transport(const RoleOptions& o, const io::Scenario& s
 
 int role_domain(const RoleOptions& o, const io::Scenario& s) {
   return o.domain >= 0 ? o.domain : s.dds.domain;
+}
+
+std::string role_pki_dir(const RoleOptions& o) {
+  if (!o.pki.empty()) return o.pki;
+  if (const char* e = std::getenv("AQUAFEL_PKI"); e && *e) return e;
+  return "/etc/aquafel/pki";
+}
+
+namespace {
+std::string tag_of(const std::string& identity) {  // "vehicle/2" -> "vehicle-2"
+  std::string t = identity;
+  const auto slash = t.find('/');
+  if (slash != std::string::npos) t[slash] = '-';
+  return t;
+}
+}  // namespace
+
+dds::SecurityOptions role_security(const RoleOptions& o, const io::Scenario& s, const std::string& role, int id,
+                                   spdlog::logger* log) {
+  if (!s.dds.security) {
+    if (log) log->warn("DDS security is OFF (scenario dds.security: off): INSECURE, any participant on domain {} is trusted",
+                       role_domain(o, s));
+    return {};
+  }
+  const std::string dir = role_pki_dir(o);
+  if (!std::filesystem::is_directory(dir))
+    throw std::invalid_argument("DDS security is on, but the PKI folder " + dir +
+                                " does not exist: give --pki DIR (made by aquafel-pki init or export), or set "
+                                "dds: {security: off} in the scenario (insecure)");
+  const std::string tag = o.identity.empty() ? dds::identity_tag(role, id) : tag_of(o.identity);
+  if (!std::filesystem::is_directory(dir + "/identities/" + tag))
+    throw std::invalid_argument("DDS security: the PKI " + dir + " has no identity " + tag + " (" + dir +
+                                "/identities/" + tag + " is missing; aquafel-pki issue " + dir + " " +
+                                (o.identity.empty() ? role + (role == "server" ? "" : "/" + std::to_string(id)) : o.identity) +
+                                ")");
+  dds::SecurityOptions sec = dds::pki_identity(dir, tag);
+  const auto problems = dds::check_security(sec);
+  if (!problems.empty()) {
+    std::string m = "DDS security: ";
+    for (std::size_t i = 0; i < problems.size(); ++i) m += (i ? "; " : "") + problems[i];
+    throw std::invalid_argument(m);
+  }
+  if (log) log->info("DDS security on: identity {} of {}, writing in partition '{}'", tag, dir, sec.partition);
+  return sec;
+}
+
+std::vector<int> pki_role_ids(const RoleOptions& o, const std::string& role) {
+  const std::string dir = role_pki_dir(o) + "/identities";
+  std::vector<int> ids;
+  if (std::filesystem::is_directory(dir))
+    for (const auto& e : std::filesystem::directory_iterator(dir)) {
+      const std::string n = e.path().filename().string();
+      if (n.rfind(role + "-", 0) == 0 && n.size() > role.size() + 1 &&
+          n.find_first_not_of("0123456789", role.size() + 1) == std::string::npos)
+        ids.push_back(std::stoi(n.substr(role.size() + 1)));
+    }
+  std::sort(ids.begin(), ids.end());
+  return ids;
 }
 
 }  // namespace aquafel::app

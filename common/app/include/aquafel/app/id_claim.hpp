@@ -13,6 +13,9 @@ namespace aquafel::app {
 
 /// Claims an id for `role` ("vehicle" or "node"); throws std::runtime_error on timeout or when
 /// the server answers that every id is taken.
+/// `--id auto`: with DDS security, the id of the PKI's one identity of `role`, else (several,
+/// or security off) an id claimed from the server (claim_id); throws when the PKI has none.
+int auto_id(const RoleOptions& o, const io::Scenario& s, const std::string& role);
 int claim_id(const RoleOptions& options, const io::Scenario& scenario, const std::string& role);
 
 /// The server's side: answers claims, ids 0..slots-1 per role in claim order.

@@ -16,6 +16,9 @@ RunResult read_run_result(const std::string& path);
 
 /// {"fraction": leading vehicle's distance / budget, "tick"}, replaced atomically (a
 /// supervisor reads it to apply faults at a fraction of the mission).
+/// The role's refusals by reason key, {"rejections": {REASON: count}} (aquafel-run sums them).
+void write_rejections(const std::string& path, const Rejections& r);
+Rejections read_rejections(const std::string& path);
 void write_progress(const std::string& path, double fraction, std::int64_t tick);
 
 /// {"role", "id", "topics": {name: {sent_messages, sent_bytes, received_messages, received_bytes}}}

@@ -7,6 +7,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "aquafel/dds/security.hpp"
 #include "aquafel/dds/transport.hpp"
 #include "aquafel/io/scenario.hpp"
 
@@ -20,6 +21,8 @@ struct RoleOptions {
   dds::TransportOptions transport;
   bool transport_given = false;
   std::string out;              ///< folder for this role's result and traffic files ("" = none)
+  std::string pki;              ///< PKI folder (aquafel-pki); "" = $AQUAFEL_PKI, else /etc/aquafel/pki
+  std::string identity;         ///< identity in the PKI ("" = the role's own: server, node/K, vehicle/N)
   std::string log_level = "info";
   double timeout_s = 60.0;      ///< bound on every wait for a peer (lock-step)
   // Vehicle onboard interfaces (vehicle/onboard.hpp).
@@ -44,5 +47,18 @@ std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const std::
 /// Transport of the role: the command line's, else the scenario's dds.transport.
 dds::TransportOptions role_transport(const RoleOptions& o, const io::Scenario& s);
 int role_domain(const RoleOptions& o, const io::Scenario& s);
+
+/// The PKI folder of the role: --pki, else $AQUAFEL_PKI, else /etc/aquafel/pki.
+std::string role_pki_dir(const RoleOptions& o);
+/// DDS Security of role `role` ("server", "node", "vehicle") with id `id`: its identity in the
+/// PKI folder (--identity overrides it, e.g. vehicle/2), or disabled when the scenario says
+/// dds: {security: off} (logged as insecure). Throws std::invalid_argument when security is on
+/// and the PKI is missing or unusable, naming the file and why.
+dds::SecurityOptions role_security(const RoleOptions& o, const io::Scenario& s, const std::string& role, int id,
+                                   spdlog::logger* log = nullptr);
+/// The ids of the identities of `role` ("vehicle", "node") in the PKI folder, ascending. With
+/// `--id auto` and security on, a PKI holding exactly one (a boat's /etc/aquafel/pki) gives the
+/// id; with several (a fleet PKI mounted into scaled containers) the id is claimed from the server.
+std::vector<int> pki_role_ids(const RoleOptions& o, const std::string& role);
 
 }  // namespace aquafel::app
