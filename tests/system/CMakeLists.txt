@@ -4,7 +4,11 @@ add_executable(aquafel_system_tests system_test.cpp)
 target_link_libraries(aquafel_system_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(aquafel_system_tests PRIVATE AQUAFEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            AQUAFEL_BINARY_DIR="${PROJECT_BINARY_DIR}")
-add_dependencies(aquafel_system_tests aquafel-run aquafel-server aquafel-node aquafel-vehicle aquafel-experiment)
+add_dependencies(aquafel_system_tests aquafel-run aquafel-server aquafel-node aquafel-vehicle aquafel-experiment
+                 aquafel-pki aquafel-intruder)
+# The security tests' attacker (not installed).
+add_executable(aquafel-intruder intruder.cpp)
+target_link_libraries(aquafel-intruder PRIVATE aquafel::dds aquafel::io aquafel::warnings)
 gtest_discover_tests(aquafel_system_tests PROPERTIES LABELS system TIMEOUT 300
                      ENVIRONMENT "SKIP_DEFAULT_XML_FILE=1" DISCOVERY_TIMEOUT 30)
 

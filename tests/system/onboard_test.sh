@@ -16,6 +16,9 @@ pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; [ -n "${KEEP:-}" ] || rm -rf "$work"; }
 trap cleanup EXIT
 scenario="$src/tests/system/data/onboard-1asv.yaml"
+# DDS Security is on by default: one fleet PKI for every case (the roles read $AQUAFEL_PKI).
+"$build/tools/aquafel-pki" init "$work/pki" --vehicles 4 > /dev/null
+export AQUAFEL_PKI="$work/pki"
 fail() { echo "FAIL ($case): $*"; echo "--- server log"; cat "$work/server.log" || true; echo "--- vehicle log"; cat "$work/vehicle.log" || true; exit 1; }
 
 run_mission() {  # $1 = domain, $2 = server extra args, $3 = vehicle extra args
@@ -130,13 +133,16 @@ print("samples on the track:", n - 1)
 PY
     ;;
   autoid)
-    # Four vehicles without ids (as scaled containers) join a lock-step mission: the server hands
-    # out 0..3, each exactly once, and the mission finishes.
+    # Four vehicles without ids join a lock-step mission, each with the PKI a field team exports
+    # for one boat (aquafel-pki export): with DDS Security the id is the identity's (unsecured
+    # scenarios claim one from the server); each of 0..3 once, and the mission finishes.
     scen="$src/scenarios/ypacarai-4asv-centralized.yaml"
     "$build/server/aquafel-server" --scenario "$scen" --domain 185 --timeout 40 > "$work/server.log" 2>&1 & s=$!
     pids+=("$s")
     for k in 0 1 2 3; do
-      "$build/vehicle/aquafel-vehicle" --scenario "$scen" --domain 185 --id auto --timeout 40 > "$work/vehicle$k.log" 2>&1 &
+      "$build/tools/aquafel-pki" export "$work/pki" "vehicle/$k" "$work/boat$k" > /dev/null
+      "$build/vehicle/aquafel-vehicle" --scenario "$scen" --domain 185 --id auto --pki "$work/boat$k" --timeout 40 \
+        > "$work/vehicle$k.log" 2>&1 &
       pids+=("$!")
     done
     wait "$s" || fail "server exited with $?"

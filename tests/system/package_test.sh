@@ -9,7 +9,7 @@ trap 'rm -rf "$work"' EXIT
 (cd "$build" && cpack -G DEB -B "$work/pkg" >/dev/null)
 deb=$(ls "$work"/pkg/aquafel-vehicle_*.deb)
 listing=$(dpkg -c "$deb")
-for f in ./usr/bin/aquafel-vehicle ./etc/aquafel/vehicle.yaml ./usr/lib/systemd/system/aquafel-vehicle.service \
+for f in ./usr/bin/aquafel-vehicle ./etc/aquafel/vehicle.yaml ./etc/aquafel/pki/README ./usr/lib/systemd/system/aquafel-vehicle.service \
          ./etc/default/aquafel-vehicle ./usr/share/aquafel/scenarios/maps/ypacarai.geojson; do
   grep -q " $f\$" <<<"$listing" || { echo "FAIL: $deb lacks $f"; exit 1; }
 done
@@ -24,4 +24,7 @@ systemd-analyze verify --root="$root" aquafel-vehicle.service
 sed "s|/usr/share/aquafel|$root/usr/share/aquafel|" "$root/etc/aquafel/vehicle.yaml" > "$work/vehicle.yaml"
 out=$("$root/usr/bin/aquafel-vehicle" --scenario "$work/vehicle.yaml" --id 9 2>&1 || true)
 grep -q "outside the fleet" <<<"$out" || { echo "FAIL: the packaged config does not load: $out"; exit 1; }
+# DDS Security is on: without its identity the packaged vehicle names what is missing.
+out=$(AQUAFEL_PKI="$work/no-pki" "$root/usr/bin/aquafel-vehicle" --scenario "$work/vehicle.yaml" --id 0 2>&1 || true)
+grep -q "PKI folder $work/no-pki does not exist" <<<"$out" || { echo "FAIL: no clear PKI error: $out"; exit 1; }
 echo "package ok: $(basename "$deb")"

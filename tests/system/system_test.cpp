@@ -5,7 +5,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -277,3 +279,280 @@ TEST(BadInput, EveryExecutableExplainsItsOptions) {
 }
 
 }  // namespace
+
+// ---- DDS Security (issue 9): domains 86-99 ---------------------------------------------------
+
+namespace sec {
+
+std::string make_pki(const std::string& tag, int vehicles, int nodes) {
+  const std::string dir = temp_dir("pki-" + tag);
+  const Outcome o = run(kBin + "/tools/aquafel-pki init " + dir + " --force --vehicles " + std::to_string(vehicles) +
+                        " --nodes " + std::to_string(nodes));
+  EXPECT_EQ(o.exit_code, 0) << o.output;
+  return dir;
+}
+
+/// The scenario with dds.security off (the explicit, insecure opt-out), as a file in a temp dir.
+std::string insecure_copy(const std::string& scenario) {
+  std::ifstream in(kSrc + "/scenarios/" + scenario);
+  std::stringstream s;
+  s << in.rdbuf();
+  std::string text = s.str();
+  const auto m = text.find("map: maps/");
+  text.replace(m, 10, "map: " + kSrc + "/scenarios/maps/");
+  const auto d = text.find("dds: {");
+  text.replace(d, 6, "dds: {security: off, ");
+  const std::string path = temp_dir("insecure") + "/" + scenario;
+  std::ofstream(path) << text;
+  return path;
+}
+
+Outcome run_file(const std::string& scenario_path, const std::string& tag, int domain, const std::string& extra = "",
+                 int timeout_s = 90) {
+  const std::string dir = temp_dir(tag);
+  return run(kBin + "/tools/aquafel-run " + scenario_path + " --out " + dir + " --no-figures --timeout " +
+                 std::to_string(timeout_s) + " --domain " + std::to_string(domain) + " " + extra,
+             dir);
+}
+
+pid_t spawn(const std::string& cmd) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+/// Waits (bounded) for the process; SIGKILLs it at the bound. Its exit code, or -1 if killed.
+int reap(pid_t pid, int seconds) {
+  for (int i = 0; i < seconds * 10; ++i) {
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    usleep(100000);
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+  return -1;
+}
+
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) return nlohmann::json();
+  return nlohmann::json::parse(f, nullptr, false);
+}
+
+/// An attacker on the mission's domain for the whole run (aquafel-intruder), forging vehicle
+/// `as_vehicle`'s samples with `value`.
+struct Intruder {
+  pid_t pid = -1;
+  std::string out;
+  Intruder(const std::string& tag, int domain, const std::string& stop_file, const std::string& pki_args,
+           int as_vehicle = 0, double value = 1000.0) {
+    out = temp_dir("intruder-" + tag) + "/heard.json";
+    pid = spawn(kBin + "/tests/system/aquafel-intruder --scenario " + kSrc + "/scenarios/ypacarai-2asv-federated.yaml" +
+                " --domain " + std::to_string(domain) + " --seconds 80 --until-file " + stop_file + " --as-vehicle " +
+                std::to_string(as_vehicle) + " --value " + std::to_string(value) + " --out " + out + " " + pki_args +
+                " > " + out + ".log 2>&1");
+  }
+  nlohmann::json heard() {
+    reap(pid, 20);
+    return read_json(out);
+  }
+};
+
+void expect_fleet_samples_only(const nlohmann::json& report) {
+  ASSERT_TRUE(report.contains("delivery")) << report.dump();
+  // Every accepted sample is one the fleet's own vehicles took: none of the forged ones.
+  EXPECT_EQ(report["delivery"]["accepted"].get<long>() + report["delivery"]["rejected"].get<long>(),
+            report["delivery"]["taken"].get<long>())
+      << report["delivery"].dump();
+  EXPECT_EQ(report["delivery"]["lost"].get<long>(), 0);
+}
+
+}  // namespace sec
+
+TEST(Security, DefaultRunIsSecuredAndEqualsItsUnsecuredTwin) {
+  const Outcome d = run_scenario("ypacarai-4asv-federated.yaml", "sec-default", 86);
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  EXPECT_TRUE(d.report["security"]["enabled"].get<bool>());
+  EXPECT_NE(d.report["security"]["pki"].get<std::string>().find("/pki"), std::string::npos);  // OUT/pki
+  EXPECT_TRUE(d.report["rejections"].empty()) << d.report["rejections"].dump();
+  const Outcome u = sec::run_file(sec::insecure_copy("ypacarai-4asv-federated.yaml"), "sec-default-off", 86);
+  ASSERT_EQ(u.exit_code, 0) << u.output;
+  EXPECT_FALSE(u.report["security"]["enabled"].get<bool>());
+  expect_same_mission(d.report, u.report);
+}
+
+TEST(Security, NoCertificatesOrAnotherFleetsPkiNeverMatch) {
+  // (a) a participant without certificates and (b) one with a valid-looking identity from another
+  // aquafel-pki init join the domain during the whole mission, forging vehicle 0's samples.
+  const std::string fleet = sec::make_pki("ab-fleet", 2, 2), other = sec::make_pki("ab-other", 2, 2);
+  const std::string dir = temp_dir("sec-ab");
+  sec::Intruder plain("plain", 87, dir + "/report.json", "");
+  sec::Intruder stranger("stranger", 87, dir + "/report.json", "--pki " + other + " --identity vehicle/0");
+  const Outcome d = run(kBin + "/tools/aquafel-run " + kSrc + "/scenarios/ypacarai-2asv-federated.yaml --out " + dir +
+                            " --no-figures --timeout 90 --domain 87 --pki " + fleet,
+                        dir);
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  for (auto* who : {&plain, &stranger}) {
+    const auto h = who->heard();
+    ASSERT_TRUE(h.is_object()) << who->out;
+    EXPECT_GT(h["written"].get<long>(), 0) << h.dump();  // it did try
+    EXPECT_EQ(h["matched_readers"].get<long>(), 0) << h.dump();
+    for (const auto& [topic, n] : h["received"].items()) EXPECT_EQ(n.get<long>(), 0) << topic << " " << h.dump();
+  }
+  sec::expect_fleet_samples_only(d.report);
+  EXPECT_TRUE(d.report["rejections"].empty()) << d.report["rejections"].dump();  // nothing got that far
+  const Outcome p = run_scenario("ypacarai-2asv-federated.yaml", "sec-ab-ip", 87, "--in-process");
+  expect_same_mission(d.report, p.report);
+}
+
+TEST(Security, AVehicleIdentityCannotSpeakForAnotherVehicle) {
+  // (c) a valid vehicle-1 identity publishes samples, states and hellos as vehicle 0.
+  const std::string fleet = sec::make_pki("c-fleet", 2, 2);
+  const std::string dir = temp_dir("sec-c");
+  sec::Intruder liar("liar", 88, dir + "/report.json", "--pki " + fleet + " --identity vehicle/1", 0, 0.5);
+  const Outcome d = run(kBin + "/tools/aquafel-run " + kSrc + "/scenarios/ypacarai-2asv-federated.yaml --out " + dir +
+                            " --no-figures --timeout 90 --domain 88 --pki " + fleet,
+                        dir);
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  const auto h = liar.heard();
+  ASSERT_TRUE(h.is_object());
+  EXPECT_GT(h["matched_readers"].get<long>(), 0) << h.dump();  // it is a member of the fleet
+  EXPECT_GT(h["received"]["command"].get<long>(), 0) << h.dump();  // and may read
+  sec::expect_fleet_samples_only(d.report);
+  ASSERT_TRUE(d.report["rejections"].contains("identity_mismatch")) << d.report.dump();
+  EXPECT_GT(d.report["rejections"]["identity_mismatch"].get<long>(), 10);
+  const Outcome p = run_scenario("ypacarai-2asv-federated.yaml", "sec-c-ip", 88, "--in-process");
+  expect_same_mission(d.report, p.report);
+}
+
+TEST(Security, ARogueServerCannotCommandTheFleet) {
+  // (d) two rogue servers start before the real one: one without certificates (the insecure
+  // opt-out), one with a valid vehicle identity instead of the server's.
+  const std::string fleet = sec::make_pki("d-fleet", 2, 2);
+  const std::string insecure = sec::insecure_copy("ypacarai-2asv-federated.yaml");
+  const std::string r1 = temp_dir("rogue1"), r2 = temp_dir("rogue2");
+  const pid_t rogue1 = sec::spawn(kBin + "/server/aquafel-server --scenario " + insecure +
+                                  " --domain 89 --timeout 20 --out " + r1 + " > " + r1 + "/log.txt 2>&1");
+  const pid_t rogue2 = sec::spawn(kBin + "/server/aquafel-server --scenario " + kSrc +
+                                  "/scenarios/ypacarai-2asv-federated.yaml --domain 89 --timeout 20 --pki " + fleet +
+                                  " --identity vehicle/1 --out " + r2 + " > " + r2 + "/log.txt 2>&1");
+  usleep(300000);
+  const std::string dir = temp_dir("sec-d");
+  const Outcome d = run(kBin + "/tools/aquafel-run " + kSrc + "/scenarios/ypacarai-2asv-federated.yaml --out " + dir +
+                            " --no-figures --timeout 90 --domain 89 --pki " + fleet,
+                        dir);
+  EXPECT_NE(sec::reap(rogue2, 30), 0);  // access control refused its command writer
+  sec::reap(rogue1, 1);
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  EXPECT_FALSE(fs::exists(r1 + "/result.json"));
+  EXPECT_FALSE(fs::exists(r2 + "/result.json"));
+  sec::expect_fleet_samples_only(d.report);
+  const Outcome p = run_scenario("ypacarai-2asv-federated.yaml", "sec-d-ip", 89, "--in-process");
+  expect_same_mission(d.report, p.report);
+}
+
+namespace sec {
+
+struct WireScan {
+  /// "aquafel/" outside a permissions document. The DDS Security handshake carries each
+  /// participant's signed permissions (which topics it may publish: <topic>aquafel/...</topic>)
+  /// in clear, by the specification; discovery (SEDP, with the endpoints' topic names) and data
+  /// must not show any.
+  bool topic_names = false;
+  int in_permissions = 0;    ///< occurrences inside the handshake's permissions documents
+  int values = 0;            ///< sample values (their 8-byte doubles) found
+  int checked = 0;
+  long bytes = 0;
+};
+
+WireScan scan_capture(const std::string& pcap, const std::string& out_dir) {
+  WireScan w;
+  std::ifstream f(pcap, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  const std::string wire = s.str();
+  w.bytes = static_cast<long>(wire.size());
+  for (auto at = wire.find("aquafel/"); at != std::string::npos; at = wire.find("aquafel/", at + 1)) {
+    if (at >= 7 && wire.compare(at - 7, 7, "<topic>") == 0) ++w.in_permissions;
+    else w.topic_names = true;
+  }
+  for (const auto& e : fs::directory_iterator(out_dir + "/roles")) {
+    if (e.path().filename().string().rfind("vehicle-", 0) != 0) continue;
+    std::ifstream csv(e.path() / "samples.csv");
+    std::string line;
+    std::getline(csv, line);  // header
+    while (std::getline(csv, line) && w.checked < 200) {
+      std::stringstream l(line);
+      std::string field;
+      for (int i = 0; i < 9 && std::getline(l, field, ','); ++i) {
+      }
+      const double v = std::stod(field);
+      char raw[8];
+      std::memcpy(raw, &v, 8);
+      ++w.checked;
+      if (wire.find(std::string(raw, 8)) != std::string::npos) ++w.values;
+    }
+  }
+  return w;
+}
+
+}  // namespace sec
+
+TEST(Security, NothingReadableOnTheWire) {
+  // (e) every frame on the test's bridge is captured; a secured run shows no topic name and no
+  // sample value, the unsecured twin both (so the scan finds them when they are there).
+  if (geteuid() != 0) GTEST_SKIP() << "needs root for network namespaces";
+  if (!fs::exists("/usr/bin/tcpdump")) GTEST_SKIP() << "tcpdump is not installed";
+  const std::string dir = temp_dir("sec-wire"), pcap = dir + "/wire.pcap";
+  const Outcome d = run(kBin + "/tools/aquafel-run " + kSrc + "/scenarios/ypacarai-2asv-federated.yaml --out " + dir +
+                            " --no-figures --timeout 90 --domain 90 --isolate --capture " + pcap,
+                        dir);
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  const sec::WireScan w = sec::scan_capture(pcap, dir);
+  EXPECT_GT(w.bytes, 100000);
+  EXPECT_GT(w.checked, 20);
+  EXPECT_FALSE(w.topic_names);
+  EXPECT_GT(w.in_permissions, 0);  // the handshakes were captured
+  EXPECT_EQ(w.values, 0) << "of " << w.checked;
+  EXPECT_EQ(d.report["traffic"]["leaked_packets"].get<long>(), 0);
+
+  const std::string udir = temp_dir("sec-wire-off"), upcap = udir + "/wire.pcap";
+  const Outcome u = run(kBin + "/tools/aquafel-run " + sec::insecure_copy("ypacarai-2asv-federated.yaml") + " --out " +
+                            udir + " --no-figures --timeout 90 --domain 90 --isolate --capture " + upcap,
+                        udir);
+  ASSERT_EQ(u.exit_code, 0) << u.output;
+  const sec::WireScan uw = sec::scan_capture(upcap, udir);
+  EXPECT_TRUE(uw.topic_names);
+  EXPECT_GT(uw.values, uw.checked / 2) << "of " << uw.checked;
+  expect_same_mission(d.report, u.report);
+}
+
+TEST(Security, ContainerTopologyAndRealTimeRunSecuredAsUnsecured) {
+  // (f) the container topology (namespaces, the containers' DDS profile) and the real-time
+  // scenario, secured (the default) and with the opt-out.
+  if (geteuid() == 0) {
+    const std::string profile = " --isolate --dds-profile " + kSrc + "/docker/dds-containers.xml";
+    const Outcome d = run_scenario("ypacarai-4asv-federated.yaml", "sec-ctr", 91, profile);
+    ASSERT_EQ(d.exit_code, 0) << d.output;
+    EXPECT_TRUE(d.report["security"]["enabled"].get<bool>());
+    const Outcome u = sec::run_file(sec::insecure_copy("ypacarai-4asv-federated.yaml"), "sec-ctr-off", 91, profile);
+    ASSERT_EQ(u.exit_code, 0) << u.output;
+    expect_same_mission(d.report, u.report);
+  }
+  const Outcome r = run_scenario("ypacarai-4asv-realtime.yaml", "sec-rt", 92);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(r.report["security"]["enabled"].get<bool>());
+  EXPECT_TRUE(r.report["rejections"].empty()) << r.report["rejections"].dump();
+  const Outcome ru = sec::run_file(sec::insecure_copy("ypacarai-4asv-realtime.yaml"), "sec-rt-off", 92);
+  ASSERT_EQ(ru.exit_code, 0) << ru.output;
+  // Asynchronous: not bit-identical run to run, secured or not; both map the lake as well.
+  for (const Outcome* o : {&r, &ru}) {
+    EXPECT_LT(o->report["metrics"]["mse_lake"].get<double>(), 0.01);
+    EXPECT_GT(o->report["samples"].get<int>(), 100);
+    sec::expect_fleet_samples_only(o->report);
+  }
+  EXPECT_NEAR(r.report["samples"].get<int>(), ru.report["samples"].get<int>(), 0.2 * ru.report["samples"].get<int>());
+}
