@@ -33,7 +33,7 @@ run_mission() {  # $1 = domain, $2 = server extra args, $3 = vehicle extra args
 
 case "$case" in
   failsafe)
-    run_mission 182 "--pause-guidance 2:3" "--hold-sample 20"
+    run_mission 182 "--pause-guidance 5:3" "--hold-sample 20"   # after the (secured) start-up
     grep -q "failsafe: guidance" "$work/vehicle.log" || fail "the failsafe did not trip"
     grep -q "failsafe cleared" "$work/vehicle.log" || fail "the failsafe did not clear"
     held=$(grep -c ",held$" "$work/vehicle/samples.csv" || true)
