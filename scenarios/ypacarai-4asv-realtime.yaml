@@ -12,3 +12,4 @@ truth:
 seed: 1
 clock: {mode: realtime, time_scale: 400, speed_mps: 2.0, guidance_timeout_s: 120}
 dds: {domain: 40, transport: localhost}
+sensor: {range: [0, 1]}       # the simulated sensor reads the truth, normalised to [0, 1]

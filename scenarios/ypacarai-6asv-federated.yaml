@@ -12,3 +12,4 @@ truth:
 seed: 1
 clock: {mode: lockstep}
 dds: {domain: 26, transport: localhost}
+sensor: {range: [0, 1]}       # the simulated sensor reads the truth, normalised to [0, 1]

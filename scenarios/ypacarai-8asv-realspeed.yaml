@@ -13,3 +13,4 @@ truth:
 seed: 1
 clock: {mode: realtime, time_scale: 1, speed_mps: 2.0, guidance_timeout_s: 120}
 dds: {domain: 44, transport: localhost}
+sensor: {range: [0, 1]}       # the simulated sensor reads the truth, normalised to [0, 1]

@@ -11,5 +11,6 @@ truth:
 seed: 1
 clock: {mode: lockstep}
 dds: {domain: 64, transport: localhost}
+sensor: {range: [0, 1]}       # the simulated sensor reads the truth, normalised to [0, 1]
 faults:
   - {at: 0.5, kill: server, restart_after_s: 3}

@@ -11,5 +11,6 @@ truth:
 seed: 1
 clock: {mode: realtime, time_scale: 400, speed_mps: 2.0, guidance_timeout_s: 120}
 dds: {domain: 68, transport: localhost}
+sensor: {range: [0, 1]}       # the simulated sensor reads the truth, normalised to [0, 1]
 faults:
   - {at: 0.6, kill: node/1}

@@ -11,5 +11,6 @@ truth:
 seed: 1
 clock: {mode: realtime, time_scale: 50, speed_mps: 2.0, guidance_timeout_s: 60}
 dds: {domain: 69, transport: localhost}
+sensor: {range: [0, 1]}       # the simulated sensor reads the truth, normalised to [0, 1]
 faults:
   - {at: 0.3, partition: vehicle/1, for_s: 30}
