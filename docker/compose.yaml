@@ -6,6 +6,8 @@
 # Vehicles and nodes take their ids from the server (--id auto), so they scale freely (as many
 # as the scenario's fleet). The same topology runs without Docker, in network namespaces, with
 #   sudo aquafel-run scenarios/ypacarai-4asv-federated.yaml --isolate --dds-profile docker/dds-containers.xml --out DIR
+# DDS Security is on: the fleet's PKI is mounted as the secret aquafel_pki (make it first, next to
+# this file: aquafel-pki init docker/pki --vehicles 4); every role reads it from $AQUAFEL_PKI.
 version: "3.8"
 
 x-role: &role
@@ -13,6 +15,8 @@ x-role: &role
   environment:
     SKIP_DEFAULT_XML_FILE: "1"
     SCENARIO: scenarios/ypacarai-4asv-federated.yaml
+    AQUAFEL_PKI: /run/secrets/aquafel_pki
+  secrets: [aquafel_pki]
   networks: [aquafel]
 
 services:
@@ -46,3 +50,7 @@ networks:
 
 volumes:
   results:
+
+secrets:
+  aquafel_pki:
+    file: ./pki
