@@ -20,7 +20,8 @@ gtest_discover_tests(aquafel_dds_loopback_tests
 # DDS Security with real certificates (aquafel-pki), domains 80-85 (label "integration").
 if(TARGET aquafel-pki)
   add_executable(aquafel_dds_security_tests dds_security_test.cpp)
-  target_link_libraries(aquafel_dds_security_tests PRIVATE aquafel::dds GTest::gtest_main aquafel::warnings)
+  find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
+  target_link_libraries(aquafel_dds_security_tests PRIVATE aquafel::dds OpenSSL::Crypto GTest::gtest_main aquafel::warnings)
   target_compile_definitions(aquafel_dds_security_tests PRIVATE AQUAFEL_PKI_EXE="$<TARGET_FILE:aquafel-pki>")
   add_dependencies(aquafel_dds_security_tests aquafel-pki)
   gtest_discover_tests(aquafel_dds_security_tests

@@ -3,6 +3,8 @@
 // certificates, or with another fleet's, never matches; access control keeps an identity to its
 // own partition and topics; bad files are named before Fast DDS sees them. Domains 80-85.
 #include <gtest/gtest.h>
+#include <openssl/pem.h>
+#include <openssl/x509.h>
 #include <sys/wait.h>
 
 #include <chrono>
@@ -108,7 +110,9 @@ void expect_denied(Make make, const Reader<aquafel_idl::Sample>* reader = nullpt
   try {
     auto w = make();
     EXPECT_FALSE(w->wait_for_readers(1, kNoMatch)) << "access control let it match";
-    if (reader) EXPECT_EQ(reader->matched(), 0u);
+    if (reader) {
+      EXPECT_EQ(reader->matched(), 0u);
+    }
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("create_datawriter"), std::string::npos) << e.what();
   }
@@ -129,6 +133,43 @@ TEST_F(DdsSecurity, AccessControlKeepsAnIdentityToItsPartitionAndTopics) {
   Reader<aquafel_idl::Command> watch(monitor);  // but it may read
   Writer<aquafel_idl::Command> cmd(server);
   EXPECT_TRUE(watch.wait_for_writers(1, kDiscovery));
+}
+
+// vehicle-1's key certified by the fleet's identity CA for two days that ended yesterday.
+std::string expired_certificate(const SecurityOptions& o, const std::string& dir) {
+  auto read_key = [](const std::string& path) {
+    BIO* b = BIO_new_file(path.c_str(), "r");
+    EVP_PKEY* k = PEM_read_bio_PrivateKey(b, nullptr, nullptr, nullptr);
+    BIO_free(b);
+    return k;
+  };
+  BIO* b = BIO_new_file(o.identity_ca.c_str(), "r");
+  X509* ca = PEM_read_bio_X509(b, nullptr, nullptr, nullptr);
+  BIO_free(b);
+  b = BIO_new_file(o.certificate.c_str(), "r");
+  X509* own = PEM_read_bio_X509(b, nullptr, nullptr, nullptr);
+  BIO_free(b);
+  EVP_PKEY* ca_key = read_key(fs::path(o.identity_ca).replace_extension(".key").string());
+  EVP_PKEY* key = read_key(o.private_key);
+  X509* x = X509_new();
+  X509_set_version(x, 2);
+  ASN1_INTEGER_set(X509_get_serialNumber(x), 4242);
+  X509_gmtime_adj(X509_getm_notBefore(x), -3 * 86400L);
+  X509_gmtime_adj(X509_getm_notAfter(x), -1 * 86400L);
+  X509_set_subject_name(x, X509_get_subject_name(own));
+  X509_set_issuer_name(x, X509_get_subject_name(ca));
+  X509_set_pubkey(x, key);
+  X509_sign(x, ca_key, EVP_sha256());
+  const std::string path = dir + "/expired_cert.pem";
+  b = BIO_new_file(path.c_str(), "w");
+  PEM_write_bio_X509(b, x);
+  BIO_free(b);
+  X509_free(x);
+  X509_free(own);
+  X509_free(ca);
+  EVP_PKEY_free(key);
+  EVP_PKEY_free(ca_key);
+  return path;
 }
 
 std::string problems(const SecurityOptions& o) {
@@ -176,6 +217,12 @@ TEST_F(DdsSecurity, BadFilesAreNamedWithTheReason) {
   o = pki_identity(g_fleet, "vehicle-1");
   o.permissions = dir + "/permissions.p7s";
   EXPECT_NE(problems(o).find("expired on 2020-01-01T00:00:00"), std::string::npos) << problems(o);
+  // A certificate of the fleet's CA whose validity ended.
+  o = pki_identity(g_fleet, "vehicle-1");
+  o.certificate = expired_certificate(o, dir);
+  EXPECT_NE(problems(o).find(o.certificate + ": expired on"), std::string::npos) << problems(o);
+  o = pki_identity(g_fleet, "vehicle-1");
+  o.permissions = dir + "/permissions.p7s";
   // And the participant refuses to start, naming the file.
   try {
     Participant p(84, "expired", {}, o);
