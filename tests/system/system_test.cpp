@@ -410,10 +410,11 @@ TEST(Security, NoCertificatesOrAnotherFleetsPkiNeverMatch) {
 }
 
 TEST(Security, AVehicleIdentityCannotSpeakForAnotherVehicle) {
-  // (c) a valid vehicle-1 identity publishes samples, states and hellos as vehicle 0.
-  const std::string fleet = sec::make_pki("c-fleet", 2, 2);
+  // (c) a valid vehicle-2 identity of the fleet (a boat not in this 2-vehicle mission) publishes
+  // plausible samples, states and hellos as vehicle 0.
+  const std::string fleet = sec::make_pki("c-fleet", 3, 2);
   const std::string dir = temp_dir("sec-c");
-  sec::Intruder liar("liar", 88, dir + "/report.json", "--pki " + fleet + " --identity vehicle/1", 0, 0.5);
+  sec::Intruder liar("liar", 88, dir + "/report.json", "--pki " + fleet + " --identity vehicle/2", 0, 0.5);
   const Outcome d = run(kBin + "/tools/aquafel-run " + kSrc + "/scenarios/ypacarai-2asv-federated.yaml --out " + dir +
                             " --no-figures --timeout 90 --domain 88 --pki " + fleet,
                         dir);

@@ -426,8 +426,13 @@ void ParticipantCore::Listener::on_participant_discovery(fdds::DomainParticipant
     std::lock_guard<std::mutex> lock(core->discovery_mutex);
     switch (info.status) {
       case S::DISCOVERED_PARTICIPANT: core->remote.insert(guid.str()); break;
-      case S::REMOVED_PARTICIPANT:
-      case S::DROPPED_PARTICIPANT: core->remote.erase(guid.str()); break;
+      case S::REMOVED_PARTICIPANT: core->remote.erase(guid.str()); break;
+      case S::DROPPED_PARTICIPANT:
+        core->remote.erase(guid.str());
+        if (core->secured)  // a secured peer must authenticate again to come back
+          std::fprintf(stderr, "aquafel::dds: '%s': participant %s dropped (its lease expired)\n", core->name.c_str(),
+                       guid.str().c_str());
+        break;
       default: break;
     }
   }
@@ -451,6 +456,17 @@ void ParticipantCore::Listener::on_publisher_discovery(fdds::DomainParticipant*,
   }
   core->discovery_cv.notify_all();
 }
+
+#if HAVE_SECURITY
+void ParticipantCore::Listener::onParticipantAuthentication(
+    fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) {
+  std::ostringstream guid;
+  guid << info.guid.guidPrefix;
+  if (info.status == eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::UNAUTHORIZED_PARTICIPANT)
+    std::fprintf(stderr, "aquafel::dds: '%s': participant %s failed authentication (not of this fleet, or the handshake failed)\n",
+                 core->name.c_str(), guid.str().c_str());
+}
+#endif
 
 bool ParticipantCore::partition_of(const std::string& guid, std::string& out, std::chrono::milliseconds wait) {
   std::unique_lock<std::mutex> lock(discovery_mutex);

@@ -10,6 +10,7 @@
 #include <string>
 
 #include <fastdds/dds/core/status/StatusMask.hpp>
+#include <fastrtps/config.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -59,6 +60,11 @@ struct ParticipantCore {
                                   eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
     void on_publisher_discovery(fdds::DomainParticipant*,
                                 eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
+#if HAVE_SECURITY
+    /// Logs a remote participant that failed authentication (Fast DDS would only ignore it).
+    void onParticipantAuthentication(fdds::DomainParticipant*,
+                                     eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override;
+#endif
     ParticipantCore* core;
   };
   Listener listener{this};
