@@ -313,7 +313,12 @@ ParticipantCore::ParticipantCore(int domain_id, const std::string& participant_n
       }
   }
   auto& discovery = qos.wire_protocol().builtin.discovery_config;
-  discovery.leaseDuration = eprosima::fastrtps::Duration_t(static_cast<double>(kParticipantLease.count()) / 1e3);
+  // A secured participant that dropped a live peer (its announcements starved for a lease on a
+  // loaded host) could not authenticate it again while the peer kept its session (Fast DDS 2.9.1:
+  // "failed authentication" over and over, the pair never matched again): a long lease. The
+  // roles detect lost peers by their own heartbeats (ProtocolConfig::lease_s), not by this.
+  const auto lease = security.enabled ? kSecuredParticipantLease : kParticipantLease;
+  discovery.leaseDuration = eprosima::fastrtps::Duration_t(static_cast<double>(lease.count()) / 1e3);
   discovery.leaseDuration_announcementperiod =
       eprosima::fastrtps::Duration_t(static_cast<double>(kAnnouncementPeriod.count()) / 1e3);
 

@@ -72,6 +72,8 @@ struct TopicSpec {
 /// Participant liveliness: a participant is dropped (and its endpoints unmatched) after this
 /// much silence; it announces itself every `kAnnouncementPeriod`.
 inline constexpr std::chrono::milliseconds kParticipantLease{10000};
+/// The same for secured participants (see ParticipantCore): longer than any scripted partition.
+inline constexpr std::chrono::milliseconds kSecuredParticipantLease{60000};
 inline constexpr std::chrono::milliseconds kAnnouncementPeriod{1000};
 /// Heartbeat period of reliable writers (Fast DDS default 3 s is tuned for wired LANs).
 inline constexpr std::chrono::milliseconds kHeartbeatPeriod{20};
