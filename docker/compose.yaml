@@ -15,6 +15,8 @@
 # Environment: AQUAFEL_IMAGE (default local/aquafel:latest), AQUAFEL_SCENARIO (a path in the
 # image's /opt/aquafel/share/aquafel, default the 4-ASV federated mission), AQUAFEL_DOMAIN
 # (default 11, the scenario's).
+# DDS Security is on: the fleet's PKI is mounted as the secret aquafel_pki (make it first, next to
+# this file: aquafel-pki init docker/pki --vehicles 4); every role reads it from $AQUAFEL_PKI.
 version: "3.8"
 
 x-role: &role
@@ -23,6 +25,8 @@ x-role: &role
   entrypoint: ["aquafel-entry"]
   environment:
     SKIP_DEFAULT_XML_FILE: "1"
+    AQUAFEL_PKI: /run/secrets/aquafel_pki
+  secrets: [aquafel_pki]
   networks: [aquafel]
   volumes:
     - results:/results
@@ -64,3 +68,7 @@ networks:
 
 volumes:
   results:
+
+secrets:
+  aquafel_pki:
+    file: ${AQUAFEL_PKI_DIR:-./pki}  # the fleet's PKI (aquafel-pki init DIR); default docker/pki

@@ -69,6 +69,10 @@ export AQUAFEL_IMAGE=$image
 echo "image $image ready in $(since "$t") s"
 results="${AQUAFEL_DOCKER_ROOT:-/var/lib/aquafel-docker}/volumes/${proj}_results/_data"
 
+# DDS Security is on: a fresh fleet PKI for this run, mounted as the compose secret.
+"$build/tools/aquafel-pki" init "$work/pki" --vehicles 4 --nodes 4 > "$work/pki.log" 2>&1 || fail "aquafel-pki init failed"
+export AQUAFEL_PKI_DIR=$work/pki
+
 t=$(now)
 if [ "$case" = mission ]; then
   timeout 300 "${compose[@]}" up --scale node=4 --scale vehicle=4 --abort-on-container-exit \
