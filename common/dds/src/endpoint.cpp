@@ -46,17 +46,12 @@ fdds::DataWriterQos writer_qos(const TopicSpec& s) {
   fdds::DataWriterQos q;  // from scratch, not from (XML) default profiles
   common_qos(s, q);
   q.reliable_writer_qos().times.heartbeatPeriod = duration(s.heartbeat_period);
-  // Repair at once: a NACK is answered without the default 5 ms wait (it only batches NACKs of
-  // several readers, and every reader here is unicast).
-  q.reliable_writer_qos().times.nackResponseDelay = eprosima::fastrtps::Duration_t(0, 0);
   return q;
 }
 
 fdds::DataReaderQos reader_qos(const TopicSpec& s) {
   fdds::DataReaderQos q;
   common_qos(s, q);
-  // A heartbeat that reveals a gap is answered at once (default: 5 ms later).
-  q.reliable_reader_qos().times.heartbeatResponseDelay = eprosima::fastrtps::Duration_t(0, 0);
   return q;
 }
 

@@ -78,10 +78,11 @@ inline constexpr std::chrono::milliseconds kAnnouncementPeriod{1000};
 /// Heartbeat period of reliable writers while a sample is unacknowledged (Fast DDS default 3 s).
 /// A lost datagram is noticed at the next heartbeat, and a lock-step command waits for the
 /// slowest of its answers: at 20 % loss, 5 ms gave 25-30 ms per command against 66-72 ms with
-/// 20 ms (docs/benchmarks.md). It costs nothing measurable on a clean link (the heartbeats stop
-/// once every reader acknowledged). On a radio link with a long round trip it should be about
-/// the round trip: the radio budget work (issue 10) makes it a per-link setting.
-inline constexpr std::chrono::milliseconds kHeartbeatPeriod{5};
+/// 20 ms (docs/benchmarks.md). But with DDS Security (every heartbeat signed) 5 ms starved two
+/// cores with 17 processes: the 8-ASV lock-step missions took 8-15 s per command and timed out.
+/// So 20 ms. On a radio link it should be about the round trip: the radio budget work (issue 10)
+/// makes it a per-link setting.
+inline constexpr std::chrono::milliseconds kHeartbeatPeriod{20};
 
 /// The registry entry of a topic. Throws std::out_of_range for a value outside the enum.
 const TopicSpec& topic_spec(Topic topic);
