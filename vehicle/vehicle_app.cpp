@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <set>
+#include <sstream>
 #include <stdexcept>
 
 #include "aquafel/app/journal_file.hpp"
@@ -15,6 +17,7 @@
 #include "aquafel/dds/bus.hpp"
 #include "aquafel/dds/convert.hpp"
 #include "aquafel/dds/endpoint.hpp"
+#include "aquafel/io/formats.hpp"
 #include "onboard.hpp"
 
 namespace aquafel::vehicle {
@@ -93,6 +96,7 @@ struct VehicleApp::Impl {
   std::unique_ptr<PositionSource> position;
   std::unique_ptr<WaypointOutput> waypoints;
   std::unique_ptr<std::ofstream> store;  ///< every sample taken: the vehicle's local record
+  std::set<std::pair<std::uint32_t, std::uint64_t>> stored;  ///< (boot, seq) in the store
   dds::Participant participant;
   int id;
 
@@ -119,6 +123,24 @@ struct VehicleApp::Impl {
       std::filesystem::create_directories(o.out);
       const std::string path = o.out + "/samples.csv";
       const bool fresh = !std::filesystem::exists(path);
+      if (!fresh) {  // a restart: what the store already holds, by (boot, seq)
+        // A line the killed boot left half written is cut (its sample is in the journal).
+        const std::string text = io::read_file(path);
+        if (!text.empty() && text.back() != '\n') std::filesystem::resize_file(path, text.rfind('\n') + 1);
+        std::ifstream in(path);
+        std::string line;
+        std::getline(in, line);  // header
+        while (std::getline(in, line)) {
+          std::stringstream row(line);
+          std::string f[4];
+          for (auto& x : f) std::getline(row, x, ',');
+          try {
+            stored.insert({static_cast<std::uint32_t>(std::stoul(f[2])), std::stoull(f[3])});
+          } catch (const std::exception&) {
+            // not a sample row: the runner's count skips nothing else, so neither does this
+          }
+        }
+      }
       store = std::make_unique<std::ofstream>(path, std::ios::app);  // a restart appends
       if (fresh) *store << "mission_s,vehicle,boot,seq,x_cells,y_cells,lat,lon,value,status\n";
     }
@@ -126,6 +148,7 @@ struct VehicleApp::Impl {
 
   void record(const Sample& smp, double mission_s, bool holding) {
     if (!store) return;
+    if (!stored.insert({smp.boot, smp.seq}).second) return;
     double lat = NAN, lon = NAN;
     map.lonlat_from_cells(smp.position, &lon, &lat);
     *store << mission_s << ',' << smp.vehicle << ',' << smp.boot << ',' << smp.seq << ',' << smp.position.x << ','
@@ -168,6 +191,7 @@ struct VehicleApp::Impl {
     VehicleRole role(id, std::move(agent), mission.vehicles, mission.federated(), c, &io, outbox.get());
     role.on_log = [this](const std::string& l) { log->info("{}", l); };
     role.on_sample_taken = [this](const Sample& s, double t, bool holding) { record(s, t, holding); };
+    role.on_sample_recovered = [this](const Sample& s) { record(s, double(s.tick), false); };
     role.on_failsafe = [this](bool holding, double now) { record_failsafe(holding, now); };
     if (position) log->info("position from {}: waiting for a fix", position->describe());
     dds::DdsPort port(participant, role.address(), {mission.model_float32});

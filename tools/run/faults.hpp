@@ -29,7 +29,7 @@ class FaultScript {
   /// false = guidance came back.
   using FailsafeLog = std::vector<std::pair<double, bool>>;
   /// The report's "faults" list, from the server's recorded events (Unix times) and the
-  /// vehicles' failsafe records (vehicle id -> record).
+  /// vehicles' failsafe records (one per vehicle folder).
   nlohmann::json report(const RunResult& result, const std::map<int, FailsafeLog>& failsafe = {}) const;
   bool empty() const { return faults_.empty(); }
   /// The process's last instance was killed by a fault (its non-zero exit is expected).

@@ -331,10 +331,11 @@ int main(int argc, char** argv) {
       const auto& d = rec.result.delivery;
       j["delivery"] = {{"taken", taken}, {"accepted", d.accepted}, {"rejected", d.rejected},
                        {"duplicates", d.duplicates}, {"lost", taken - d.accepted - d.rejected}};
-      std::map<int, tools::FaultScript::FailsafeLog> failsafe;
+      std::map<int, tools::FaultScript::FailsafeLog> failsafe;  ///< by vehicle folder (ids or container hosts)
       for (const auto& tag : tags) {
         if (tag.rfind("vehicle-", 0) != 0) continue;
-        const int id = std::stoi(tag.substr(8));
+        const int id = static_cast<int>(failsafe.size());
+        failsafe[id];
         std::ifstream in(dir + "/roles/" + tag + "/failsafe.csv");
         std::string line;
         for (bool header = true; std::getline(in, line); header = false) {

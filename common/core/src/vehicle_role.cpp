@@ -41,6 +41,8 @@ void VehicleRole::start(double now, Outbox& out) {
       const auto learner = r.get<std::int32_t>("learner");
       const Sample s = r.sample();
       if (s.boot != config_.boot) outbox_[{s.boot, s.seq}] = Pending{s, learner, -kNever};
+      // A crash may fall between the journal's append and the sample store's record.
+      if (on_sample_recovered) on_sample_recovered(s);
     }
     if (!outbox_.empty()) log("resending " + std::to_string(outbox_.size()) + " samples of earlier boots");
   }

@@ -65,6 +65,9 @@ class VehicleRole : public Role {
   /// onboard store).
   std::function<void(const Sample&, double mission_s, bool holding)> on_sample_taken;
   std::function<void(const std::string&)> on_log;
+  /// At start, each sample of the durable outbox (an earlier boot took it): the sample store
+  /// records it if the crash came before it did.
+  std::function<void(const Sample&)> on_sample_recovered;
   /// Real time: the failsafe started holding (true) or guidance came back (false), at `now`.
   std::function<void(bool holding, double now)> on_failsafe;
 
