@@ -86,7 +86,7 @@ void FaultScript::tick(ProcessControl& control, double elapsed) {
   }
 }
 
-nlohmann::json FaultScript::report(const RunResult& r, const std::map<int, FailsafeLog>& failsafe) const {
+nlohmann::json FaultScript::report(const RunResult& r, const std::vector<FailsafeLog>& failsafe) const {
   nlohmann::json out = nlohmann::json::array();
   for (const Applied& a : faults_) {
     nlohmann::json j = {{"spec", a.spec.text}, {"at_s", nullptr}, {"detected_after_s", nullptr},
@@ -125,10 +125,10 @@ nlohmann::json FaultScript::report(const RunResult& r, const std::map<int, Fails
       const double heal_unix = a.at_unix + (a.heal_s - a.at_s);
       double worst = -1.0;
       int holding = 0;
-      for (const auto& [v, log] : failsafe) {
+      for (const FailsafeLog& record : failsafe) {
         bool held = false;
         double resumed = -1.0;
-        for (const auto& [t, hold] : log) {
+        for (const auto& [t, hold] : record) {
           if (t <= heal_unix) held = hold;
           else if (held && !hold && resumed < 0) resumed = t;
         }

@@ -3,7 +3,6 @@
 /// fraction of the mission or at a wall time, loss on every link and partitions of one host
 /// (nftables in the runner's namespaces). Also what the report says about them.
 #include <functional>
-#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -30,7 +29,7 @@ class FaultScript {
   using FailsafeLog = std::vector<std::pair<double, bool>>;
   /// The report's "faults" list, from the server's recorded events (Unix times) and the
   /// vehicles' failsafe records (one per vehicle folder).
-  nlohmann::json report(const RunResult& result, const std::map<int, FailsafeLog>& failsafe = {}) const;
+  nlohmann::json report(const RunResult& result, const std::vector<FailsafeLog>& failsafe = {}) const;
   bool empty() const { return faults_.empty(); }
   /// The process's last instance was killed by a fault (its non-zero exit is expected).
   bool killed(int index) const { return killed_.count(index) > 0; }

@@ -331,18 +331,17 @@ int main(int argc, char** argv) {
       const auto& d = rec.result.delivery;
       j["delivery"] = {{"taken", taken}, {"accepted", d.accepted}, {"rejected", d.rejected},
                        {"duplicates", d.duplicates}, {"lost", taken - d.accepted - d.rejected}};
-      std::map<int, tools::FaultScript::FailsafeLog> failsafe;  ///< by vehicle folder (ids or container hosts)
+      std::vector<tools::FaultScript::FailsafeLog> failsafe;  ///< one per vehicle folder
       for (const auto& tag : tags) {
         if (tag.rfind("vehicle-", 0) != 0) continue;
-        const int id = static_cast<int>(failsafe.size());
-        failsafe[id];
+        tools::FaultScript::FailsafeLog& record = failsafe.emplace_back();
         std::ifstream in(dir + "/roles/" + tag + "/failsafe.csv");
         std::string line;
         for (bool header = true; std::getline(in, line); header = false) {
           const auto comma = line.find(',');
           if (header || comma == std::string::npos) continue;
           try {
-            failsafe[id].push_back({std::stod(line.substr(0, comma)), line.substr(comma + 1) == "hold"});
+            record.push_back({std::stod(line.substr(0, comma)), line.substr(comma + 1) == "hold"});
           } catch (const std::exception&) {
             std::fprintf(stderr, "aquafel-run: %s/failsafe.csv: unreadable line '%s'\n", tag.c_str(), line.c_str());
           }

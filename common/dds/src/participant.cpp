@@ -33,6 +33,7 @@
 #include "aquafel_idl/vehiclePubSubTypes.h"
 #include "aquafel_idl/zonesPubSubTypes.h"
 #include "participant_core.hpp"
+#include "aquafel/core/types.hpp"
 
 namespace aquafel::dds {
 
@@ -162,9 +163,7 @@ std::vector<std::string> validate(const TransportOptions& o) {
 void apply_transport(const TransportOptions& o, fdds::DomainParticipantQos& qos) {
   const auto problems = validate(o);
   if (!problems.empty()) {
-    std::string msg = "transport options: ";
-    for (std::size_t i = 0; i < problems.size(); ++i) msg += (i ? "; " : "") + problems[i];
-    throw std::invalid_argument(msg);
+    throw std::invalid_argument("transport options: " + join_problems(problems));
   }
   if (o.profile == "localhost") {
     const std::vector<std::string> ifs = o.interfaces.empty() ? std::vector<std::string>{"127.0.0.1"} : o.interfaces;
@@ -268,9 +267,7 @@ constexpr std::uint32_t kSecuredMessageSize = 8192;
 void apply_security(const SecurityOptions& o, fdds::DomainParticipantQos& qos) {
   const auto problems = check_security(o);
   if (!problems.empty()) {
-    std::string msg = "DDS security: ";
-    for (std::size_t i = 0; i < problems.size(); ++i) msg += (i ? "; " : "") + problems[i];
-    throw std::invalid_argument(msg);
+    throw std::invalid_argument("DDS security: " + join_problems(problems));
   }
   auto& props = qos.properties().properties();
   auto set = [&props](const std::string& k, const std::string& v) { props.emplace_back(k, v); };
