@@ -37,7 +37,7 @@ struct NodeApp::Impl {
 
   int run() {
     NodeRoleConfig c;
-    c.protocol = app::protocol_config(opt);
+    c.protocol = app::protocol_config(opt, scenario);
     c.lockstep = scenario.clock.mode != io::ClockMode::kRealTime;
     c.guidance_period_s = app::guidance_period_s(scenario);
     c.boot = app::boot_id();

@@ -12,5 +12,8 @@ truth:
   generate: {seed: 1000001}
 seed: 1
 clock: {mode: realtime, time_scale: 1, speed_mps: 2.0, guidance_timeout_s: 120}
-dds: {domain: 44, transport: localhost}
+# Radio budget (docs/benchmarks.md, "Wire economy"): participants announce every 30 s, roles
+# send a heartbeat when silent for 5 s, and a peer silent for 20 s is lost.
+dds: {domain: 44, transport: localhost, announcement_s: 30}
+protocol: {heartbeat_s: 5, lease_s: 20}
 sensor: {range: [0, 1]}       # the simulated sensor reads the truth, normalised to [0, 1]

@@ -51,7 +51,7 @@ struct ServerApp::Impl {
     announce.write(dds::to_idl(info));
 
     ServerRoleConfig c;
-    c.protocol = app::protocol_config(opt);
+    c.protocol = app::protocol_config(opt, scenario);
     c.lockstep = !realtime();
     c.guidance_period_s = app::guidance_period_s(scenario);
     c.boot = app::boot_id();

@@ -171,7 +171,7 @@ struct VehicleApp::Impl {
   int run() {
     const bool realtime = scenario.clock.mode == io::ClockMode::kRealTime;
     VehicleRoleConfig c;
-    c.protocol = app::protocol_config(opt);
+    c.protocol = app::protocol_config(opt, scenario);
     c.lockstep = !realtime;
     c.time_scale = scenario.clock.time_scale;
     c.speed_mps = scenario.clock.speed_mps;

@@ -7,6 +7,8 @@
 #include <stdexcept>
 
 #include "aquafel/core/server.hpp"
+#include "aquafel/core/zones.hpp"
+#include "aquafel_idl/zonesPubSubTypes.h"
 #include "aquafel/dds/convert.hpp"
 #include "aquafel/dds/topics.hpp"
 
@@ -105,28 +107,39 @@ TEST(DdsConvert, FitReportRoundTripAndValidation) {
   EXPECT_THROW(from_idl(bad), std::invalid_argument);
 }
 
-ZonePlan make_plan() {
-  ZonePlan p;
-  p.zones.radius = 25.0;
-  p.zones.centre = {10, 40};
-  p.zones.peak = {0.9, 0.6};
-  p.zones.cells = {{8, 9, 10, 11, 12, 20}, {38, 39, 40}};
-  p.zones.zone_of.assign(50, -1);
-  for (int k = 0; k < 2; ++k) {
-    for (int c : p.zones.cells[k]) p.zones.zone_of[c] = k;
+// A 30 x 20 lake with a dry column, and zones computed on a field with two peaks.
+LakeMap plan_map() {
+  std::vector<std::uint8_t> water(30 * 20, 1);
+  for (int y = 0; y < 20; ++y) water[y * 30 + 15] = 0;
+  return LakeMap(30, 20, water, 100.0, "square");
+}
+
+ZonePlan make_plan(const LakeMap& map) {
+  std::vector<double> field(map.num_water());
+  for (int i = 0; i < map.num_water(); ++i) {
+    const auto& c = map.water_cells()[i];
+    field[i] = std::exp(-0.02 * ((c.x - 5) * (c.x - 5) + (c.y - 5) * (c.y - 5))) +
+               0.7 * std::exp(-0.02 * ((c.x - 24) * (c.x - 24) + (c.y - 14) * (c.y - 14)));
   }
-  p.zones.priority = {50.0, 40.0};
+  ZonePlan p;
+  p.zones = compute_action_zones(map, field, 4, 6.0, 0.33);
   p.assignment = {0, 1, 0, 1, 0};
   p.global_max_uncertainty = {12.5, 33.5};
   return p;
 }
 
-TEST(DdsConvert, ZonePlanRoundTrip) {
-  const ZonePlan p = make_plan();
+TEST(DdsConvert, ZonePlanTravelsWithoutCellsAndIsCompletedByTheReceiver) {
+  const LakeMap map = plan_map();
+  const ZonePlan p = make_plan(map);
+  ASSERT_GE(p.zones.size(), 2);
   const aquafel_idl::ZonePlan w = to_idl(p, 9);
   EXPECT_EQ(w.tick(), 9);
-  EXPECT_EQ(w.cell_offsets(), (std::vector<std::int32_t>{0, 6, 9}));
-  const ZonePlan r = from_idl(w);
+  aquafel_idl::ZonePlanPubSubType type;
+  aquafel_idl::ZonePlan copy = w;
+  EXPECT_LT(type.getSerializedSizeProvider(&copy)(), 200u);  // centres, radius, priorities: no cells
+  ZonePlan r = from_idl(w);
+  EXPECT_TRUE(r.zones.cells.empty());
+  EXPECT_EQ(complete_zone_plan(map, 5, r), "");
   EXPECT_EQ(r.zones.radius, p.zones.radius);
   EXPECT_EQ(r.zones.centre, p.zones.centre);
   EXPECT_EQ(r.zones.peak, p.zones.peak);
@@ -135,32 +148,31 @@ TEST(DdsConvert, ZonePlanRoundTrip) {
   EXPECT_EQ(r.zones.priority, p.zones.priority);
   EXPECT_EQ(r.assignment, p.assignment);
   EXPECT_EQ(r.global_max_uncertainty, p.global_max_uncertainty);
-  EXPECT_EQ(r.zones.size(), 2);
 
   ZonePlan none;  // a plan without zones survives too
-  none.zones.zone_of.assign(5, -1);
-  const ZonePlan rn = from_idl(to_idl(none));
+  none.assignment.assign(5, -1);
+  ZonePlan rn = from_idl(to_idl(none));
+  EXPECT_EQ(complete_zone_plan(map, 5, rn), "");
   EXPECT_EQ(rn.zones.size(), 0);
-  EXPECT_EQ(rn.zones.zone_of, none.zones.zone_of);
+  EXPECT_EQ(rn.zones.zone_of, std::vector<int>(map.num_water(), -1));
 }
 
-TEST(DdsConvert, ZonePlanMalformedThrows) {
-  const aquafel_idl::ZonePlan good = to_idl(make_plan());
+TEST(DdsConvert, ZonePlanMalformedIsRefused) {
+  const LakeMap map = plan_map();
+  const aquafel_idl::ZonePlan good = to_idl(make_plan(map));
   auto bad = good;
-  bad.cell_offsets().back() = 100;
-  EXPECT_THROW(from_idl(bad), std::invalid_argument);
-  bad = good;
-  bad.cell_offsets() = {0, 7, 6, 9};
-  EXPECT_THROW(from_idl(bad), std::invalid_argument);
-  bad = good;
   bad.peak().pop_back();
   EXPECT_THROW(from_idl(bad), std::invalid_argument);
   bad = good;
-  bad.zone_of()[0] = 5;
+  bad.assignment()[0] = 5;
   EXPECT_THROW(from_idl(bad), std::invalid_argument);
+  // What only the map can tell: the receiving role's check names the problem.
   bad = good;
-  bad.cell_offsets().clear();
-  EXPECT_THROW(from_idl(bad), std::invalid_argument);
+  bad.centre()[1] = map.num_water();
+  ZonePlan r = from_idl(bad);
+  EXPECT_NE(complete_zone_plan(map, 5, r).find("not a water index"), std::string::npos);
+  r = from_idl(good);
+  EXPECT_NE(complete_zone_plan(map, 4, r).find("assignments for 4 vehicles"), std::string::npos);
 }
 
 ZoneModel make_model(int n) {

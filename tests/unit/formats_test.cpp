@@ -244,6 +244,25 @@ TEST(Scenario, ValidTextParses) {
   EXPECT_DOUBLE_EQ(s.mission.total_distance, 200.0);
 }
 
+TEST(Scenario, RadioBudgetTimersAreReadAndChecked) {
+  const Scenario d = parse_scenario(scenario_text(), "s.yaml");
+  EXPECT_DOUBLE_EQ(d.dds.announcement_s, 5.0);
+  EXPECT_DOUBLE_EQ(d.protocol.heartbeat_s, ProtocolConfig{}.heartbeat_s);
+  const Scenario s = parse_scenario(
+      scenario_text() + "dds: {announcement_s: 30}\nprotocol: {heartbeat_s: 5, lease_s: 20}\n", "s.yaml");
+  EXPECT_DOUBLE_EQ(s.dds.announcement_s, 30.0);
+  EXPECT_DOUBLE_EQ(s.protocol.heartbeat_s, 5.0);
+  EXPECT_DOUBLE_EQ(s.protocol.lease_s, 20.0);
+  EXPECT_GE(s.protocol.join_lease_s, 20.0);  // never shorter than the lease
+  const std::string lease =
+      error_of([] { parse_scenario(scenario_text() + "protocol: {heartbeat_s: 5, lease_s: 8}\n", "s.yaml"); });
+  EXPECT_TRUE(contains(lease, "lease_s must exceed two heartbeat periods")) << lease;
+  const std::string ann = error_of([] { parse_scenario(scenario_text() + "dds: {announcement_s: 0}\n", "s.yaml"); });
+  EXPECT_TRUE(contains(ann, "dds.announcement_s must be in 0.1..600 s")) << ann;
+  const std::string key = error_of([] { parse_scenario(scenario_text() + "protocol: {retry_s: 1}\n", "s.yaml"); });
+  EXPECT_TRUE(contains(key, "retry_s")) << key;
+}
+
 TEST(Scenario, IntegerOutOfRangeNamesTheFileLineAndKey) {
   const std::string v =
       error_of([] { parse_scenario(scenario_text("vehicles", "vehicles: 4294967300"), "s.yaml"); });

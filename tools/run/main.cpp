@@ -17,6 +17,7 @@
 #include "run/faults.hpp"
 #include "run/launcher.hpp"
 #include "run/netns.hpp"
+#include "run/wire_rates.hpp"
 
 namespace {
 using namespace aquafel;
@@ -179,6 +180,7 @@ int main(int argc, char** argv) {
         specs.push_back(p);
       };
       std::vector<std::string> tags;  ///< the role folders under DIR/roles/
+      nlohmann::json wire_rates;      ///< --isolate: per-host rates (WireRates)
       std::unique_ptr<tools::IsolatedNetwork> net;
       std::unique_ptr<tools::FaultScript> script;
       if (collect) {
@@ -221,11 +223,21 @@ int main(int argc, char** argv) {
           for (auto& sp : specs) sp.argv.insert(sp.argv.end(), {"--pki", pki});
         if (isolate && dds_profile.empty()) {
           net = std::make_unique<tools::IsolatedNetwork>(static_cast<int>(specs.size()));
+          // Discovery is a star, as on a radio network: the server knows every host; a zone node
+          // knows the server and the vehicles; a vehicle knows only the server (nodes find it).
+          // Vehicles never meet each other, nor nodes each other: no announcements, handshakes
+          // or matches between them. One participant per host: one participant id probed.
           for (std::size_t i = 0; i < specs.size(); ++i) {
+            std::string peers;
+            for (std::size_t k = 0; k < specs.size(); ++k) {
+              if (k == i) continue;
+              const bool wanted = specs[i].role == "server" || specs[k].role == "server" ||
+                                  (specs[i].role == "node" && specs[k].role == "vehicle");
+              if (wanted) peers += (peers.empty() ? "" : ",") + net->host(int(k)).address;
+            }
             specs[i].netns = net->host(int(i)).netns;
-            specs[i].argv.insert(specs[i].argv.end(),
-                                 {"--transport", "udp", "--interfaces", net->host(int(i)).address,
-                                  "--peers", net->peer_list(int(i)), "--peer-range", "2"});
+            specs[i].argv.insert(specs[i].argv.end(), {"--transport", "udp", "--interfaces", net->host(int(i)).address,
+                                                       "--peers", peers, "--peer-range", "1"});
           }
         } else if (isolate) {
           // The containers' topology: the compose network's subnet, hosts from .2 on, every role
@@ -257,9 +269,16 @@ int main(int argc, char** argv) {
           }
         }
         script = std::make_unique<tools::FaultScript>(faults, index_of, net.get(), dir + "/roles/server/progress.json");
-        const auto procs = tools::run_processes(specs, timeout_s, [&script](tools::ProcessControl& c, double t) {
+        std::unique_ptr<tools::WireRates> rates;
+        if (net) rates = std::make_unique<tools::WireRates>(*net, dir + "/roles/server/progress.json");
+        const auto procs = tools::run_processes(specs, timeout_s, [&](tools::ProcessControl& c, double t) {
           script->tick(c, t);
+          if (!rates) return;
+          rates->tick(t);
+          for (int i = 0; i < int(specs.size()); ++i)
+            if (!c.running(i) && !script->killed(i)) rates->mark_first_exit(t);
         });
+        if (rates) wire_rates = rates->report();
         if (tcpdump > 0) {
           usleep(200000);  // the last frames
           tools::stop_process(tcpdump);
@@ -307,8 +326,13 @@ int main(int argc, char** argv) {
       if (net) {
         for (int i = 0; i < net->size(); ++i) {
           const auto c = net->counters(i);
-          j["traffic"]["interfaces"][net->host(i).name] = {{"tx_bytes", c.first}, {"rx_bytes", c.second}};
+          nlohmann::json h = {{"tx_bytes", c.first}, {"rx_bytes", c.second},
+                              {"role", specs[std::size_t(i)].role + (specs[std::size_t(i)].role == "server" ? "" : "/" + std::to_string(specs[std::size_t(i)].id))}};
+          if (wire_rates.contains("hosts") && wire_rates["hosts"].contains(net->host(i).name))
+            h.update(wire_rates["hosts"][net->host(i).name]);
+          j["traffic"]["interfaces"][net->host(i).name] = h;
         }
+        if (wire_rates.contains("steady_window_s")) j["traffic"]["steady_window_s"] = wire_rates["steady_window_s"];
         j["traffic"]["leaked_packets"] = net->leaked_packets();
         j["traffic"]["dropped_packets"] = net->dropped_packets();
       }
@@ -318,6 +342,18 @@ int main(int argc, char** argv) {
         ok = false;
       } else {
         rec.result = app::read_run_result(result);
+      }
+      // Rates per mission hour: the leading vehicle's distance at the clock's speed (both clocks
+      // move the vehicles at speed_mps in mission time).
+      if (j["traffic"].contains("interfaces") && !rec.result.distances.empty()) {
+        const double lead = *std::max_element(rec.result.distances.begin(), rec.result.distances.end());
+        const double mission_s = lead * sc.cell_size_m / sc.clock.speed_mps;
+        j["traffic"]["mission_s"] = mission_s;
+        if (mission_s > 0)
+          for (auto& [name, h] : j["traffic"]["interfaces"].items()) {
+            h["tx_bytes_per_mission_hour"] = h["tx_bytes"].get<double>() * 3600.0 / mission_s;
+            h["rx_bytes_per_mission_hour"] = h["rx_bytes"].get<double>() * 3600.0 / mission_s;
+          }
       }
       // Delivery: what the vehicles' own stores say they took against what the learners kept.
       long taken = 0;
@@ -405,10 +441,18 @@ int main(int argc, char** argv) {
                   (unsigned long long)j["traffic"]["server_link"]["out_bytes"].get<std::uint64_t>());
     }
     if (j["traffic"].contains("interfaces")) {
-      std::printf("\n| host | tx bytes | rx bytes |\n|---|---|---|\n");
+      std::printf("\n| host | role | tx bytes | rx bytes | tx kbit/s | rx kbit/s | steady tx+rx kbit/s | tx+rx MB per mission hour |\n"
+                  "|---|---|---|---|---|---|---|---|\n");
+      auto num = [](const nlohmann::json& h, const char* k) { return h.contains(k) ? h[k].get<double>() : 0.0; };
       for (const auto& [name, c] : j["traffic"]["interfaces"].items())
-        std::printf("| %s | %llu | %llu |\n", name.c_str(), (unsigned long long)c["tx_bytes"].get<std::uint64_t>(),
-                    (unsigned long long)c["rx_bytes"].get<std::uint64_t>());
+        std::printf("| %s | %s | %llu | %llu | %.2f | %.2f | %.2f | %.2f |\n", name.c_str(),
+                    c.value("role", std::string()).c_str(), (unsigned long long)c["tx_bytes"].get<std::uint64_t>(),
+                    (unsigned long long)c["rx_bytes"].get<std::uint64_t>(), num(c, "tx_kbps"), num(c, "rx_kbps"),
+                    num(c, "steady_tx_kbps") + num(c, "steady_rx_kbps"),
+                    (num(c, "tx_bytes_per_mission_hour") + num(c, "rx_bytes_per_mission_hour")) / 1e6);
+      if (j["traffic"].contains("steady_window_s"))
+        std::printf("steady window: %.1f-%.1f s after the start\n", j["traffic"]["steady_window_s"][0].get<double>(),
+                    j["traffic"]["steady_window_s"][1].get<double>());
     }
     std::printf("results in %s\n", dir.c_str());
     return ok && !rec.result.mean.empty() ? 0 : 1;

@@ -85,6 +85,18 @@ std::pair<unsigned long long, unsigned long long> IsolatedNetwork::counters(int 
   return {s.at("tx").at("bytes").get<unsigned long long>(), s.at("rx").at("bytes").get<unsigned long long>()};
 }
 
+std::vector<std::pair<unsigned long long, unsigned long long>> IsolatedNetwork::all_counters() const {
+  const auto j = nlohmann::json::parse(run("ip -n " + switch_ns_ + " -s -j link show master br0"));
+  std::vector<std::pair<unsigned long long, unsigned long long>> out(hosts_.size(), {0, 0});
+  for (const auto& port : j)
+    for (std::size_t i = 0; i < hosts_.size(); ++i)
+      if (port.at("ifname").get<std::string>() == hosts_[i].veth) {
+        const auto& s = port.at("stats64");  // the port receives what the host sends
+        out[i] = {s.at("rx").at("bytes").get<unsigned long long>(), s.at("tx").at("bytes").get<unsigned long long>()};
+      }
+  return out;
+}
+
 unsigned long long IsolatedNetwork::chain_packets(const std::string& chain) const {
   const auto j = nlohmann::json::parse(run("ip netns exec " + switch_ns_ + " nft -j list chain bridge aqf " + chain));
   unsigned long long n = 0;

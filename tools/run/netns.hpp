@@ -33,6 +33,8 @@ class IsolatedNetwork {
   std::string peer_list(int i) const;
   /// (tx_bytes, rx_bytes) of host i's interface, everything on the wire.
   std::pair<unsigned long long, unsigned long long> counters(int i) const;
+  /// Every host's (tx_bytes, rx_bytes) at once, read from its bridge port (one command).
+  std::vector<std::pair<unsigned long long, unsigned long long>> all_counters() const;
   /// Packets the bridge saw addressed outside the subnet.
   unsigned long long leaked_packets() const;
   /// Drops every frame crossing the bridge with probability p (nftables numgen), both ways.

@@ -126,8 +126,10 @@ std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const std::
 }
 
 dds::TransportOptions role_transport(const RoleOptions& o, const io::Scenario& s) {
-  if (o.transport_given) return o.transport;
   dds::TransportOptions t = o.transport;
+  t.announcement_s = s.dds.announcement_s;  // the scenario's, whatever the transport
+  t.initial_announcement_s = std::min(t.initial_announcement_s, t.announcement_s);
+  if (o.transport_given) return t;
   t.profile = s.dds.transport;
   if (!s.dds.profiles_file.empty() && t.xml_file.empty()) t.xml_file = s.dds.profiles_file;
   return t;

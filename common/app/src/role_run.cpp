@@ -18,15 +18,18 @@ std::atomic<bool> g_stop{false};
 extern "C" void on_stop_signal(int) { g_stop = true; }
 }  // namespace
 
-ProtocolConfig protocol_config(const RoleOptions& o) {
-  ProtocolConfig p;
+ProtocolConfig protocol_config(const RoleOptions& o, const io::Scenario& s) {
+  ProtocolConfig p = s.protocol;
   p.join_s = o.timeout_s;
   p.server_gone_s = o.timeout_s;
   return p;
 }
 
+// Four republications per guidance timeout, so a vehicle's watchdog never trips while its
+// learner lives even when one or two are lost; changed guidance goes out at once. At real speed
+// (120 s timeout) that is every 30 s; at time scale 400, every 75 ms.
 double guidance_period_s(const io::Scenario& s) {
-  return std::min(0.25, s.clock.guidance_timeout_s / s.clock.time_scale / 5.0);
+  return s.clock.guidance_timeout_s / s.clock.time_scale / 4.0;
 }
 
 bool stop_requested() {

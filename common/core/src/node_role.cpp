@@ -129,7 +129,14 @@ void NodeRole::on_message(const Message& m, double now, Outbox& out) {
   }
   if (const auto* p = std::get_if<PlanMsg>(&m)) {
     link_.heard(now);
-    if (!plan_ || p->tick > plan_->tick) plan_ = *p;
+    if (!plan_ || p->tick > plan_->tick) {
+      PlanMsg full = *p;
+      if (const std::string problem = complete_zone_plan(*map_, mission_.vehicles, full.plan); !problem.empty()) {
+        log(problem + ": ignored");
+        return;
+      }
+      plan_ = std::move(full);
+    }
   } else if (const auto* d = std::get_if<ExplorationData>(&m)) {
     link_.heard(now);
     if (d->zone == zone_ && (!data_ || d->tick > data_->tick)) data_ = *d;

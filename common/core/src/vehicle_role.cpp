@@ -188,7 +188,12 @@ void VehicleRole::on_message(const Message& m, double now, Outbox& out) {
   if (const auto* p = std::get_if<PlanMsg>(&m)) {
     link_.heard(now);
     if (p->tick <= plan_tick_) return;
-    plan_ = p->plan;
+    ZonePlan full = p->plan;
+    if (const std::string problem = complete_zone_plan(agent_->keeper().map(), fleet_, full); !problem.empty()) {
+      log(problem + ": ignored");
+      return;
+    }
+    plan_ = std::move(full);
     plan_tick_ = p->tick;
     if (!config_.lockstep && !exploiting_) {
       agent_->on_zone_plan(*plan_, config_.zone_memory);

@@ -1,8 +1,12 @@
 #include "aquafel/core/zones.hpp"
 
+#include "aquafel/core/messages.hpp"
+
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace aquafel {
 
@@ -22,7 +26,6 @@ ActionZones compute_action_zones(const LakeMap& map, const std::vector<double>& 
                                 " values for " + std::to_string(n) + " water cells");
   ActionZones z;
   z.radius = radius;
-  z.zone_of.assign(n, -1);
   const auto& cells = map.water_cells();
   const double fmax = *std::max_element(field.begin(), field.end());
   const double thr = threshold_fraction * fmax;
@@ -44,17 +47,31 @@ ActionZones compute_action_zones(const LakeMap& map, const std::vector<double>& 
                cand.end());
   }
   const int vehicles_equiv = max_zones;
-  for (int k = 0; k < z.size(); ++k) {
-    std::vector<int> mine;
-    for (int i = 0; i < n; ++i)
-      if (z.zone_of[i] < 0 && within(i, z.centre[k])) {
-        z.zone_of[i] = k;
-        mine.push_back(i);
-      }
-    z.cells.push_back(std::move(mine));
-    z.priority.push_back(10.0 * vehicles_equiv + 10.0 - 10.0 * k);
-  }
+  for (int k = 0; k < z.size(); ++k) z.priority.push_back(10.0 * vehicles_equiv + 10.0 - 10.0 * k);
+  fill_zone_cells(map, z);
   return z;
+}
+
+void fill_zone_cells(const LakeMap& map, ActionZones& z) {
+  const int n = map.num_water();
+  const auto& cells = map.water_cells();
+  for (int c : z.centre)
+    if (c < 0 || c >= n)
+      throw std::invalid_argument("action zones: centre " + std::to_string(c) + " is not a water index (0.." +
+                                  std::to_string(n - 1) + ")");
+  const double r2 = z.radius * z.radius;
+  z.zone_of.assign(n, -1);
+  z.cells.assign(z.centre.size(), {});
+  for (int k = 0; k < z.size(); ++k) {
+    const Cell& o = cells[z.centre[k]];
+    for (int i = 0; i < n; ++i) {
+      const double dx = cells[i].x - o.x, dy = cells[i].y - o.y;
+      if (z.zone_of[i] < 0 && dx * dx + dy * dy <= r2) {
+        z.zone_of[i] = k;
+        z.cells[k].push_back(i);
+      }
+    }
+  }
 }
 
 std::vector<int> assign_vehicles(const ActionZones& zones, const LakeMap& map,
@@ -79,6 +96,25 @@ std::vector<int> assign_vehicles(const ActionZones& zones, const LakeMap& map,
     }
   }
   return zone_of;
+}
+
+std::string complete_zone_plan(const LakeMap& map, int vehicles, ZonePlan& plan) {
+  ActionZones& z = plan.zones;
+  const std::size_t k = z.centre.size();
+  if (z.peak.size() != k || z.priority.size() != k)
+    return "zone plan: " + std::to_string(k) + " centres but " + std::to_string(z.peak.size()) + " peaks and " +
+           std::to_string(z.priority.size()) + " priorities";
+  if (!(z.radius >= 0) || !std::isfinite(z.radius)) return "zone plan: bad radius " + std::to_string(z.radius);
+  if (static_cast<int>(plan.assignment.size()) != vehicles)
+    return "zone plan: " + std::to_string(plan.assignment.size()) + " assignments for " + std::to_string(vehicles) +
+           " vehicles";
+  for (int a : plan.assignment)
+    if (a < -1 || a >= static_cast<int>(k)) return "zone plan: a vehicle is assigned to zone " + std::to_string(a);
+  for (int c : z.centre)
+    if (c < 0 || c >= map.num_water()) return "zone plan: centre " + std::to_string(c) + " is not a water index";
+  if (z.cells.size() == k && static_cast<int>(z.zone_of.size()) == map.num_water()) return "";
+  fill_zone_cells(map, z);
+  return "";
 }
 
 }  // namespace aquafel

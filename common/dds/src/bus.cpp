@@ -134,8 +134,10 @@ DdsPort::DdsPort(const Participant& participant, const Address& self, PortOption
       m.report = std::make_unique<Writer<idl::FitReport>>(p);
       m.ack = std::make_unique<Writer<idl::SampleAck>>(p);
       m.model = std::make_unique<Writer<idl::ModelGrid>>(p);
-      m.read<idl::Heartbeat>(heartbeat);
-      m.read<idl::Welcome>(welcome);
+      // Zone nodes and vehicles follow the server's liveliness only (ServerLink): the writers
+      // filter the other roles' heartbeats out, so none crosses their links.
+      m.read<idl::Heartbeat>(heartbeat, ReaderOptions{"", "role = 'ROLE_SERVER'", {}});
+      m.read<idl::Welcome>(welcome, ReaderOptions{"", "to_role = 'ROLE_NODE' AND to_id = %0", {id}});
       m.read<idl::Command>(command);
       m.read<idl::VehicleState>(state);
       m.read<idl::Sample>(sample, ReaderOptions{"", "learner = %0", {id}});
@@ -147,9 +149,9 @@ DdsPort::DdsPort(const Participant& participant, const Address& self, PortOption
       m.hello = std::make_unique<Writer<idl::Hello>>(p);
       m.state = std::make_unique<Writer<idl::VehicleState>>(p);
       m.sample = std::make_unique<Writer<idl::Sample>>(p);
-      m.read<idl::Heartbeat>(heartbeat);
-      m.read<idl::Welcome>(welcome);
-      m.read<idl::Hello>(hello);
+      m.read<idl::Heartbeat>(heartbeat, ReaderOptions{"", "role = 'ROLE_SERVER'", {}});
+      m.read<idl::Welcome>(welcome, ReaderOptions{"", "to_role = 'ROLE_VEHICLE' AND to_id = %0", {id}});
+      m.read<idl::Hello>(hello, ReaderOptions{"", "role = 'ROLE_NODE'", {}});  // a learner's restart
       m.read<idl::Command>(command);
       m.read<idl::ZonePlan>(plan);
       m.read<idl::Guidance>(guidance);

@@ -191,16 +191,6 @@ aquafel_idl::ZonePlan to_idl(const ZonePlan& p, std::int64_t tick) {
   o.radius(z.radius);
   o.centre(to_i32(z.centre));
   o.peak(z.peak);
-  std::size_t total = 0;
-  for (const auto& c : z.cells) total += c.size();
-  o.cells().reserve(total);
-  o.cell_offsets().reserve(z.cells.size() + 1);
-  o.cell_offsets().push_back(0);
-  for (const auto& c : z.cells) {
-    o.cells().insert(o.cells().end(), c.begin(), c.end());
-    o.cell_offsets().push_back(static_cast<std::int32_t>(o.cells().size()));
-  }
-  o.zone_of(to_i32(z.zone_of));
   o.priority(z.priority);
   o.assignment(to_i32(p.assignment));
   o.global_max_uncertainty_x(p.global_max_uncertainty.x);
@@ -208,20 +198,11 @@ aquafel_idl::ZonePlan to_idl(const ZonePlan& p, std::int64_t tick) {
   return o;
 }
 
+// Without its cells: the receiving role completes it against its map (complete_zone_plan).
 ZonePlan from_idl(const aquafel_idl::ZonePlan& p) {
-  const auto& off = p.cell_offsets();
-  if (off.empty() || off.front() != 0 || static_cast<std::size_t>(off.back()) != p.cells().size()) {
-    bad("ZonePlan: cell_offsets must start at 0 and end at cells.size()");
-  }
-  for (std::size_t i = 1; i < off.size(); ++i) {
-    if (off[i] < off[i - 1]) bad("ZonePlan: cell_offsets decrease at " + std::to_string(i));
-  }
-  const std::size_t zones = off.size() - 1;
-  if (p.centre().size() != zones || p.peak().size() != zones || p.priority().size() != zones) {
-    bad("ZonePlan: centre/peak/priority sizes differ from the " + std::to_string(zones) + " zones");
-  }
-  for (std::int32_t z : p.zone_of()) {
-    if (z < -1 || z >= static_cast<std::int32_t>(zones)) bad("ZonePlan: zone_of holds " + std::to_string(z));
+  const std::size_t zones = p.centre().size();
+  if (p.peak().size() != zones || p.priority().size() != zones) {
+    bad("ZonePlan: centre/peak/priority sizes differ (" + std::to_string(zones) + " centres)");
   }
   for (std::int32_t z : p.assignment()) {
     if (z < -1 || z >= static_cast<std::int32_t>(zones)) bad("ZonePlan: assignment holds " + std::to_string(z));
@@ -231,11 +212,6 @@ ZonePlan from_idl(const aquafel_idl::ZonePlan& p) {
   z.radius = p.radius();
   z.centre = from_i32(p.centre());
   z.peak = p.peak();
-  z.cells.resize(zones);
-  for (std::size_t k = 0; k < zones; ++k) {
-    z.cells[k].assign(p.cells().begin() + off[k], p.cells().begin() + off[k + 1]);
-  }
-  z.zone_of = from_i32(p.zone_of());
   z.priority = p.priority();
   o.assignment = from_i32(p.assignment());
   o.global_max_uncertainty = {p.global_max_uncertainty_x(), p.global_max_uncertainty_y()};

@@ -138,6 +138,12 @@ std::vector<std::string> validate(const TransportOptions& o) {
     p.push_back("max_message_size must be in 600..65500, got " + std::to_string(o.max_message_size));
   }
   if (o.socket_buffer < o.max_message_size) p.push_back("socket_buffer smaller than max_message_size");
+  if (!(o.announcement_s >= 0.1 && o.announcement_s <= 600))
+    p.push_back("announcement_s must be in 0.1..600 s, got " + std::to_string(o.announcement_s));
+  if (o.initial_announcements < 0 || o.initial_announcements > 100)
+    p.push_back("initial_announcements must be in 0..100, got " + std::to_string(o.initial_announcements));
+  if (!(o.initial_announcement_s >= 0.01 && o.initial_announcement_s <= o.announcement_s))
+    p.push_back("initial_announcement_s must be in 0.01 s..announcement_s, got " + std::to_string(o.initial_announcement_s));
   if (o.profile == "localhost") {
     for (const auto& a : o.interfaces) {
       if (!is_loopback_ipv4(a)) p.push_back("localhost profile: interface '" + a + "' is not a 127.x address");
@@ -315,9 +321,11 @@ ParticipantCore::ParticipantCore(int domain_id, const std::string& participant_n
   // "failed authentication" over and over, the pair never matched again): a long lease. The
   // roles detect lost peers by their own heartbeats (ProtocolConfig::lease_s), not by this.
   const auto lease = security.enabled ? kSecuredParticipantLease : kParticipantLease;
-  discovery.leaseDuration = eprosima::fastrtps::Duration_t(static_cast<double>(lease.count()) / 1e3);
-  discovery.leaseDuration_announcementperiod =
-      eprosima::fastrtps::Duration_t(static_cast<double>(kAnnouncementPeriod.count()) / 1e3);
+  discovery.leaseDuration = eprosima::fastrtps::Duration_t(
+      std::max(static_cast<double>(lease.count()) / 1e3, kLeaseAnnouncements * transport.announcement_s));
+  discovery.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(transport.announcement_s);
+  discovery.initial_announcements.count = static_cast<std::uint32_t>(transport.initial_announcements);
+  discovery.initial_announcements.period = eprosima::fastrtps::Duration_t(transport.initial_announcement_s);
 
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   participant = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos, &listener,

@@ -219,7 +219,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   if (!c.problems.empty()) throw std::runtime_error(join_lines(c.problems));
   check_keys(c, root, "the scenario",
              {"name", "description", "map", "cell_size_m", "vehicles", "planner", "profile",
-              "distances_km", "truth", "seed", "starts", "clock", "dds", "mission", "model", "faults",
+              "distances_km", "truth", "seed", "starts", "clock", "dds", "protocol", "mission", "model", "faults",
               "sensor"});
   get(c, root, "name", &s.name);
   if (s.name.empty()) s.name = std::filesystem::path(source).stem().string();
@@ -356,7 +356,10 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   }
   if (root["dds"].IsDefined()) {
     const auto d = root["dds"];
-    check_keys(c, d, "dds", {"domain", "transport", "profiles_file", "security"});
+    check_keys(c, d, "dds", {"domain", "transport", "profiles_file", "security", "announcement_s"});
+    get(c, d, "announcement_s", &s.dds.announcement_s, "dds");
+    if (!(s.dds.announcement_s >= 0.1 && s.dds.announcement_s <= 600))
+      c.add(d["announcement_s"], "dds.announcement_s must be in 0.1..600 s");
     get(c, d, "domain", &s.dds.domain, "dds");
     std::string security;
     if (get(c, d, "security", &security, "dds")) {
@@ -367,6 +370,14 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     get(c, d, "transport", &s.dds.transport, "dds");
     get(c, d, "profiles_file", &s.dds.profiles_file, "dds");
     if (s.dds.domain < 0 || s.dds.domain > 232) c.add(d["domain"], "dds.domain must be in 0..232");
+  }
+  if (root["protocol"].IsDefined()) {
+    const auto p = root["protocol"];
+    check_keys(c, p, "protocol", {"heartbeat_s", "lease_s"});
+    get(c, p, "heartbeat_s", &s.protocol.heartbeat_s, "protocol");
+    get(c, p, "lease_s", &s.protocol.lease_s, "protocol");
+    s.protocol.join_lease_s = std::max(s.protocol.join_lease_s, s.protocol.lease_s);
+    for (const auto& problem : s.protocol.validate()) c.add(p, "protocol: " + problem);
   }
   if (root["mission"].IsDefined()) {
     const auto m = root["mission"];

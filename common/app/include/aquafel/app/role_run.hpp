@@ -13,7 +13,7 @@
 namespace aquafel::app {
 
 /// Protocol timers: joining and the server's silence are bounded by --timeout.
-ProtocolConfig protocol_config(const RoleOptions& options);
+ProtocolConfig protocol_config(const RoleOptions& options, const io::Scenario& scenario);
 
 /// Real time: how often a learner republishes guidance, well inside the vehicles' failsafe
 /// timeout at the scenario's time scale (and at most every 0.25 s).

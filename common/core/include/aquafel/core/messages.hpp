@@ -66,4 +66,10 @@ struct ZonePlan {
   Vec2 global_max_uncertainty;
 };
 
+/// A zone plan as received: checks it against the map and the fleet (centres are water
+/// indices, one peak and priority per zone, one zone or -1 per vehicle) and, when it came
+/// without its cells (the wire carries centres, radius and priorities only), computes them
+/// with fill_zone_cells. Returns the problem ("" = the plan is complete and valid).
+std::string complete_zone_plan(const LakeMap& map, int vehicles, ZonePlan& plan);
+
 }  // namespace aquafel

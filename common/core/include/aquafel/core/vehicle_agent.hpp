@@ -40,6 +40,7 @@ class VehicleAgent {
                std::uint64_t seed, Sensor& sensor);
 
   int id() const { return id_; }
+  const WaterKeeper& keeper() const { return *keeper_; }
   const VehicleState& state() const { return state_; }
   const std::vector<Vec2>& track() const { return track_; }
 

@@ -31,6 +31,13 @@ struct ActionZones {
 ActionZones compute_action_zones(const LakeMap& map, const std::vector<double>& field,
                                  int max_zones, double radius, double threshold_fraction);
 
+/// Gives each zone, in order, every still-unassigned water cell within the radius (<=) of its
+/// centre: fills `cells` and `zone_of` from `centre` and `radius`. compute_action_zones ends
+/// with it, and a receiver of a zone plan (which carries only centres, radius and priorities on
+/// the wire) calls it to get the same cells. Throws std::invalid_argument for a centre that is
+/// not a water index of the map.
+void fill_zone_cells(const LakeMap& map, ActionZones& zones);
+
 /// Greedy assignment (REFERENCE §6): zone z gets floor(V/Z) vehicles, the first V mod Z zones
 /// one more; zones in priority order pick the nearest unassigned vehicle (first on ties).
 /// Returns the zone of each vehicle.

@@ -70,11 +70,12 @@ struct TopicSpec {
 };
 
 /// Participant liveliness: a participant is dropped (and its endpoints unmatched) after this
-/// much silence; it announces itself every `kAnnouncementPeriod`.
+/// much silence, and at least `kLeaseAnnouncements` announcement periods
+/// (TransportOptions::announcement_s), so a few lost announcements never drop a live peer.
 inline constexpr std::chrono::milliseconds kParticipantLease{10000};
 /// The same for secured participants (see ParticipantCore): longer than any scripted partition.
 inline constexpr std::chrono::milliseconds kSecuredParticipantLease{60000};
-inline constexpr std::chrono::milliseconds kAnnouncementPeriod{1000};
+inline constexpr int kLeaseAnnouncements = 6;
 /// Heartbeat period of reliable writers while a sample is unacknowledged (Fast DDS default 3 s).
 /// A lost datagram is noticed at the next heartbeat, and a lock-step command waits for the
 /// slowest of its answers: at 20 % loss, 5 ms gave 25-30 ms per command against 66-72 ms with

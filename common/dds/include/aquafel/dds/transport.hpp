@@ -28,6 +28,14 @@ struct TransportOptions {
   /// survives lossy links (IP fragments of 64 KB datagrams do not).
   std::uint32_t max_message_size = 1400;
   std::uint32_t socket_buffer = 4u << 20;  ///< send and receive socket buffers (bursts of fragments)
+  /// Participant announcements (SPDP): a burst of `initial_announcements` every
+  /// `initial_announcement_s` at start (fast joining), then one every `announcement_s` to each
+  /// known participant. Each secured announcement is about 1 KB per peer, so this period sets
+  /// most of an idle host's radio use (docs/benchmarks.md, "Wire economy"). Roles detect lost
+  /// peers by their own heartbeats, not by this; the participant lease is a multiple of it.
+  double announcement_s = 1.0;
+  int initial_announcements = 5;
+  double initial_announcement_s = 0.1;
   std::string xml_file;     ///< xml profile only
   std::string xml_profile;  ///< xml profile only
 };

@@ -31,6 +31,9 @@ struct DdsConfig {
   /// DDS Security (authentication, access control, encryption). `dds: {security: off}` is the
   /// explicit, INSECURE opt-out: then any participant on the domain is trusted.
   bool security = true;
+  /// Participant announcements every this many seconds after the start-up burst
+  /// (dds::TransportOptions::announcement_s): the idle cost of discovery on a radio link.
+  double announcement_s = 5.0;
 };
 
 /// A scripted fault (scenario `faults:` list, or aquafel-run --fault with the same YAML flow
@@ -62,6 +65,9 @@ struct Scenario {
   std::string truth_grid_path;
   ClockConfig clock;
   DdsConfig dds;
+  /// The protocol's liveliness timers (`protocol: {heartbeat_s, lease_s}`); the rest stays at
+  /// its defaults. Wall seconds.
+  ProtocolConfig protocol;
   bool zone_length_given = false;  ///< mission.zone_length_km was set explicitly
   std::vector<FaultSpec> faults;
 };
