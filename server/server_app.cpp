@@ -80,13 +80,20 @@ struct ServerApp::Impl {
     app::IdBroker broker(participant, mission.vehicles, mission.federated() ? mission.vehicles : 0);
     // Progress for supervisors (aquafel-run's faults at a fraction of the mission).
     double last_progress = -1.0, progress_at = 0.0;
+    bool plan_written = false;
     auto progress = [&]() {
       const auto& d = role.mission().distances();
       const double f = *std::max_element(d.begin(), d.end()) / mission.total_distance;
-      if (opt.out.empty() || f == last_progress || port.now() - progress_at < 0.05) return;
+      // With the plan: which zones exist and who exploits them (the runner starts their nodes
+      // then, and the mission waits for them: the plan is written at once).
+      const bool plan = role.mission().phase() != Phase::kExploration;
+      if (opt.out.empty() || ((f == last_progress || port.now() - progress_at < 0.05) && plan == plan_written)) return;
       last_progress = f;
       progress_at = port.now();
-      app::write_progress(opt.out + "/progress.json", f, role.tick());
+      plan_written = plan;
+      const ZonePlan& zp = role.mission().zone_plan();
+      app::write_progress(opt.out + "/progress.json", f, role.tick(), plan ? &zp.assignment : nullptr,
+                          plan ? zp.zones.size() : 0);
     };
     const std::string failure = run_role(role, port, app::stop_requested, [&]() {
       broker.serve();

@@ -198,6 +198,43 @@ TEST(Faults, LostZoneNodeIsTakenOverByTheServerAndItsSamplesResent) {
   EXPECT_LT(o.mse, 1.5 * clean.mse + 1e-4);
 }
 
+TEST(Faults, ZoneNodesThatJoinOnlyAfterThePlanGiveTheCleanResult) {
+  // aquafel-run starts the nodes with the plan: here they are cut off until 5 s of bus time,
+  // long after the switch (the whole clean mission takes well under a second).
+  const Outcome clean = clean_run();
+  Harness h;
+  h.faults.delay_s = 0.001;
+  for (int k = 0; k < 4; ++k) h.faults.partitions.push_back({{RoleKind::kNode, k}, 0.0, 5.0});
+  const Outcome o = h.run();
+  ASSERT_TRUE(o.finished) << o.failure;
+  EXPECT_TRUE(o.result.events.empty()) << "a node was declared lost";
+  EXPECT_EQ(o.result.mean, clean.result.mean);  // the lock-step mission waited for them
+  EXPECT_EQ(o.result.fits, clean.result.fits);
+  EXPECT_GT(o.stats.end_s, 5.0);
+  expect_none_lost(o);
+}
+
+TEST(Faults, ZoneNodeThatNeverJoinsIsLostAfterTheJoinLeaseAndItsZoneTakenOver) {
+  Harness h;
+  h.faults.delay_s = 0.001;
+  h.protocol.join_lease_s = 6.0;
+  h.faults.partitions.push_back({{RoleKind::kNode, 1}, 0.0, 1e6});
+  const Outcome o = h.run();
+  ASSERT_TRUE(o.finished) << o.failure;
+  bool never = false, taken_over = false;
+  for (const auto& e : o.result.events) {
+    if (to_string(e.peer) == "node/1" && e.what == "never joined") {
+      never = true;
+      EXPECT_GT(e.detected, 6.0);  // the join lease runs from the plan (well under 1 s in)
+      EXPECT_LT(e.detected, 7.0);
+    }
+    taken_over |= to_string(e.peer) == "node/1" && e.what == "zone taken over by the server";
+  }
+  EXPECT_TRUE(never);
+  EXPECT_TRUE(taken_over);
+  EXPECT_LT(o.mse, 1.5 * clean_run().mse + 1e-4);
+}
+
 TEST(Faults, ZoneNodeRestartRebuildsFromItsJournal) {
   Harness h;
   h.faults.delay_s = 0.001;

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <stdexcept>
 #include <thread>
 
@@ -75,15 +76,31 @@ class Control : public ProcessControl {
   }
   void restart(int i) override {
     auto& r = out_->at(i);
-    if (r.exit_code == -1) return;  // still running
-    r.pid = spawn(specs_->at(i), true);
+    if (r.exit_code == -1 || !r.started) return;  // still running, or never started
+    r.pid = spawn(spec(i), true);
     r.exit_code = -1;
     ++r.restarts;
     ++*running_;
   }
   bool running(int i) const override { return out_->at(i).exit_code == -1; }
+  void start(int i, const std::vector<std::string>& extra_args) override {
+    auto& r = out_->at(i);
+    if (r.started) return;
+    extra_[i] = extra_args;
+    r.pid = spawn(spec(i));
+    r.exit_code = -1;
+    r.started = true;
+    ++*running_;
+  }
+  bool started(int i) const override { return out_->at(i).started; }
 
  private:
+  ProcessSpec spec(int i) const {
+    ProcessSpec s = specs_->at(i);
+    if (auto it = extra_.find(i); it != extra_.end()) s.argv.insert(s.argv.end(), it->second.begin(), it->second.end());
+    return s;
+  }
+  std::map<int, std::vector<std::string>> extra_;
   const std::vector<ProcessSpec>* specs_;
   std::vector<ProcessResult>* out_;
   std::size_t* running_;
@@ -97,17 +114,25 @@ std::vector<ProcessResult> run_processes(const std::vector<ProcessSpec>& specs, 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   std::vector<ProcessResult> out;
+  std::size_t running = 0;
   for (const auto& s : specs) {
     try {
-      out.push_back({s.role, s.id, spawn(s), -1});
+      if (s.deferred) {
+        ProcessResult r{s.role, s.id, -1, 0};
+        r.started = false;
+        out.push_back(r);
+      } else {
+        out.push_back({s.role, s.id, spawn(s), -1});
+        ++running;
+      }
     } catch (...) {
-      for (auto& r : out) kill(r.pid, SIGKILL);
+      for (auto& r : out)
+        if (r.pid > 0) kill(r.pid, SIGKILL);
       throw;
     }
   }
   const auto t0 = std::chrono::steady_clock::now();
   const auto deadline = t0 + std::chrono::duration<double>(timeout_s);
-  std::size_t running = out.size();
   Control control(specs, out, running);
   while (running > 0) {
     int status = 0;
@@ -123,12 +148,12 @@ std::vector<ProcessResult> run_processes(const std::vector<ProcessSpec>& specs, 
     if (supervise) supervise(control, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     if (g_interrupted || std::chrono::steady_clock::now() > deadline) {
       for (auto& r : out)
-        if (r.exit_code == -1) {
+        if (r.exit_code == -1 && r.pid > 0) {
           r.orphan = !g_interrupted;
           kill(r.pid, SIGKILL);
         }
       for (auto& r : out)
-        if (r.exit_code == -1) waitpid(r.pid, &status, 0);  // reap; exit_code stays -1 (timeout)
+        if (r.exit_code == -1 && r.pid > 0) waitpid(r.pid, &status, 0);  // reap; exit_code stays -1 (timeout)
       break;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));

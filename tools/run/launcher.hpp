@@ -13,6 +13,7 @@ struct ProcessSpec {
   std::vector<std::string> argv;  ///< argv[0] = executable path
   std::string log_path;           ///< stdout and stderr go here
   std::string netns;              ///< run inside this network namespace ("" = none)
+  bool deferred = false;          ///< not started with the others: the supervisor may start() it
 };
 
 struct ProcessResult {
@@ -22,6 +23,7 @@ struct ProcessResult {
   int exit_code = -1;  ///< -1 = killed on timeout, 128 + n = killed by signal n (last instance)
   int restarts = 0;    ///< times the supervisor started it again
   bool orphan = false; ///< still running at the timeout (killed then)
+  bool started = true; ///< false: a deferred process the supervisor never started (exit_code 0)
 };
 
 /// What a supervisor may do to the running processes (scripted faults), by index in the specs.
@@ -33,6 +35,10 @@ class ProcessControl {
   /// Starts it again with the same command line; its log is appended to.
   virtual void restart(int index) = 0;
   virtual bool running(int index) const = 0;
+  /// Starts a deferred process, its command line extended by `extra_args` (kept for restarts);
+  /// no-op when it was started already.
+  virtual void start(int index, const std::vector<std::string>& extra_args) = 0;
+  virtual bool started(int index) const = 0;
 };
 /// Called every few milliseconds with the seconds since the start.
 using Supervisor = std::function<void(ProcessControl&, double elapsed_s)>;

@@ -17,6 +17,7 @@
 #include "run/faults.hpp"
 #include "run/launcher.hpp"
 #include "run/netns.hpp"
+#include "run/node_starter.hpp"
 #include "run/wire_rates.hpp"
 
 namespace {
@@ -214,10 +215,13 @@ int main(int argc, char** argv) {
         // restart within this run, by a scripted fault, does resume).
         if (fs::exists(dir + "/roles"))
           for (const auto& e : fs::recursive_directory_iterator(dir + "/roles"))
-            if (e.path().extension() == ".journal") fs::remove(e.path());
+            if (e.path().extension() == ".journal" || e.path().filename() == "progress.json") fs::remove(e.path());
         add("server", 0);
         if (mission.federated())
-          for (int k = 0; k < mission.vehicles; ++k) add("node", k);
+          for (int k = 0; k < mission.vehicles; ++k) {
+            add("node", k);
+            specs.back().deferred = sc.nodes_at_plan;  // started with the plan, for the zones that exist
+          }
         for (int k = 0; k < mission.vehicles; ++k) add("vehicle", k);
         if (sc.dds.security)
           for (auto& sp : specs) sp.argv.insert(sp.argv.end(), {"--pki", pki});
@@ -237,7 +241,9 @@ int main(int argc, char** argv) {
             }
             specs[i].netns = net->host(int(i)).netns;
             specs[i].argv.insert(specs[i].argv.end(), {"--transport", "udp", "--interfaces", net->host(int(i)).address,
-                                                       "--peers", peers, "--peer-range", "1"});
+                                                       "--peer-range", "1"});
+            // A node started with the plan knows the server and its zone's vehicles only.
+            if (!specs[i].deferred) specs[i].argv.insert(specs[i].argv.end(), {"--peers", peers});
           }
         } else if (isolate) {
           // The containers' topology: the compose network's subnet, hosts from .2 on, every role
@@ -269,14 +275,30 @@ int main(int argc, char** argv) {
           }
         }
         script = std::make_unique<tools::FaultScript>(faults, index_of, net.get(), dir + "/roles/server/progress.json");
+        std::unique_ptr<tools::NodeStarter> nodes;
+        if (mission.federated() && sc.nodes_at_plan) {
+          const int first_node = 1;  // specs: server, node 0..V-1, vehicles
+          nodes = std::make_unique<tools::NodeStarter>(
+              dir + "/roles/server/progress.json", mission.vehicles, [first_node](int k) { return first_node + k; },
+              [&](int k, const std::vector<int>& assignment) {
+                std::vector<std::string> extra;
+                if (!net || !dds_profile.empty()) return extra;
+                std::string peers = net->host(0).address;  // the server
+                for (std::size_t i = 0; i < specs.size(); ++i)
+                  if (specs[i].role == "vehicle" && specs[i].id < int(assignment.size()) && assignment[specs[i].id] == k)
+                    peers += "," + net->host(int(i)).address;
+                return std::vector<std::string>{"--peers", peers};
+              });
+        }
         std::unique_ptr<tools::WireRates> rates;
         if (net) rates = std::make_unique<tools::WireRates>(*net, dir + "/roles/server/progress.json");
         const auto procs = tools::run_processes(specs, timeout_s, [&](tools::ProcessControl& c, double t) {
           script->tick(c, t);
+          if (nodes) nodes->tick(c, t);
           if (!rates) return;
           rates->tick(t);
           for (int i = 0; i < int(specs.size()); ++i)
-            if (!c.running(i) && !script->killed(i)) rates->mark_first_exit(t);
+            if (c.started(i) && !c.running(i) && !script->killed(i)) rates->mark_first_exit(t);
         });
         if (rates) wire_rates = rates->report();
         if (tcpdump > 0) {
@@ -287,7 +309,7 @@ int main(int argc, char** argv) {
         j["orphans"] = nlohmann::json::array();
         for (const auto& p : procs) {
           j["processes"].push_back({{"role", p.role}, {"id", p.id}, {"pid", p.pid}, {"exit_code", p.exit_code},
-                                    {"restarts", p.restarts}, {"orphan", p.orphan}});
+                                    {"restarts", p.restarts}, {"orphan", p.orphan}, {"started", p.started}});
           if (p.orphan) {
             j["orphans"].push_back(p.role + (p.role == "server" ? "" : "/" + std::to_string(p.id)));
             std::fprintf(stderr, "aquafel-run: orphan: %s %d was still running at the timeout\n", p.role.c_str(), p.id);

@@ -113,9 +113,12 @@ Rejections read_rejections(const std::string& path) {
   return r;
 }
 
-void write_progress(const std::string& path, double fraction, std::int64_t tick) {
+void write_progress(const std::string& path, double fraction, std::int64_t tick, const std::vector<int>* assignment,
+                    int zones) {
   const std::string tmp = path + ".tmp";
-  write_json(tmp, {{"fraction", fraction}, {"tick", tick}});
+  nlohmann::json j = {{"fraction", fraction}, {"tick", tick}};
+  if (assignment) j["plan"] = {{"zones", zones}, {"assignment", *assignment}};
+  write_json(tmp, j);
   std::rename(tmp.c_str(), path.c_str());
 }
 

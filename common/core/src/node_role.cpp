@@ -217,10 +217,12 @@ void NodeRole::try_answer(double now, Outbox& out) {
   auto lost = [&](int v) {
     return std::find(c.lost_vehicles.begin(), c.lost_vehicles.end(), v) != c.lost_vehicles.end();
   };
+  // The zone's guidance follows its own vehicles only (zone_best over the members), so their
+  // states are all it waits for: a node started with the plan may know no other vehicle.
   auto states_complete = [&]() {
     const auto& got = states_at_[c.tick];
     for (int v = 0; v < mission_.vehicles; ++v)
-      if (!lost(v) && !got.count(v)) return false;
+      if (node_.is_member(v) && !lost(v) && !got.count(v)) return false;
     return true;
   };
   switch (c.kind) {

@@ -125,7 +125,11 @@ void ServerRole::on_hello(const Hello& h, double now, Outbox& out) {
     }
   }
   if (stage_ == Stage::kJoining) {
-    const bool all = std::all_of(peers_.begin(), peers_.end(), [](const auto& kv) { return kv.second.joined; });
+    // The mission starts with the fleet: exploration needs no zone node, and nodes may start
+    // only once the plan says which zones exist.
+    const bool all = std::all_of(peers_.begin(), peers_.end(), [](const auto& kv) {
+      return kv.first.role != RoleKind::kVehicle || kv.second.joined;
+    });
     if (all) start_running(now, out);
     return;
   }
@@ -193,7 +197,7 @@ void ServerRole::start_running(double now, Outbox& out) {
       joined += a.role == RoleKind::kVehicle;
       continue;
     }
-    declare_lost(a, p, now);
+    if (a.role != RoleKind::kNode) declare_lost(a, p, now);  // a node may join with the plan
   }
   log("mission starts: " + std::to_string(joined) + " of " + std::to_string(mission_.vehicles) + " vehicles");
   for (auto& [a, p] : peers_)
@@ -428,7 +432,12 @@ void ServerRole::tick_time(double now, Outbox& out) {
 
 void ServerRole::check_leases(double now, Outbox& out) {
   (void)out;
+  if (num_zones() > 0 && plan_at_ < 0) plan_at_ = now;  // also a restarted server's replayed plan
   for (auto& [a, p] : peers_) {
+    // The node of a zone that exists and has not joined since the plan: lost after the join lease.
+    if (!p.joined && !p.lost && a.role == RoleKind::kNode && a.id < num_zones() && !hosted_zones_.count(a.id) &&
+        now - plan_at_ > config_.protocol.join_lease_s)
+      declare_lost(a, p, now);
     if (!p.joined || p.lost) continue;
     const double lease = p.settled ? config_.protocol.lease_s : config_.protocol.join_lease_s;
     if (now - p.last_heard > lease) declare_lost(a, p, now);

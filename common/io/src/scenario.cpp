@@ -219,7 +219,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   if (!c.problems.empty()) throw std::runtime_error(join_lines(c.problems));
   check_keys(c, root, "the scenario",
              {"name", "description", "map", "cell_size_m", "vehicles", "planner", "profile",
-              "distances_km", "truth", "seed", "starts", "clock", "dds", "protocol", "mission", "model", "faults",
+              "distances_km", "truth", "seed", "starts", "clock", "dds", "protocol", "topology", "mission", "model", "faults",
               "sensor"});
   get(c, root, "name", &s.name);
   if (s.name.empty()) s.name = std::filesystem::path(source).stem().string();
@@ -370,6 +370,16 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     get(c, d, "transport", &s.dds.transport, "dds");
     get(c, d, "profiles_file", &s.dds.profiles_file, "dds");
     if (s.dds.domain < 0 || s.dds.domain > 232) c.add(d["domain"], "dds.domain must be in 0..232");
+  }
+  if (root["topology"].IsDefined()) {
+    const auto t = root["topology"];
+    check_keys(c, t, "topology", {"nodes"});
+    std::string nodes;
+    if (get(c, t, "nodes", &nodes, "topology")) {
+      if (nodes == "at-plan") s.nodes_at_plan = true;
+      else if (nodes == "at-start") s.nodes_at_plan = false;
+      else c.add(t["nodes"], "topology.nodes must be at-plan or at-start, not '" + nodes + "'");
+    }
   }
   if (root["protocol"].IsDefined()) {
     const auto p = root["protocol"];

@@ -19,7 +19,8 @@ RunResult read_run_result(const std::string& path);
 /// The role's refusals by reason key, {"rejections": {REASON: count}} (aquafel-run sums them).
 void write_rejections(const std::string& path, const Rejections& r);
 Rejections read_rejections(const std::string& path);
-void write_progress(const std::string& path, double fraction, std::int64_t tick);
+void write_progress(const std::string& path, double fraction, std::int64_t tick,
+                    const std::vector<int>* assignment = nullptr, int zones = 0);
 
 /// {"role", "id", "topics": {name: {sent_messages, sent_bytes, received_messages, received_bytes}}}
 void write_traffic(const std::string& path, const std::string& role, int id,

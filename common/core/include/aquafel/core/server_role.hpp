@@ -170,6 +170,9 @@ class ServerRole : public Role {
   bool replaying_ = false;
   bool out_suppressed_ = false;  ///< replay: rebuild commands without sending them
   std::int64_t plan_tick_ = 0;
+  /// When this server first had a zone plan (-1 before): zone nodes may start only then (the
+  /// runner starts them for the zones that exist), and one not joined join_lease_s later is lost.
+  double plan_at_ = -1.0;
   double next_states_journal_ = 0.0;
   // real time
   std::int64_t rt_seq_ = 0;

@@ -68,6 +68,11 @@ struct Scenario {
   /// The protocol's liveliness timers (`protocol: {heartbeat_s, lease_s}`); the rest stays at
   /// its defaults. Wall seconds.
   ProtocolConfig protocol;
+  /// Deployment (`topology: {nodes: at-plan | at-start}`, node-per-zone): aquafel-run starts the
+  /// zone nodes with the plan, only for the zones that exist (at-plan, the default), or with the
+  /// mission, one per possible zone (at-start: idle ones stay idle; fault scripts that kill a
+  /// node before the plan need it).
+  bool nodes_at_plan = true;
   bool zone_length_given = false;  ///< mission.zone_length_km was set explicitly
   std::vector<FaultSpec> faults;
 };
