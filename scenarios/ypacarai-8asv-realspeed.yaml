@@ -12,9 +12,9 @@ truth:
   generate: {seed: 1000001}
 seed: 1
 clock: {mode: realtime, time_scale: 1, speed_mps: 2.0, guidance_timeout_s: 120}
-# Radio budget (docs/benchmarks.md, "Wire economy"): participants announce every 60 s after
-# their start-up burst, roles send a heartbeat when silent for 10 s, and a peer silent for 30 s
-# is lost (at 2 m/s: 60 m travelled).
-dds: {domain: 44, transport: localhost, announcement_s: 60}
-protocol: {heartbeat_s: 10, lease_s: 30}
+# Radio budget (docs/benchmarks.md, "Wire economy"): participants announce every 120 s after
+# their start-up burst, roles send a heartbeat every 15 s, and a peer silent for 45 s is lost
+# (at 2 m/s: 90 m travelled).
+dds: {domain: 44, transport: localhost, announcement_s: 120}
+protocol: {heartbeat_s: 15, lease_s: 45}
 sensor: {range: [0, 1]}       # the simulated sensor reads the truth, normalised to [0, 1]

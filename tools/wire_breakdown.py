@@ -61,12 +61,14 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("capture")
     ap.add_argument("--host", default=None, help="only frames from or to this IPv4 address")
+    ap.add_argument("--hosts", action="store_true", help="also each host's sent + received rate")
     ap.add_argument("--from", dest="t0", type=float, default=0.0, help="seconds after the first frame")
     ap.add_argument("--to", dest="t1", type=float, default=1e18, help="seconds after the first frame")
     a = ap.parse_args()
     by = collections.Counter()
     frames = collections.Counter()
     pending = {}  # IP id -> label of its first fragment
+    per_host = collections.Counter()  # IPv4 address -> bytes sent + received
     total = 0
     start = None
     for frame, size, t in packets(a.capture):
@@ -81,6 +83,8 @@ def main():
         if a.host and a.host not in (".".join(map(str, ip[12:16])), ".".join(map(str, ip[16:20]))):
             total -= size
             continue
+        per_host[".".join(map(str, ip[12:16]))] += size
+        per_host[".".join(map(str, ip[16:20]))] += size
         ihl = (ip[0] & 15) * 4
         ident = struct.unpack(">H", ip[4:6])[0]
         frag = struct.unpack(">H", ip[6:8])[0]
@@ -103,6 +107,10 @@ def main():
     print(f"{total:,} bytes in frames over {span:.1f} s ({8 * total / max(span, 1e-9) / 1000:.1f} kbit/s)\n\n| class | frames | bytes | share |\n|---|---|---|---|")
     for label, b in by.most_common():
         print(f"| {label} | {frames[label]} | {b:,} | {100.0 * b / total:.1f} % |")
+    if a.hosts:
+        print("\n| host | sent + received | kbit/s |\n|---|---|---|")
+        for h, b in sorted(per_host.items(), key=lambda kv: tuple(int(x) for x in kv[0].split("."))):
+            print(f"| {h} | {b:,} | {8 * b / max(span, 1e-9) / 1000:.2f} |")
 
 
 if __name__ == "__main__":

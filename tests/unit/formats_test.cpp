@@ -263,6 +263,17 @@ TEST(Scenario, RadioBudgetTimersAreReadAndChecked) {
   EXPECT_TRUE(contains(key, "retry_s")) << key;
 }
 
+TEST(Scenario, FaultsParseAndBadOnesNameTheProblem) {
+  const FaultSpec rate = parse_fault("{rate_kbps: 64}", 4, true);
+  EXPECT_EQ(rate.kind, FaultSpec::Kind::kRate);
+  EXPECT_DOUBLE_EQ(rate.rate_kbps, 64.0);
+  EXPECT_TRUE(rate.needs_isolation());
+  EXPECT_EQ(parse_fault("{at: 0.4, kill: vehicle/2}", 4, true).kind, FaultSpec::Kind::kKill);
+  EXPECT_TRUE(contains(error_of([] { parse_fault("{rate_kbps: 2}", 4, true); }), "rate_kbps must be in [8, 1000000]"));
+  EXPECT_TRUE(contains(error_of([] { parse_fault("{rate_kbps: 64, loss: 0.1}", 4, true); }), "exactly one of"));
+  EXPECT_TRUE(contains(error_of([] { parse_fault("{at: 0.4, kill: node/1}", 4, false); }), "no zone nodes"));
+}
+
 TEST(Scenario, IntegerOutOfRangeNamesTheFileLineAndKey) {
   const std::string v =
       error_of([] { parse_scenario(scenario_text("vehicles", "vehicles: 4294967300"), "s.yaml"); });

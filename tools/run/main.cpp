@@ -227,10 +227,13 @@ int main(int argc, char** argv) {
           for (auto& sp : specs) sp.argv.insert(sp.argv.end(), {"--pki", pki});
         if (isolate && dds_profile.empty()) {
           net = std::make_unique<tools::IsolatedNetwork>(static_cast<int>(specs.size()));
-          // Discovery is a star, as on a radio network: the server knows every host; a zone node
-          // knows the server and the vehicles; a vehicle knows only the server (nodes find it).
-          // Vehicles never meet each other, nor nodes each other: no announcements, handshakes
-          // or matches between them. One participant per host: one participant id probed.
+          // Discovery is a star, as on a radio network: the server knows every host; a vehicle
+          // only the server; a zone node the server and its zone's vehicles (started with the
+          // plan) or every vehicle (started with the mission). Vehicles never meet each other,
+          // nor nodes each other: no announcements, handshakes or matches between them. Both
+          // sides of a pair must hear each other's announcement before a secured pair can
+          // authenticate, so the side that starts first knows the other too, or announces when
+          // the other is due (DdsPort, with the plan). One participant per host: one id probed.
           for (std::size_t i = 0; i < specs.size(); ++i) {
             std::string peers;
             for (std::size_t k = 0; k < specs.size(); ++k) {
@@ -274,7 +277,20 @@ int main(int argc, char** argv) {
             usleep(20000);
           }
         }
-        script = std::make_unique<tools::FaultScript>(faults, index_of, net.get(), dir + "/roles/server/progress.json");
+        // Rate limits hold for the whole run, from before the first process starts.
+        std::vector<io::FaultSpec> timed;
+        for (const auto& f : faults) {
+          if (f.kind != io::FaultSpec::Kind::kRate) {
+            timed.push_back(f);
+            continue;
+          }
+          if (!net) throw std::runtime_error("fault " + f.text + " needs --isolate (tc tbf on the namespaces' links)");
+          for (std::size_t i = 0; i < specs.size(); ++i)
+            if (specs[i].role == "vehicle") net->shape(int(i), f.rate_kbps);
+          j["shaping"] = {{"vehicle_links_kbps", f.rate_kbps}, {"qdisc", "tbf, burst 4500 B, latency 2 s, both ways"}};
+          std::fprintf(stderr, "aquafel-run: every vehicle's link shaped to %.0f kbit/s each way\n", f.rate_kbps);
+        }
+        script = std::make_unique<tools::FaultScript>(timed, index_of, net.get(), dir + "/roles/server/progress.json");
         std::unique_ptr<tools::NodeStarter> nodes;
         if (mission.federated() && sc.nodes_at_plan) {
           const int first_node = 1;  // specs: server, node 0..V-1, vehicles
@@ -406,6 +422,11 @@ int main(int argc, char** argv) {
         }
       }
       j["faults"] = script ? script->report(rec.result, failsafe) : nlohmann::json::array();
+      // Guidance older than the failsafe timeout anywhere in the run: each trip of a vehicle.
+      long trips = 0;
+      for (const auto& record : failsafe)
+        for (const auto& event : record) trips += event.second ? 1 : 0;
+      j["failsafe_trips"] = trips;
       // Refusals of every role (writer identity, plausibility), by reason.
       std::map<std::string, long> rejections;
       for (const auto& tag : tags)

@@ -97,6 +97,14 @@ std::vector<std::pair<unsigned long long, unsigned long long>> IsolatedNetwork::
   return out;
 }
 
+void IsolatedNetwork::shape(int i, double kbps) {
+  // A token bucket: rate kbit/s, a burst of 3 full frames, at most 2 s of queue (then drops).
+  const std::string rate = std::to_string(static_cast<long>(kbps)) + "kbit";
+  const std::string tbf = " root tbf rate " + rate + " burst 4500 latency 2000ms";
+  run("ip netns exec " + hosts_.at(i).netns + " tc qdisc replace dev eth0" + tbf);
+  run("ip netns exec " + switch_ns_ + " tc qdisc replace dev " + hosts_.at(i).veth + tbf);
+}
+
 unsigned long long IsolatedNetwork::chain_packets(const std::string& chain) const {
   const auto j = nlohmann::json::parse(run("ip netns exec " + switch_ns_ + " nft -j list chain bridge aqf " + chain));
   unsigned long long n = 0;

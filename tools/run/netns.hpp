@@ -39,6 +39,8 @@ class IsolatedNetwork {
   unsigned long long leaked_packets() const;
   /// Drops every frame crossing the bridge with probability p (nftables numgen), both ways.
   void set_loss(double p);
+  /// Shapes host i's link to `kbps` kbit/s each way (tc tbf on both ends of its veth).
+  void shape(int i, double kbps);
   /// Cuts host i off the bridge (both ways) or reconnects it.
   void partition(int i, bool cut);
   /// Frames dropped by set_loss / partition so far.

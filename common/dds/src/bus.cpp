@@ -2,6 +2,8 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdio>
+#include <deque>
 #include <optional>
 
 #include "aquafel/dds/convert.hpp"
@@ -43,6 +45,10 @@ struct DdsPort::Impl {
   std::condition_variable cv;
   std::deque<std::pair<Message, Origin>> queue;
   std::atomic<long> malformed{0}, refused{0};
+  /// Re-announcements due (port clock): zone nodes start with the plan, after us (see
+  /// Participant::announce); the role's own thread makes them, in receive().
+  std::deque<double> announce_at;
+  std::int64_t announced_plan = -1;  ///< the plan (tick) they were scheduled for
   // Writers of what this role sends (null = it never sends that).
   std::unique_ptr<Writer<idl::Command>> command;
   std::unique_ptr<Writer<idl::Hello>> hello;
@@ -58,6 +64,18 @@ struct DdsPort::Impl {
   std::unique_ptr<Writer<idl::ExplorationData>> exploration;
   std::unique_ptr<Writer<idl::ModelGrid>> model;
   std::vector<std::unique_ptr<detail::ReaderCore>> readers;
+
+  /// A new plan (sent or received): its zone nodes are starting now (aquafel-run starts them
+  /// with the plan). A secured newcomer can authenticate with us only once it has heard our
+  /// announcement (Fast DDS 2.9 answers a newcomer's only after authentication), so the server
+  /// and the vehicles announce themselves while the nodes come up. Caller holds `mutex`.
+  void plan_seen(std::int64_t tick, double now) {
+    if (!participant->secured() || tick == announced_plan) return;
+    announced_plan = tick;
+    announce_at.clear();
+    for (double after : {1.0, 2.0, 4.0, 8.0, 16.0}) announce_at.push_back(now + after);
+    cv.notify_one();
+  }
 
   void push(Message&& m, const Origin& o) {
     {
@@ -193,7 +211,11 @@ void DdsPort::publish(const Message& msg) {
           m.write(m.guidance, g);
         }
         else if constexpr (std::is_same_v<T, FitReportMsg>) m.write(m.report, to_idl(x.report, x.tick));
-        else if constexpr (std::is_same_v<T, PlanMsg>) m.write(m.plan, to_idl(x.plan, x.tick));
+        else if constexpr (std::is_same_v<T, PlanMsg>) {
+          m.write(m.plan, to_idl(x.plan, x.tick));
+          std::lock_guard<std::mutex> lock(m.mutex);
+          m.plan_seen(x.tick, m.unix0 + std::chrono::duration<double>(std::chrono::steady_clock::now() - m.t0).count());
+        }
         else if constexpr (std::is_same_v<T, ExplorationData>) m.write(m.exploration, to_idl(x));
         else if constexpr (std::is_same_v<T, ZoneModelMsg>)
           m.write(m.model, to_idl(x.model, m.options.model_float32 ? ModelEncoding::kFloat32 : ModelEncoding::kFloat64,
@@ -210,13 +232,29 @@ bool DdsPort::receive(double deadline, Message& out) {
 bool DdsPort::receive(double deadline, Message& out, Origin& origin) {
   Impl& m = *impl_;
   std::unique_lock<std::mutex> lock(m.mutex);
-  const double wait = deadline - now();
-  if (m.queue.empty() && wait > 0)
-    m.cv.wait_for(lock, std::chrono::duration<double>(std::min(wait, 3600.0)), [&m] { return !m.queue.empty(); });
-  if (m.queue.empty()) return false;
+  for (;;) {
+    const double t = now();
+    if (!m.announce_at.empty() && t >= m.announce_at.front()) {
+      m.announce_at.pop_front();
+      lock.unlock();
+      try {
+        const_cast<Participant*>(m.participant)->announce();
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "aquafel::dds: re-announcement failed: %s\n", e.what());
+      }
+      lock.lock();
+      continue;
+    }
+    const double until = m.announce_at.empty() ? deadline : std::min(deadline, m.announce_at.front());
+    if (m.queue.empty() && until > t)
+      m.cv.wait_for(lock, std::chrono::duration<double>(std::min(until - t, 3600.0)), [&m] { return !m.queue.empty(); });
+    if (!m.queue.empty()) break;
+    if (now() >= deadline) return false;
+  }
   out = std::move(m.queue.front().first);
   origin = m.queue.front().second;
   m.queue.pop_front();
+  if (const auto* p = std::get_if<PlanMsg>(&out)) m.plan_seen(p->tick, now());
   return true;
 }
 

@@ -498,6 +498,17 @@ bool Participant::secured() const { return core_->secured; }
 
 Participant::~Participant() = default;
 
+void Participant::announce() {
+  fdds::DomainParticipantQos qos;
+  detail::check(core_->participant->get_qos(qos), "get_qos");
+  auto data = qos.user_data().data_vec();
+  data.resize(4, 0);
+  for (int i = 0; i < 4 && ++data[i] == 0; ++i) {  // a 32-bit counter: a new value each time
+  }
+  qos.user_data().data_vec(data);
+  detail::check(core_->participant->set_qos(qos), "set_qos(user_data)");
+}
+
 int Participant::domain() const { return core_->domain; }
 const std::string& Participant::name() const { return core_->name; }
 TrafficCounters& Participant::traffic() { return core_->traffic; }

@@ -138,10 +138,11 @@ FaultSpec fault_from(Ctx& c, const YAML::Node& f, int vehicles, bool federated) 
     c.add(f, "a fault must be a mapping such as {at: 0.4, kill: vehicle/2}");
     return spec;
   }
-  check_keys(c, f, "fault", {"at", "at_s", "kill", "restart_after_s", "loss", "partition", "for_s"});
-  const int kinds = f["kill"].IsDefined() + f["loss"].IsDefined() + f["partition"].IsDefined();
+  check_keys(c, f, "fault", {"at", "at_s", "kill", "restart_after_s", "loss", "partition", "for_s", "rate_kbps"});
+  const int kinds = f["kill"].IsDefined() + f["loss"].IsDefined() + f["partition"].IsDefined() +
+                    f["rate_kbps"].IsDefined();
   if (kinds != 1) {
-    c.add(f, "fault " + spec.text + ": give exactly one of kill, loss, partition");
+    c.add(f, "fault " + spec.text + ": give exactly one of kill, loss, partition, rate_kbps");
     return spec;
   }
   get(c, f, "at", &spec.at, "fault");
@@ -177,6 +178,10 @@ FaultSpec fault_from(Ctx& c, const YAML::Node& f, int vehicles, bool federated) 
     target("partition");
     if (!get(c, f, "for_s", &spec.for_s, "fault") || !(spec.for_s > 0.0 && spec.for_s <= 3600.0))
       c.add(f, "fault " + spec.text + ": a partition needs for_s in (0, 3600] seconds");
+  } else if (f["rate_kbps"].IsDefined()) {
+    spec.kind = FaultSpec::Kind::kRate;
+    if (!get(c, f, "rate_kbps", &spec.rate_kbps, "fault") || !(spec.rate_kbps >= 8.0 && spec.rate_kbps <= 1e6))
+      c.add(f, "fault " + spec.text + ": rate_kbps must be in [8, 1000000] kbit/s");
   } else {
     spec.kind = FaultSpec::Kind::kLoss;
     if (!get(c, f, "loss", &spec.loss, "fault") || !(spec.loss > 0.0 && spec.loss < 1.0))

@@ -54,6 +54,13 @@ class Participant {
   /// Waits (bounded) until at least `n` remote participants are discovered.
   bool wait_for_participants(std::size_t n, std::chrono::milliseconds timeout) const;
 
+  /// Announces this participant to every known participant and initial peer now (a new
+  /// version of its user data; Fast DDS sends the announcement at once). A secured participant
+  /// that starts after us cannot authenticate with us until it hears our announcement, and
+  /// Fast DDS 2.9 answers a newcomer only after authentication: without this it would wait up
+  /// to a whole announcement period. Not from a Fast DDS callback.
+  void announce();
+
   /// The Fast DDS participant, for what the adapter does not cover.
   eprosima::fastdds::dds::DomainParticipant* native() const;
   const std::shared_ptr<detail::ParticipantCore>& core() const { return core_; }

@@ -38,9 +38,9 @@ struct DdsConfig {
 
 /// A scripted fault (scenario `faults:` list, or aquafel-run --fault with the same YAML flow
 /// mapping), e.g. {at: 0.4, kill: vehicle/2}, {at: 0.6, kill: server, restart_after_s: 3},
-/// {loss: 0.2}, {at: 0.3, partition: vehicle/1, for_s: 30}.
+/// {loss: 0.2}, {at: 0.3, partition: vehicle/1, for_s: 30}, {rate_kbps: 64}.
 struct FaultSpec {
-  enum class Kind { kKill, kLoss, kPartition };
+  enum class Kind { kKill, kLoss, kPartition, kRate };
   Kind kind = Kind::kKill;
   std::string text;              ///< the spec as written (for the report)
   double at = -1.0;              ///< fraction of the mission: leading vehicle's distance / budget
@@ -49,6 +49,9 @@ struct FaultSpec {
   double restart_after_s = -1.0; ///< kill: restart with the same command line (< 0: never)
   double for_s = 0.0;            ///< partition: how long
   double loss = 0.0;             ///< loss: drop probability on every link, whole run
+  /// rate: every vehicle's link shaped to this many kbit/s each way (tc tbf), whole run; e.g.
+  /// {rate_kbps: 64}, a SiK-class telemetry radio.
+  double rate_kbps = 0.0;
   /// Loss and partitions are made with nftables in the runner's namespaces.
   bool needs_isolation() const { return kind != Kind::kKill; }
 };
