@@ -110,8 +110,10 @@ void ServerRole::on_hello(const Hello& h, double now, Outbox& out) {
   Peer& p = it->second;
   const bool restarted = p.joined && p.boot != 0 && p.boot != h.boot;
   const bool back = p.lost;
-  if (restarted || back) record_event({h.from, back ? "back" : "restarted", p.last_heard, now});
-  if (restarted || back) log(to_string(h.from) + (back ? " is back" : " restarted") + " (boot " + std::to_string(h.boot) + ")");
+  // A peer declared lost before it ever joined (a zone node after the join lease) joins late.
+  const char* what = back ? (p.joined ? "back" : "joined late") : "restarted";
+  if (restarted || back) record_event({h.from, what, p.joined ? p.last_heard : now, now});
+  if (restarted || back) log(to_string(h.from) + " " + what + " (boot " + std::to_string(h.boot) + ")");
   p.joined = true;
   if (p.boot != h.boot) p.settled = false;  // a new boot: its endpoints are discovered again
   p.boot = h.boot;

@@ -70,7 +70,7 @@ struct DdsPort::Impl {
   /// announcement (Fast DDS 2.9 answers a newcomer's only after authentication), so the server
   /// and the vehicles announce themselves while the nodes come up. Caller holds `mutex`.
   void plan_seen(std::int64_t tick, double now) {
-    if (!participant->secured() || tick == announced_plan) return;
+    if (!options.announce_on_plan || !participant->secured() || tick == announced_plan) return;
     announced_plan = tick;
     announce_at.clear();
     for (double after : {1.0, 2.0, 4.0, 8.0, 16.0}) announce_at.push_back(now + after);

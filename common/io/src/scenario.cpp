@@ -376,6 +376,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     get(c, d, "profiles_file", &s.dds.profiles_file, "dds");
     if (s.dds.domain < 0 || s.dds.domain > 232) c.add(d["domain"], "dds.domain must be in 0..232");
   }
+  s.nodes_at_plan = s.clock.mode == ClockMode::kRealTime;
   if (root["topology"].IsDefined()) {
     const auto t = root["topology"];
     check_keys(c, t, "topology", {"nodes"});

@@ -16,6 +16,9 @@ namespace aquafel::dds {
 
 struct PortOptions {
   bool model_float32 = true;  ///< zone models on the wire as float32 (MissionConfig::model_float32)
+  /// Zone nodes start with the plan (scenario topology.nodes at-plan): a secured server or
+  /// vehicle announces itself while they come up (see DdsPort::Impl::plan_seen).
+  bool announce_on_plan = false;
 };
 
 class DdsPort : public Port {

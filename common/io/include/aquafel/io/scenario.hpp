@@ -72,10 +72,11 @@ struct Scenario {
   /// its defaults. Wall seconds.
   ProtocolConfig protocol;
   /// Deployment (`topology: {nodes: at-plan | at-start}`, node-per-zone): aquafel-run starts the
-  /// zone nodes with the plan, only for the zones that exist (at-plan, the default), or with the
-  /// mission, one per possible zone (at-start: idle ones stay idle; fault scripts that kill a
-  /// node before the plan need it).
-  bool nodes_at_plan = true;
+  /// zone nodes with the plan, only for the zones that exist (at-plan), or with the mission, one
+  /// per possible zone (at-start: idle ones stay idle). Default: at-plan in real time (the
+  /// field: no idle process on the radio), at-start in lock-step (the simulation waits for every
+  /// node at the switch, so their secured join would be on its critical path).
+  bool nodes_at_plan = false;
   bool zone_length_given = false;  ///< mission.zone_length_km was set explicitly
   std::vector<FaultSpec> faults;
 };
