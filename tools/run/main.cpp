@@ -27,17 +27,21 @@ const char* kHelp = R"(aquafel-run - run one monitoring scenario and gather its 
 Usage:
   aquafel-run SCENARIO.yaml --out DIR [options]
 
-Starts the central server, the zone nodes (federated: one per possible action zone) and one
-vehicle agent per vehicle as separate OS processes talking over Fast DDS, waits for the mission to
-end, and gathers into DIR: report.json (metrics, processes, traffic), figures/*.png, logs/*.log
-(one per process) and roles/*/ (each role's result and traffic counters). Prints a summary table.
+Starts the central server, the zone nodes (federated; scenario topology.nodes: at-start = one per
+possible action zone with the mission, the lock-step default; at-plan = with the plan, only for
+the zones that exist, the real-time default) and one vehicle agent per vehicle as separate OS
+processes talking over Fast DDS, waits for the mission to end, and gathers into DIR: report.json
+(metrics, processes, traffic), figures/*.png, logs/*.log (one per process) and roles/*/ (each
+role's result and traffic counters). Prints a summary table.
 
   SCENARIO.yaml    scenario file (see scenarios/README.md)
   --out DIR        results folder (created)
   --in-process     run the same roles in this process (lock-step, no DDS)
   --isolate        (root) every process in its own network namespace with its own address, veth
-                   to a bridge the runner creates and always removes; UDP only; adds the bytes on
-                   each host's interface to the report
+                   to a bridge the runner creates and always removes; UDP only; discovery as
+                   a star (vehicles know only the server); adds each host's bytes on its
+                   interface, kbit/s (whole run and steady window) and bytes per mission hour
+                   to the report
   --dds-profile F  with --isolate: run the container topology with the containers' DDS profile
                    file F (docker/dds-containers.xml): the compose network's subnet
                    172.28.0.0/24, hosts from 172.28.0.2 on, as in docker/compose.yaml
@@ -58,7 +62,8 @@ end, and gathers into DIR: report.json (metrics, processes, traffic), figures/*.
   --fault SPEC     a scripted fault, repeatable, as in the scenario's faults: list (a YAML flow
                    mapping): '{at: 0.4, kill: vehicle/2}', '{at: 0.6, kill: server,
                    restart_after_s: 3}', '{at_s: 5, kill: node/1, restart_after_s: 2}',
-                   '{loss: 0.2}' and '{at: 0.3, partition: vehicle/1, for_s: 30}' (these two
+                   '{loss: 0.2}', '{at: 0.3, partition: vehicle/1, for_s: 30}' and
+                   '{rate_kbps: 64}' (every vehicle's link shaped with tc tbf; these three
                    need --isolate). at = fraction of the mission (leading vehicle's distance /
                    budget), at_s = wall seconds after the start. Kills are SIGKILL by PID;
                    restarts use the same command line. The report lists each fault with when
