@@ -48,7 +48,7 @@ struct NodeApp::Impl {
     }
     NodeRole role(map, mission, zone, c, journal.get());
     role.on_log = [this](const std::string& l) { log->info("{}", l); };
-    dds::DdsPort port(participant, role.address(), {mission.model_float32});
+    dds::DdsPort port(participant, role.address());
     log->info("zone node {} ready", zone);
     const std::string failure = run_role(role, port, app::stop_requested);
     if (!opt.out.empty()) app::write_rejections(opt.out + "/rejections.json", role.rejections());

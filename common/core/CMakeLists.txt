@@ -14,6 +14,7 @@ add_library(aquafel_core
   src/zones.cpp
   src/metrics.cpp
   src/fusion.cpp
+  src/model_encoding.cpp
   src/mission.cpp
   src/capacity.cpp
   src/random.cpp

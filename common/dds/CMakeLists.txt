@@ -18,4 +18,5 @@ add_library(aquafel::dds ALIAS aquafel_dds)
 target_include_directories(aquafel_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                        PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
-target_link_libraries(aquafel_dds PUBLIC aquafel::core aquafel::idl PRIVATE OpenSSL::Crypto aquafel::warnings)
+find_package(ZLIB REQUIRED)  # deflate of zone model grids (convert.cpp); the core stays zlib-free
+target_link_libraries(aquafel_dds PUBLIC aquafel::core aquafel::idl PRIVATE OpenSSL::Crypto ZLIB::ZLIB aquafel::warnings)

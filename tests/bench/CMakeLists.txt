@@ -1,3 +1,9 @@
-# Benchmarks: executables, not tests (they time things). Core only.
+# Benchmarks: executables, not tests (they time things or measure). Core only, but model_bytes.
 add_executable(aquafel_gp_bench gp_bench.cpp)
 target_link_libraries(aquafel_gp_bench PRIVATE aquafel::core aquafel::warnings)
+
+# Compact zone models (issue 10 goal 4): lake MSE and serialized ModelGrid bytes per encoding.
+if(TARGET aquafel::dds AND TARGET aquafel_experiment_lib)
+  add_executable(aquafel_model_bytes model_bytes.cpp)
+  target_link_libraries(aquafel_model_bytes PRIVATE aquafel::dds aquafel_experiment_lib aquafel::warnings)
+endif()

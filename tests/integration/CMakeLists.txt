@@ -6,7 +6,8 @@ if(NOT TARGET aquafel::dds)
 endif()
 
 add_executable(aquafel_dds_convert_tests dds_convert_test.cpp)
-target_link_libraries(aquafel_dds_convert_tests PRIVATE aquafel::dds GTest::gtest_main aquafel::warnings)
+find_package(ZLIB REQUIRED)
+target_link_libraries(aquafel_dds_convert_tests PRIVATE aquafel::dds ZLIB::ZLIB GTest::gtest_main aquafel::warnings)
 gtest_discover_tests(aquafel_dds_convert_tests
   PROPERTIES LABELS unit TIMEOUT 60
   DISCOVERY_TIMEOUT 30)

@@ -6,8 +6,11 @@
 #include <limits>
 #include <stdexcept>
 
+#include <zlib.h>
+
 #include "aquafel/core/server.hpp"
 #include "aquafel/core/zones.hpp"
+#include "aquafel_idl/modelPubSubTypes.h"
 #include "aquafel_idl/zonesPubSubTypes.h"
 #include "aquafel/dds/convert.hpp"
 #include "aquafel/dds/topics.hpp"
@@ -251,6 +254,140 @@ TEST(DdsConvert, ModelMalformedThrows) {
   ZoneModel inconsistent = make_model(10);
   inconsistent.stddev.pop_back();
   EXPECT_THROW(to_idl(inconsistent), std::invalid_argument);
+}
+
+/// What a zone node hands over: the values encoded and decoded in the core, the codes kept.
+ZoneModel node_encoded(ZoneModel m, ModelCoding c) {
+  m.coding = c;
+  m.relative = c.encoding == ModelEncoding::kQ8Delta;
+  m.mean_code = encode_grid(m.mean, c.encoding);
+  m.std_code = encode_grid(m.stddev, c.encoding);
+  m.mean = decode_grid(m.mean_code);
+  m.stddev = decode_grid(m.std_code);
+  return m;
+}
+
+std::uint32_t serialized_size(aquafel_idl::ModelGrid& g) {
+  aquafel_idl::ModelGridPubSubType t;
+  return t.getSerializedSizeProvider(&g)();
+}
+
+TEST(DdsConvert, CompactModelsDeliverTheNodesValuesExactly) {
+  const ZoneModel raw = make_model(3000);
+  aquafel_idl::ModelGrid f32 = to_idl(raw, ModelEncoding::kFloat32);
+  const std::uint32_t f32_bytes = serialized_size(f32);
+  for (const char* spelling : {"f16", "q8", "q8-delta", "f16+deflate", "q8+deflate", "q8-delta+deflate", "f32+deflate", "f64+deflate"}) {
+    ModelCoding c;
+    ASSERT_TRUE(parse_model_coding(spelling, &c));
+    const ZoneModel m = node_encoded(raw, c);
+    aquafel_idl::ModelGrid w = to_idl(m, c, 2, 9);
+    EXPECT_EQ(encoding_of(w), c.encoding) << spelling;
+    EXPECT_EQ(w.deflated(), c.deflate);
+    EXPECT_TRUE(w.mean32().empty() && w.mean64().empty());
+    const ZoneModel r = from_idl(w);
+    EXPECT_EQ(r.cells, m.cells);
+    EXPECT_EQ(r.mean, m.mean) << spelling;  // bit for bit what the node holds
+    EXPECT_EQ(r.stddev, m.stddev) << spelling;
+    EXPECT_EQ(r.coding, c);
+    EXPECT_EQ(r.relative, c.encoding == ModelEncoding::kQ8Delta);
+    // Forwarding the received model re-sends the same codes.
+    const ZoneModel again = from_idl(to_idl(r, c));
+    EXPECT_EQ(again.mean, m.mean) << spelling;
+    // The values shrink by the code width; the cell runs and the header stay (a few hundred bytes).
+    const std::uint32_t bytes = serialized_size(w);
+    if (!c.deflate) {
+      EXPECT_EQ(w.payload().size(), 2 * m.cells.size() * bytes_per_value(c.encoding)) << spelling;
+      EXPECT_LT(bytes - w.payload().size(), f32_bytes - 8 * m.cells.size() + 64) << spelling;
+    } else {
+      EXPECT_LT(w.payload().size(), 2 * m.cells.size() * bytes_per_value(c.encoding)) << spelling;
+    }
+    if (quantized(c.encoding)) EXPECT_LT(3 * bytes, f32_bytes) << spelling;
+  }
+  // Without the node's codes the converter encodes the values itself (not for q8-delta).
+  const ZoneModel q = from_idl(to_idl(raw, ModelCoding{ModelEncoding::kQ8, false}));
+  EXPECT_EQ(q.mean, decode_grid(encode_grid(raw.mean, ModelEncoding::kQ8)));
+  EXPECT_THROW(to_idl(raw, ModelCoding{ModelEncoding::kQ8Delta, false}), std::invalid_argument);
+  EXPECT_THROW(to_idl(node_encoded(raw, ModelCoding{ModelEncoding::kQ8Delta, false}), ModelEncoding::kFloat32),
+               std::invalid_argument);
+  ZoneModel nan = raw;
+  nan.mean[7] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(to_idl(nan, ModelCoding{ModelEncoding::kQ8, true}), std::invalid_argument);
+}
+
+TEST(DdsConvert, CompactModelEmptyAndConstantGrids) {
+  ZoneModel empty;
+  empty.zone = 2;
+  for (const char* spelling : {"q8", "q8-delta+deflate", "f16"}) {
+    ModelCoding c;
+    ASSERT_TRUE(parse_model_coding(spelling, &c));
+    const ZoneModel r = from_idl(to_idl(node_encoded(empty, c), c));
+    EXPECT_TRUE(r.cells.empty() && r.mean.empty() && r.stddev.empty()) << spelling;
+  }
+  ZoneModel flat = make_model(40);
+  flat.mean.assign(40, 0.5);
+  const ZoneModel r = from_idl(to_idl(flat, ModelCoding{ModelEncoding::kQ8, true}));
+  EXPECT_EQ(r.mean, flat.mean);
+}
+
+TEST(DdsConvert, CompactModelMalformedIsRefused) {
+  constexpr std::int32_t kHuge = 1 << 30;
+  const ZoneModel q8 = node_encoded(make_model(200), ModelCoding{ModelEncoding::kQ8, false});
+  const aquafel_idl::ModelGrid good = to_idl(q8, q8.coding);
+  const aquafel_idl::ModelGrid good_z = to_idl(q8, ModelCoding{ModelEncoding::kQ8, true});
+  auto refused = [](const aquafel_idl::ModelGrid& g, const std::string& words) {
+    try {
+      from_idl(g);
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+      return;
+    }
+    ADD_FAILURE() << "accepted; expected a refusal naming '" << words << "'";
+  };
+  auto bad = good;
+  bad.payload().pop_back();
+  refused(bad, "200 cells need 400");
+  bad = good;
+  bad.payload().push_back(1);
+  refused(bad, "payload of 401 bytes");
+  bad = good;
+  bad.mean_scale(-0.5);
+  refused(bad, "finite scale");
+  bad = good;
+  bad.std_offset(std::numeric_limits<double>::infinity());
+  refused(bad, "finite offset");
+  bad = good;
+  bad.mean32() = {1.0f};
+  refused(bad, "must be empty");
+  bad = good;
+  bad.encoding(static_cast<aquafel_idl::ModelEncoding>(42));
+  refused(bad, "unknown encoding 42");
+  bad = good;
+  bad.deflated(true);  // raw codes are not a zlib stream (and the runs belong in the stream)
+  refused(bad, "cell_runs must be empty");
+  bad.cell_runs().clear();
+  refused(bad, "zlib");
+  bad = good_z;
+  EXPECT_TRUE(bad.cell_runs().empty());
+  bad.payload().resize(bad.payload().size() / 2);  // truncated stream
+  refused(bad, "not a whole zlib stream");
+  bad = good_z;
+  bad.cell_count(150);  // the stream's runs say 200
+  refused(bad, "describe 200 cells, cell_count says 150");
+  bad = good_z;
+  bad.cell_count(kHuge);
+  refused(bad, "beyond");
+  bad = good_z;  // a valid stream longer than 200 cells can need
+  {
+    std::vector<std::uint8_t> zeros(5000, 0), z(6000);
+    uLongf len = z.size();
+    ASSERT_EQ(compress(z.data(), &len, zeros.data(), zeros.size()), Z_OK);
+    z.resize(len);
+    bad.payload(z);
+  }
+  refused(bad, "longer than");
+  auto typed = to_idl(q8, ModelEncoding::kFloat32);
+  typed.payload() = {1, 2};
+  refused(typed, "empty payload");
 }
 
 TEST(DdsConvert, RunLengthCoding) {

@@ -88,6 +88,18 @@ TEST(DistributedRun, FederatedMatchesInProcessRun) {
   EXPECT_GT(d.report["traffic"]["server_link"]["in_bytes"].get<long>(), 0);
 }
 
+TEST(DistributedRun, CompactZoneModelsMatchInProcessRun) {
+  // A non-default model encoding (q8; the default q8-delta+deflate runs in the test above): the
+  // zone nodes quantise in the core, so DDS delivers what the in-memory bus does.
+  const std::string scenario = "../tests/system/data/ypacarai-4asv-federated-q8.yaml";
+  const Outcome d = run_scenario(scenario, "fed-q8", 156);
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  const Outcome p = run_scenario(scenario, "fed-q8-ip", 156, "--in-process");
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  expect_same_mission(d.report, p.report);
+  EXPECT_GT(d.report["traffic"]["topics"]["aquafel/model"]["bytes"].get<long>(), 0);
+}
+
 TEST(DistributedRun, CentralizedMatchesInProcessRun) {
   const Outcome d = run_scenario("ypacarai-4asv-centralized.yaml", "cen", 152);
   ASSERT_EQ(d.exit_code, 0) << d.output;

@@ -20,6 +20,10 @@ std::string apply_override(MissionConfig& m, const std::string& key, const std::
     else return "projection: row_shift or nearest_safe";
     return "";
   }
+  if (key == "model_encoding")
+    return parse_model_coding(value, &m.model_coding)
+               ? ""
+               : "model_encoding: f32, f16, q8, q8-delta or f64, optionally with +deflate (q8+deflate)";
   if (key == "backend") return parse_gp_backend(value, &m.gp.backend) ? "" : "backend: dense or gmrf";
   if (!num) return need_num();
   if (key == "lambda") m.lambda = x;

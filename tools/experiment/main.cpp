@@ -50,7 +50,8 @@ What to run:
                        safe_targets, spread_targets, target_separation, projection
                        (row_shift|nearest_safe), margin, check_interval, stuck_leader_stop,
                        clip_to_budget, vmax, inertia, c4, length_scale_max, backend
-                       (dense|gmrf: the learners' model) (0/1 for switches)
+                       (dense|gmrf: the learners' model), model_encoding (f32|f16|q8|q8-delta|f64,
+                       +deflate for zlib: the zone models' wire encoding) (0/1 for switches)
   --threads N          worker threads (default 2)
   --repeats K          runs per ground truth with different vehicle random streams (default 1;
                        run k uses mission seed = truth seed + 1000003 k)

@@ -11,6 +11,10 @@ void fuse_models(FusionMode mode, const std::vector<ZoneModel>& zones, std::vect
   const std::size_t n = mean.size();
   if (stddev.size() != n) throw std::invalid_argument("fuse_models: mean/std sizes differ");
   for (const auto& z : zones)
+    if (z.relative)
+      throw std::invalid_argument("fuse_models: zone " + std::to_string(z.zone) +
+                                  " holds differences from the exploration model (q8-delta): resolve it first");
+  for (const auto& z : zones)
     if (z.mean.size() != z.cells.size() || z.stddev.size() != z.cells.size())
       throw std::invalid_argument("fuse_models: zone " + std::to_string(z.zone) +
                                   " has inconsistent sizes");

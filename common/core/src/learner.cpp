@@ -234,4 +234,12 @@ void Learner::predict_cells(const std::vector<int>& cells, std::vector<double>& 
 
 std::vector<double> Learner::mean_on_lake() const { return model_->mean_on_lake(); }
 
+void exploration_model(const LakeMap& map, const GpConfig& gp, const std::vector<Sample>& samples,
+                       std::vector<double>& mean, std::vector<double>& stddev) {
+  Learner l(map, gp);
+  for (std::size_t i = 0; i + 1 < samples.size(); ++i) l.add(samples[i]);
+  if (!samples.empty()) l.add_and_fit(samples.back());
+  l.predict_lake(mean, stddev);
+}
+
 }  // namespace aquafel

@@ -328,13 +328,30 @@ bool MissionServer::all_done() const {
          std::all_of(states_.begin(), states_.end(), [](const VehicleState& s) { return s.done; });
 }
 
-void MissionServer::on_zone_model(const ZoneModel& m) {
+ZoneModel MissionServer::resolved(const ZoneModel& m) {
+  if (!m.relative) return m;
+  if (!has_reference_ || reference_of_ != central_samples_.size()) {
+    exploration_model(*map_, config_.gp, central_samples_, reference_mean_, reference_sd_);
+    reference_of_ = central_samples_.size();
+    has_reference_ = true;
+  }
+  ZoneModel z = m;
+  for (std::size_t j = 0; j < z.cells.size(); ++j) {
+    z.mean.at(j) = reference_mean_.at(z.cells[j]) + m.mean.at(j);
+    z.stddev.at(j) = std::max(0.0, reference_sd_.at(z.cells[j]) + m.stddev.at(j));
+  }
+  z.relative = false;
+  return z;
+}
+
+void MissionServer::on_zone_model(const ZoneModel& in) {
+  ZoneModel m = resolved(in);
   for (auto& z : zone_models_)
     if (z.zone == m.zone) {
-      z = m;
+      z = std::move(m);
       return;
     }
-  zone_models_.push_back(m);
+  zone_models_.push_back(std::move(m));
 }
 
 void MissionServer::final_map(std::vector<double>& mean, std::vector<double>& stddev) {
@@ -345,9 +362,11 @@ void MissionServer::final_map(std::vector<double>& mean, std::vector<double>& st
 
 std::vector<double> MissionServer::current_mean(const std::vector<ZoneModel>& zone_models) {
   if (zone_models.empty()) return central_->mean_on_lake();
+  std::vector<ZoneModel> absolute;
+  for (const ZoneModel& z : zone_models) absolute.push_back(resolved(z));
   std::vector<double> mean, sd;
   central_->predict_lake(mean, sd);
-  fuse_models(config_.fusion, zone_models, mean, sd, config_.gp.noise * 1e-3);
+  fuse_models(config_.fusion, absolute, mean, sd, config_.gp.noise * 1e-3);
   return mean;
 }
 

@@ -109,12 +109,32 @@ ZoneModel ZoneNode::model(bool whole_lake) {
     z.cells = cells_;
   }
   learner_->predict_cells(z.cells, z.mean, z.stddev);
-  if (config_.model_float32)  // the model grid's wire encoding; applied here so every transport agrees
-    for (std::size_t i = 0; i < z.cells.size(); ++i) {
-      z.mean[i] = static_cast<double>(static_cast<float>(z.mean[i]));
-      z.stddev[i] = static_cast<double>(static_cast<float>(z.stddev[i]));
-    }
+  encode(z);
   return z;
+}
+
+void ZoneNode::encode(ZoneModel& z) {
+  // The model grid's wire encoding, applied here (encode + decode) so every transport agrees; the
+  // DDS edge writes the codes kept in the model.
+  const ModelCoding c = config_.model_coding;
+  z.coding = c;
+  if (c.encoding == ModelEncoding::kFloat64) return;
+  if (c.encoding == ModelEncoding::kQ8Delta) {
+    if (!has_reference_ || reference_of_ != prior_.size()) {
+      exploration_model(*map_, config_.gp, prior_, reference_mean_, reference_sd_);
+      reference_of_ = prior_.size();
+      has_reference_ = true;
+    }
+    for (std::size_t j = 0; j < z.cells.size(); ++j) {
+      z.mean[j] -= reference_mean_.at(z.cells[j]);
+      z.stddev[j] -= reference_sd_.at(z.cells[j]);
+    }
+    z.relative = true;
+  }
+  z.mean_code = encode_grid(z.mean, c.encoding);
+  z.std_code = encode_grid(z.stddev, c.encoding);
+  z.mean = decode_grid(z.mean_code);
+  z.stddev = decode_grid(z.std_code);
 }
 
 }  // namespace aquafel

@@ -196,8 +196,7 @@ void DdsPort::publish(const Message& msg) {
         else if constexpr (std::is_same_v<T, PlanMsg>) m.write(m.plan, to_idl(x.plan, x.tick));
         else if constexpr (std::is_same_v<T, ExplorationData>) m.write(m.exploration, to_idl(x));
         else if constexpr (std::is_same_v<T, ZoneModelMsg>)
-          m.write(m.model, to_idl(x.model, m.options.model_float32 ? ModelEncoding::kFloat32 : ModelEncoding::kFloat64,
-                                  1, x.tick));
+          m.write(m.model, to_idl(x.model, x.model.coding, 1, x.tick));  // the coding the zone node applied
       },
       msg);
 }

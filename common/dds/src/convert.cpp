@@ -4,10 +4,16 @@
 #include <limits>
 #include <stdexcept>
 
+#include <zlib.h>
+
 #include "aquafel/core/server.hpp"
 
 namespace aquafel::dds {
 namespace {
+
+/// A model grid describes at most this many cells (1M cells of 100 m: 10,000 km^2); from_idl
+/// refuses more before allocating for them.
+constexpr std::int32_t kMaxModelCells = 1 << 20;
 
 [[noreturn]] void bad(const std::string& what) {
   throw std::invalid_argument("malformed message: " + what);
@@ -254,27 +260,156 @@ std::vector<int> decode_runs(const std::vector<std::int32_t>& runs, long long ex
   return cells;
 }
 
+namespace {
+
+aquafel_idl::ModelEncoding idl_encoding(ModelEncoding e) {
+  switch (e) {
+    case ModelEncoding::kFloat32: return aquafel_idl::FLOAT32_MEAN_STD;
+    case ModelEncoding::kFloat64: return aquafel_idl::FLOAT64_MEAN_STD;
+    case ModelEncoding::kFloat16: return aquafel_idl::FLOAT16_MEAN_STD;
+    case ModelEncoding::kQ8: return aquafel_idl::Q8_MEAN_STD;
+    case ModelEncoding::kQ8Delta: return aquafel_idl::Q8_DELTA_MEAN_STD;
+  }
+  return aquafel_idl::FLOAT32_MEAN_STD;
+}
+
+/// The node's codes when they are of this encoding and size, else the values encoded now.
+EncodedGrid codes_of(const EncodedGrid& kept, const std::vector<double>& values, ModelEncoding e) {
+  if (kept.encoding == e && kept.bytes.size() == values.size() * bytes_per_value(e)) return kept;
+  return encode_grid(values, e);
+}
+
+/// Deflated q8 codes are first difference-filtered per grid (code[i] - code[i-1] mod 256, like
+/// PNG's "Sub"): neighbouring cells of a smooth model differ by a few steps, which deflate codes in
+/// 2-3 bits instead of 8. Lossless; undone after inflating.
+void difference_filter(std::uint8_t* p, std::size_t n) {
+  for (std::size_t i = n; i-- > 1;) p[i] = static_cast<std::uint8_t>(p[i] - p[i - 1]);
+}
+void undo_difference_filter(std::uint8_t* p, std::size_t n) {
+  for (std::size_t i = 1; i < n; ++i) p[i] = static_cast<std::uint8_t>(p[i] + p[i - 1]);
+}
+
+/// Deflated grids carry their cell runs in the stream, as LEB128 varints: the number of runs,
+/// then per run zigzag(first - end of the previous run) and count (a zone's rows: 2-3 bytes per
+/// run instead of 8).
+void put_varint(std::vector<std::uint8_t>& out, std::uint64_t v) {
+  for (; v >= 0x80; v >>= 7) out.push_back(static_cast<std::uint8_t>(v | 0x80));
+  out.push_back(static_cast<std::uint8_t>(v));
+}
+std::uint64_t get_varint(const std::vector<std::uint8_t>& in, std::size_t& at) {
+  std::uint64_t v = 0;
+  for (int shift = 0; shift < 64; shift += 7) {
+    if (at >= in.size()) bad("ModelGrid: the deflated cell runs end early");
+    const std::uint8_t b = in[at++];
+    v |= static_cast<std::uint64_t>(b & 0x7f) << shift;
+    if (!(b & 0x80)) return v;
+  }
+  bad("ModelGrid: a deflated cell run is not a varint");
+}
+std::vector<std::uint8_t> packed_runs(const std::vector<std::int32_t>& runs) {
+  std::vector<std::uint8_t> out;
+  put_varint(out, runs.size() / 2);
+  std::int64_t end = 0;
+  for (std::size_t i = 0; i + 1 < runs.size(); i += 2) {
+    const std::int64_t gap = std::int64_t{runs[i]} - end;
+    put_varint(out, gap >= 0 ? std::uint64_t(gap) << 1 : (std::uint64_t(-(gap + 1)) << 1) | 1);
+    put_varint(out, static_cast<std::uint64_t>(runs[i + 1]));
+    end = std::int64_t{runs[i]} + runs[i + 1];
+  }
+  return out;
+}
+std::vector<std::int32_t> unpacked_runs(const std::vector<std::uint8_t>& in, std::size_t& at, std::size_t max_runs) {
+  const std::uint64_t count = get_varint(in, at);
+  if (count > max_runs) bad("ModelGrid: " + std::to_string(count) + " deflated cell runs for " + std::to_string(max_runs) + " cells");
+  std::vector<std::int32_t> runs;
+  std::int64_t end = 0;
+  for (std::uint64_t r = 0; r < count; ++r) {
+    const std::uint64_t z = get_varint(in, at), c = get_varint(in, at);
+    const std::int64_t gap = (z & 1) ? -static_cast<std::int64_t>(z >> 1) - 1 : static_cast<std::int64_t>(z >> 1);
+    const std::int64_t first = end + gap;
+    if (z >> 62 || first < 0 || first > std::numeric_limits<std::int32_t>::max() || c > std::uint64_t(max_runs))
+      bad("ModelGrid: a deflated cell run is out of range");
+    runs.push_back(static_cast<std::int32_t>(first));
+    runs.push_back(static_cast<std::int32_t>(c));
+    end = first + static_cast<std::int64_t>(c);
+  }
+  return runs;
+}
+
+std::vector<std::uint8_t> deflate_bytes(const std::vector<std::uint8_t>& in) {
+  uLongf n = compressBound(static_cast<uLong>(in.size()));
+  std::vector<std::uint8_t> out(n);
+  if (compress2(out.data(), &n, in.data(), static_cast<uLong>(in.size()), Z_BEST_COMPRESSION) != Z_OK)
+    throw std::runtime_error("to_idl(ZoneModel): zlib compress2 failed");
+  out.resize(n);
+  return out;
+}
+
+std::vector<std::uint8_t> inflate_bytes(const std::vector<std::uint8_t>& in, std::size_t expected) {
+  // `expected` bounds the output: uncompress writes at most that much (a longer stream is
+  // Z_BUF_ERROR).
+  std::vector<std::uint8_t> out(expected);
+  uLongf n = static_cast<uLongf>(expected);
+  const int rc = uncompress(out.data(), &n, in.data(), static_cast<uLong>(in.size()));
+  if (rc == Z_BUF_ERROR && !in.empty())
+    bad("ModelGrid: the deflated payload is longer than the " + std::to_string(expected) + " bytes its cells can need");
+  if (rc != Z_OK) bad("ModelGrid: the payload is not a whole zlib stream (zlib error " + std::to_string(rc) + ")");
+  out.resize(n);
+  return out;
+}
+
+}  // namespace
+
 aquafel_idl::ModelGrid to_idl(const ZoneModel& m, ModelEncoding encoding, std::uint64_t version,
                               std::int64_t tick) {
+  return to_idl(m, ModelCoding{encoding, false}, version, tick);
+}
+
+aquafel_idl::ModelGrid to_idl(const ZoneModel& m, ModelCoding coding, std::uint64_t version, std::int64_t tick) {
   if (m.mean.size() != m.cells.size() || m.stddev.size() != m.cells.size()) {
     throw std::invalid_argument("to_idl(ZoneModel): cells, mean and stddev sizes differ");
   }
+  const ModelEncoding e = coding.encoding;
+  if (m.relative != (e == ModelEncoding::kQ8Delta))
+    throw std::invalid_argument(m.relative ? std::string("to_idl(ZoneModel): a relative (q8-delta) model cannot travel as ") + to_string(e)
+                                           : "to_idl(ZoneModel): q8-delta needs the zone node's relative model");
   aquafel_idl::ModelGrid o;
   o.zone(m.zone);
   o.version(version);
   o.tick(tick);
   o.cell_count(static_cast<std::int32_t>(m.cells.size()));
-  o.cell_runs(encode_runs(m.cells));
-  if (encoding == ModelEncoding::kFloat32) {
-    o.encoding(aquafel_idl::FLOAT32_MEAN_STD);
+  if (!coding.deflate) o.cell_runs(encode_runs(m.cells));
+  o.encoding(idl_encoding(e));
+  if (!coding.deflate && e == ModelEncoding::kFloat32) {
     o.mean32().reserve(m.mean.size());
     o.std32().reserve(m.stddev.size());
     for (double v : m.mean) o.mean32().push_back(narrow(v));
     for (double v : m.stddev) o.std32().push_back(narrow(v));
-  } else {
-    o.encoding(aquafel_idl::FLOAT64_MEAN_STD);
+    return o;
+  }
+  if (!coding.deflate && e == ModelEncoding::kFloat64) {
     o.mean64(m.mean);
     o.std64(m.stddev);
+    return o;
+  }
+  const EncodedGrid mc = codes_of(m.mean_code, m.mean, e), sc = codes_of(m.std_code, m.stddev, e);
+  std::vector<std::uint8_t> payload = mc.bytes;
+  payload.insert(payload.end(), sc.bytes.begin(), sc.bytes.end());
+  if (coding.deflate && quantized(e)) {
+    difference_filter(payload.data(), mc.bytes.size());
+    difference_filter(payload.data() + mc.bytes.size(), sc.bytes.size());
+  }
+  o.mean_offset(mc.offset);
+  o.mean_scale(mc.scale);
+  o.std_offset(sc.offset);
+  o.std_scale(sc.scale);
+  o.deflated(coding.deflate);
+  if (coding.deflate) {
+    std::vector<std::uint8_t> stream = packed_runs(encode_runs(m.cells));
+    stream.insert(stream.end(), payload.begin(), payload.end());
+    o.payload(deflate_bytes(stream));
+  } else {
+    o.payload(std::move(payload));
   }
   return o;
 }
@@ -283,30 +418,79 @@ ModelEncoding encoding_of(const aquafel_idl::ModelGrid& m) {
   switch (m.encoding()) {
     case aquafel_idl::FLOAT32_MEAN_STD: return ModelEncoding::kFloat32;
     case aquafel_idl::FLOAT64_MEAN_STD: return ModelEncoding::kFloat64;
+    case aquafel_idl::FLOAT16_MEAN_STD: return ModelEncoding::kFloat16;
+    case aquafel_idl::Q8_MEAN_STD: return ModelEncoding::kQ8;
+    case aquafel_idl::Q8_DELTA_MEAN_STD: return ModelEncoding::kQ8Delta;
   }
   bad("ModelGrid: unknown encoding " + std::to_string(static_cast<unsigned>(m.encoding())));
 }
 
 ZoneModel from_idl(const aquafel_idl::ModelGrid& m) {
   if (m.cell_count() < 0) bad("ModelGrid: negative cell_count");
+  if (m.cell_count() > kMaxModelCells)
+    bad("ModelGrid: cell_count " + std::to_string(m.cell_count()) + " beyond " + std::to_string(kMaxModelCells));
   ZoneModel o;
   o.zone = m.zone();
-  o.cells = decode_runs(m.cell_runs(), m.cell_count());
-  const std::size_t n = o.cells.size();
-  if (encoding_of(m) == ModelEncoding::kFloat32) {
+  const ModelEncoding e = encoding_of(m);
+  // Deflated: the stream holds the cell runs, then the codes (at most 20 bytes per cell of runs).
+  const std::size_t n = static_cast<std::size_t>(m.cell_count());
+  std::vector<std::uint8_t> stream;
+  std::size_t at = 0;
+  if (m.deflated()) {
+    if (!m.cell_runs().empty()) bad("ModelGrid: a deflated grid carries its cell runs in the payload: cell_runs must be empty");
+    stream = inflate_bytes(m.payload(), 10 + 20 * n + 2 * n * bytes_per_value(e));
+    o.cells = decode_runs(unpacked_runs(stream, at, n), m.cell_count());
+  } else {
+    o.cells = decode_runs(m.cell_runs(), m.cell_count());
+  }
+  o.coding = ModelCoding{e, m.deflated()};
+  o.relative = e == ModelEncoding::kQ8Delta;
+  const bool typed = !m.deflated() && (e == ModelEncoding::kFloat32 || e == ModelEncoding::kFloat64);
+  if (typed && !m.payload().empty()) bad(std::string("ModelGrid: ") + to_string(e) + " without deflate needs an empty payload");
+  if (e == ModelEncoding::kFloat32 && typed) {
     if (m.mean32().size() != n || m.std32().size() != n || !m.mean64().empty() || !m.std64().empty()) {
       bad("ModelGrid: FLOAT32_MEAN_STD needs mean32/std32 of " + std::to_string(n) +
           " values and empty mean64/std64");
     }
     o.mean.assign(m.mean32().begin(), m.mean32().end());
     o.stddev.assign(m.std32().begin(), m.std32().end());
-  } else {
+    return o;
+  }
+  if (e == ModelEncoding::kFloat64 && typed) {
     if (m.mean64().size() != n || m.std64().size() != n || !m.mean32().empty() || !m.std32().empty()) {
       bad("ModelGrid: FLOAT64_MEAN_STD needs mean64/std64 of " + std::to_string(n) +
           " values and empty mean32/std32");
     }
     o.mean = m.mean64();
     o.stddev = m.std64();
+    return o;
+  }
+  if (!m.mean32().empty() || !m.std32().empty() || !m.mean64().empty() || !m.std64().empty())
+    bad(std::string("ModelGrid: ") + to_string(o.coding) + " carries its values in payload: mean32/std32/mean64/std64 must be empty");
+  const std::size_t w = bytes_per_value(e), expected = 2 * n * w;
+  std::vector<std::uint8_t> bytes =
+      m.deflated() ? std::vector<std::uint8_t>(stream.begin() + static_cast<std::ptrdiff_t>(at), stream.end()) : m.payload();
+  if (bytes.size() != expected)
+    bad(std::string("ModelGrid: ") + to_string(e) + " payload of " + std::to_string(bytes.size()) + " bytes, " +
+        std::to_string(n) + " cells need " + std::to_string(expected));
+  if (m.deflated() && quantized(e)) {
+    undo_difference_filter(bytes.data(), n);
+    undo_difference_filter(bytes.data() + n, n);
+  }
+  o.mean_code.encoding = o.std_code.encoding = e;
+  o.mean_code.bytes.assign(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(n * w));
+  o.std_code.bytes.assign(bytes.begin() + static_cast<std::ptrdiff_t>(n * w), bytes.end());
+  if (quantized(e)) {
+    o.mean_code.offset = m.mean_offset();
+    o.mean_code.scale = m.mean_scale();
+    o.std_code.offset = m.std_offset();
+    o.std_code.scale = m.std_scale();
+  }
+  try {
+    o.mean = decode_grid(o.mean_code);
+    o.stddev = decode_grid(o.std_code);
+  } catch (const std::invalid_argument& x) {
+    bad(std::string("ModelGrid: ") + x.what());
   }
   return o;
 }

@@ -383,7 +383,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     const auto m = root["mission"];
     check_keys(c, m, "mission",
                {"lambda", "vmax", "inertia", "check_interval_km", "fusion", "zone_threshold",
-                "zone_length_km", "length_scale", "length_scale_bounds", "noise"});
+                "zone_length_km", "length_scale", "length_scale_bounds", "noise", "model_encoding"});
     MissionConfig& mc = s.mission;
     get(c, m, "lambda", &mc.lambda, "mission");
     get(c, m, "vmax", &mc.vmax, "mission");
@@ -393,6 +393,9 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     std::string fusion;
     if (get(c, m, "fusion", &fusion, "mission") && !parse_fusion_mode(fusion, &mc.fusion))
       c.add(m["fusion"], "mission.fusion must be replace, bcm or rbcm");
+    std::string coding;
+    if (get(c, m, "model_encoding", &coding, "mission") && !parse_model_coding(coding, &mc.model_coding))
+      c.add(m["model_encoding"], "mission.model_encoding must be f32, f16, q8, q8-delta or f64, optionally with +deflate");
     get(c, m, "zone_threshold", &mc.zones.threshold_fraction, "mission");
     double zl = 0;
     if (get(c, m, "zone_length_km", &zl, "mission")) {

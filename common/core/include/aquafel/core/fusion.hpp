@@ -3,6 +3,8 @@
 #include <string>
 #include <vector>
 
+#include "aquafel/core/model_encoding.hpp"
+
 namespace aquafel {
 
 enum class FusionMode {
@@ -24,6 +26,14 @@ struct ZoneModel {
   int zone = -1;
   std::vector<int> cells;  ///< water indices
   std::vector<double> mean, stddev;
+  /// How the values travel (ZoneNode::model applies the encoding's loss; the DDS edge writes the
+  /// codes). f64 with no codes: the values as they are.
+  ModelCoding coding{ModelEncoding::kFloat64, false};
+  /// The codes of mean and stddev (empty unless a zone node encoded them).
+  EncodedGrid mean_code, std_code;
+  /// q8-delta: mean / stddev are differences from the server's exploration model on `cells`;
+  /// MissionServer::on_zone_model adds it and clears the flag.
+  bool relative = false;
 };
 
 /// Fuses in place: `mean`/`stddev` hold the exploration model on all water cells on entry and

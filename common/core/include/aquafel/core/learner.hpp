@@ -62,4 +62,11 @@ class Learner {
   int evaluations_ = 0;
 };
 
+/// The model of a sample set fitted once, on every water cell: a whole-lake Learner given the
+/// samples in order with one fit after the last. q8-delta's reference (model_encoding.hpp): the
+/// server (its exploration samples) and each zone node (the same samples, its exploration data)
+/// compute it with this one function, so both sides hold the same values bit for bit.
+void exploration_model(const LakeMap& map, const GpConfig& gp, const std::vector<Sample>& samples,
+                       std::vector<double>& mean, std::vector<double>& stddev);
+
 }  // namespace aquafel

@@ -87,7 +87,11 @@ struct MissionConfig {
   double target_separation = 20.0;
   FusionMode fusion = FusionMode::kReplace;
   bool zone_models_whole_lake = false;  ///< zone nodes report their model on every water cell
-  bool model_float32 = true;            ///< zone model grids carry float32 mean/std (wire encoding)
+  /// How zone models travel (scenario mission.model_encoding): f32 (float32 mean/std, the former
+  /// default), f16, q8, q8-delta, f64, each optionally "+deflate" (model_encoding.hpp). The zone
+  /// node applies the encoding's loss, so every transport delivers the same values. Default
+  /// q8-delta+deflate: >= 4x smaller than f32 at < 0.1 % lake-MSE cost (docs/benchmarks.md).
+  ModelCoding model_coding{ModelEncoding::kQ8Delta, true};
   ProjectionConfig projection;
   GpConfig gp;
   double lawnmower_step = 2.0;         ///< cells per iteration (lane spacing)

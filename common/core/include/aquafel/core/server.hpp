@@ -69,6 +69,8 @@ class MissionServer {
   /// Exploration samples in arrival order (what zone nodes start from).
   const std::vector<Sample>& central_samples() const { return central_samples_; }
 
+  /// A zone node's model (replaces the zone's previous one). A relative (q8-delta) model gets
+  /// the exploration model, computed as the zone nodes do (exploration_model), added back.
   void on_zone_model(const ZoneModel& m);
   /// The final water-quality map (mean, std on every water cell).
   void final_map(std::vector<double>& mean, std::vector<double>& stddev);
@@ -113,6 +115,12 @@ class MissionServer {
   std::vector<Guidance> guidance_;  ///< [0] fleet; [1 + k] zone k (centralized)
   ZonePlan plan_;
   std::vector<ZoneModel> zone_models_;
+  /// q8-delta's reference: exploration_model(central_samples_), for reference_of_ samples.
+  std::vector<double> reference_mean_, reference_sd_;
+  std::size_t reference_of_ = 0;
+  bool has_reference_ = false;
+  /// A q8-delta model with the exploration model added back (others unchanged).
+  ZoneModel resolved(const ZoneModel& m);
   double last_sample_mean_ = 0.0;
   double interval_start_mean_ = 0.0, interval_start_max_ = 0.0, prev_max_ = 0.0;
   double eps_ = 0.95;

@@ -37,7 +37,9 @@ class ZoneNode {
   void on_states(const std::vector<VehicleState>& states);
 
   const Guidance& guidance() const { return guidance_; }
-  /// The zone model on the zone's cells, or every water cell when whole_lake.
+  /// The zone model on the zone's cells, or every water cell when whole_lake, encoded (and
+  /// decoded) with MissionConfig::model_coding: under q8-delta its values are the differences
+  /// from the exploration model (ZoneModel::relative).
   ZoneModel model(bool whole_lake);
   int num_fits() const { return learner_ ? learner_->num_fits() : 0; }
   /// Zone samples accepted so far (each one fitted).
@@ -50,6 +52,11 @@ class ZoneNode {
   int zone_;
   std::int64_t accepted_ = 0;
   std::vector<Sample> prior_;
+  /// q8-delta's reference: exploration_model(prior_) on every water cell, for reference_of_ samples.
+  std::vector<double> reference_mean_, reference_sd_;
+  std::size_t reference_of_ = 0;
+  bool has_reference_ = false;
+  void encode(ZoneModel& z);
   std::unique_ptr<Learner> learner_;
   std::vector<int> cells_;
   std::vector<int> members_;

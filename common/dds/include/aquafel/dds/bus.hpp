@@ -14,9 +14,9 @@
 
 namespace aquafel::dds {
 
-struct PortOptions {
-  bool model_float32 = true;  ///< zone models on the wire as float32 (MissionConfig::model_float32)
-};
+/// Nothing to choose today: a zone model travels in the coding its zone node applied
+/// (ZoneModel::coding, from MissionConfig::model_coding).
+struct PortOptions {};
 
 class DdsPort : public Port {
  public:

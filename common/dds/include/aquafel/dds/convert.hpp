@@ -59,7 +59,9 @@ void add_traffic_counters(const TrafficReport& report, RoleStatus& status);
 /// The traffic counters of a status (inverse of add_traffic_counters; other counters ignored).
 TrafficReport traffic_from_counters(const RoleStatus& status);
 
-enum class ModelEncoding { kFloat32, kFloat64 };
+/// Zone-model encodings (aquafel/core/model_encoding.hpp).
+using aquafel::ModelCoding;
+using aquafel::ModelEncoding;
 
 // ---- core <-> IDL ---------------------------------------------------------------------------
 
@@ -80,10 +82,20 @@ FitReport from_idl(const aquafel_idl::FitReport& r);
 aquafel_idl::ZonePlan to_idl(const ZonePlan& p, std::int64_t tick = 0);
 ZonePlan from_idl(const aquafel_idl::ZonePlan& p);
 
+/// A zone model in `coding` (model_encoding.hpp has each encoding's loss). The codes a zone node
+/// kept (ZoneModel::mean_code / std_code, same encoding) are written as they are, so the receiver
+/// decodes exactly the values the node holds; without them the values are encoded here. Deflate
+/// (zlib) is lossless. Throws std::invalid_argument for inconsistent sizes, a q8 grid with
+/// NaN/inf, q8-delta of a model that is not relative, or a relative model in another encoding.
+aquafel_idl::ModelGrid to_idl(const ZoneModel& m, ModelCoding coding, std::uint64_t version = 0,
+                              std::int64_t tick = 0);
 /// Float32 (default) halves the grid; values then carry ~7 significant digits (relative error
 /// <= 2^-24, plus flush of |x| < 1.2e-38 to 0 and overflow to inf beyond 3.4e38).
 aquafel_idl::ModelGrid to_idl(const ZoneModel& m, ModelEncoding encoding = ModelEncoding::kFloat32,
                               std::uint64_t version = 0, std::int64_t tick = 0);
+/// The decoded model, its coding and codes; a Q8_DELTA grid gives a relative model (the server
+/// adds the exploration model). Refuses wrong sizes, a bad deflate stream, an unknown encoding
+/// and a non-finite or negative q8 scale.
 ZoneModel from_idl(const aquafel_idl::ModelGrid& m);
 ModelEncoding encoding_of(const aquafel_idl::ModelGrid& m);
 
