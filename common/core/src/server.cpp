@@ -276,6 +276,12 @@ Step MissionServer::end_check_interval() {
 
 void MissionServer::switch_phase() {
   switch_samples_ = central_->num_samples();
+  if (config_.federated() && config_.model_coding.encoding == ModelEncoding::kQ8Delta) {
+    // q8-delta's reference (resolved()) now, while the zone nodes compute theirs.
+    exploration_model(*map_, config_.gp, central_samples_, reference_mean_, reference_sd_);
+    reference_of_ = central_samples_.size();
+    has_reference_ = true;
+  }
   std::vector<double> mean(map_->num_water()), sd;
   central_->predict_lake(mean, sd);
   plan_.zones = compute_action_zones(*map_, mean, v_, config_.zones.radius(v_),

@@ -49,6 +49,12 @@ void ZoneNode::on_plan(const ZonePlan& plan) {
       config_.targets_in_safe_area ? WaterKeeper(*map_, config_.projection).safe_subset(cells_) : cells_;
   learner_ = std::make_unique<Learner>(*map_, config_.gp, region);
   for (const Sample& s : prior_) learner_->add(s);
+  if (config_.model_coding.encoding == ModelEncoding::kQ8Delta) {
+    // q8-delta's reference now (one fit), not at FINISH, where it would delay the lock-step answer.
+    exploration_model(*map_, config_.gp, prior_, reference_mean_, reference_sd_);
+    reference_of_ = prior_.size();
+    has_reference_ = true;
+  }
   guidance_.coeff = config_.exploit;
   guidance_.inertia = config_.inertia;
   guidance_.max_mean = at(*map_, plan.zones.centre.at(zone_));
