@@ -121,9 +121,9 @@ TEST_F(DdsLoopback, TransientLocalLateJoinerGetsZonePlanAndEarlierSamples) {
   std::vector<aquafel_idl::ZonePlan> plans;
   ASSERT_EQ(plan_reader.take_n(plans, 1, kDelivery), 1u);
   EXPECT_EQ(plans[0].tick(), 40);
-  const ZonePlan r = from_idl(plans[0]);
-  EXPECT_EQ(r.zones.cells, plan.zones.cells);
-  EXPECT_EQ(r.zones.zone_of, plan.zones.zone_of);
+  const ZonePlan r = from_idl(plans[0]);  // the receiver computes the cells (dds_convert_test)
+  EXPECT_EQ(r.zones.centre, plan.zones.centre);
+  EXPECT_EQ(r.zones.priority, plan.zones.priority);
   EXPECT_EQ(r.assignment, plan.assignment);
   EXPECT_EQ(r.global_max_uncertainty, plan.global_max_uncertainty);
 

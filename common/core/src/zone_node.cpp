@@ -49,6 +49,12 @@ void ZoneNode::on_plan(const ZonePlan& plan) {
       config_.targets_in_safe_area ? WaterKeeper(*map_, config_.projection).safe_subset(cells_) : cells_;
   learner_ = std::make_unique<Learner>(*map_, config_.gp, region);
   for (const Sample& s : prior_) learner_->add(s);
+  if (config_.model_coding.encoding == ModelEncoding::kQ8Delta) {
+    // q8-delta's reference now (one fit), not at FINISH, where it would delay the lock-step answer.
+    exploration_model(*map_, config_.gp, prior_, reference_mean_, reference_sd_);
+    reference_of_ = prior_.size();
+    has_reference_ = true;
+  }
   guidance_.coeff = config_.exploit;
   guidance_.inertia = config_.inertia;
   guidance_.max_mean = at(*map_, plan.zones.centre.at(zone_));
@@ -109,12 +115,32 @@ ZoneModel ZoneNode::model(bool whole_lake) {
     z.cells = cells_;
   }
   learner_->predict_cells(z.cells, z.mean, z.stddev);
-  if (config_.model_float32)  // the model grid's wire encoding; applied here so every transport agrees
-    for (std::size_t i = 0; i < z.cells.size(); ++i) {
-      z.mean[i] = static_cast<double>(static_cast<float>(z.mean[i]));
-      z.stddev[i] = static_cast<double>(static_cast<float>(z.stddev[i]));
-    }
+  encode(z);
   return z;
+}
+
+void ZoneNode::encode(ZoneModel& z) {
+  // The model grid's wire encoding, applied here (encode + decode) so every transport agrees; the
+  // DDS edge writes the codes kept in the model.
+  const ModelCoding c = config_.model_coding;
+  z.coding = c;
+  if (c.encoding == ModelEncoding::kFloat64) return;
+  if (c.encoding == ModelEncoding::kQ8Delta) {
+    if (!has_reference_ || reference_of_ != prior_.size()) {
+      exploration_model(*map_, config_.gp, prior_, reference_mean_, reference_sd_);
+      reference_of_ = prior_.size();
+      has_reference_ = true;
+    }
+    for (std::size_t j = 0; j < z.cells.size(); ++j) {
+      z.mean[j] -= reference_mean_.at(z.cells[j]);
+      z.stddev[j] -= reference_sd_.at(z.cells[j]);
+    }
+    z.relative = true;
+  }
+  z.mean_code = encode_grid(z.mean, c.encoding);
+  z.std_code = encode_grid(z.stddev, c.encoding);
+  z.mean = decode_grid(z.mean_code);
+  z.stddev = decode_grid(z.std_code);
 }
 
 }  // namespace aquafel
