@@ -14,7 +14,8 @@ add_executable(aquafel-experiment experiment/main.cpp)
 target_link_libraries(aquafel-experiment PRIVATE aquafel_experiment_lib aquafel::warnings)
 target_compile_definitions(aquafel-experiment PRIVATE AQUAFEL_DEFAULT_MAP="${PROJECT_SOURCE_DIR}/scenarios/maps/ypacarai.geojson")
 
-add_executable(aquafel-run run/main.cpp run/launcher.cpp run/netns.cpp run/faults.cpp run/collect.cpp)
+add_executable(aquafel-run run/main.cpp run/launcher.cpp run/netns.cpp run/faults.cpp run/collect.cpp
+               run/model_report.cpp)
 target_link_libraries(aquafel-run PRIVATE aquafel_experiment_lib aquafel::app aquafel::warnings)
 add_dependencies(aquafel-run aquafel-server aquafel-node aquafel-vehicle aquafel-pki)
 install(TARGETS aquafel-run aquafel-experiment RUNTIME DESTINATION bin)

@@ -1,6 +1,7 @@
 /// Time per sampling event of the learners' models on a synthetic elliptic lake.
 ///   aquafel_gp_bench --cells N --samples n [--backend gmrf|dense] [--events K]
-///                    [--fit-evals E] [--updown 0|1]
+///                    [--fit-evals E] [--updown 0|1] [--alpha A] [--mesh-spacing H]
+///                    [--max-nodes M] [--vehicles V --refresh-events R]
 /// --fit-evals caps the GMRF's ML-II evaluations (large lakes: time per evaluation x the usual
 /// count); --updown 0 skips the refactor-vs-updown comparison (its simplicial factor is slow).
 /// Adds n-1 samples at random water cells (smooth field), then K sampling events of one new
@@ -49,6 +50,7 @@ double field(Cell c) { return 0.5 + 0.3 * std::sin(0.05 * c.x) * std::cos(0.04 *
 
 int main(int argc, char** argv) {
   int cells = 6000, samples = 100, events = 3, fit_evals = 0, updown = 1;
+  int alpha = 2, mesh_spacing = 0, max_nodes = 1 << 30, vehicles = 0, refresh_events = 0;
   std::string backend = "gmrf";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i];
@@ -64,6 +66,16 @@ int main(int argc, char** argv) {
       fit_evals = std::atoi(argv[i + 1]);
     else if (k == "--updown")
       updown = std::atoi(argv[i + 1]);
+    else if (k == "--alpha")
+      alpha = std::atoi(argv[i + 1]);
+    else if (k == "--mesh-spacing")
+      mesh_spacing = std::atoi(argv[i + 1]);
+    else if (k == "--max-nodes")
+      max_nodes = std::atoi(argv[i + 1]);
+    else if (k == "--vehicles")
+      vehicles = std::atoi(argv[i + 1]);
+    else if (k == "--refresh-events")
+      refresh_events = std::atoi(argv[i + 1]);
     else {
       std::fprintf(stderr, "usage: %s --cells N --samples n [--backend gmrf|dense] [--events K]\n",
                    argv[0]);
@@ -110,6 +122,9 @@ int main(int argc, char** argv) {
   }
   GmrfConfig c;  // the Learner's mapping of the default GpConfig: range = 2 l in [0.2, 20]
   if (fit_evals > 0) c.max_evaluations = fit_evals, c.grid_points = std::max(2, fit_evals - 2);
+  c.alpha = alpha;
+  c.mesh_spacing = mesh_spacing;
+  c.max_nodes = max_nodes;
   double t0 = now_s();
   Gmrf g(map, c);
   const double t_analyse = now_s() - t0;
@@ -135,11 +150,37 @@ int main(int argc, char** argv) {
   }
   const long nnz = g.factor_nonzeros();
   std::printf(
-      "gmrf cells %d samples %d | analyse %.3f s | fit %.3f s (%.0f evals, %.3f s each) | "
-      "mean %.4f s | std %.3f s | nnz(L) %.3g | range %.2f var %.3f\n",
-      n, samples, t_analyse, median(tf), median(evals), median(tf) / std::max(1.0, median(evals)),
-      median(tm), median(ts), double(nnz), g.range(), g.variance());
+      "gmrf cells %d samples %d alpha %d | mesh h %d, %d nodes | analyse %.3f s | fit %.3f s "
+      "(%.0f evals, %.3f s each) | mean %.4f s | std %.3f s | nnz(L) %.3g | range %.2f var %.3f\n",
+      n, samples, alpha, g.mesh_spacing(), g.num_nodes(), t_analyse, median(tf), median(evals),
+      median(tf) / std::max(1.0, median(evals)), median(tm), median(ts), double(nnz), g.range(),
+      g.variance());
   std::fflush(stdout);
+  if (refresh_events > 0) {
+    // Sampling events between scheduled fits: V new samples each, then the numeric
+    // refactorisation and the mean (one solve), then the std (selected inversion).
+    std::vector<double> tr, tsd, tot;
+    int next = samples + events;
+    for (int e = 0; e < refresh_events; ++e) {
+      for (int v = 0; v < std::max(1, vehicles); ++v) {
+        const Sample s = sample(next++);
+        g.add(map.water_index(s.cell()), s.value);
+      }
+      t0 = now_s();
+      g.mean(mean.data());
+      tr.push_back(now_s() - t0);
+      t0 = now_s();
+      g.stddev(sd.data());
+      tsd.push_back(now_s() - t0);
+      tot.push_back(tr.back() + tsd.back());
+    }
+    std::printf(
+        "  refresh per event (%d new samples, no fit; %d events): refactor+mean %.3f s, std %.3f "
+        "s, total median %.3f s max %.3f s\n",
+        std::max(1, vehicles), refresh_events, median(tr), median(tsd), median(tot),
+        *std::max_element(tot.begin(), tot.end()));
+    std::fflush(stdout);
+  }
   if (!updown) return 0;
   // One new sample at fixed hyper-parameters: refactor vs updown (both then solve the mean).
   std::vector<double> tr, tu;

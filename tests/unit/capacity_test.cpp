@@ -32,8 +32,11 @@ TEST(DenseGpCapacity, TooManyWaterCellsNamesTheLimitAndTheSparseBackend) {
   EXPECT_TRUE(contains(e, "1000000 water cells")) << e;
   EXPECT_TRUE(contains(e, "at most " + std::to_string(kDenseGpMaxWaterCells) + " water cells"))
       << e;
-  EXPECT_TRUE(contains(e, "sparse backend `gmrf` is planned")) << e;
+  EXPECT_TRUE(contains(e, "sparse backend `gmrf`")) << e;
   EXPECT_EQ(dense_gp_capacity_problem(kDenseGpMaxWaterCells + 1, m).empty(), false);
+  MissionConfig sparse;  // the GMRF backend is not refused
+  sparse.gp.backend = GpBackend::kGmrf;
+  EXPECT_TRUE(dense_gp_capacity_problem(1000000, sparse).empty());
 }
 
 TEST(DenseGpCapacity, TooManySamplesNamesTheLimit) {

@@ -204,5 +204,109 @@ TEST(Gmrf, LearnerBackendsBothInterpolateAndShrinkVarianceNearSamples) {
   }
 }
 
+TEST(Gmrf, TakahashiMatchesDenseInverseForHigherAlphaAndACoarseMesh) {
+  // alpha = 3 on the cells, and alpha = 2 on a mesh of spacing 2 (bilinear weights): the cell
+  // variances diag(A P^-1 A^T) and the means A P^-1 A^T y / r against dense linear algebra.
+  const LakeMap map = test::ellipse_map(30, 24);
+  for (int variant = 0; variant < 3; ++variant) {
+    GmrfConfig c = fixed_gmrf(6.0, variant == 2 ? GmrfUpdate::kUpdown : GmrfUpdate::kRefactor);
+    c.alpha = variant == 0 ? 3 : 2;
+    c.mesh_spacing = variant == 0 ? 1 : 2;
+    Gmrf g(map, c);
+    EXPECT_EQ(g.mesh_spacing(), c.mesh_spacing);
+    if (variant > 0) EXPECT_LT(g.num_nodes(), map.num_water() / 2);
+    const int n = map.num_water();
+    const Eigen::MatrixXd a = Eigen::MatrixXd(g.observation_matrix());
+    Eigen::VectorXd y = Eigen::VectorXd::Zero(n);
+    std::vector<double> mean(n), sd(n);
+    for (int k : {3, 50, 101, 150, 222, 301, n - 2}) {
+      g.add(k, std::cos(0.1 * k));
+      y[k] = std::cos(0.1 * k);
+      if (variant == 2) g.mean(mean.data());  // keeps the factor: the next add is an updown
+    }
+    g.mean(mean.data());
+    g.stddev(sd.data());
+    const Eigen::MatrixXd cov = Eigen::MatrixXd(g.posterior_precision()).inverse();
+    const Eigen::MatrixXd cell_cov = a * cov * a.transpose();
+    Eigen::VectorXd obs = Eigen::VectorXd::Zero(n);
+    for (int k : {3, 50, 101, 150, 222, 301, n - 2}) obs[k] = 1.0;
+    const double r = c.noise / c.variance;
+    // mu = P1^-1 A^T y / r with P1 = variance * P (unit-variance posterior precision).
+    const Eigen::VectorXd mu = a * (cov * (a.transpose() * (obs.asDiagonal() * y))) / r / g.variance();
+    for (int i = 0; i < n; ++i) {
+      EXPECT_NEAR(sd[i] * sd[i], cell_cov(i, i), 1e-8 * cell_cov(i, i)) << variant << " cell " << i;
+      EXPECT_NEAR(mean[i], mu[i], 1e-7) << variant << " cell " << i;
+    }
+  }
+}
+
+TEST(Gmrf, HigherAlphaInteriorPriorVarianceIsTheConfiguredVariance) {
+  const LakeMap map = test::rectangle_map(61, 61);
+  for (int alpha : {3, 4}) {
+    GmrfConfig c = fixed_gmrf(8.0);
+    c.alpha = alpha;
+    Gmrf g(map, c);
+    std::vector<double> sd(map.num_water());
+    g.stddev(sd.data());
+    const double centre = sd[map.water_index({30, 30})];
+    EXPECT_NEAR(centre * centre, 1.0, 0.03) << "alpha " << alpha;
+  }
+}
+
+TEST(Gmrf, ACoverLimitsTheFieldToItsCells) {
+  const LakeMap map = test::ellipse_map(40, 30);
+  std::vector<int> west;
+  for (int w = 0; w < map.num_water(); ++w)
+    if (map.water_cells()[w].x < 20) west.push_back(w);
+  Gmrf g(map, fixed_gmrf(6.0), west);
+  const int east = map.water_index({30, 15}), inside = map.water_index({10, 15});
+  EXPECT_FALSE(g.covers(east));
+  EXPECT_TRUE(g.covers(inside));
+  EXPECT_FALSE(g.add(east, 5.0));  // ignored
+  EXPECT_TRUE(g.add(inside, 0.7));
+  EXPECT_EQ(g.size(), 1);
+  std::vector<double> mean(map.num_water()), sd(map.num_water());
+  g.mean(mean.data());
+  g.stddev(sd.data());
+  EXPECT_NEAR(mean[inside], 0.7, 1e-3);
+  EXPECT_EQ(mean[east], 0.0);
+  EXPECT_NEAR(sd[east], 1.0, 1e-12);  // the prior
+  EXPECT_LT(sd[inside], 0.01);
+}
+
+/// The profile the learners use (alpha 3, range up to 40 cells) against the dense GP on the
+/// same samples of a smooth field: stated tolerances on the mean and std over the lake.
+TEST(Gmrf, LearnerMeanAndStdAreCloseToTheDenseGpOnASmallGrid) {
+  const LakeMap map = test::ellipse_map(40, 30);
+  auto field = [](Cell c) { return 0.5 + 0.4 * std::exp(-((c.x - 14.0) * (c.x - 14.0) + (c.y - 12.0) * (c.y - 12.0)) / 60.0); };
+  std::vector<double> mean[2], sd[2];
+  int b = 0;
+  for (GpBackend backend : {GpBackend::kDense, GpBackend::kGmrf}) {
+    GpConfig gp;
+    gp.backend = backend;
+    Learner learner(map, gp);
+    for (const Cell& c : map.water_cells())
+      if (c.x % 4 == 1 && c.y % 4 == 1) {
+        Sample s;
+        s.position = centre_of(c);
+        s.value = field(c);
+        learner.add_and_fit(s);
+      }
+    learner.predict_lake(mean[b], sd[b]);
+    ++b;
+  }
+  double worst_mean = 0, worst_sd = 0, mse[2] = {0, 0};
+  for (int i = 0; i < map.num_water(); ++i) {
+    worst_mean = std::max(worst_mean, std::abs(mean[0][i] - mean[1][i]));
+    worst_sd = std::max(worst_sd, std::abs(sd[0][i] - sd[1][i]));
+    for (int k = 0; k < 2; ++k) mse[k] += std::pow(mean[k][i] - field(map.water_cells()[i]), 2);
+  }
+  EXPECT_LT(worst_mean, 0.05);
+  EXPECT_LT(worst_sd, 0.25);
+  EXPECT_LT(mse[1], 3.0 * mse[0]);
+  std::printf("gmrf vs dense: max |mean diff| %.4f, max |sd diff| %.4f, mse %.2e vs %.2e\n",
+              worst_mean, worst_sd, mse[1] / map.num_water(), mse[0] / map.num_water());
+}
+
 }  // namespace
 }  // namespace aquafel

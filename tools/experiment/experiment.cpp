@@ -37,6 +37,11 @@ std::string apply_override(MissionConfig& m, const std::string& key, const std::
   else if (key == "inertia") m.inertia = x;
   else if (key == "c4") m.exploit.c4 = x;
   else if (key == "length_scale_max") m.gp.length_scale_max = m.gp.length_scale = x;
+  else if (key == "gmrf_alpha") m.gp.gmrf_alpha = int(x);
+  else if (key == "gmrf_range_max") m.gp.gmrf_range_max = x;
+  else if (key == "gmrf_mesh_spacing") m.gp.gmrf_mesh_spacing = int(x);
+  else if (key == "gmrf_max_nodes") m.gp.gmrf_max_nodes = int(x);
+  else if (key == "gmrf_refit_growth") m.gp.gmrf_refit_growth = x;
   else return "unknown parameter '" + key + "'";
   return "";
 }

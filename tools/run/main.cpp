@@ -16,6 +16,7 @@
 #include "run/collect.hpp"
 #include "run/faults.hpp"
 #include "run/launcher.hpp"
+#include "run/model_report.hpp"
 #include "run/netns.hpp"
 
 namespace {
@@ -374,12 +375,14 @@ int main(int argc, char** argv) {
                       {"mse_zones_per_zone", rec.metrics.mse_zones}};
       j["samples"] = rec.result.samples;
       j["fits"] = rec.result.fits;
+      j["model"] = tools::model_report(rec.result.model);
       j["rejected_samples"] = rec.result.rejected_samples;
       if (figures) {
         fs::create_directories(dir + "/figures");
         tools::write_run_figures(dir + "/figures", "", map, truth, rec, true);
       }
     }
+    j["peak_rss"] = tools::peak_rss_report();
     tools::write_text(dir + "/report.json", j.dump(2) + "\n");
     std::printf("scenario %s: %s, profile %s, %d vehicles, %s (map %s, %d water cells)\n", sc.name.c_str(),
                 to_string(mission.planner), to_string(mission.profile), mission.vehicles,

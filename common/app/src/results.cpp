@@ -36,6 +36,13 @@ void write_run_result(const std::string& path, const RunResult& r) {
   j["rejected_samples"] = r.rejected_samples;
   j["delivery"] = {{"accepted", r.delivery.accepted}, {"rejected", r.delivery.rejected},
                    {"duplicates", r.delivery.duplicates}};
+  j["model"] = {{"backend", r.model.backend},
+                {"cells", r.model.cells},
+                {"nodes", r.model.nodes},
+                {"samples", r.model.samples},
+                {"refreshes", r.model.refreshes},
+                {"refresh_s_median", r.model.refresh_s_median},
+                {"refresh_s_max", r.model.refresh_s_max}};
   nlohmann::json events = nlohmann::json::array();
   for (const auto& e : r.events)
     events.push_back({{"peer", to_string(e.peer)}, {"what", e.what}, {"last_heard_s", e.last_heard},
@@ -69,6 +76,16 @@ RunResult read_run_result(const std::string& path) {
       r.delivery.accepted = d.at("accepted").get<long>();
       r.delivery.rejected = d.at("rejected").get<long>();
       r.delivery.duplicates = d.at("duplicates").get<long>();
+    }
+    if (j.contains("model")) {
+      const auto& m = j.at("model");
+      r.model.backend = m.at("backend").get<std::string>();
+      r.model.cells = m.at("cells").get<int>();
+      r.model.nodes = m.at("nodes").get<int>();
+      r.model.samples = m.at("samples").get<int>();
+      r.model.refreshes = m.at("refreshes").get<int>();
+      r.model.refresh_s_median = m.at("refresh_s_median").get<double>();
+      r.model.refresh_s_max = m.at("refresh_s_max").get<double>();
     }
     if (j.contains("events"))
       for (const auto& e : j.at("events")) {

@@ -12,7 +12,10 @@ double expected_samples(const MissionConfig& mission) {
 }
 
 std::string dense_gp_capacity_problem(int water_cells, const MissionConfig& mission) {
-  const char* sparse = "a sparse backend `gmrf` is planned for larger problems";
+  if (mission.gp.backend != GpBackend::kDense) return "";
+  const char* sparse =
+      "or the sparse backend `gmrf`: model: {backend: gmrf} in the scenario, --set backend=gmrf "
+      "in aquafel-experiment";
   const double n = expected_samples(mission);
   std::ostringstream o;
   if (water_cells > kDenseGpMaxWaterCells) {

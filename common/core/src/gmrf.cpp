@@ -2,6 +2,8 @@
 
 #include <cholmod.h>
 
+#include <Eigen/SparseCore>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -14,73 +16,134 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kLog2Pi = 1.8378770664093453;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-const double kSqrt8 = std::sqrt(8.0);  ///< sqrt(8 nu), nu = 1
+/// kappa at practical range `range`: sqrt(8 nu) / range, nu = alpha - 1 in 2-D.
+double kappa_of(double range, int alpha) { return std::sqrt(8.0 * (alpha - 1)) / range; }
 
-/// A lower-triangle CSC pattern (rows sorted, diagonal first) with the values of the parts
-/// the precision is assembled from: Q = tau (kappa^4 I + 2 kappa^2 L + L^2), M = kappa^2 I + L.
+/// A lower-triangle CSC pattern (rows sorted, diagonal first) of (kappa^2 I + L)^alpha with the
+/// values of the powers of L on it: pow[k][e] = (L^k)_e, k = 0..alpha, so that
+/// (kappa^2 I + L)^alpha = sum_k C(alpha, k) kappa^(2 (alpha - k)) L^k.
 struct Pattern {
   std::vector<int> p, i;
-  std::vector<double> id, lap, lap2;
+  std::vector<std::vector<double>> pow;
 };
 
-Pattern lattice_pattern(const LakeMap& map, bool squared) {
+/// Values of the pattern at kappa^2: (kappa^2 I + L)^alpha, times `scale`.
+void pattern_values(const Pattern& pt, double k2, double scale, double* x) {
+  const int alpha = static_cast<int>(pt.pow.size()) - 1;
+  std::vector<double> coef(alpha + 1);
+  for (int k = 0; k <= alpha; ++k) {
+    double binom = 1.0;
+    for (int t = 0; t < k; ++t) binom = binom * (alpha - t) / (t + 1);
+    coef[k] = scale * binom * std::pow(k2, alpha - k);
+  }
+  for (std::size_t e = 0; e < pt.i.size(); ++e) {
+    double v = 0.0;
+    for (int k = 0; k <= alpha; ++k) v += coef[k] * pt.pow[k][e];
+    x[e] = v;
+  }
+}
+
+/// The lattice the field lives on: nodes at cells (h i, h j) of the map; present when some
+/// covered water cell gives them a positive bilinear weight (h = 1: the covered cells).
+struct NodeGrid {
+  int h = 1;
+  int ox = 0, oy = 0, nx = 0, ny = 0;  ///< bounding box of the node lattice indices
+  std::vector<int> index;              ///< nx * ny, -1 = absent
+  std::vector<Cell> nodes;             ///< lattice indices (i, j), y-major
+  int at(int i, int j) const {
+    i -= ox, j -= oy;
+    return (i < 0 || j < 0 || i >= nx || j >= ny) ? -1 : index[std::size_t(j) * nx + i];
+  }
+};
+
+/// The bilinear weights of cell c on the lattice of spacing h: f(i, j, w) for every corner of
+/// its element with w > 0 (one corner with w = 1 when h = 1).
+template <class F>
+void corners(Cell c, int h, F&& f) {
+  const int i = c.x / h, j = c.y / h;
+  const double u = double(c.x - h * i) / h, v = double(c.y - h * j) / h;
+  f(i, j, (1.0 - u) * (1.0 - v));
+  if (u > 0) f(i + 1, j, u * (1.0 - v));
+  if (v > 0) f(i, j + 1, (1.0 - u) * v);
+  if (u > 0 && v > 0) f(i + 1, j + 1, u * v);
+}
+
+/// Nodes of spacing h for the covered water cells (all when `covered` is empty).
+NodeGrid node_grid(const LakeMap& map, const std::vector<char>& covered, int h) {
+  NodeGrid g;
+  g.h = h;
+  g.ox = map.min_water_x() / h, g.oy = map.min_water_y() / h;
+  g.nx = map.max_water_x() / h + 2 - g.ox, g.ny = map.max_water_y() / h + 2 - g.oy;
+  std::vector<char> used(std::size_t(g.nx) * g.ny, 0);
   const auto& cells = map.water_cells();
-  const int n = map.num_water();
-  std::vector<std::vector<int>> nb(n);
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    if (!covered.empty() && !covered[k]) continue;
+    corners(cells[k], h, [&](int i, int j, double) {
+      used[std::size_t(j - g.oy) * g.nx + (i - g.ox)] = 1;
+    });
+  }
+  g.index.assign(used.size(), -1);
+  for (std::size_t f = 0; f < used.size(); ++f)
+    if (used[f]) {
+      g.index[f] = static_cast<int>(g.nodes.size());
+      g.nodes.push_back({g.ox + int(f % g.nx), g.oy + int(f / g.nx)});
+    }
+  return g;
+}
+
+Pattern lattice_pattern(const NodeGrid& g, int alpha) {
+  using Sp = Eigen::SparseMatrix<double>;
+  const int n = static_cast<int>(g.nodes.size());
+  std::vector<Eigen::Triplet<double>> tl, ts;
   for (int j = 0; j < n; ++j) {
-    const Cell c = cells[j];
+    const Cell c = g.nodes[j];
+    int deg = 0;
     for (Cell d :
          {Cell{c.x - 1, c.y}, Cell{c.x + 1, c.y}, Cell{c.x, c.y - 1}, Cell{c.x, c.y + 1}}) {
-      const int k = map.water_index(d);
-      if (k >= 0) nb[j].push_back(k);
+      const int k = g.at(d.x, d.y);
+      if (k < 0) continue;
+      ++deg;
+      tl.emplace_back(k, j, -1.0);
+      ts.emplace_back(k, j, 1.0);
     }
+    tl.emplace_back(j, j, double(deg));
+    ts.emplace_back(j, j, 1.0);
   }
+  Sp lap(n, n), step(n, n);
+  lap.setFromTriplets(tl.begin(), tl.end());
+  step.setFromTriplets(ts.begin(), ts.end());
+  // The pattern: (I + W)^alpha, positive entries (no cancellation), lower triangle.
+  Sp reach = step;
+  for (int k = 1; k < alpha; ++k) reach = Sp(reach * step);
   Pattern pt;
   pt.p.push_back(0);
-  struct Entry {
-    int row;
-    double id, lap, lap2;
-  };
-  std::vector<Entry> col;
-  auto at = [&](int row) -> Entry& {
-    for (auto& e : col)
-      if (e.row == row) return e;
-    col.push_back({row, 0, 0, 0});
-    return col.back();
-  };
   for (int j = 0; j < n; ++j) {
-    col.clear();
-    const double dj = double(nb[j].size());
-    Entry& dg = at(j);
-    dg.id = 1.0, dg.lap = dj, dg.lap2 = dj * dj;
-    for (int k : nb[j]) {
-      const double dk = double(nb[k].size());
-      if (k > j) {  // L = D - W, L^2 = D^2 - DW - WD + W^2
-        Entry& e = at(k);
-        e.lap -= 1.0;
-        e.lap2 -= dj + dk;
-      }
-      if (!squared) continue;
-      for (int i : nb[k])  // W^2: paths j -> k -> i
-        if (i >= j) at(i).lap2 += 1.0;
-    }
-    std::sort(col.begin(), col.end(), [](const Entry& a, const Entry& b) { return a.row < b.row; });
-    for (const Entry& e : col) {
-      pt.i.push_back(e.row);
-      pt.id.push_back(e.id);
-      pt.lap.push_back(e.lap);
-      pt.lap2.push_back(e.lap2);
-    }
+    for (Sp::InnerIterator it(reach, j); it; ++it)
+      if (it.row() >= j) pt.i.push_back(static_cast<int>(it.row()));
     pt.p.push_back(static_cast<int>(pt.i.size()));
+  }
+  pt.pow.assign(alpha + 1, std::vector<double>(pt.i.size(), 0.0));
+  Sp power(n, n);
+  power.setIdentity();
+  for (int k = 0; k <= alpha; ++k) {
+    if (k > 0) power = Sp(power * lap);
+    for (int j = 0; j < n; ++j) {  // merge column j of L^k into the pattern's column j
+      int e = pt.p[j];
+      for (Sp::InnerIterator it(power, j); it; ++it) {
+        if (it.row() < j) continue;
+        while (pt.i[e] != it.row()) ++e;
+        pt.pow[k][e] = it.value();
+      }
+    }
   }
   return pt;
 }
 
-/// Marginal variance of the infinite-lattice field with Q = (kappa^2 I + L)^2 (tau = 1):
-/// (2 pi)^-2 int int (kappa^2 + 4 sin^2(w1/2) + 4 sin^2(w2/2))^-2 dw, the inner integral in
-/// closed form (int_0^pi (p - 2 cos w)^-2 dw = pi p / (p^2 - 4)^(3/2)), the outer by Simpson in
-/// u with w = kappa sinh(u), which resolves the peak of width kappa at w = 0.
-double lattice_variance(double kappa) {
+/// Marginal variance of the infinite-lattice field with Q = (kappa^2 I + L)^alpha (tau = 1),
+/// alpha = 2, 3, 4: (2 pi)^-2 int int (kappa^2 + 4 sin^2(w1/2) + 4 sin^2(w2/2))^-alpha dw, the
+/// inner integral in closed form (alpha = 2: int_0^pi (p - 2 cos w)^-2 dw = pi p / (p^2 - 4)^1.5),
+/// the outer by Simpson in u with w = kappa sinh(u), which resolves the peak of width kappa at 0.
+double lattice_variance(double kappa, int alpha) {
   const double k2 = kappa * kappa;
   const double umax = std::asinh(kPi / kappa);
   const int steps = 512;  // even
@@ -89,7 +152,13 @@ double lattice_variance(double kappa) {
   for (int s = 0; s <= steps; ++s) {
     const double u = s * h, w = kappa * std::sinh(u), sn = std::sin(0.5 * w);
     const double a = k2 + 4.0 * sn * sn;
-    const double g = (a + 2.0) / std::pow(a * (a + 4.0), 1.5) * kappa * std::cosh(u);
+    // int_0^pi (p - 2 cos w)^-alpha dw / pi, p = a + 2, p^2 - 4 = a (a + 4): from
+    // pi (p^2 - 4)^-1/2 (alpha = 1) by I_(alpha+1) = -I_alpha' / alpha.
+    const double p = a + 2.0, d = a * (a + 4.0);
+    const double inner = alpha == 2   ? p / std::pow(d, 1.5)
+                         : alpha == 3 ? (p * p + 2.0) / std::pow(d, 2.5)
+                                      : p * (p * p + 6.0) / std::pow(d, 3.5);
+    const double g = inner * kappa * std::cosh(u);
     sum += g * (s == 0 || s == steps ? 1.0 : (s % 2 ? 4.0 : 2.0));
   }
   return sum * h / 3.0 / kPi;
@@ -129,28 +198,48 @@ std::vector<std::string> GmrfConfig::validate() const {
   if (grid_points < 2) p.push_back("gmrf.grid_points must be >= 2");
   if (!(log_range_tolerance > 0)) p.push_back("gmrf.log_range_tolerance must be > 0");
   if (max_evaluations < 1) p.push_back("gmrf.max_evaluations must be >= 1");
+  if (mesh_spacing < 0) p.push_back("gmrf.mesh_spacing must be >= 0 (0 = from max_nodes)");
+  if (max_nodes < 1) p.push_back("gmrf.max_nodes must be >= 1");
+  if (alpha < 2 || alpha > 4) p.push_back("gmrf.alpha must be 2, 3 or 4");
   return p;
 }
 
+
 struct Gmrf::Impl {
   cholmod_common c;
-  Pattern q, m;                 ///< posterior precision (13-point) and kappa^2 I + L (5-point)
+  NodeGrid grid;
+  std::vector<char> covered;    ///< per water index (empty: every water cell)
+  Pattern q, m;  ///< posterior precision ((kappa^2 I + L)^alpha) and kappa^2 I + L (5-point)
   cholmod_sparse* a = nullptr;  ///< posterior precision, lower, values refilled per evaluation
   cholmod_sparse* mm = nullptr;
   cholmod_factor* l = nullptr;
   cholmod_factor* lm = nullptr;
-  std::vector<int> iperm;  ///< factor position of each water cell
+  std::vector<int> iperm;  ///< factor position of each node
   bool valid = false;      ///< l factorises the current data at range_
   bool mean_valid = false, sd_valid = false;
-  std::vector<double> mean, var;  ///< var: diag of P^-1 (unit variance)
-  std::vector<double> sigma;      ///< Takahashi workspace
+  std::vector<double> mean;  ///< on the nodes
+  std::vector<double> var;   ///< diag of A P^-1 A^T on the water cells (unit variance)
+  std::vector<double> sigma;  ///< Takahashi workspace
 
-  Impl(const LakeMap& map, GmrfUpdate update)
-      : q(lattice_pattern(map, true)), m(lattice_pattern(map, false)) {
+  Impl(const LakeMap& map, const GmrfConfig& config, const std::vector<int>& cells) {
+    if (!cells.empty()) {
+      covered.assign(map.num_water(), 0);
+      for (int w : cells) covered.at(w) = 1;
+    }
+    int h = config.mesh_spacing;
+    if (h == 0) {  // the finest lattice within max_nodes
+      const double n = cells.empty() ? map.num_water() : double(cells.size());
+      h = std::max(1, int(std::floor(std::sqrt(n / config.max_nodes))));
+      while ((grid = node_grid(map, covered, h)).nodes.size() > std::size_t(config.max_nodes)) ++h;
+    } else {
+      grid = node_grid(map, covered, h);
+    }
+    q = lattice_pattern(grid, config.alpha);
+    m = lattice_pattern(grid, 1);
     cholmod_start(&c);
     c.print = 0;
-    c.supernodal = update == GmrfUpdate::kUpdown ? CHOLMOD_SIMPLICIAL : CHOLMOD_SUPERNODAL;
-    c.final_ll = update == GmrfUpdate::kUpdown ? 0 : 1;
+    c.supernodal = config.update == GmrfUpdate::kUpdown ? CHOLMOD_SIMPLICIAL : CHOLMOD_SUPERNODAL;
+    c.final_ll = config.update == GmrfUpdate::kUpdown ? 0 : 1;
     // Nested dissection suits a 2-D lattice (60k cells: 20% less fill, 30% less time than
     // AMD); CHOLMOD keeps the ordering of least fill of the two.
     c.nmethods = 2;
@@ -175,6 +264,20 @@ struct Gmrf::Impl {
   Impl(const Impl&) = delete;
   Impl& operator=(const Impl&) = delete;
 
+  int nodes() const { return static_cast<int>(grid.nodes.size()); }
+  bool is_covered(int w) const { return covered.empty() || covered[w]; }
+  /// f(node, weight) for the nodes of a covered water cell.
+  template <class F>
+  void weights(Cell cell, F&& f) const {
+    corners(cell, grid.h, [&](int i, int j, double w) { f(grid.at(i, j), w); });
+  }
+  /// Position of the lower entry (row, col), row >= col, in a pattern's value arrays.
+  static int entry(const Pattern& pt, int row, int col) {
+    for (int e = pt.p[col]; e < pt.p[col + 1]; ++e)
+      if (pt.i[e] == row) return e;
+    throw std::logic_error("Gmrf: an observation's node pair is not on the precision's pattern");
+  }
+
   cholmod_sparse* make(const Pattern& pt) {
     const std::size_t n = pt.p.size() - 1;
     cholmod_sparse* s = cholmod_allocate_sparse(n, n, pt.i.size(), 1, 1, -1, CHOLMOD_REAL, &c);
@@ -185,19 +288,29 @@ struct Gmrf::Impl {
   }
 };
 
-double Gmrf::unit_tau(double range) { return lattice_variance(kSqrt8 / range); }
+double Gmrf::unit_tau(double range, int alpha) {
+  return lattice_variance(kappa_of(range, alpha), alpha);
+}
 
-Gmrf::Gmrf(const LakeMap& map, GmrfConfig config)
-    : config_(config), n_cells_(map.num_water()), range_(config.range), variance_(config.variance) {
+Gmrf::Gmrf(const LakeMap& map, GmrfConfig config, const std::vector<int>& cells)
+    : config_(config),
+      map_(&map),
+      n_cells_(map.num_water()),
+      range_(config.range),
+      variance_(config.variance) {
   auto problems = config_.validate();
   if (!problems.empty()) throw std::invalid_argument("GmrfConfig: " + join_problems(problems));
   obs_of_cell_.assign(n_cells_, -1);
-  impl_ = std::make_unique<Impl>(map, config_.update);
+  impl_ = std::make_unique<Impl>(map, config_, cells);
 }
 
 Gmrf::~Gmrf() = default;
 Gmrf::Gmrf(Gmrf&&) noexcept = default;
 Gmrf& Gmrf::operator=(Gmrf&&) noexcept = default;
+
+int Gmrf::num_nodes() const { return impl_->nodes(); }
+int Gmrf::mesh_spacing() const { return impl_->grid.h; }
+bool Gmrf::covers(int cell) const { return impl_->is_covered(cell); }
 
 void Gmrf::clear() {
   obs_cell_.clear();
@@ -212,6 +325,7 @@ void Gmrf::clear() {
 bool Gmrf::add(int cell, double value) {
   if (cell < 0 || cell >= n_cells_) throw std::out_of_range("Gmrf::add: not a water index");
   Impl& im = *impl_;
+  if (!im.is_covered(cell)) return false;
   im.mean_valid = false;
   if (obs_of_cell_[cell] >= 0) {
     obs_value_[obs_of_cell_[cell]] = value;
@@ -222,12 +336,20 @@ bool Gmrf::add(int cell, double value) {
   obs_value_.push_back(value);
   im.sd_valid = false;
   if (config_.update == GmrfUpdate::kUpdown && im.valid) {
-    // P + e_c e_c^T / r in the factor's order (C must be permuted by the caller).
-    cholmod_sparse* cs = cholmod_allocate_sparse(n_cells_, 1, 1, 1, 1, 0, CHOLMOD_REAL, &im.c);
+    // P + a a^T / r, a the cell's bilinear weights, in the factor's order (sorted rows).
+    std::vector<std::pair<int, double>> col;
+    im.weights(map_->water_cells()[cell], [&](int node, double w) {
+      col.emplace_back(im.iperm[node], w * std::sqrt(config_.variance / config_.noise));
+    });
+    std::sort(col.begin(), col.end());
+    cholmod_sparse* cs =
+        cholmod_allocate_sparse(im.nodes(), 1, col.size(), 1, 1, 0, CHOLMOD_REAL, &im.c);
     static_cast<int*>(cs->p)[0] = 0;
-    static_cast<int*>(cs->p)[1] = 1;
-    static_cast<int*>(cs->i)[0] = im.iperm[cell];
-    static_cast<double*>(cs->x)[0] = std::sqrt(config_.variance / config_.noise);
+    static_cast<int*>(cs->p)[1] = static_cast<int>(col.size());
+    for (std::size_t k = 0; k < col.size(); ++k) {
+      static_cast<int*>(cs->i)[k] = col[k].first;
+      static_cast<double*>(cs->x)[k] = col[k].second;
+    }
     im.valid = cholmod_updown(1, cs, im.l, &im.c) != 0 && im.c.status == CHOLMOD_OK;
     cholmod_free_sparse(&cs, &im.c);
   } else {
@@ -236,49 +358,83 @@ bool Gmrf::add(int cell, double value) {
   return true;
 }
 
-bool Gmrf::factorise(double range, double* lml, double* variance) {
-  Impl& im = *impl_;
-  const double kappa = kSqrt8 / range, k2 = kappa * kappa, tau = unit_tau(range);
+void Gmrf::precision_values(double range, double* x) const {
+  const Impl& im = *impl_;
+  const double kappa = kappa_of(range / im.grid.h, config_.alpha);
+  const double tau = unit_tau(range / im.grid.h, config_.alpha);
   const double r = config_.noise / config_.variance;
-  double* ax = static_cast<double*>(im.a->x);
-  for (std::size_t e = 0; e < im.q.i.size(); ++e)
-    ax[e] = tau * (k2 * k2 * im.q.id[e] + 2.0 * k2 * im.q.lap[e] + im.q.lap2[e]);
-  for (int cell : obs_cell_) ax[im.q.p[cell]] += 1.0 / r;  // diagonal first in each column
-  im.valid = im.mean_valid = im.sd_valid = false;
-  if (!cholmod_factorize(im.a, im.l, &im.c) || im.c.status != CHOLMOD_OK) return false;
-  im.valid = true;
-  const int n = size();
-  // Posterior mean mu = P^-1 A^T y / r.
-  cholmod_dense* b = cholmod_zeros(n_cells_, 1, CHOLMOD_REAL, &im.c);
+  pattern_values(im.q, kappa * kappa, tau, x);
+  // + A^T A / r: each sampled cell's node pairs (lower entries).
+  int nodes[4];
+  double ws[4];
+  for (int cell : obs_cell_) {
+    int k = 0;
+    im.weights(map_->water_cells()[cell], [&](int node, double w) { nodes[k] = node, ws[k++] = w; });
+    for (int s = 0; s < k; ++s)
+      for (int t = 0; t < k; ++t)
+        if (nodes[t] >= nodes[s]) x[Impl::entry(im.q, nodes[t], nodes[s])] += ws[s] * ws[t] / r;
+  }
+}
+
+bool Gmrf::solve_mean() {
+  Impl& im = *impl_;
+  const double r = config_.noise / config_.variance;
+  // Posterior mean on the nodes mu = P^-1 A^T y / r.
+  cholmod_dense* b = cholmod_zeros(im.nodes(), 1, CHOLMOD_REAL, &im.c);
+  if (!b) return false;
   double* bx = static_cast<double*>(b->x);
-  for (int k = 0; k < n; ++k) bx[obs_cell_[k]] = obs_value_[k] / r;
+  for (int k = 0; k < size(); ++k)
+    im.weights(map_->water_cells()[obs_cell_[k]],
+               [&](int node, double w) { bx[node] += w * obs_value_[k] / r; });
   cholmod_dense* mu = cholmod_solve(CHOLMOD_A, im.l, b, &im.c);
   cholmod_free_dense(&b, &im.c);
   if (!mu) return false;
   const double* mx = static_cast<const double*>(mu->x);
-  im.mean.assign(mx, mx + n_cells_);
+  im.mean.assign(mx, mx + im.nodes());
   cholmod_free_dense(&mu, &im.c);
   im.mean_valid = true;
+  return true;
+}
+
+double Gmrf::mean_at(int cell) const {
+  const Impl& im = *impl_;
+  if (!im.is_covered(cell)) return 0.0;
+  double s = 0.0;
+  im.weights(map_->water_cells()[cell], [&](int node, double w) { s += w * im.mean[node]; });
+  return s;
+}
+
+bool Gmrf::factorise(double range, double* lml, double* variance) {
+  Impl& im = *impl_;
+  const double kappa = kappa_of(range / im.grid.h, config_.alpha), k2 = kappa * kappa;
+  const double tau = unit_tau(range / im.grid.h, config_.alpha);
+  const double r = config_.noise / config_.variance;
+  precision_values(range, static_cast<double*>(im.a->x));
+  im.valid = im.mean_valid = im.sd_valid = false;
+  if (!cholmod_factorize(im.a, im.l, &im.c) || im.c.status != CHOLMOD_OK) return false;
+  im.valid = true;
+  if (!solve_mean()) return false;
   if (!lml && !variance) return true;
+  const int n = size();
   // q = y^T (C_A + r I)^-1 y = y^T (y - A mu) / r  (Woodbury).
   double q = 0.0;
-  for (int k = 0; k < n; ++k) q += obs_value_[k] * (obs_value_[k] - im.mean[obs_cell_[k]]) / r;
+  for (int k = 0; k < n; ++k) q += obs_value_[k] * (obs_value_[k] - mean_at(obs_cell_[k])) / r;
   double s2 = config_.variance;
   if (config_.fit_variance && n > 0)
     s2 = std::clamp(q / n, config_.variance_min, config_.variance_max);
   if (variance) *variance = s2;
   if (lml) {
-    // log|C_A + r I| = n log r + log|P| - log|Q1|, log|Q1| = N log tau + 2 log|kappa^2 I + L|.
+    // log|C_A + r I| = n log r + log|P| - log|Q1|, log|Q1| = M log tau + 2 log|kappa^2 I + L|
+    // (matrix determinant lemma; M nodes).
     double* mx2 = static_cast<double*>(im.mm->x);
-    for (std::size_t e = 0; e < im.m.i.size(); ++e) mx2[e] = k2 * im.m.id[e] + im.m.lap[e];
+    pattern_values(im.m, k2, 1.0, mx2);
     if (!cholmod_factorize(im.mm, im.lm, &im.c) || im.c.status != CHOLMOD_OK) return false;
-    const double logdet_q1 = n_cells_ * std::log(tau) + 2.0 * log_det(im.lm);
+    const double logdet_q1 = im.nodes() * std::log(tau) + config_.alpha * log_det(im.lm);
     const double logdet_c = n * std::log(r) + log_det(im.l) - logdet_q1;
     *lml = -0.5 * (n * kLog2Pi + n * std::log(s2) + logdet_c + q / s2);
   }
   return true;
 }
-
 bool Gmrf::log_likelihood(double range, double* lml, double* variance) {
   const bool ok = factorise(range, lml, variance);
   impl_->valid = false;  // the factor no longer matches range_
@@ -372,24 +528,13 @@ void Gmrf::ensure_current() {
     factorise(range_, nullptr, nullptr);
     return;
   }
-  if (im.mean_valid) return;
-  const double r = config_.noise / config_.variance;
-  cholmod_dense* b = cholmod_zeros(n_cells_, 1, CHOLMOD_REAL, &im.c);
-  double* bx = static_cast<double*>(b->x);
-  for (int k = 0; k < size(); ++k) bx[obs_cell_[k]] = obs_value_[k] / r;
-  cholmod_dense* mu = cholmod_solve(CHOLMOD_A, im.l, b, &im.c);
-  cholmod_free_dense(&b, &im.c);
-  if (!mu) return;  // out of memory: mean() leaves the previous values
-  const double* mx = static_cast<const double*>(mu->x);
-  im.mean.assign(mx, mx + n_cells_);
-  cholmod_free_dense(&mu, &im.c);
-  im.mean_valid = true;
+  if (!im.mean_valid) solve_mean();  // out of memory: mean() leaves the previous values
 }
 
 void Gmrf::mean(double* out) {
   ensure_current();
-  impl_->mean.resize(n_cells_, 0.0);
-  std::copy(impl_->mean.begin(), impl_->mean.end(), out);
+  impl_->mean.resize(impl_->nodes(), 0.0);
+  for (int k = 0; k < n_cells_; ++k) out[k] = mean_at(k);
 }
 
 void Gmrf::stddev(double* out) {
@@ -423,9 +568,25 @@ void Gmrf::stddev(double* out) {
     }
     std::vector<double> d;
     detail::takahashi_diagonal(v, im.sigma, d);
-    const int* perm = static_cast<const int*>(f->Perm);
-    im.var.resize(n_cells_);
-    for (int k = 0; k < n_cells_; ++k) im.var[perm[k]] = d[k];
+    // var(cell) = a^T Sigma a over the cell's nodes; their pairs are neighbours on the lattice,
+    // so on the precision's pattern and on the factor's (filled-graph property).
+    im.var.assign(n_cells_, 1.0);  // outside the cover: the prior (unit) variance
+    const detail::SigmaLookup lookup(v, im.sigma);
+    int nodes[4];
+    double ws[4];
+    for (int cell = 0; cell < n_cells_; ++cell) {
+      if (!im.is_covered(cell)) continue;
+      int k = 0;
+      im.weights(map_->water_cells()[cell], [&](int node, double w) {
+        nodes[k] = im.iperm[node], ws[k++] = w;
+      });
+      double s = 0.0;
+      for (int a = 0; a < k; ++a) {
+        s += ws[a] * ws[a] * d[nodes[a]];
+        for (int b = a + 1; b < k; ++b) s += 2.0 * ws[a] * ws[b] * lookup(nodes[a], nodes[b]);
+      }
+      im.var[cell] = s;
+    }
     if (copy) cholmod_free_factor(&copy, &im.c);
     im.sd_valid = true;
   }
@@ -443,21 +604,30 @@ long Gmrf::factor_nonzeros() const {
 
 Eigen::SparseMatrix<double> Gmrf::posterior_precision() const {
   const Impl& im = *impl_;
-  const double kappa = kSqrt8 / range_, k2 = kappa * kappa, tau = unit_tau(range_);
-  const double r = config_.noise / config_.variance;
+  std::vector<double> x(im.q.i.size());
+  precision_values(range_, x.data());
   std::vector<Eigen::Triplet<double>> t;
-  for (int j = 0; j < n_cells_; ++j)
+  for (int j = 0; j < im.nodes(); ++j)
     for (int e = im.q.p[j]; e < im.q.p[j + 1]; ++e) {
-      double v = tau * (k2 * k2 * im.q.id[e] + 2.0 * k2 * im.q.lap[e] + im.q.lap2[e]);
+      const double v = x[e] / variance_;
       const int i = im.q.i[e];
-      if (i == j && obs_of_cell_[j] >= 0) v += 1.0 / r;
-      v /= variance_;
       t.emplace_back(i, j, v);
       if (i != j) t.emplace_back(j, i, v);
     }
-  Eigen::SparseMatrix<double> p(n_cells_, n_cells_);
+  Eigen::SparseMatrix<double> p(im.nodes(), im.nodes());
   p.setFromTriplets(t.begin(), t.end());
   return p;
+}
+
+Eigen::SparseMatrix<double> Gmrf::observation_matrix() const {
+  const Impl& im = *impl_;
+  std::vector<Eigen::Triplet<double>> t;
+  for (int cell = 0; cell < n_cells_; ++cell)
+    if (im.is_covered(cell))
+      im.weights(map_->water_cells()[cell], [&](int node, double w) { t.emplace_back(cell, node, w); });
+  Eigen::SparseMatrix<double> a(n_cells_, im.nodes());
+  a.setFromTriplets(t.begin(), t.end());
+  return a;
 }
 
 }  // namespace aquafel

@@ -1,6 +1,8 @@
 #include "aquafel/core/learner.hpp"
 
 #include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 
@@ -36,6 +38,7 @@ class Learner::Backend {
                              std::vector<double>& sd) = 0;
   virtual std::vector<double> mean_on_lake() const = 0;
   virtual const GaussianProcess* dense() const { return nullptr; }
+  virtual int nodes() const { return 0; }
 };
 
 /// The dense GaussianProcess with cached queries on the region and the lake.
@@ -89,17 +92,29 @@ class Learner::DenseBackend final : public Learner::Backend {
 class Learner::GmrfBackend final : public Learner::Backend {
  public:
   GmrfBackend(const LakeMap& map, const GpConfig& gp, const std::vector<int>& region)
-      : map_(&map), region_(region), gmrf_(map, gmrf_config(gp)) {}
+      : map_(&map),
+        region_(region),
+        refit_growth_(gp.gmrf_refit_growth),
+        ls_min_(gp.length_scale_min),
+        ls_max_(gp.length_scale_max),
+        gmrf_(map, gmrf_config(gp), cover(map, gp, region)) {}
   void add(const Sample& s) override {
     gmrf_.add(water_index(s.cell()), s.value);
     sd_valid_ = false;
   }
   int fit() override {
     sd_valid_ = false;
+    if (refit_growth_ > 0 && fitted_at_ > 0 && gmrf_.size() < fitted_at_ * (1.0 + refit_growth_))
+      return 0;
+    fitted_at_ = gmrf_.size();
     return gmrf_.fit().evaluations;
   }
   int size() const override { return gmrf_.size(); }
-  double length_scale() const override { return 0.5 * gmrf_.range(); }
+  int nodes() const override { return gmrf_.num_nodes(); }
+  /// range / 2 within the length-scale bounds (the sampling rule's; the range may go further).
+  double length_scale() const override {
+    return std::clamp(0.5 * gmrf_.range(), ls_min_, ls_max_);
+  }
   void predict_region(std::vector<double>& mean, std::vector<double>& sd) override {
     if (region_.empty()) return predict_lake(mean, sd);
     predict_cells(region_, mean, sd);
@@ -130,13 +145,40 @@ class Learner::GmrfBackend final : public Learner::Backend {
     GmrfConfig c;
     c.range = 2.0 * gp.length_scale;
     c.range_min = 2.0 * gp.length_scale_min;
-    c.range_max = 2.0 * gp.length_scale_max;
+    c.range_max = gp.gmrf_range_max > 0 ? gp.gmrf_range_max : 2.0 * gp.length_scale_max;
     c.variance = gp.signal_variance;
     c.variance_min = 1e-2 * gp.signal_variance;
     c.variance_max = 1e2 * gp.signal_variance;
     c.noise = gp.noise;
     c.optimise = gp.optimise;
+    c.alpha = gp.gmrf_alpha;
+    c.mesh_spacing = gp.gmrf_mesh_spacing;
+    c.max_nodes = gp.gmrf_max_nodes;
     return c;
+  }
+  /// The cells a zone's field covers: on a lake larger than the node budget, the region and
+  /// the water within length_scale_max cells of it (4-neighbour steps); else the whole lake.
+  static std::vector<int> cover(const LakeMap& map, const GpConfig& gp,
+                                const std::vector<int>& region) {
+    if (region.empty() || map.num_water() <= gp.gmrf_max_nodes) return {};
+    std::vector<int> dist(map.num_water(), -1), out;
+    std::vector<int> frontier = region;
+    for (int w : region) dist[w] = 0;
+    const int margin = static_cast<int>(std::ceil(gp.length_scale_max));
+    for (int d = 0; d < margin && !frontier.empty(); ++d) {
+      std::vector<int> next;
+      for (int w : frontier) {
+        const Cell c = map.water_cells()[w];
+        for (Cell n : {Cell{c.x - 1, c.y}, Cell{c.x + 1, c.y}, Cell{c.x, c.y - 1}, Cell{c.x, c.y + 1}}) {
+          const int k = map.water_index(n);
+          if (k >= 0 && dist[k] < 0) dist[k] = d + 1, next.push_back(k);
+        }
+      }
+      frontier.swap(next);
+    }
+    for (int w = 0; w < map.num_water(); ++w)
+      if (dist[w] >= 0) out.push_back(w);
+    return out;
   }
   /// Water index of a sample's cell; a cell on land goes to the nearest water cell.
   int water_index(Cell c) const {
@@ -160,6 +202,9 @@ class Learner::GmrfBackend final : public Learner::Backend {
 
   const LakeMap* map_;
   std::vector<int> region_;
+  double refit_growth_;
+  double ls_min_, ls_max_;
+  int fitted_at_ = 0;  ///< samples at the last ML-II fit
   mutable Gmrf gmrf_;  ///< caches its factor and mean (hence mutable for mean_on_lake)
   std::vector<double> mean_, sd_;
   bool sd_valid_ = false;
@@ -186,10 +231,24 @@ const GaussianProcess& Learner::gp() const {
   return *g;
 }
 
-void Learner::add(const Sample& s) { model_->add(s); }
+int Learner::model_nodes() const { return model_->nodes(); }
+
+void Learner::timed(const std::function<void()>& predict) {
+  if (!changed_) return predict();
+  const auto t0 = std::chrono::steady_clock::now();
+  predict();
+  refresh_s_.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  changed_ = false;
+}
+
+void Learner::add(const Sample& s) {
+  model_->add(s);
+  changed_ = true;
+}
 
 double Learner::add_and_fit(const Sample& s) {
   model_->add(s);
+  changed_ = true;
   const int evaluations = model_->fit();
   ++fits_;
   evaluations_ += evaluations;
@@ -198,7 +257,7 @@ double Learner::add_and_fit(const Sample& s) {
 
 Learner::Maxima Learner::update_maxima() {
   std::vector<double> mean, sd;
-  model_->predict_region(mean, sd);
+  timed([&] { model_->predict_region(mean, sd); });
   Maxima m;
   const int a = argmax(mean), b = argmax(sd);
   m.max_mean = region_.empty() ? a : region_[a];
@@ -223,15 +282,34 @@ std::vector<Learner::Maxima> Learner::maxima_per_region(
 }
 
 void Learner::predict_lake(std::vector<double>& mean, std::vector<double>& stddev) {
-  model_->predict_lake(mean, stddev);
+  timed([&] { model_->predict_lake(mean, stddev); });
 }
 
 void Learner::predict_cells(const std::vector<int>& cells, std::vector<double>& mean,
                             std::vector<double>& stddev) {
   if (cells.size() == map_->water_cells().size()) return predict_lake(mean, stddev);
-  model_->predict_cells(cells, mean, stddev);
+  timed([&] { model_->predict_cells(cells, mean, stddev); });
 }
 
 std::vector<double> Learner::mean_on_lake() const { return model_->mean_on_lake(); }
+
+ModelStats model_stats(const LakeMap& map, const std::vector<const Learner*>& learners) {
+  ModelStats m;
+  if (learners.empty()) return m;
+  m.backend = to_string(learners.front()->backend());
+  m.cells = map.num_water();
+  m.nodes = learners.front()->model_nodes();
+  m.samples = learners.front()->num_samples();
+  std::vector<double> t;
+  for (const Learner* l : learners)
+    if (l) t.insert(t.end(), l->refresh_seconds().begin(), l->refresh_seconds().end());
+  m.refreshes = static_cast<int>(t.size());
+  if (!t.empty()) {
+    std::sort(t.begin(), t.end());
+    m.refresh_s_median = t[t.size() / 2];
+    m.refresh_s_max = t.back();
+  }
+  return m;
+}
 
 }  // namespace aquafel

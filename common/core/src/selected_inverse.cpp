@@ -1,6 +1,8 @@
 #include "selected_inverse.hpp"
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <stdexcept>
 
 namespace aquafel::detail {
 
@@ -50,6 +52,25 @@ void takahashi_diagonal(const SupernodalView& f, std::vector<double>& sigma,
     out.topRows(nscol) = w;
     for (int c = 0; c < nscol; ++c) diag[k1 + c] = w(c, c);
   }
+}
+
+SigmaLookup::SigmaLookup(const SupernodalView& f, const std::vector<double>& sigma)
+    : f_(&f), sigma_(&sigma), super_of_(f.n) {
+  for (int s = 0; s < f.nsuper; ++s)
+    for (int k = f.super[s]; k < f.super[s + 1]; ++k) super_of_[k] = s;
+}
+
+double SigmaLookup::operator()(int i, int j) const {
+  const SupernodalView& f = *f_;
+  const int col = std::min(i, j), row = std::max(i, j);
+  const int s = super_of_[col], k1 = f.super[s], nscol = f.super[s + 1] - k1;
+  const int nsrow = f.pi[s + 1] - f.pi[s], c = col - k1;
+  const double* v = sigma_->data() + f.px[s] + static_cast<std::ptrdiff_t>(c) * nsrow;
+  if (row < k1 + nscol) return v[row - k1];  // the dense diagonal block (both triangles)
+  const int* r = f.rows + f.pi[s];
+  const int* p = std::lower_bound(r + nscol, r + nsrow, row);
+  if (p == r + nsrow || *p != row) throw std::logic_error("SigmaLookup: entry off the pattern");
+  return v[p - r];
 }
 
 }  // namespace aquafel::detail

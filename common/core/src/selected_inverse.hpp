@@ -27,4 +27,17 @@ struct SupernodalView {
 void takahashi_diagonal(const SupernodalView& f, std::vector<double>& sigma,
                         std::vector<double>& diag);
 
+/// Reads Sigma(i, j) (factor order) from takahashi_diagonal's `sigma` for a pair on the factor's
+/// pattern; throws std::logic_error off the pattern.
+class SigmaLookup {
+ public:
+  SigmaLookup(const SupernodalView& f, const std::vector<double>& sigma);
+  double operator()(int i, int j) const;
+
+ private:
+  const SupernodalView* f_;
+  const std::vector<double>* sigma_;
+  std::vector<int> super_of_;
+};
+
 }  // namespace aquafel::detail

@@ -750,6 +750,11 @@ void ServerRole::apply_step(const Command& c, const std::vector<Sample>& samples
       result_.distances = server_.distances();
       result_.fits = server_.central().num_fits() + node_fits_;
       for (auto& [k, n] : hosted_) result_.fits += n->num_fits();
+      {
+        std::vector<const Learner*> learners{&server_.central()};
+        for (auto& [k, n] : hosted_) learners.push_back(n->learner());
+        result_.model = model_stats(*map_, learners);
+      }
       result_.rejected_samples = server_.rejected_samples();
       for (auto& [k, n] : hosted_) result_.rejected_samples += n->rejected_samples();
       result_.rejections = rejections();

@@ -417,11 +417,17 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     else
       for (const auto& f : fl) s.faults.push_back(fault_from(c, f, s.mission.vehicles, s.mission.federated()));
   }
-  if (root["model"].IsDefined()) {  // model: {backend: dense | gmrf}
-    check_keys(c, root["model"], "model", {"backend"});
+  if (root["model"].IsDefined()) {  // model: {backend: dense | gmrf, GMRF settings}
+    const auto md = root["model"];
+    check_keys(c, md, "model", {"backend", "alpha", "mesh_spacing", "max_nodes", "range_max", "refit_growth"});
     std::string b;
-    if (get(c, root["model"], "backend", &b) && !parse_gp_backend(b, &s.mission.gp.backend))
-      c.add(root["model"]["backend"], "model.backend must be dense or gmrf, not '" + b + "'");
+    if (get(c, md, "backend", &b) && !parse_gp_backend(b, &s.mission.gp.backend))
+      c.add(md["backend"], "model.backend must be dense or gmrf, not '" + b + "'");
+    get(c, md, "alpha", &s.mission.gp.gmrf_alpha, "model");
+    get(c, md, "mesh_spacing", &s.mission.gp.gmrf_mesh_spacing, "model");
+    get(c, md, "max_nodes", &s.mission.gp.gmrf_max_nodes, "model");
+    get(c, md, "range_max", &s.mission.gp.gmrf_range_max, "model");
+    get(c, md, "refit_growth", &s.mission.gp.gmrf_refit_growth, "model");
   }
   for (const auto& p : s.mission.validate()) c.add(root, p);
   if (!c.problems.empty()) throw std::runtime_error(join_lines(c.problems));

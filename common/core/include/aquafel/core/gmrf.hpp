@@ -17,7 +17,22 @@
 /// unit-variance precision, differs from the prior only on the diagonal. CHOLMOD keeps one
 /// symbolic analysis (the pattern never changes); each evaluation is a numeric refactorisation.
 /// Marginal std: Takahashi selected inversion on the factor's pattern (Takahashi, Fagan & Chen
-/// 1973; Rue & Martino 2007 Eq. 2.4). Hyper-parameters: ML-II on log(range) (coarse log grid,
+/// 1973; Rue & Martino 2007 Eq. 2.4).
+///
+/// Mesh. The field lives on the nodes of a square lattice of spacing h cells (nodes at cells
+/// (h i, h j)); a cell's value is the bilinear interpolation of its element's four corner nodes
+/// (the piecewise-linear basis of LRL11 on a regular mesh), so y = A x + e with up to four
+/// weights per row of A. h = 1 is the cell lattice itself (A = I on the covered cells). The
+/// nodes are those that some covered water cell weights, linked to their 4 lattice neighbours
+/// among them (Neumann shore on the mesh); kappa and tau are taken in node units (range / h).
+/// A^T A couples only nodes of one element, all on Q's 13-point pattern. Marginal std of a cell:
+/// a^T Sigma a from the Takahashi entries of its element's node pairs (on the factor's pattern).
+/// With h > 1 a land strip narrower than h no longer separates water on its two sides, and
+/// details finer than h are smoothed; h is `mesh_spacing`, or the smallest spacing with at most
+/// `max_nodes` nodes. A Gmrf may cover only some water cells (a zone): elsewhere it reports the
+/// prior (mean 0, std sqrt(variance)) and ignores samples.
+///
+/// Hyper-parameters: ML-II on log(range) (coarse log grid,
 /// then golden section; later fits start near the last range), the variance profiled out in
 /// closed form (sigma^2 = q / n, q = y^T (C_A + r I)^-1 y with C_A the prior correlation of the
 /// sampled cells).
@@ -54,6 +69,10 @@ struct GmrfConfig {
   /// the full grid search when the optimum is at that bracket's edge.
   bool warm_start = true;
   GmrfUpdate update = GmrfUpdate::kRefactor;
+  /// SPDE exponent: Q = tau (kappa^2 I + L)^alpha, Matern smoothness nu = alpha - 1 (2, 3, 4).
+  int alpha = 2;
+  int mesh_spacing = 0;     ///< lattice spacing h in cells; 0 = the smallest h with <= max_nodes
+  int max_nodes = 1 << 30;  ///< node budget of the automatic spacing (default: h = 1)
   /// Every problem at once; empty when valid.
   std::vector<std::string> validate() const;
 };
@@ -68,15 +87,19 @@ struct GmrfFit {
 
 class Gmrf {
  public:
-  /// The field lives on map.water_cells() (water index order). Throws std::invalid_argument on
-  /// an invalid config.
-  Gmrf(const LakeMap& map, GmrfConfig config = {});
+  /// The field covers map.water_cells() (water index order), or only the water indices in
+  /// `cells` when given; results are on every water cell. The map must outlive the Gmrf.
+  /// Throws std::invalid_argument on an invalid config.
+  explicit Gmrf(const LakeMap& map, GmrfConfig config = {}, const std::vector<int>& cells = {});
   ~Gmrf();
   Gmrf(Gmrf&&) noexcept;
   Gmrf& operator=(Gmrf&&) noexcept;
 
   const GmrfConfig& config() const { return config_; }
   int num_cells() const { return n_cells_; }
+  int num_nodes() const;     ///< lattice nodes of the field
+  int mesh_spacing() const;  ///< h, cells
+  bool covers(int cell) const;
   int size() const { return static_cast<int>(obs_cell_.size()); }  ///< samples
   double range() const { return range_; }
   double variance() const { return variance_; }
@@ -84,7 +107,8 @@ class Gmrf {
   long factor_nonzeros() const;
 
   /// Adds a sample on water index `cell`; an already sampled cell has its value overwritten
-  /// (one value per cell). Returns true when a new cell was observed. Hyper-parameters stay.
+  /// (one value per cell); a cell outside the cover is ignored. Returns true when a new cell
+  /// was observed. Hyper-parameters stay.
   bool add(int cell, double value);
   void clear();
 
@@ -99,18 +123,24 @@ class Gmrf {
   /// implies in `variance` (may be nullptr). False on a numerical failure.
   bool log_likelihood(double range, double* lml, double* variance);
 
-  /// Q1 + A^T A / r scaled by 1/variance at the current hyper-parameters (full symmetric; for
-  /// tests and diagnostics).
+  /// Q1 + A^T A / r scaled by 1/variance at the current hyper-parameters, on the nodes (full
+  /// symmetric; for tests and diagnostics).
   Eigen::SparseMatrix<double> posterior_precision() const;
+  /// A: water cells x nodes, the bilinear weights (rows of uncovered cells empty).
+  Eigen::SparseMatrix<double> observation_matrix() const;
   /// tau of the unit-variance precision at `range` (lattice-exact, see the file comment).
-  static double unit_tau(double range);
+  static double unit_tau(double range, int alpha = 2);
 
  private:
   struct Impl;
   bool factorise(double range, double* lml, double* variance);
+  void precision_values(double range, double* x) const;  ///< the lower pattern's values
+  bool solve_mean();
+  double mean_at(int cell) const;  ///< interpolated node mean
   void ensure_current();
 
   GmrfConfig config_;
+  const LakeMap* map_;
   int n_cells_ = 0;
   std::vector<int> obs_cell_;  ///< water index per sample
   std::vector<double> obs_value_;

@@ -36,6 +36,15 @@ struct GpConfig {
   bool optimise = true;            ///< false: keep length_scale fixed
   double gradient_tolerance = 1e-5;  ///< |dLML/dlog l| accepted as stationary
   int max_evaluations = 40;
+  // The GMRF backend's own settings (gmrf.hpp; the dense GP ignores them).
+  int gmrf_alpha = 2;            ///< SPDE exponent, Matern nu = alpha - 1
+  int gmrf_mesh_spacing = 0;     ///< lattice spacing in cells; 0 = the finest within max_nodes
+  int gmrf_max_nodes = 25000;    ///< node budget of the automatic spacing
+  /// ML-II upper bound of the Matern range, cells (0 = 2 length_scale_max, the RBF mapping).
+  double gmrf_range_max = 0.0;
+  /// ML-II refit schedule: refit when the samples grew by this fraction since the last fit
+  /// (0 = after every sample, as the dense GP); in between the range and variance stay.
+  double gmrf_refit_growth = 0.0;
   /// Every problem at once; empty when valid.
   std::vector<std::string> validate() const;
 };

@@ -6,12 +6,14 @@
 /// the API is the same for both. Under the GMRF, length_scale() is range / 2, the RBF
 /// length-scale with the same correlation (~0.14) at the Matérn practical range, so the sampling
 /// rule (Eq. s) keeps its meaning; the length-scale bounds map to range bounds the same way.
+#include <functional>
 #include <memory>
 #include <vector>
 
 #include "aquafel/core/gp.hpp"
 #include "aquafel/core/map.hpp"
 #include "aquafel/core/messages.hpp"
+#include "aquafel/core/run_result.hpp"
 
 namespace aquafel {
 
@@ -50,7 +52,15 @@ class Learner {
                      std::vector<double>& stddev);
   std::vector<double> mean_on_lake() const;
 
+  /// Wall seconds of each model refresh: the first prediction (maxima, lake or cells) after new
+  /// samples or a fit, i.e. bringing mean and std up to date (GMRF: refactorisation, solve,
+  /// selected inversion; dense: the cached triangular solves), one entry per such prediction.
+  const std::vector<double>& refresh_seconds() const { return refresh_s_; }
+  /// Lattice nodes of the GMRF (0 under the dense GP).
+  int model_nodes() const;
+
  private:
+  void timed(const std::function<void()>& predict);
   class Backend;
   class DenseBackend;
   class GmrfBackend;
@@ -58,8 +68,13 @@ class Learner {
   std::vector<int> region_;
   GpBackend backend_kind_;
   std::unique_ptr<Backend> model_;
+  bool changed_ = true;  ///< samples or a fit since the last prediction
+  std::vector<double> refresh_s_;
   int fits_ = 0;
   int evaluations_ = 0;
 };
+
+/// Size and refresh times of the first learner (the central one) with the refreshes of all.
+ModelStats model_stats(const LakeMap& map, const std::vector<const Learner*>& learners);
 
 }  // namespace aquafel

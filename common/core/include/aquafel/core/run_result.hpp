@@ -1,5 +1,6 @@
 #pragma once
 /// What a mission produced: the final map, tracks, counters, and the faults the server saw.
+#include <string>
 #include <vector>
 
 #include "aquafel/core/admission.hpp"
@@ -23,6 +24,18 @@ struct Checkpoint {
   double mse_lake = 0.0;
 };
 
+/// The central learner's model (and the zone learners the server role hosts): its size and the
+/// wall time of its refreshes (Learner::refresh_seconds).
+struct ModelStats {
+  std::string backend;  ///< dense | gmrf
+  int cells = 0;        ///< water cells
+  int nodes = 0;        ///< GMRF lattice nodes (0: dense)
+  int samples = 0;      ///< distinct sampled cells of the central learner
+  int refreshes = 0;
+  double refresh_s_median = 0.0;
+  double refresh_s_max = 0.0;
+};
+
 struct RunResult {
   Status status;
   std::vector<double> mean, stddev;       ///< final map on the water cells
@@ -41,6 +54,7 @@ struct RunResult {
   Rejections rejections;
   Delivery delivery;
   std::vector<PeerEvent> events;  ///< lost / back / restarted peers, zone take-overs
+  ModelStats model;
 };
 
 

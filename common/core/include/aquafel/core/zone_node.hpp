@@ -40,6 +40,7 @@ class ZoneNode {
   /// The zone model on the zone's cells, or every water cell when whole_lake.
   ZoneModel model(bool whole_lake);
   int num_fits() const { return learner_ ? learner_->num_fits() : 0; }
+  const Learner* learner() const { return learner_.get(); }
   /// Zone samples accepted so far (each one fitted).
   std::int64_t accepted() const { return accepted_; }
   int num_samples() const { return learner_ ? learner_->num_samples() : 0; }
