@@ -148,6 +148,23 @@ TEST(DistributedRun, RealTimeScenarioCompletesUnderAMinute) {
   EXPECT_GT(d.report["samples"].get<int>(), 100);
 }
 
+// The sparse backend end to end, in one process (no DDS): the report names the model, its size
+// and refresh times, and the run's peak memory.
+TEST(GmrfScenario, InProcessRunReportsTheModel) {
+  const Outcome p = run_scenario("ypacarai-4asv-gmrf.yaml", "gmrf-ip", 100, "--in-process", 300);
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  const auto& m = p.report["model"];
+  EXPECT_EQ(m["backend"], "gmrf");
+  EXPECT_GT(m["cells"].get<int>(), 5000);
+  EXPECT_EQ(m["nodes"].get<int>(), m["cells"].get<int>());  // the cell lattice at 100 m
+  EXPECT_GT(m["samples"].get<int>(), 20);
+  EXPECT_GT(m["refreshes"].get<int>(), 10);
+  EXPECT_GT(m["refresh_s_max"].get<double>(), 0.0);
+  EXPECT_LE(m["refresh_s_median"].get<double>(), m["refresh_s_max"].get<double>());
+  EXPECT_GT(p.report["peak_rss"]["max_mb"].get<double>(), 1.0);
+  EXPECT_LT(p.report["metrics"]["mse_lake"].get<double>(), 0.01);
+}
+
 struct ThresholdCase {
   const char* scenario;
   int domain;

@@ -57,7 +57,7 @@ std::vector<std::string> GpConfig::validate() const {
   if (gmrf_alpha < 2 || gmrf_alpha > 4) p.push_back("model.alpha must be 2, 3 or 4");
   if (gmrf_mesh_spacing < 0) p.push_back("model.mesh_spacing must be >= 0 (0 = from max_nodes)");
   if (gmrf_max_nodes < 1) p.push_back("model.max_nodes must be >= 1");
-  if (!(gmrf_range_max >= 0)) p.push_back("model.range_max must be >= 0 (0 = 2 length_scale_max)");
+  if (!(gmrf_range_max >= 0)) p.push_back("model.range_max must be >= 0 (0 = 4 length_scale_max)");
   if (gmrf_range_max > 0 && gmrf_range_max < 2.0 * length_scale)
     p.push_back("model.range_max must be >= 2 length_scale (the initial range)");
   if (!(gmrf_refit_growth >= 0)) p.push_back("model.refit_growth must be >= 0");

@@ -145,7 +145,7 @@ class Learner::GmrfBackend final : public Learner::Backend {
     GmrfConfig c;
     c.range = 2.0 * gp.length_scale;
     c.range_min = 2.0 * gp.length_scale_min;
-    c.range_max = gp.gmrf_range_max > 0 ? gp.gmrf_range_max : 2.0 * gp.length_scale_max;
+    c.range_max = gp.gmrf_range_max > 0 ? gp.gmrf_range_max : 4.0 * gp.length_scale_max;
     c.variance = gp.signal_variance;
     c.variance_min = 1e-2 * gp.signal_variance;
     c.variance_max = 1e2 * gp.signal_variance;

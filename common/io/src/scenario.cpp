@@ -312,10 +312,12 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
         else s.peaks.push_back(k);
       }
     } else if (t["generate"].IsDefined()) {
-      check_keys(c, t["generate"], "truth.generate", {"seed"});
+      check_keys(c, t["generate"], "truth.generate", {"seed", "scale"});
       std::uint64_t ts = 1;
       get(c, t["generate"], "seed", &ts, "truth.generate");
       s.truth_seed = ts;
+      if (get(c, t["generate"], "scale", &s.truth_scale, "truth.generate") && !(s.truth_scale > 0))
+        c.add(t["generate"]["scale"], "truth.generate.scale must be > 0");
     } else if (t["grid"].IsDefined()) {
       std::string g;
       get(c, t, "grid", &g, "truth");
@@ -453,6 +455,9 @@ GroundTruth scenario_truth(const Scenario& s, const LakeMap& map) {
     g.vehicles = s.mission.vehicles;
     g.seed = *s.truth_seed;
     g.peaks_up_to_fleet_size = s.mission.profile == Profile::kPaper;
+    g.c_min *= s.truth_scale * s.truth_scale;
+    g.c_max *= s.truth_scale * s.truth_scale;
+    g.inlet_radius *= s.truth_scale;
     return shekel_truth(map, generate_peaks(map, g));
   }
   return shekel_truth(map, s.peaks);

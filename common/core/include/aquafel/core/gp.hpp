@@ -37,10 +37,13 @@ struct GpConfig {
   double gradient_tolerance = 1e-5;  ///< |dLML/dlog l| accepted as stationary
   int max_evaluations = 40;
   // The GMRF backend's own settings (gmrf.hpp; the dense GP ignores them).
-  int gmrf_alpha = 2;            ///< SPDE exponent, Matern nu = alpha - 1
+  /// SPDE exponent, Matern nu = alpha - 1. 3: on the paper grid the lake MSE of alpha 2 was
+  /// 2.5x the dense GP's on the same samples, alpha 3's 0.4x (docs/benchmarks.md).
+  int gmrf_alpha = 3;
   int gmrf_mesh_spacing = 0;     ///< lattice spacing in cells; 0 = the finest within max_nodes
   int gmrf_max_nodes = 25000;    ///< node budget of the automatic spacing
-  /// ML-II upper bound of the Matern range, cells (0 = 2 length_scale_max, the RBF mapping).
+  /// ML-II upper bound of the Matern range, cells; 0 = 4 length_scale_max, twice the RBF
+  /// mapping range = 2 l: the rougher Matern's likelihood stays at 2 l_max (measured).
   double gmrf_range_max = 0.0;
   /// ML-II refit schedule: refit when the samples grew by this fraction since the last fit
   /// (0 = after every sample, as the dense GP); in between the range and variance stay.

@@ -59,6 +59,9 @@ struct Scenario {
   /// Ground truth: explicit peaks, generated (seed), a JSONL file line, or a grid CSV.
   std::vector<ShekelPeak> peaks;
   std::optional<std::uint64_t> truth_seed;
+  /// truth.generate.scale: peaks sized for a grid `scale` times coarser (c x scale^2, inlet
+  /// radius x scale), e.g. 10 on 10 m cells for the paper's 100 m peaks.
+  double truth_scale = 1.0;
   std::string truth_grid_path;
   ClockConfig clock;
   DdsConfig dds;
