@@ -1,10 +1,11 @@
 #pragma once
 /// Gaussian Markov random field on the water cells: the SPDE/Matérn model of Lindgren, Rue &
-/// Lindström (2011), alpha = 2 in 2-D (nu = 1), discretised on the cell lattice:
+/// Lindström (2011) in 2-D, alpha = 2, 3 or 4 (nu = alpha - 1), discretised on a lattice:
 ///
-///   Q = tau (kappa^2 I + L)^2,   kappa = sqrt(8 nu) / range,                   (LRL11 Eq. 10)
+///   Q = tau (kappa^2 I + L)^alpha,   kappa = sqrt(8 nu) / range,               (LRL11 Eq. 10)
 ///
-/// with L the graph Laplacian of the 4-neighbour water lattice (cell spacing 1). Shore: land
+/// with L the graph Laplacian of the 4-neighbour lattice (the water cells, or the mesh below;
+/// kappa and range in lattice units). Shore: land
 /// neighbours are simply absent (degree = number of water neighbours), a Neumann (zero-flux)
 /// boundary. It inflates the marginal variance near the shore: about 2x on a straight shore,
 /// about 4x in a convex corner, more at the tip of a one-cell inlet (test
@@ -14,7 +15,8 @@
 ///
 /// Observations land on cells: y = A x + e, e ~ N(0, variance * r I) with r = noise / variance
 /// fixed at the configured ratio, so the posterior precision (1/variance)(Q1 + A^T A / r), Q1 the
-/// unit-variance precision, differs from the prior only on the diagonal. CHOLMOD keeps one
+/// unit-variance precision, differs from the prior only on the diagonal (h = 1) or within the
+/// sampled cells' elements (h > 1), always inside Q's pattern. CHOLMOD keeps one
 /// symbolic analysis (the pattern never changes); each evaluation is a numeric refactorisation.
 /// Marginal std: Takahashi selected inversion on the factor's pattern (Takahashi, Fagan & Chen
 /// 1973; Rue & Martino 2007 Eq. 2.4).
