@@ -1,11 +1,11 @@
 # Issue 11: the project's Ypacarai outline at 10 m cells (about 616,000 water cells), 32 ASVs,
-# AquaFeL centralized, 50 + 50 km per vehicle (about 10,000 samples), the GMRF backend.
+# AquaFeL centralized, 70 + 70 km per vehicle (about 11,000 samples: one sample per vehicle per iteration), the GMRF backend.
 #   aquafel-run scenarios/large/ypacarai-10m-32asv.yaml --in-process --out DIR --timeout 7200
 name: ypacarai-10m-32asv
 map: ../maps/ypacarai.geojson
 cell_size_m: 10
 planner: aquafel_centralized
-distances_km: {exploration: 50, total: 100}
+distances_km: {exploration: 70, total: 140}
 vehicles: 32
 profile: improved
 truth:

@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <map>
 #include <random>
 #include <string>
 #include <vector>
@@ -52,31 +53,19 @@ int main(int argc, char** argv) {
   int cells = 6000, samples = 100, events = 3, fit_evals = 0, updown = 1;
   int alpha = 2, mesh_spacing = 0, max_nodes = 1 << 30, vehicles = 0, refresh_events = 0;
   std::string backend = "gmrf";
+  const std::map<std::string, int*> flags{
+      {"--cells", &cells},   {"--samples", &samples},         {"--events", &events},
+      {"--fit-evals", &fit_evals}, {"--updown", &updown},      {"--alpha", &alpha},
+      {"--mesh-spacing", &mesh_spacing}, {"--max-nodes", &max_nodes}, {"--vehicles", &vehicles},
+      {"--refresh-events", &refresh_events}};
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i];
-    if (k == "--cells")
-      cells = std::atoi(argv[i + 1]);
-    else if (k == "--samples")
-      samples = std::atoi(argv[i + 1]);
-    else if (k == "--events")
-      events = std::atoi(argv[i + 1]);
-    else if (k == "--backend")
+    const auto f = flags.find(k);
+    if (f != flags.end()) {
+      *f->second = std::atoi(argv[i + 1]);
+    } else if (k == "--backend") {
       backend = argv[i + 1];
-    else if (k == "--fit-evals")
-      fit_evals = std::atoi(argv[i + 1]);
-    else if (k == "--updown")
-      updown = std::atoi(argv[i + 1]);
-    else if (k == "--alpha")
-      alpha = std::atoi(argv[i + 1]);
-    else if (k == "--mesh-spacing")
-      mesh_spacing = std::atoi(argv[i + 1]);
-    else if (k == "--max-nodes")
-      max_nodes = std::atoi(argv[i + 1]);
-    else if (k == "--vehicles")
-      vehicles = std::atoi(argv[i + 1]);
-    else if (k == "--refresh-events")
-      refresh_events = std::atoi(argv[i + 1]);
-    else {
+    } else {
       std::fprintf(stderr, "usage: %s --cells N --samples n [--backend gmrf|dense] [--events K]\n",
                    argv[0]);
       return 2;
