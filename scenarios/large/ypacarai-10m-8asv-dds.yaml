@@ -1,12 +1,14 @@
 # Issue 11: the distributed lock-step run of the 616,000-cell case (ypacarai-10m-32asv.yaml with
-# 5 + 5 km per vehicle): the server and 32 vehicle processes over DDS on loopback, domain 102.
-#   aquafel-run scenarios/large/ypacarai-10m-32asv-dds.yaml --out DIR --timeout 3600
-name: ypacarai-10m-32asv-dds
+# 8 ASVs and 5 + 5 km per vehicle): the server and 8 vehicle processes over DDS on loopback,
+# domain 102. (With 32 secured vehicle processes the start-up had not completed after 6 minutes
+# on the shared 2-core machine, load average 70-114; docs/benchmarks.md.)
+#   aquafel-run scenarios/large/ypacarai-10m-8asv-dds.yaml --out DIR --timeout 3600
+name: ypacarai-10m-8asv-dds
 map: ../maps/ypacarai.geojson
 cell_size_m: 10
 planner: aquafel_centralized
 distances_km: {exploration: 5, total: 10}
-vehicles: 32
+vehicles: 8
 profile: improved
 truth:
   generate: {seed: 1000001, scale: 10}   # the paper's peaks, sized in metres as at 100 m cells
@@ -19,4 +21,4 @@ mission: {vmax: 30, length_scale: 100, length_scale_bounds: [1, 100]}
 # GMRF: alpha 3 (Matern nu = 2), ranges up to 400 cells (4 km), a lattice of at most 25,000
 # nodes (spacing 5 cells here), ML-II refit after every 25 % more samples.
 model: {backend: gmrf, alpha: 3, range_max: 400, max_nodes: 25000, refit_growth: 0.25}
-starts: [[80, 560], [370, 160], [780, 810], [740, 1240], [200, 400], [320, 920], [640, 600], [520, 100], [910, 1130], [490, 510], [110, 590], [400, 190], [810, 840], [770, 1270], [230, 430], [350, 950], [670, 630], [550, 130], [940, 1160], [520, 540], [140, 620], [430, 220], [840, 870], [800, 1300], [260, 460], [380, 980], [700, 660], [580, 160], [970, 1190], [550, 570], [170, 650], [460, 250]]
+starts: [[80, 560], [370, 160], [780, 810], [740, 1240], [200, 400], [320, 920], [640, 600], [520, 100]]
