@@ -104,7 +104,12 @@ class Learner::GmrfBackend final : public Learner::Backend {
   }
   int fit() override {
     sd_valid_ = false;
-    if (refit_growth_ > 0 && fitted_at_ > 0 && gmrf_.size() < fitted_at_ * (1.0 + refit_growth_))
+    // Schedule: after the first fit, refit when the samples grew by the factor 1 + g and by at
+    // least 1/g samples (small n would otherwise refit at almost every sample: on 616k cells a
+    // fit is 5-10 s, and several in one sampling event stalled a distributed server's loop).
+    if (refit_growth_ > 0 && fitted_at_ > 0 &&
+        (gmrf_.size() < fitted_at_ * (1.0 + refit_growth_) ||
+         gmrf_.size() < fitted_at_ + std::ceil(1.0 / refit_growth_)))
       return 0;
     fitted_at_ = gmrf_.size();
     return gmrf_.fit().evaluations;
