@@ -27,7 +27,7 @@ fi
 cd "$(dirname "$0")/.."
 packages=(build-essential cmake pkg-config libeigen3-dev libsuitesparse-dev libspdlog-dev
           libgtest-dev libfastrtps-dev fastddsgen fastdds-tools libcairo2-dev libyaml-cpp-dev
-          nlohmann-json3-dev iproute2 nftables tcpdump libssl-dev openssl docker-compose docker.io debootstrap libgps-dev gpsd gpsd-tools python3-gps)
+          nlohmann-json3-dev libcli11-dev iproute2 nftables tcpdump libssl-dev openssl docker-compose docker.io debootstrap libgps-dev gpsd gpsd-tools python3-gps)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

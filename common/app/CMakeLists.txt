@@ -10,5 +10,5 @@ add_library(aquafel_app
 )
 add_library(aquafel::app ALIAS aquafel_app)
 target_include_directories(aquafel_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(aquafel_app PUBLIC aquafel::io aquafel::dds spdlog::spdlog
+target_link_libraries(aquafel_app PUBLIC aquafel::io aquafel::dds aquafel::cli spdlog::spdlog
                       PRIVATE nlohmann_json::nlohmann_json aquafel::warnings)

@@ -5,6 +5,7 @@ add_library(aquafel_io
   src/geojson.cpp
   src/formats.cpp
   src/scenario.cpp
+  src/mission_params.cpp
 )
 add_library(aquafel::io ALIAS aquafel_io)
 target_include_directories(aquafel_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,5 +1,7 @@
 #include "experiment/experiment.hpp"
 
+#include "aquafel/io/mission_params.hpp"
+
 #include <atomic>
 #include <cstdlib>
 #include <chrono>
@@ -8,49 +10,29 @@
 
 namespace aquafel::tools {
 
-std::string apply_override(MissionConfig& m, const std::string& key, const std::string& value) {
-  char* end = nullptr;
-  const double x = std::strtod(value.c_str(), &end);
-  const bool num = !value.empty() && *end == '\0';
-  auto need_num = [&]() { return num ? std::string() : key + ": '" + value + "' is not a number"; };
-  if (key == "fusion") return parse_fusion_mode(value, &m.fusion) ? "" : "fusion: replace, bcm or rbcm";
-  if (key == "projection") {
-    if (value == "row_shift") m.projection.mode = ProjectionMode::kRowShift;
-    else if (value == "nearest_safe") m.projection.mode = ProjectionMode::kNearestSafe;
-    else return "projection: row_shift or nearest_safe";
-    return "";
-  }
-  if (key == "backend") return parse_gp_backend(value, &m.gp.backend) ? "" : "backend: dense or gmrf";
-  if (!num) return need_num();
-  if (key == "lambda") m.lambda = x;
-  else if (key == "zone_models_whole_lake") m.zone_models_whole_lake = x != 0;
-  else if (key == "zone_memory") m.zone_memory = x != 0;
-  else if (key == "fleet_stream") m.fleet_stream = x != 0;
-  else if (key == "safe_targets") m.targets_in_safe_area = x != 0;
-  else if (key == "spread_targets") m.spread_uncertainty_targets = x != 0;
-  else if (key == "target_separation") m.target_separation = x;
-  else if (key == "margin") m.projection.margin = int(x);
-  else if (key == "check_interval") m.check_interval = x;
-  else if (key == "stuck_leader_stop") m.stuck_leader_stop = x != 0;
-  else if (key == "clip_to_budget") m.clip_to_budget = x != 0;
-  else if (key == "vmax") m.vmax = x;
-  else if (key == "inertia") m.inertia = x;
-  else if (key == "c4") m.exploit.c4 = x;
-  else if (key == "length_scale_max") m.gp.length_scale_max = m.gp.length_scale = x;
-  else return "unknown parameter '" + key + "'";
-  return "";
+std::string check_override(const std::string& key, const std::string& value, std::string* warning) {
+  MissionConfig probe;
+  return io::set_mission_param(probe, key, value, io::cells_per_km(100.0), warning);
+}
+
+std::string set_option_help() {
+  return "override a mission parameter after the profile (repeatable); the keys are the scenario's mission: "
+         "and model: keys (docs/profiles.md):\n" +
+         io::mission_params_help();
 }
 
 MissionConfig mission_for(const ExperimentSpec& spec, Planner planner, std::uint64_t seed,
                           double exploration_km, const LakeMap& map) {
-  const double km = 1000.0 / map.cell_size_m();  // cells per km
-  const double length = std::min(map.width(), map.height());
-  MissionConfig m = make_mission(planner, spec.profile, spec.vehicles, length);
+  const double km = io::cells_per_km(map.cell_size_m());
+  MissionConfig m = make_mission(planner, spec.profile, spec.vehicles, io::default_zone_length_cells(map));
   m.total_distance = spec.total_km * km;
   m.exploration_distance = m.two_phase() ? exploration_km * km : m.total_distance;
   m.seed = seed;
   for (double c : spec.checkpoints_km) m.checkpoints.push_back(c * km);
-  if (spec.customise) spec.customise(m);
+  for (const auto& [k, v] : spec.overrides) {
+    const std::string problem = io::set_mission_param(m, k, v, km);
+    if (!problem.empty()) throw std::invalid_argument("--set " + k + "=" + v + ": " + problem);
+  }
   return m;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 /// Experiment runner: planners x ground truths for one fleet size, on all cores.
 #include <functional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -19,8 +20,8 @@ struct ExperimentSpec {
   int threads = 2;
   int repeats = 1;  ///< runs per (planner, truth), mission seeds truth seed + 1000003 * k
   std::vector<double> checkpoints_km;   ///< record lake MSE at these distances
-  /// Applied to each mission after the profile (e.g. overrides from the command line).
-  std::function<void(MissionConfig&)> customise;
+  /// Mission parameters set after the profile (--set KEY=VALUE; io/mission_params.hpp), in order.
+  std::vector<std::pair<std::string, std::string>> overrides;
 };
 
 struct RunRecord {
@@ -33,8 +34,10 @@ struct RunRecord {
   double wall_s = 0.0;
 };
 
-/// Sets one mission parameter by name; returns "" or the problem.
-std::string apply_override(MissionConfig& m, const std::string& key, const std::string& value);
+/// The problem of `--set key=value` ("" when it is valid); a deprecated key's notice in `*warning`.
+std::string check_override(const std::string& key, const std::string& value, std::string* warning = nullptr);
+/// The --set text of --help: every parameter it takes (from the mission parameter table).
+std::string set_option_help();
 
 /// Mission for one planner and truth (profile defaults, distances, seed from the truth).
 MissionConfig mission_for(const ExperimentSpec& spec, Planner planner, std::uint64_t seed,

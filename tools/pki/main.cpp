@@ -14,6 +14,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -21,18 +22,13 @@
 #include <thread>
 #include <vector>
 
+#include "aquafel/cli/cli.hpp"
 #include "aquafel/dds/security.hpp"
 
 namespace {
 namespace fs = std::filesystem;
 
-const char* kHelp = R"(aquafel-pki - the fleet's PKI for DDS Security
-
-Usage:
-  aquafel-pki init DIR --vehicles N [--nodes M] [--days D] [--ca-days D] [--force]
-  aquafel-pki issue DIR IDENTITY [--days D] [--force]
-  aquafel-pki export DIR IDENTITY OUT
-  aquafel-pki check DIR IDENTITY
+const char* kDescription = R"(aquafel-pki - the fleet's PKI for DDS Security
 
 init    makes a new fleet in DIR: an identity CA and a separate permissions CA (Fast DDS 2.9.1
         predates the fix of CVE-2023-24010: with one CA a participant could sign its own
@@ -51,8 +47,7 @@ now for D days (default 365; CAs --ca-days, default 3650). Layout of DIR:
   governance.xml governance.p7s
   identities/<server|node-K|vehicle-N|monitor>/{cert.pem,key.pem,permissions.xml,permissions.p7s}
 Every role takes --pki DIR; aquafel-run makes a fresh fleet under OUT/pki when given none.
-Exit status: 0 ok, 1 error (message on stderr), 2 bad usage.
-)";
+Exit status: 0 ok, 1 error (message on stderr), 2 bad usage.)";
 
 // Topics each kind of role writes (least privilege); everyone may read aquafel/*.
 const std::vector<std::string> kServerTopics = {"mission", "command", "welcome", "guidance", "fit_report",
@@ -63,10 +58,6 @@ const std::vector<std::string> kNodeTopics = {"hello", "heartbeat", "bye", "guid
 const std::vector<std::string> kVehicleTopics = {"hello", "heartbeat", "bye", "vehicle_state", "sample",
                                                  "waypoint", "status"};
 
-[[noreturn]] void usage(const std::string& m) {
-  std::fprintf(stderr, "aquafel-pki: %s (see --help)\n", m.c_str());
-  std::exit(2);
-}
 
 void run(const std::vector<std::string>& argv) {
   std::vector<char*> a;
@@ -300,37 +291,47 @@ int check(const std::string& dir, const std::string& tag) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> pos;
   int vehicles = -1, nodes = -1, days = 365, ca_days = 3650;
   bool force = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto number = [&]() {
-      if (i + 1 >= argc) usage(a + " needs a value");
-      const std::string v = argv[++i];
-      char* end = nullptr;
-      const long n = std::strtol(v.c_str(), &end, 10);
-      if (v.empty() || *end || n < 0 || n > 100000) usage(a + ": '" + v + "' is not a count");
-      return static_cast<int>(n);
-    };
-    if (a == "-h" || a == "--help") {
-      std::fputs(kHelp, stdout);
-      return 0;
-    } else if (a == "--vehicles") vehicles = number();
-    else if (a == "--nodes") nodes = number();
-    else if (a == "--days") days = number();
-    else if (a == "--ca-days") ca_days = number();
-    else if (a == "--force") force = true;
-    else if (!a.empty() && a[0] == '-') usage("unknown option '" + a + "'");
-    else pos.push_back(a);
-  }
-  if (pos.empty()) usage("need a command: init, issue, export or check");
-  if (days < 1 || ca_days < days) usage("--days must be >= 1 and --ca-days >= --days");
+  std::string dir_arg, identity, out_arg;
+  CLI::App app(kDescription, "aquafel-pki");
+  aquafel::cli::setup(app, 30);
+  app.require_subcommand(1);
+  app.footer("Exit status: 0 ok, 1 error (message on stderr), 2 bad usage.");
+  auto counts = [&](CLI::App* sub, bool with_fleet) {
+    if (with_fleet) {
+      sub->add_option("--vehicles", vehicles, "vehicle identities vehicle/0..N-1")->required()->check(CLI::Range(1, 100000))->type_name("N");
+      sub->add_option("--nodes", nodes, "zone-node identities node/0..M-1 (default M = N)")->check(CLI::Range(0, 100000))->type_name("M");
+      sub->add_option("--ca-days", ca_days, "validity of the CAs (default 3650)")->check(CLI::Range(1, 100000))->type_name("D");
+    }
+    sub->add_option("--days", days, "validity of certificates and permissions (default 365)")->check(CLI::Range(1, 100000))->type_name("D");
+    sub->add_flag("--force", force, with_fleet ? "replace a fleet already in DIR" : "renew an existing identity");
+  };
+  CLI::App* init = app.add_subcommand("init", "make a new fleet in DIR");
+  init->add_option("DIR", dir_arg, "the fleet's folder")->required();
+  counts(init, true);
+  CLI::App* issue_cmd = app.add_subcommand("issue", "add (or with --force renew) one identity of an existing fleet");
+  issue_cmd->add_option("DIR", dir_arg, "the fleet's folder")->required();
+  issue_cmd->add_option("IDENTITY", identity, "server, node/K, vehicle/N or monitor")->required();
+  counts(issue_cmd, false);
+  CLI::App* export_cmd = app.add_subcommand("export", "copy what one role needs into OUT (no CA key)");
+  export_cmd->add_option("DIR", dir_arg, "the fleet's folder")->required();
+  export_cmd->add_option("IDENTITY", identity, "server, node/K, vehicle/N or monitor")->required();
+  export_cmd->add_option("OUT", out_arg, "the folder to fill")->required();
+  CLI::App* check_cmd = app.add_subcommand("check", "check one identity's files as every role does at start");
+  check_cmd->add_option("DIR", dir_arg, "the fleet's folder")->required();
+  check_cmd->add_option("IDENTITY", identity, "server, node/K, vehicle/N or monitor")->required();
+  if (const auto parsed = aquafel::cli::parse(app, argc, argv, std::cout, std::cerr); !parsed.proceed)
+    return parsed.exit_code;
+  if (ca_days < days) return aquafel::cli::usage_error(std::cerr, "aquafel-pki", "--ca-days must be >= --days").exit_code;
+  std::vector<std::string> pos;
+  if (*init) pos = {"init", dir_arg};
+  else if (*issue_cmd) pos = {"issue", dir_arg, identity};
+  else if (*export_cmd) pos = {"export", dir_arg, identity, out_arg};
+  else pos = {"check", dir_arg, identity};
   try {
     const std::string cmd = pos[0];
     if (cmd == "init") {
-      if (pos.size() != 2) usage("init DIR --vehicles N [--nodes M]");
-      if (vehicles < 1) usage("init needs --vehicles N (N >= 1)");
       if (nodes < 0) nodes = vehicles;
       const std::string dir = fs::absolute(pos[1]).lexically_normal().string();
       if (fs::exists(dir + "/ca/identity_ca.pem") && !force)
@@ -368,14 +369,12 @@ int main(int argc, char** argv) {
                   f.org.c_str(), dir.c_str(), tags.size(), nodes, vehicles, days);
       return 0;
     } else if (cmd == "issue") {
-      if (pos.size() != 3) usage("issue DIR IDENTITY");
       const Fleet f = open_fleet(pos[1]);
       const std::string tag = tag_of(pos[2]);
       issue(f, tag, days, force);
       std::printf("%s: %s/identities/%s (valid %d days)\n", tag.c_str(), f.dir.c_str(), tag.c_str(), days);
       return check(f.dir, tag);
     } else if (cmd == "export") {
-      if (pos.size() != 4) usage("export DIR IDENTITY OUT");
       const std::string dir = fs::absolute(pos[1]).lexically_normal().string(), tag = tag_of(pos[2]), out = pos[3];
       fs::create_directories(out + "/ca");
       fs::create_directories(out + "/identities/" + tag);
@@ -388,10 +387,9 @@ int main(int argc, char** argv) {
       ::chmod((out + "/identities/" + tag + "/key.pem").c_str(), 0600);
       return check(out, tag);
     } else if (cmd == "check") {
-      if (pos.size() != 3) usage("check DIR IDENTITY");
       return check(pos[1], tag_of(pos[2]));
     }
-    usage("unknown command '" + cmd + "'");
+    return aquafel::cli::usage_error(std::cerr, "aquafel-pki", "unknown command '" + cmd + "'").exit_code;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "aquafel-pki: %s\n", e.what());
     return 1;

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -17,56 +18,10 @@
 #include "run/faults.hpp"
 #include "run/launcher.hpp"
 #include "run/netns.hpp"
+#include "run/options.hpp"
 
 namespace {
 using namespace aquafel;
-const char* kHelp = R"(aquafel-run - run one monitoring scenario and gather its results
-
-Usage:
-  aquafel-run SCENARIO.yaml --out DIR [options]
-
-Starts the central server, the zone nodes (federated: one per possible action zone) and one
-vehicle agent per vehicle as separate OS processes talking over Fast DDS, waits for the mission to
-end, and gathers into DIR: report.json (metrics, processes, traffic), figures/*.png, logs/*.log
-(one per process) and roles/*/ (each role's result and traffic counters). Prints a summary table.
-
-  SCENARIO.yaml    scenario file (see scenarios/README.md)
-  --out DIR        results folder (created)
-  --in-process     run the same roles in this process (lock-step, no DDS)
-  --isolate        (root) every process in its own network namespace with its own address, veth
-                   to a bridge the runner creates and always removes; UDP only; adds the bytes on
-                   each host's interface to the report
-  --dds-profile F  with --isolate: run the container topology with the containers' DDS profile
-                   file F (docker/dds-containers.xml): the compose network's subnet
-                   172.28.0.0/24, hosts from 172.28.0.2 on, as in docker/compose.yaml
-  --collect        start nothing: DIR/roles/ already holds the role folders of a run started
-                   elsewhere (docker/compose.yaml writes them on its results volume: server,
-                   node-HOST, vehicle-HOST, each with traffic.json and wire.json, the
-                   container's eth0 counters); gather them into the report like a run of ours
-                   (its wall_s is then the gathering's, not the mission's)
-  --capture F      with --isolate: record every frame crossing the bridge into the pcap file F
-                   (tcpdump), e.g. to check that nothing readable is on the wire
-  --domain N       DDS domain id (default: the scenario's dds.domain)
-  --pki DIR        DDS Security: the fleet's PKI (aquafel-pki init DIR --vehicles N); default: a
-                   fresh one for this run in DIR/pki (OUT/pki). Security is on unless the scenario
-                   says dds: {security: off} (INSECURE)
-  --timeout S      stop every process after S seconds (default 120)
-  --no-figures     skip the PNG figures
-  --no-faults      ignore the scenario's faults: list (its clean twin)
-  --fault SPEC     a scripted fault, repeatable, as in the scenario's faults: list (a YAML flow
-                   mapping): '{at: 0.4, kill: vehicle/2}', '{at: 0.6, kill: server,
-                   restart_after_s: 3}', '{at_s: 5, kill: node/1, restart_after_s: 2}',
-                   '{loss: 0.2}' and '{at: 0.3, partition: vehicle/1, for_s: 30}' (these two
-                   need --isolate). at = fraction of the mission (leading vehicle's distance /
-                   budget), at_s = wall seconds after the start. Kills are SIGKILL by PID;
-                   restarts use the same command line. The report lists each fault with when
-                   it was detected and recovered, and the delivery counts.
-  -h, --help       this text
-
-Exit status: 0 when every process exited 0 and the mission finished; 1 otherwise (or on an
-error, with the message on stderr); 2 on bad usage.
-)";
-
 double mean(const std::vector<double>& v) {
   double s = 0;
   for (double x : v) s += x;
@@ -75,68 +30,21 @@ double mean(const std::vector<double>& v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string scenario_path, out;
-  bool figures = true, in_process = false, isolate = false, collect = false;
-  int domain = -1;
-  std::string dds_profile, pki, capture;
-  std::vector<std::string> fault_texts;
-  bool no_faults = false;
-  double timeout_s = 120.0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "aquafel-run: %s needs a value (see --help)\n", a.c_str());
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "-h" || a == "--help") {
-      std::fputs(kHelp, stdout);
-      return 0;
-    } else if (a == "--out") out = value();
-    else if (a == "--in-process") in_process = true;
-    else if (a == "--isolate") isolate = true;
-    else if (a == "--collect") collect = true;
-    else if (a == "--no-figures") figures = false;
-    else if (a == "--domain") domain = std::atoi(value().c_str());
-    else if (a == "--dds-profile") dds_profile = value();
-    else if (a == "--pki") pki = value();
-    else if (a == "--capture") capture = value();
-    else if (a == "--fault") fault_texts.push_back(value());
-    else if (a == "--no-faults") no_faults = true;
-    else if (a == "--timeout") timeout_s = std::atof(value().c_str());
-    else if (!a.empty() && a[0] == '-') {
-      std::fprintf(stderr, "aquafel-run: unknown option '%s' (see --help)\n", a.c_str());
-      return 2;
-    } else if (scenario_path.empty()) scenario_path = a;
-    else {
-      std::fprintf(stderr, "aquafel-run: more than one scenario given (see --help)\n");
-      return 2;
-    }
-  }
-  if (scenario_path.empty() || out.empty()) {
-    std::fprintf(stderr, "aquafel-run: need SCENARIO and --out DIR (see --help)\n");
-    return 2;
-  }
-  if (!capture.empty() && !isolate) {
-    std::fprintf(stderr, "aquafel-run: --capture needs --isolate\n");
-    return 2;
-  }
-  if (!dds_profile.empty() && !isolate) {
-    std::fprintf(stderr, "aquafel-run: --dds-profile needs --isolate\n");
-    return 2;
-  }
-  if (collect && (in_process || isolate || !fault_texts.empty())) {
-    std::fprintf(stderr, "aquafel-run: --collect gathers a finished run: no --in-process, --isolate or --fault\n");
-    return 2;
-  }
-  if (in_process && isolate) {
-    std::fprintf(stderr, "aquafel-run: --isolate needs separate processes, not --in-process\n");
-    return 2;
-  }
+  tools::RunOptions opt;
+  if (const auto parsed = tools::parse_run_options(argc, argv, &opt, std::cout, std::cerr); !parsed.proceed)
+    return parsed.exit_code;
+  const std::string& scenario_path = opt.scenario_path;
+  const std::string& out = opt.out;
+  const bool figures = opt.figures, in_process = opt.in_process, isolate = opt.isolate, collect = opt.collect;
+  const int domain = opt.domain;
+  const std::string &dds_profile = opt.dds_profile, &capture = opt.capture;
+  std::string pki = opt.pki;
+  const std::vector<std::string>& fault_texts = opt.fault_texts;
+  const bool no_faults = opt.no_faults;
+  const double timeout_s = opt.timeout_s;
   try {
     const io::Scenario sc = io::load_scenario(scenario_path);
+    for (const auto& w : sc.warnings) std::fprintf(stderr, "aquafel-run: warning: %s\n", w.c_str());
     const LakeMap map = io::scenario_map(sc);
     const GroundTruth truth = io::scenario_truth(sc, map);
     const MissionConfig mission = io::scenario_mission(sc, map);

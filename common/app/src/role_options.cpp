@@ -2,8 +2,11 @@
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 
+#include "aquafel/cli/cli.hpp"
+
 #include <cstdio>
 #include <cstdlib>
+#include <iostream>
 #include <algorithm>
 #include <filesystem>
 #include <sstream>
@@ -20,102 +23,126 @@ std::vector<std::string> split(const std::string& s) {
 }
 }  // namespace
 
-const char* common_options_help() {
-  return R"(  --scenario PATH      scenario YAML (required): map, fleet, planner, profile, truth, DDS domain
-  --domain N           DDS domain id (default: the scenario's dds.domain)
-  --transport NAME     localhost (default: UDP on 127.0.0.1 only), shm (shared memory only),
-                       udp (UDP on --interfaces with unicast --peers, no multicast: containers,
-                       namespaces) or xml (--xml FILE --xml-profile NAME)
-  --interfaces A,B     udp: IPv4 addresses to use
-  --peers A,B          udp: IPv4 addresses of the other hosts (unicast discovery)
-  --peer-range N       participant ids probed per peer (default 32; 1-2 when each host runs one process)
-  --xml FILE           xml: Fast DDS XML profiles file;  --xml-profile NAME: its participant profile
-  --out DIR            write this role's results and traffic counters into DIR
-  --pki DIR            DDS Security: the fleet's PKI folder (aquafel-pki init / export); default
-                       $AQUAFEL_PKI, else /etc/aquafel/pki. Security is on unless the scenario
-                       says dds: {security: off} (INSECURE: any participant is trusted)
-  --identity NAME      the identity to use from the PKI (default: this role's own, e.g. vehicle/3)
-  --timeout S          give up when a peer is silent for S seconds (default 60)
-  --log-level L        trace, debug, info (default), warn, error
-  -h, --help           this text
-)";
+const char* program_name(RoleProgram program) {
+  switch (program) {
+    case RoleProgram::kServer: return "aquafel-server";
+    case RoleProgram::kNode: return "aquafel-node";
+    case RoleProgram::kVehicle: return "aquafel-vehicle";
+  }
+  return "aquafel";
 }
 
-RoleOptions parse_role_options(int argc, char** argv, const char* program, const char* help,
-                               bool needs_id) {
+cli::Outcome parse_role_options(int argc, const char* const* argv, RoleProgram program,
+                                const std::string& description, RoleOptions* out) {
+  return parse_role_options(argc, argv, program, description, out, std::cout, std::cerr);
+}
+
+cli::Outcome parse_role_options(int argc, const char* const* argv, RoleProgram program,
+                                const std::string& description, RoleOptions* out,
+                                std::ostream& out_stream, std::ostream& err_stream) {
   RoleOptions o;
-  auto fail = [&](const std::string& m) {
-    std::fprintf(stderr, "%s: %s (see --help)\n", program, m.c_str());
-    std::exit(2);
-  };
-  auto value = [&](int& i) -> std::string {
-    if (i + 1 >= argc) fail(std::string(argv[i]) + " needs a value");
-    return argv[++i];
-  };
-  auto integer = [&](int& i) {
-    const std::string s = value(i);
-    char* end = nullptr;
-    const long v = std::strtol(s.c_str(), &end, 10);
-    if (s.empty() || *end) fail(std::string(argv[i - 1]) + ": '" + s + "' is not an integer");
-    return static_cast<int>(v);
-  };
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") {
-      std::fputs(help, stdout);
-      std::fputs(common_options_help(), stdout);
-      std::exit(0);
-    } else if (a == "--scenario") o.scenario = value(i);
-    else if (a == "--id" || a == "--zone") {
-      if (i + 1 < argc && std::string(argv[i + 1]) == "auto") {
-        o.id = RoleOptions::kAutoId;
-        ++i;
-      } else {
-        o.id = integer(i);
-      }
-    }
-    else if (a == "--domain") o.domain = integer(i);
-    else if (a == "--transport") {
-      o.transport.profile = value(i);
-      o.transport_given = true;
-    } else if (a == "--interfaces") o.transport.interfaces = split(value(i));
-    else if (a == "--peers") o.transport.initial_peers = split(value(i));
-    else if (a == "--peer-range") {
-      o.transport.max_initial_peers_range = integer(i);
-      if (o.transport.max_initial_peers_range < 1) fail("--peer-range must be >= 1");
-    } else if (a == "--xml") o.transport.xml_file = value(i);
-    else if (a == "--position") o.position = value(i);
-    else if (a == "--sensor") o.sensor = value(i);
-    else if (a == "--waypoints") o.waypoints = value(i);
-    else if (a == "--hold-sample") o.hold_sample_s = std::strtod(value(i).c_str(), nullptr);
-    else if (a == "--pause-guidance") {
-      const std::string v = value(i);
-      const auto c = v.find(':');
-      if (c == std::string::npos) fail("--pause-guidance needs AT:DURATION seconds");
-      o.pause_guidance_at_s = std::strtod(v.substr(0, c).c_str(), nullptr);
-      o.pause_guidance_for_s = std::strtod(v.substr(c + 1).c_str(), nullptr);
-    }
-    else if (a == "--xml-profile") o.transport.xml_profile = value(i);
-    else if (a == "--out") o.out = value(i);
-    else if (a == "--pki") o.pki = value(i);
-    else if (a == "--identity") o.identity = value(i);
-    else if (a == "--log-level") o.log_level = value(i);
-    else if (a == "--timeout") {
-      const std::string s = value(i);
-      o.timeout_s = std::strtod(s.c_str(), nullptr);
-      if (!(o.timeout_s > 0)) fail("--timeout must be > 0 seconds");
-    } else fail("unknown option '" + a + "'");
+  const std::string name = program_name(program);
+  CLI::App app(description, name);
+  cli::setup(app, 24);
+  std::string id_text, interfaces, peers, pause;
+  app.add_option("--scenario", o.scenario, "scenario YAML: map, fleet, planner, profile, truth, DDS domain")
+      ->required()
+      ->type_name("PATH");
+  if (program != RoleProgram::kServer) {
+    const char* what = program == RoleProgram::kNode
+                           ? "the zone index, 0 .. vehicles-1, or \"auto\": claim the next free one from the server"
+                           : "this vehicle's id, 0 .. vehicles-1, or \"auto\": claim the next free id from the "
+                             "server (scaled containers)";
+    app.add_option("--id,--zone", id_text, what)
+        ->required()
+        ->type_name(program == RoleProgram::kNode ? "K|auto" : "N|auto")
+        ->check([](const std::string& v) -> std::string {
+          if (v == "auto") return "";
+          char* end = nullptr;
+          const long n = std::strtol(v.c_str(), &end, 10);
+          if (v.empty() || *end || n < 0 || n > 1000000) return "'" + v + "' is not an id >= 0 or auto";
+          return "";
+        });
   }
-  if (o.scenario.empty()) fail("--scenario PATH is required");
-  if (needs_id && o.id < 0 && o.id != RoleOptions::kAutoId) fail("--id N (0-based) or --id auto is required");
-  if (o.domain > 232) fail("--domain must be in 0..232");
+  app.add_option("--domain", o.domain, "DDS domain id (default: the scenario's dds.domain)")
+      ->check(CLI::Range(0, 232))
+      ->type_name("N");
+  app.add_option("--transport", o.transport.profile,
+                 "localhost (default: UDP on 127.0.0.1 only), shm (shared memory only), udp (UDP on "
+                 "--interfaces with unicast --peers, no multicast: containers, namespaces) or xml (--xml "
+                 "FILE --xml-profile NAME)")
+      ->check(CLI::IsMember(dds::transport_profiles()))
+      ->type_name("NAME");
+  app.add_option("--interfaces", interfaces, "udp: IPv4 addresses to use")->type_name("A,B");
+  app.add_option("--peers", peers, "udp: IPv4 addresses of the other hosts (unicast discovery)")->type_name("A,B");
+  app.add_option("--peer-range", o.transport.max_initial_peers_range,
+                 "participant ids probed per peer (default 32; 1-2 when each host runs one process)")
+      ->check(CLI::Range(1, 1000))
+      ->type_name("N");
+  app.add_option("--xml", o.transport.xml_file, "xml: Fast DDS XML profiles file")->type_name("FILE");
+  app.add_option("--xml-profile", o.transport.xml_profile, "xml: its participant profile")->type_name("NAME");
+  app.add_option("--out", o.out, "write this role's results and traffic counters into DIR")->type_name("DIR");
+  app.add_option("--pki", o.pki,
+                 "DDS Security: the fleet's PKI folder (aquafel-pki init / export); default $AQUAFEL_PKI, "
+                 "else /etc/aquafel/pki. Security is on unless the scenario says dds: {security: off} "
+                 "(INSECURE: any participant is trusted)")
+      ->type_name("DIR");
+  app.add_option("--identity", o.identity,
+                 "the identity to use from the PKI (default: this role's own, e.g. vehicle/3)")
+      ->type_name("NAME");
+  app.add_option("--timeout", o.timeout_s, "give up when a peer is silent for S seconds (default 60)")
+      ->check(CLI::Range(1e-3, 86400.0))
+      ->type_name("S");
+  app.add_option("--log-level", o.log_level, "trace, debug, info (default), warn, error, critical, off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "warning", "error", "err", "critical", "off"}))
+      ->type_name("L");
+  if (program == RoleProgram::kVehicle) {
+    app.add_option("--position", o.position,
+                   "simulated (default: the agent's kinematics) or gpsd[:HOST[:PORT]] (libgps; the map must "
+                   "come from a lon/lat outline)")
+        ->type_name("SPEC");
+    app.add_option("--sensor", o.sensor,
+                   "simulated (default: the scenario's ground truth), replay:FILE.csv (a recorded log "
+                   "\"time_s,value\", read by mission time), udp:[ADDR:]PORT or serial:DEVICE (an instrument "
+                   "writing one \"value\" or \"...,value\" line per reading; the latest is used)")
+        ->type_name("SPEC");
+    app.add_option("--waypoints", o.waypoints,
+                   "none (default), dds (topic \"aquafel/waypoint\": vehicle, seq, x, y, lat, lon, hold), "
+                   "udp:HOST:PORT or serial:DEVICE: the next waypoint for an autopilot bridge, one line per "
+                   "decision: $AQWPT,<seq>,<lat>,<lon>,<x_cells>,<y_cells> ($AQHLD,... while holding)")
+        ->type_name("SPEC");
+    app.add_option("--hold-sample", o.hold_sample_s,
+                   "failsafe (real time): when the latest guidance is older than the scenario's "
+                   "clock.guidance_timeout_s the vehicle holds position and samples every S mission seconds "
+                   "(default 10) into its local store (--out DIR/samples.csv, status \"held\"); they are sent "
+                   "when guidance returns")
+        ->check(CLI::Range(1e-3, 86400.0))
+        ->type_name("S");
+  }
+  if (program == RoleProgram::kServer)
+    app.add_option("--pause-guidance", pause,
+                   "fault injection (real time, tests): publish no guidance from A to A+D wall seconds after "
+                   "the start")
+        ->type_name("A:D")
+        ->check([](const std::string& v) -> std::string {
+          double a = 0, d = 0;
+          if (!cli::parse_pair(v, ':', &a, &d)) return "'" + v + "' is not AT:DURATION seconds";
+          if (!(a >= 0 && d > 0)) return "'" + v + "': AT must be >= 0 and DURATION > 0 seconds";
+          return "";
+        });
+  const cli::Outcome parsed = cli::parse(app, argc, argv, out_stream, err_stream);
+  if (!parsed.proceed) return parsed;
+  o.transport_given = app.count("--transport") > 0;
+  o.transport.interfaces = split(interfaces);
+  o.transport.initial_peers = split(peers);
+  if (!id_text.empty()) o.id = id_text == "auto" ? RoleOptions::kAutoId : std::stoi(id_text);
+  if (!pause.empty()) cli::parse_pair(pause, ':', &o.pause_guidance_at_s, &o.pause_guidance_for_s);
   if (o.transport_given) {
     const auto problems = dds::validate(o.transport);
-    if (!problems.empty()) fail(problems.front());
+    if (!problems.empty()) return cli::usage_error(err_stream, name, "--transport " + o.transport.profile + ": " + problems.front());
   }
-  if (spdlog::level::from_str(o.log_level) == spdlog::level::off && o.log_level != "off")
-    fail("unknown --log-level '" + o.log_level + "'");
-  return o;
+  *out = std::move(o);
+  return parsed;
 }
 
 std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const std::string& level) {

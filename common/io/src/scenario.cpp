@@ -15,6 +15,7 @@
 
 #include "aquafel/core/capacity.hpp"
 #include "aquafel/io/formats.hpp"
+#include "aquafel/io/mission_params.hpp"
 
 namespace aquafel::io {
 namespace {
@@ -243,7 +244,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
                                "epsilon_greedy, aquafel_federated, aquafel_centralized)");
   if (!parse_profile(profile, &pr))
     c.add(root["profile"], "unknown profile '" + profile + "' (reference, paper, improved)");
-  const double km = 1000.0 / s.cell_size_m;
+  const double km = cells_per_km(s.cell_size_m);
   // The lake length for the zone radius: the shorter side of the grid (10 km for Ypacarai).
   s.mission = make_mission(pl, pr, std::max(1, vehicles), 100.0);
   double expl_km = 10.0, total_km = 20.0;
@@ -368,35 +369,41 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     get(c, d, "profiles_file", &s.dds.profiles_file, "dds");
     if (s.dds.domain < 0 || s.dds.domain > 232) c.add(d["domain"], "dds.domain must be in 0..232");
   }
-  if (root["mission"].IsDefined()) {
-    const auto m = root["mission"];
-    check_keys(c, m, "mission",
-               {"lambda", "vmax", "inertia", "check_interval_km", "fusion", "zone_threshold",
-                "zone_length_km", "length_scale", "length_scale_bounds", "noise"});
-    MissionConfig& mc = s.mission;
-    get(c, m, "lambda", &mc.lambda, "mission");
-    get(c, m, "vmax", &mc.vmax, "mission");
-    get(c, m, "inertia", &mc.inertia, "mission");
-    double ci = mc.check_interval / km;
-    if (get(c, m, "check_interval_km", &ci, "mission")) mc.check_interval = ci * km;
-    std::string fusion;
-    if (get(c, m, "fusion", &fusion, "mission") && !parse_fusion_mode(fusion, &mc.fusion))
-      c.add(m["fusion"], "mission.fusion must be replace, bcm or rbcm");
-    get(c, m, "zone_threshold", &mc.zones.threshold_fraction, "mission");
-    double zl = 0;
-    if (get(c, m, "zone_length_km", &zl, "mission")) {
-      mc.zones.length_cells = zl * km;
-      s.zone_length_given = true;
+  // mission: and model: keys come from the parameter table (mission_params.hpp).
+  for (const char* section : {"mission", "model"}) {
+    const auto m = root[section];
+    if (!m.IsDefined()) continue;
+    if (!m.IsMap()) {
+      c.add(m, std::string("'") + section + "' must be a mapping");
+      continue;
     }
-    get(c, m, "length_scale", &mc.gp.length_scale, "mission");
-    if (m.IsMap() && m["length_scale_bounds"].IsDefined()) {
-      std::vector<double> b;
-      if (get(c, m, "length_scale_bounds", &b, "mission") && b.size() == 2) {
-        mc.gp.length_scale_min = b[0];
-        mc.gp.length_scale_max = b[1];
-      } else c.add(m["length_scale_bounds"], "length_scale_bounds must be [min, max]");
+    for (const auto& kv : m) {
+      const std::string key = kv.first.Scalar();
+      const std::string name = std::string("'") + section + "." + key + "'";
+      if (kv.second.IsNull()) {
+        c.add(kv.first, name + " has no value (give one or leave the key out)");
+        continue;
+      }
+      std::string text;
+      if (kv.second.IsScalar()) {
+        text = kv.second.Scalar();
+      } else if (kv.second.IsSequence()) {
+        for (std::size_t i = 0; i < kv.second.size(); ++i)
+          text += (i ? "," : "") + (kv.second[i].IsScalar() ? kv.second[i].Scalar() : std::string("?"));
+      } else {
+        c.add(kv.second, name + " must be a value, not a mapping");
+        continue;
+      }
+      std::string warning;
+      const std::string problem = set_mission_param(s.mission, key, text, km, &warning, section);
+      if (!problem.empty()) c.add(problem.rfind("unknown", 0) == 0 ? kv.first : kv.second, problem);
+      if (!warning.empty()) {
+        std::ostringstream w;
+        w << source << ":" << kv.first.Mark().line + 1 << ": " << warning;
+        s.warnings.push_back(w.str());
+      }
+      if (key == "zone_length_km") s.zone_length_given = true;
     }
-    get(c, m, "noise", &mc.gp.noise, "mission");
   }
   if (root["sensor"].IsDefined()) {
     const auto n = root["sensor"];
@@ -417,12 +424,6 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     else
       for (const auto& f : fl) s.faults.push_back(fault_from(c, f, s.mission.vehicles, s.mission.federated()));
   }
-  if (root["model"].IsDefined()) {  // model: {backend: dense | gmrf}
-    check_keys(c, root["model"], "model", {"backend"});
-    std::string b;
-    if (get(c, root["model"], "backend", &b) && !parse_gp_backend(b, &s.mission.gp.backend))
-      c.add(root["model"]["backend"], "model.backend must be dense or gmrf, not '" + b + "'");
-  }
   for (const auto& p : s.mission.validate()) c.add(root, p);
   if (!c.problems.empty()) throw std::runtime_error(join_lines(c.problems));
   return s;
@@ -434,7 +435,7 @@ LakeMap scenario_map(const Scenario& s) { return load_map(s.map_path, s.cell_siz
 
 MissionConfig scenario_mission(const Scenario& s, const LakeMap& map) {
   MissionConfig m = s.mission;
-  if (!s.zone_length_given) m.zones.length_cells = std::min(map.width(), map.height());
+  if (!s.zone_length_given) m.zones.length_cells = default_zone_length_cells(map);
   const std::string too_big = dense_gp_capacity_problem(map.num_water(), m);
   if (!too_big.empty()) throw std::runtime_error(s.path + ": map " + s.map_path + ": " + too_big);
   return m;

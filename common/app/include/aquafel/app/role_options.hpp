@@ -2,11 +2,13 @@
 /// The command line shared by aquafel-server, aquafel-node and aquafel-vehicle, parsed into a
 /// plain struct; logging setup.
 #include <memory>
+#include <ostream>
 #include <string>
 #include <vector>
 
 #include <spdlog/spdlog.h>
 
+#include "aquafel/cli/outcome.hpp"
 #include "aquafel/dds/security.hpp"
 #include "aquafel/dds/transport.hpp"
 #include "aquafel/io/scenario.hpp"
@@ -34,12 +36,21 @@ struct RoleOptions {
   double pause_guidance_at_s = -1.0, pause_guidance_for_s = 0.0;
 };
 
-/// Parses argv; prints `help` and exits 0 on --help; prints the problem and exits 2 on bad usage.
-/// `needs_id`: the role needs --id.
-RoleOptions parse_role_options(int argc, char** argv, const char* program, const char* help,
-                               bool needs_id);
-/// The options text common to every role (for the --help texts).
-const char* common_options_help();
+/// Which executable parses: the role-specific options (--id, the vehicle's onboard interfaces,
+/// the server's fault injection) exist only where they mean something.
+enum class RoleProgram { kServer, kNode, kVehicle };
+
+/// Parses argv (CLI11: typed, range-checked values, generated help) into `out`. --help prints
+/// `description` and the options to `out_stream` and gives exit 0; bad usage prints the problem,
+/// naming the option, to `err_stream` and gives exit 2. Never exits the process.
+cli::Outcome parse_role_options(int argc, const char* const* argv, RoleProgram program,
+                                const std::string& description, RoleOptions* out,
+                                std::ostream& out_stream, std::ostream& err_stream);
+/// The same on std::cout / std::cerr.
+cli::Outcome parse_role_options(int argc, const char* const* argv, RoleProgram program,
+                                const std::string& description, RoleOptions* out);
+/// "aquafel-server", "aquafel-node", "aquafel-vehicle".
+const char* program_name(RoleProgram program);
 
 /// A logger named after the role ("server", "node-1", "vehicle-3") at the given level.
 std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const std::string& level);

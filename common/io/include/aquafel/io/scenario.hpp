@@ -64,6 +64,9 @@ struct Scenario {
   DdsConfig dds;
   bool zone_length_given = false;  ///< mission.zone_length_km was set explicitly
   std::vector<FaultSpec> faults;
+  /// Notices for the reader ("FILE:LINE: mission.safe_targets is deprecated: use ..."); the
+  /// executables print them.
+  std::vector<std::string> warnings;
 };
 
 /// One fault from its YAML flow mapping (aquafel-run --fault); throws std::runtime_error naming

@@ -1,0 +1,195 @@
+// The executables' command lines (CLI11): typed, range-checked values, exit 2 naming the option
+// on bad usage, exit 0 with the generated help, and the old option names still accepted.
+#include <gtest/gtest.h>
+
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "aquafel/app/role_options.hpp"
+#include "experiment/options.hpp"
+#include "run/options.hpp"
+
+namespace {
+using namespace aquafel;
+
+/// argv of a command line ("prog" first).
+struct Argv {
+  explicit Argv(std::vector<std::string> a) : args(std::move(a)) {
+    args.insert(args.begin(), "prog");
+    for (const auto& s : args) ptrs.push_back(s.c_str());
+  }
+  int argc() const { return int(ptrs.size()); }
+  const char* const* argv() const { return ptrs.data(); }
+  std::vector<std::string> args;
+  std::vector<const char*> ptrs;
+};
+
+struct Parsed {
+  cli::Outcome outcome;
+  std::string out, err;
+  app::RoleOptions options;
+};
+
+Parsed role(app::RoleProgram p, std::vector<std::string> args) {
+  Argv a(std::move(args));
+  Parsed r;
+  std::ostringstream out, err;
+  r.outcome = app::parse_role_options(a.argc(), a.argv(), p, "test role", &r.options, out, err);
+  r.out = out.str();
+  r.err = err.str();
+  return r;
+}
+
+TEST(RoleOptions, ParsesEveryOptionIntoItsField) {
+  const auto r = role(app::RoleProgram::kVehicle,
+                      {"--scenario", "s.yaml", "--id", "3", "--domain", "17", "--timeout", "2.5", "--out", "o",
+                       "--transport", "udp", "--interfaces", "10.0.0.1", "--peers", "10.0.0.2,10.0.0.3",
+                       "--peer-range", "2", "--hold-sample", "20", "--sensor", "udp:5000", "--log-level", "debug"});
+  ASSERT_TRUE(r.outcome.proceed) << r.err;
+  EXPECT_EQ(r.options.scenario, "s.yaml");
+  EXPECT_EQ(r.options.id, 3);
+  EXPECT_EQ(r.options.domain, 17);
+  EXPECT_DOUBLE_EQ(r.options.timeout_s, 2.5);
+  EXPECT_TRUE(r.options.transport_given);
+  EXPECT_EQ(r.options.transport.initial_peers, (std::vector<std::string>{"10.0.0.2", "10.0.0.3"}));
+  EXPECT_EQ(r.options.transport.max_initial_peers_range, 2);
+  EXPECT_DOUBLE_EQ(r.options.hold_sample_s, 20.0);
+  EXPECT_EQ(r.options.sensor, "udp:5000");
+}
+
+TEST(RoleOptions, AutoIdAndTheZoneAliasAreAccepted) {
+  EXPECT_EQ(role(app::RoleProgram::kNode, {"--scenario", "s", "--id", "auto"}).options.id, app::RoleOptions::kAutoId);
+  EXPECT_EQ(role(app::RoleProgram::kNode, {"--scenario", "s", "--zone", "2"}).options.id, 2);
+}
+
+TEST(RoleOptions, PauseGuidanceIsTwoNumbers) {
+  const auto r = role(app::RoleProgram::kServer, {"--scenario", "s", "--pause-guidance", "5:3"});
+  ASSERT_TRUE(r.outcome.proceed) << r.err;
+  EXPECT_DOUBLE_EQ(r.options.pause_guidance_at_s, 5.0);
+  EXPECT_DOUBLE_EQ(r.options.pause_guidance_for_s, 3.0);
+  for (const char* bad : {"5", "5:x", "x:3", "5:0", "-1:3"}) {
+    const auto b = role(app::RoleProgram::kServer, {"--scenario", "s", "--pause-guidance", bad});
+    EXPECT_EQ(b.outcome.exit_code, 2) << bad;
+    EXPECT_NE(b.err.find("--pause-guidance"), std::string::npos) << b.err;
+  }
+}
+
+TEST(RoleOptions, BadValuesExitTwoNamingTheOption) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--scenario", "s", "--id", "0", "--timeout", "abc"}, "--timeout"},
+      {{"--scenario", "s", "--id", "0", "--timeout", "-1"}, "--timeout"},
+      {{"--scenario", "s", "--id", "0", "--hold-sample", "1x"}, "--hold-sample"},
+      {{"--scenario", "s", "--id", "0", "--hold-sample", "0"}, "--hold-sample"},
+      {{"--scenario", "s", "--id", "0", "--domain", "233"}, "--domain"},
+      {{"--scenario", "s", "--id", "0", "--domain", "1.5"}, "--domain"},
+      {{"--scenario", "s", "--id", "-3"}, "--id"},
+      {{"--scenario", "s", "--id", "two"}, "--id"},
+      {{"--scenario", "s", "--id", "0", "--peer-range", "0"}, "--peer-range"},
+      {{"--scenario", "s", "--id", "0", "--log-level", "loud"}, "--log-level"},
+      {{"--scenario", "s", "--id", "0", "--transport", "carrier-pigeon"}, "--transport"},
+      {{"--scenario", "s", "--id", "0", "--transport", "udp"}, "--transport"},  // udp needs --interfaces
+      {{"--scenario", "s", "--id", "0", "--timeout"}, "--timeout"},              // no value
+      {{"--scenario", "s", "--id", "0", "--frobnicate"}, "--frobnicate"},
+      {{"--id", "0"}, "--scenario"},
+      {{"--scenario", "s"}, "--id"},
+  };
+  for (const auto& [args, option] : cases) {
+    const auto r = role(app::RoleProgram::kVehicle, args);
+    EXPECT_FALSE(r.outcome.proceed) << option;
+    EXPECT_EQ(r.outcome.exit_code, 2) << option << ": " << r.err;
+    EXPECT_NE(r.err.find(option), std::string::npos) << option << ": " << r.err;
+    EXPECT_NE(r.err.find("aquafel-vehicle"), std::string::npos) << r.err;
+  }
+}
+
+TEST(RoleOptions, RoleSpecificOptionsBelongToTheirRole) {
+  EXPECT_EQ(role(app::RoleProgram::kServer, {"--scenario", "s", "--hold-sample", "3"}).outcome.exit_code, 2);
+  EXPECT_EQ(role(app::RoleProgram::kServer, {"--scenario", "s", "--id", "1"}).outcome.exit_code, 2);
+  EXPECT_EQ(role(app::RoleProgram::kVehicle, {"--scenario", "s", "--id", "1", "--pause-guidance", "1:1"})
+                .outcome.exit_code,
+            2);
+}
+
+TEST(RoleOptions, HelpIsGeneratedAndExitsZero) {
+  const auto r = role(app::RoleProgram::kVehicle, {"--help"});
+  EXPECT_FALSE(r.outcome.proceed);
+  EXPECT_EQ(r.outcome.exit_code, 0);
+  for (const char* s : {"Usage", "test role", "--scenario", "--hold-sample", "--waypoints", "--pki", "--timeout"})
+    EXPECT_NE(r.out.find(s), std::string::npos) << s << "\n" << r.out;
+}
+
+TEST(RunOptions, ParsesAndChecks) {
+  auto run = [](std::vector<std::string> args, tools::RunOptions* o, std::string* err) {
+    Argv a(std::move(args));
+    std::ostringstream out, e;
+    const auto r = tools::parse_run_options(a.argc(), a.argv(), o, out, e);
+    *err = e.str();
+    return r;
+  };
+  tools::RunOptions o;
+  std::string err;
+  ASSERT_TRUE(run({"s.yaml", "--out", "d", "--fault", "{loss: 0.2}", "--fault", "{at: 0.4, kill: vehicle/2}",
+                   "--timeout", "30", "--no-figures", "--domain", "3"},
+                  &o, &err)
+                  .proceed)
+      << err;
+  EXPECT_EQ(o.scenario_path, "s.yaml");
+  EXPECT_EQ(o.fault_texts.size(), 2u);
+  EXPECT_FALSE(o.figures);
+  EXPECT_DOUBLE_EQ(o.timeout_s, 30.0);
+  EXPECT_EQ(o.domain, 3);
+  for (const auto& [args, option] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"s.yaml", "--out", "d", "--timeout", "soon"}, "--timeout"},
+           {{"s.yaml", "--out", "d", "--timeout", "0"}, "--timeout"},
+           {{"s.yaml", "--out", "d", "--domain", "x"}, "--domain"},
+           {{"s.yaml"}, "--out"},
+           {{"s.yaml", "--out", "d", "--capture", "f.pcap"}, "--capture"},
+           {{"s.yaml", "--out", "d", "--in-process", "--isolate"}, "--isolate"},
+           {{"a.yaml", "b.yaml", "--out", "d"}, "b.yaml"}}) {
+    tools::RunOptions x;
+    const auto r = run(args, &x, &err);
+    EXPECT_EQ(r.exit_code, 2) << option << ": " << err;
+    EXPECT_NE(err.find(option), std::string::npos) << option << ": " << err;
+  }
+}
+
+TEST(ExperimentOptions, ParsesAndChecks) {
+  auto parse = [](std::vector<std::string> args, tools::ExperimentOptions* o, std::string* err) {
+    Argv a(std::move(args));
+    std::ostringstream out, e;
+    const auto r = tools::parse_experiment_options(a.argc(), a.argv(), o, out, e);
+    *err = e.str();
+    return r;
+  };
+  tools::ExperimentOptions o;
+  std::string err;
+  ASSERT_TRUE(parse({"--out", "d", "--planner", "lawnmower", "--planner", "classic_pso", "--repeats", "3",
+                     "--set", "lambda=0.5", "--set", "fusion=bcm", "--profile", "improved"},
+                    &o, &err)
+                  .proceed)
+      << err;
+  EXPECT_EQ(o.planners.size(), 2u);
+  EXPECT_EQ(o.repeats, 3);
+  EXPECT_EQ(o.profile, Profile::kImproved);
+  ASSERT_EQ(o.overrides.size(), 2u);
+  EXPECT_EQ(o.overrides[1].first, "fusion");
+  for (const auto& [args, option] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"--out", "d", "--repeats", "0"}, "--repeats"},
+           {{"--out", "d", "--vehicles", "four"}, "--vehicles"},
+           {{"--out", "d", "--threads", "0"}, "--threads"},
+           {{"--out", "d", "--planner", "spiral"}, "--planner"},
+           {{"--out", "d", "--profile", "fast"}, "--profile"},
+           {{"--out", "d", "--total-km", "-5"}, "--total-km"},
+           {{"--out", "d", "--set", "lambda"}, "--set"},
+           {{"--out", "d", "--set", "lambda=abc"}, "--set"},
+           {{"--out", "d", "--set", "no_such_key=1"}, "--set"},
+           {{"--planner", "all"}, "--out"}}) {
+    tools::ExperimentOptions x;
+    const auto r = parse(args, &x, &err);
+    EXPECT_EQ(r.exit_code, 2) << option << ": " << err;
+    EXPECT_NE(err.find(option), std::string::npos) << option << ": " << err;
+  }
+}
+
+}  // namespace

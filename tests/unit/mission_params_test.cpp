@@ -1,0 +1,103 @@
+// The mission parameter table: one declaration per parameter feeds the scenario's mission: and
+// model: keys, --set, the --help listing and the docs table.
+#include "aquafel/io/mission_params.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "aquafel/io/scenario.hpp"
+
+namespace {
+using namespace aquafel;
+using namespace aquafel::io;
+
+const std::string kBase =
+    "map: pond.csv\nvehicles: 4\ntruth: {peaks: [{x: 1, y: 1, c: 1}]}\ndistances_km: {exploration: 10, total: 20}\n";
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_scenario(text, "s.yaml");
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(MissionParams, EveryParameterIsAcceptedByTheScenarioAndBySet) {
+  const MissionConfig defaults = make_mission(Planner::kAquafelFederated, Profile::kReference, 4, 100.0);
+  for (const auto& p : mission_params()) {
+    const std::string value = p.get(defaults, 10.0);
+    MissionConfig m = defaults;
+    EXPECT_EQ(set_mission_param(m, p.name, value, 10.0), "") << p.name << " = " << value;
+    if (p.replaced_by) continue;
+    const Scenario s = parse_scenario(kBase + p.section + ": {" + p.name + ": " + value + "}\n", "s.yaml");
+    EXPECT_EQ(p.get(s.mission, 10.0), value) << p.name;
+    EXPECT_TRUE(s.warnings.empty()) << p.name;
+  }
+}
+
+TEST(MissionParams, YamlAndSetGiveTheSameMission) {
+  const Scenario s = parse_scenario(kBase + "mission: {targets_in_safe_area: true, check_interval_km: 0.5, "
+                                            "fusion: bcm, length_scale_bounds: [0.5, 20]}\nmodel: {backend: gmrf}\n",
+                                    "s.yaml");
+  MissionConfig m = make_mission(Planner::kAquafelFederated, Profile::kReference, 4, 100.0);
+  for (const auto& [k, v] : std::vector<std::pair<std::string, std::string>>{{"targets_in_safe_area", "1"},
+                                                                              {"check_interval_km", "0.5"},
+                                                                              {"fusion", "bcm"},
+                                                                              {"length_scale_bounds", "0.5,20"},
+                                                                              {"backend", "gmrf"}})
+    ASSERT_EQ(set_mission_param(m, k, v, cells_per_km(100.0)), "") << k;
+  for (const auto& p : mission_params()) EXPECT_EQ(p.get(s.mission, 10.0), p.get(m, 10.0)) << p.name;
+  EXPECT_DOUBLE_EQ(s.mission.check_interval, 5.0);  // km -> cells, at 100 m cells
+}
+
+TEST(MissionParams, OldSpellingsWorkWithADeprecationWarning) {
+  MissionConfig m;
+  std::string warning;
+  ASSERT_EQ(set_mission_param(m, "safe_targets", "1", 10.0, &warning), "");
+  EXPECT_TRUE(m.targets_in_safe_area);
+  EXPECT_NE(warning.find("use 'targets_in_safe_area'"), std::string::npos) << warning;
+  ASSERT_EQ(set_mission_param(m, "check_interval", "7", 10.0, &warning), "");  // the old --set key: cells
+  EXPECT_DOUBLE_EQ(m.check_interval, 7.0);
+  EXPECT_NE(warning.find("check_interval_km (in km, not cells)"), std::string::npos) << warning;
+  const Scenario s = parse_scenario(kBase + "mission: {spread_targets: 1, margin: 3}\n", "s.yaml");
+  EXPECT_TRUE(s.mission.spread_uncertainty_targets);
+  EXPECT_EQ(s.mission.projection.margin, 3);
+  ASSERT_EQ(s.warnings.size(), 2u);
+  EXPECT_NE(s.warnings[0].find("s.yaml:5: 'mission.spread_targets' is deprecated"), std::string::npos) << s.warnings[0];
+}
+
+TEST(MissionParams, BadValuesNameTheKeyTheRangeAndTheValue) {
+  MissionConfig m;
+  EXPECT_EQ(set_mission_param(m, "lambda", "abc", 10.0), "'lambda' must be a finite number in [0.001, 100], not 'abc'");
+  EXPECT_NE(set_mission_param(m, "zone_threshold", "1.5", 10.0).find("[0, 1]"), std::string::npos);
+  EXPECT_NE(set_mission_param(m, "projection_margin", "2.5", 10.0).find("an integer"), std::string::npos);
+  EXPECT_NE(set_mission_param(m, "fusion", "average", 10.0).find("replace | bcm | rbcm"), std::string::npos);
+  EXPECT_NE(set_mission_param(m, "zone_memory", "maybe", 10.0).find("0 or 1"), std::string::npos);
+  EXPECT_NE(set_mission_param(m, "length_scale_bounds", "[5, 1]", 10.0).find("min <= max"), std::string::npos);
+  EXPECT_NE(set_mission_param(m, "lamda", "1", 10.0).find("unknown parameter 'lamda'"), std::string::npos);
+  const std::string e = error_of(kBase + "mission: {zone_threshold: 2}\n");
+  EXPECT_NE(e.find("s.yaml:5: 'mission.zone_threshold' must be a finite number in [0, 1], not '2'"), std::string::npos) << e;
+  const std::string u = error_of(kBase + "mission: {backend: gmrf}\n");  // backend is a model: key
+  EXPECT_NE(u.find("unknown key 'backend' in mission"), std::string::npos) << u;
+}
+
+TEST(MissionParams, TheDocsTableIsTheGeneratedOne) {
+  std::ifstream in(std::string(AQUAFEL_SOURCE_DIR) + "/docs/profiles.md");
+  std::stringstream buf;
+  buf << in.rdbuf();
+  const std::string doc = buf.str();
+  const std::string begin = "<!-- mission-params: generated by aquafel-experiment --list-params -->\n";
+  const std::string end = "<!-- /mission-params -->";
+  const auto b = doc.find(begin), e = doc.find(end);
+  ASSERT_NE(b, std::string::npos) << "docs/profiles.md has no generated parameter table";
+  ASSERT_NE(e, std::string::npos);
+  EXPECT_EQ(doc.substr(b + begin.size(), e - b - begin.size()), mission_params_markdown())
+      << "docs/profiles.md is out of date: paste the output of aquafel-experiment --list-params";
+}
+
+}  // namespace
