@@ -23,12 +23,14 @@ if(AQUAFEL_BUILD_APPS)
     unit/render_test.cpp
     unit/formats_test.cpp
     unit/mission_params_test.cpp
+    unit/gis_test.cpp
   )
-  target_link_libraries(aquafel_io_tests PRIVATE aquafel::io aquafel::render GTest::gtest_main aquafel::warnings)
+  find_package(GDAL 3 REQUIRED)
+  target_link_libraries(aquafel_io_tests PRIVATE aquafel::io aquafel::render GDAL::GDAL GTest::gtest_main aquafel::warnings)
   target_compile_definitions(aquafel_io_tests PRIVATE AQUAFEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(aquafel_io_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
 
-  # The executables' command lines (no sockets: parsing only).
+  # The executables' support: command lines (parsing only), file descriptors (one local UDP socket).
   add_executable(aquafel_cli_tests unit/cli_test.cpp)
   target_link_libraries(aquafel_cli_tests PRIVATE aquafel::app aquafel_run_options aquafel_experiment_lib
                         GTest::gtest_main aquafel::warnings)

@@ -5,7 +5,7 @@
 set -euo pipefail
 # Runtime libraries of the role executables (the container image; tools/containers.sh includes
 # them in its debootstrap base and checks with ldd inside the image that nothing is missing).
-runtime_packages=(libfastrtps2.9 libspdlog1.10 libyaml-cpp0.7 libcholmod3 libcairo2 libgps28)
+runtime_packages=(libfastrtps2.9 libspdlog1.10 libyaml-cpp0.7 libcholmod3 libcairo2 libgps28 libgdal32)
 if [ "${1:-}" = "--runtime-packages" ]; then
   echo "${runtime_packages[*]}"
   exit 0
@@ -27,7 +27,7 @@ fi
 cd "$(dirname "$0")/.."
 packages=(build-essential cmake pkg-config libeigen3-dev libsuitesparse-dev libspdlog-dev
           libgtest-dev libfastrtps-dev fastddsgen fastdds-tools libcairo2-dev libyaml-cpp-dev
-          nlohmann-json3-dev libcli11-dev iproute2 nftables tcpdump libssl-dev openssl docker-compose docker.io debootstrap libgps-dev gpsd gpsd-tools python3-gps)
+          nlohmann-json3-dev libcli11-dev libgdal-dev gdal-bin libboost-math-dev iproute2 nftables tcpdump libssl-dev openssl docker-compose docker.io debootstrap libgps-dev gpsd gpsd-tools python3-gps)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

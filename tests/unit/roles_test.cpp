@@ -106,23 +106,3 @@ TEST(GuidanceWatchdog, TripsWhenGuidanceIsOlderThanTheTimeoutAndRecovers) {
 }
 }  // namespace
 }  // namespace aquafel
-
-namespace aquafel {
-namespace {
-TEST(GeoReference, LonLatAndCellsRoundTrip) {
-  LakeMap map(10, 10, std::vector<std::uint8_t>(100, 1), 100.0, "geo");
-  Vec2 c;
-  EXPECT_FALSE(map.cells_from_lonlat(-57.3, -25.3, &c));  // no georeference yet
-  map.set_georeference({-57.35, -25.30, -500.0, 500.0});
-  ASSERT_TRUE(map.cells_from_lonlat(-57.35, -25.30, &c));  // the projection centre
-  EXPECT_NEAR(c.x, 5.0, 1e-9);                               // 500 m east of the west edge
-  EXPECT_NEAR(c.y, 5.0, 1e-9);                               // 500 m south of the north edge
-  double lon = 0, lat = 0;
-  ASSERT_TRUE(map.lonlat_from_cells({2.5, 7.25}, &lon, &lat));
-  ASSERT_TRUE(map.cells_from_lonlat(lon, lat, &c));
-  EXPECT_NEAR(c.x, 2.5, 1e-9);
-  EXPECT_NEAR(c.y, 7.25, 1e-9);
-  EXPECT_LT(lat, -25.30);  // larger y = further south
-}
-}  // namespace
-}  // namespace aquafel

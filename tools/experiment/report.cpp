@@ -2,11 +2,13 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
+#include "aquafel/io/gis.hpp"
 #include "aquafel/render/figures.hpp"
 
 namespace aquafel::tools {
@@ -225,6 +227,14 @@ void write_run_figures(const std::string& dir, const std::string& stem, const La
     z.cell_size_m = map.cell_size_m();
     check(render::write_zones_png(dir + "/" + stem + name + "_zones.png", z));
   }
+}
+
+void write_run_maps(const std::string& dir, const LakeMap& map, const RunRecord& rec) {
+  std::filesystem::create_directories(dir);
+  io::write_geotiff(dir + "/mean.tif", map, rec.result.mean, "mean");
+  io::write_geotiff(dir + "/std.tif", map, rec.result.stddev, "std");
+  if (rec.result.plan.zones.size() > 0) io::write_zones_geojson(dir + "/zones.geojson", map, rec.result.plan);
+  io::write_tracks_geojson(dir + "/tracks.geojson", map, rec.result.tracks, rec.result.taken);
 }
 
 }  // namespace aquafel::tools

@@ -31,6 +31,11 @@ std::string sweep_table(const ExperimentSpec& spec, const std::vector<double>& e
 void write_run_figures(const std::string& dir, const std::string& stem, const LakeMap& map,
                        const GroundTruth& truth, const RunRecord& rec, bool with_truth);
 
+/// GIS files of a run in `dir` (created): mean.tif and std.tif (float32 GeoTIFF, nodata outside
+/// the water, the map's georeference), zones.geojson (AquaFeL: the action zones with their
+/// priorities) and tracks.geojson (trajectories, sample points and values). See io/gis.hpp.
+void write_run_maps(const std::string& dir, const LakeMap& map, const RunRecord& rec);
+
 void write_text(const std::string& path, const std::string& text);
 
 }  // namespace aquafel::tools

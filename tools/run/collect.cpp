@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "aquafel/io/formats.hpp"
@@ -42,6 +44,33 @@ bool collect_containers(const std::string& dir, const std::vector<std::string>& 
     }
   }
   return ok;
+}
+
+std::vector<Sample> read_sample_store(const std::string& path, long* lines) {
+  std::vector<Sample> out;
+  *lines = 0;
+  std::ifstream in(path);
+  std::string line;
+  for (bool header = true; std::getline(in, line); header = false) {
+    if (header || line.empty()) continue;
+    ++*lines;
+    std::vector<std::string> f;
+    std::stringstream fields(line);
+    for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
+    if (f.size() < 9) continue;
+    try {
+      Sample s;
+      s.vehicle = std::stoi(f[1]);
+      s.boot = static_cast<std::uint32_t>(std::stoul(f[2]));
+      s.seq = std::stoull(f[3]);
+      s.position = {std::stod(f[4]), std::stod(f[5])};
+      s.value = std::stod(f[8]);
+      out.push_back(s);
+    } catch (const std::exception&) {
+      // counted in *lines, not placed on the map
+    }
+  }
+  return out;
 }
 
 }  // namespace aquafel::tools

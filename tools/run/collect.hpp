@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "aquafel/core/messages.hpp"
+
 namespace aquafel::tools {
 
 /// The role folders under DIR/roles/ ("server", "node-HOST", "vehicle-HOST"), sorted; throws
@@ -15,6 +17,10 @@ std::vector<std::string> role_folders(const std::string& dir);
 /// counters when its role exited), `traffic.interfaces`. A folder without wire.json is a
 /// container that was killed (listed with `killed: true`, not counted as a failure: the one who
 /// killed it knows). Returns false when a role exited non-zero.
+/// The samples in a vehicle's store (OUT/samples.csv: mission_s, vehicle, boot, seq, x_cells,
+/// y_cells, lat, lon, value, status); `*lines` = its sample lines (unreadable ones included).
+std::vector<Sample> read_sample_store(const std::string& path, long* lines);
+
 bool collect_containers(const std::string& dir, const std::vector<std::string>& tags, nlohmann::json& report);
 
 }  // namespace aquafel::tools

@@ -231,10 +231,10 @@ int main(int argc, char** argv) {
       long taken = 0;
       for (const auto& tag : tags) {
         if (tag.rfind("vehicle-", 0) != 0) continue;
-        std::ifstream in(dir + "/roles/" + tag + "/samples.csv");
-        std::string line;
-        for (bool header = true; std::getline(in, line); header = false)
-          if (!header && !line.empty()) ++taken;
+        long lines = 0;
+        const auto store = tools::read_sample_store(dir + "/roles/" + tag + "/samples.csv", &lines);
+        taken += lines;
+        rec.result.taken.insert(rec.result.taken.end(), store.begin(), store.end());
       }
       const auto& d = rec.result.delivery;
       j["delivery"] = {{"taken", taken}, {"accepted", d.accepted}, {"rejected", d.rejected},
@@ -287,6 +287,7 @@ int main(int argc, char** argv) {
         fs::create_directories(dir + "/figures");
         tools::write_run_figures(dir + "/figures", "", map, truth, rec, true);
       }
+      tools::write_run_maps(dir + "/maps", map, rec);
     }
     tools::write_text(dir + "/report.json", j.dump(2) + "\n");
     std::printf("scenario %s: %s, profile %s, %d vehicles, %s (map %s, %d water cells)\n", sc.name.c_str(),

@@ -43,27 +43,16 @@ LakeMap::LakeMap(int width, int height, std::vector<std::uint8_t> water, double 
   if (cells_.empty()) throw std::invalid_argument("map '" + name_ + "' has no water cell");
 }
 
-namespace {
-constexpr double kEarthRadiusM = 6371008.8;  // mean radius, as the GeoJSON loader
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
-}  // namespace
-
 bool LakeMap::cells_from_lonlat(double lon, double lat, Vec2* out) const {
-  if (!has_geo_) return false;
-  const double kx = kEarthRadiusM * kDegToRad * std::cos(geo_.lat0_deg * kDegToRad);
-  const double ky = kEarthRadiusM * kDegToRad;
-  const double x = (lon - geo_.lon0_deg) * kx, y = (lat - geo_.lat0_deg) * ky;
-  *out = {(x - geo_.west_m) / cell_size_m_, (geo_.north_m - y) / cell_size_m_};
+  if (!has_geo_ || !geo_.projection) return false;
+  const Vec2 m = geo_.projection->to_metres(lon, lat);
+  *out = {(m.x - geo_.west_m) / cell_size_m_, (geo_.north_m - m.y) / cell_size_m_};
   return true;
 }
 
 bool LakeMap::lonlat_from_cells(Vec2 c, double* lon, double* lat) const {
-  if (!has_geo_) return false;
-  const double kx = kEarthRadiusM * kDegToRad * std::cos(geo_.lat0_deg * kDegToRad);
-  const double ky = kEarthRadiusM * kDegToRad;
-  const double x = geo_.west_m + c.x * cell_size_m_, y = geo_.north_m - c.y * cell_size_m_;
-  *lon = geo_.lon0_deg + x / kx;
-  *lat = geo_.lat0_deg + y / ky;
+  if (!has_geo_ || !geo_.projection) return false;
+  geo_.projection->to_lonlat({geo_.west_m + c.x * cell_size_m_, geo_.north_m - c.y * cell_size_m_}, lon, lat);
   return true;
 }
 

@@ -118,9 +118,14 @@ RunResult simulate(const LakeMap& map, const GroundTruth& truth, const MissionCo
       }
     };
   };
+  std::vector<Sample> taken;
+  hooks.vehicle = [&taken](VehicleRole& v) {
+    v.on_sample_taken = [&taken](const Sample& s, double, bool) { taken.push_back(s); };
+  };
   add_mission_roles(bus, map, config, keeper, sensor, ProtocolConfig{}, hooks);
   bus.run(kNever);
   RunResult r = server->result();
+  r.taken = std::move(taken);
   if (!server->failure().empty()) r.status = Status::Precondition(server->failure());
   r.checkpoints = recorded;
   r.tracks.clear();

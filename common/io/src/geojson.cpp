@@ -1,5 +1,7 @@
 #include "aquafel/io/geojson.hpp"
 
+#include "aquafel/io/geo.hpp"
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -17,9 +19,6 @@ namespace aquafel::io {
 namespace {
 
 using nlohmann::json;
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDegToRad = kPi / 180.0;
 
 /// Everything wrong with the input becomes "<source>: <what>".
 class Context {
@@ -218,11 +217,8 @@ LakeOutline parse_lake_geojson(const std::string& text, const std::string& sourc
       }
     out.lon0_deg = 0.5 * (min_lon + max_lon);
     out.lat0_deg = 0.5 * (min_lat + max_lat);
-    const double kx = kEarthRadiusM * kDegToRad * std::cos(out.lat0_deg * kDegToRad);
-    const double ky = kEarthRadiusM * kDegToRad;
-    const auto project = [&](Vec2& v) {
-      v = {(v.x - out.lon0_deg) * kx, (v.y - out.lat0_deg) * ky};
-    };
+    const auto projection = local_projection(out.lon0_deg, out.lat0_deg);
+    const auto project = [&](Vec2& v) { v = projection->to_metres(v.x, v.y); };
     for (auto& p : out.polygons) {
       for (auto& v : p.outer) project(v);
       for (auto& h : p.holes)
@@ -252,7 +248,7 @@ LakeMap load_lake_geojson(const std::string& path, const RasterSpec& spec) {
       double west = 1e300, north = -1e300;
       for (const auto& poly : outline.polygons)
         for (const auto& v : poly.outer) west = std::min(west, v.x), north = std::max(north, v.y);
-      map.set_georeference({outline.lon0_deg, outline.lat0_deg, west - spec.margin_m, north + spec.margin_m});
+      map.set_georeference(georeference(outline.lon0_deg, outline.lat0_deg, west - spec.margin_m, north + spec.margin_m));
     }
     return map;
   } catch (const std::invalid_argument& e) {

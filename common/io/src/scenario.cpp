@@ -384,18 +384,18 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
         c.add(kv.first, name + " has no value (give one or leave the key out)");
         continue;
       }
-      std::string text;
+      std::string value;
       if (kv.second.IsScalar()) {
-        text = kv.second.Scalar();
+        value = kv.second.Scalar();
       } else if (kv.second.IsSequence()) {
         for (std::size_t i = 0; i < kv.second.size(); ++i)
-          text += (i ? "," : "") + (kv.second[i].IsScalar() ? kv.second[i].Scalar() : std::string("?"));
+          value += (i ? "," : "") + (kv.second[i].IsScalar() ? kv.second[i].Scalar() : std::string("?"));
       } else {
         c.add(kv.second, name + " must be a value, not a mapping");
         continue;
       }
       std::string warning;
-      const std::string problem = set_mission_param(s.mission, key, text, km, &warning, section);
+      const std::string problem = set_mission_param(s.mission, key, value, km, &warning, section);
       if (!problem.empty()) c.add(problem.rfind("unknown", 0) == 0 ? kv.first : kv.second, problem);
       if (!warning.empty()) {
         std::ostringstream w;

@@ -1,6 +1,7 @@
 #pragma once
 /// Lake occupancy grid: which cells are water, the water-cell index (y-major order, the order of
 /// every grid the system exchanges), named points, and the rectangle's metric size.
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -9,11 +10,22 @@
 
 namespace aquafel {
 
-/// Where the grid lies on Earth (maps drawn from lon/lat outlines): an equirectangular
-/// projection about (lon0, lat0) with the grid's top-left corner at local metres (west, north).
+/// Lon/lat <-> local metres (x east, y north) of a georeference. The core only declares it; the
+/// one implementation is PROJ through GDAL at the edge (aquafel/io/geo.hpp).
+class GeoProjection {
+ public:
+  virtual ~GeoProjection() = default;
+  /// Local metres of a WGS84 longitude / latitude (degrees).
+  virtual Vec2 to_metres(double lon_deg, double lat_deg) const = 0;
+  virtual void to_lonlat(Vec2 metres, double* lon_deg, double* lat_deg) const = 0;
+};
+
+/// Where the grid lies on Earth (maps drawn from lon/lat outlines): a local projection about
+/// (lon0, lat0) with the grid's top-left corner at local metres (west, north).
 struct GeoReference {
   double lon0_deg = 0.0, lat0_deg = 0.0;
   double west_m = 0.0, north_m = 0.0;  ///< local metres (x east, y north) of the top-left corner
+  std::shared_ptr<const GeoProjection> projection;  ///< lon/lat <-> those metres (null: none)
 };
 
 class LakeMap {
@@ -49,7 +61,7 @@ class LakeMap {
   /// Georeference when the map came from lon/lat (nullptr otherwise).
   const GeoReference* georeference() const { return has_geo_ ? &geo_ : nullptr; }
   void set_georeference(const GeoReference& g) { geo_ = g, has_geo_ = true; }
-  /// Continuous cell position of a lon/lat (needs a georeference; false otherwise).
+  /// Continuous cell position of a lon/lat (needs a georeference with a projection; false otherwise).
   bool cells_from_lonlat(double lon_deg, double lat_deg, Vec2* cells) const;
   bool lonlat_from_cells(Vec2 cells, double* lon_deg, double* lat_deg) const;
   /// Area of water in km^2.

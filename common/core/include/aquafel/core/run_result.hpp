@@ -28,6 +28,7 @@ struct RunResult {
   std::vector<double> mean, stddev;       ///< final map on the water cells
   std::vector<double> exploration_mean;   ///< central model at the phase switch (AquaFeL)
   std::vector<std::vector<Vec2>> tracks;  ///< per vehicle
+  std::vector<Sample> taken;              ///< every sample the vehicles took (position, value), in order
   std::vector<double> distances;          ///< per vehicle, cells
   ZonePlan plan;                          ///< AquaFeL only
   std::vector<Checkpoint> checkpoints;

@@ -8,7 +8,7 @@
 ///  - any other geometry type (LineString, GeometryCollection, ...) is an error.
 /// Positions are [lon, lat] WGS84 degrees (an altitude, if present, is ignored), projected to local
 /// metres (x east, y north) with an equirectangular projection about the centre (lon0, lat0) of
-/// the lake polygons' bounding box:
+/// the lake polygons' bounding box (PROJ's eqc, aquafel/io/geo.hpp):
 ///   x = R * (lon - lon0) * cos(lat0),  y = R * (lat - lat0)   (angles in radians, R = 6371008.8 m).
 /// Error of that projection: the east-west scale is exact only at lat0 and drifts by
 /// tan(lat0) * dlat; for Ypacarai (lat0 ~ -25.3 deg, +-7.5 km north-south, +-5 km east-west) a
@@ -31,8 +31,6 @@
 
 namespace aquafel::io {
 
-/// Mean Earth radius (IUGG) used by the projection.
-constexpr double kEarthRadiusM = 6371008.8;
 /// Largest east-west or north-south extent of the lake polygons' outer rings: a larger outline
 /// is refused (almost always a vertex typed wrong, e.g. a latitude of 0); crop larger lakes.
 constexpr double kMaxLakeExtentM = 200e3;
