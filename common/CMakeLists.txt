@@ -3,6 +3,7 @@
 add_subdirectory(core)
 if(AQUAFEL_BUILD_APPS)
   add_subdirectory(cli)
+  add_subdirectory(eval)
   add_subdirectory(io)
   add_subdirectory(render)
   add_subdirectory(dds)

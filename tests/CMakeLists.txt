@@ -24,9 +24,10 @@ if(AQUAFEL_BUILD_APPS)
     unit/formats_test.cpp
     unit/mission_params_test.cpp
     unit/gis_test.cpp
+    unit/statistics_test.cpp
   )
   find_package(GDAL 3 REQUIRED)
-  target_link_libraries(aquafel_io_tests PRIVATE aquafel::io aquafel::render GDAL::GDAL GTest::gtest_main aquafel::warnings)
+  target_link_libraries(aquafel_io_tests PRIVATE aquafel::io aquafel::render aquafel::eval GDAL::GDAL GTest::gtest_main aquafel::warnings)
   target_compile_definitions(aquafel_io_tests PRIVATE AQUAFEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(aquafel_io_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
 

@@ -8,7 +8,7 @@ add_library(aquafel_experiment_lib
   experiment/options.cpp
 )
 target_include_directories(aquafel_experiment_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(aquafel_experiment_lib PUBLIC aquafel::core aquafel::io aquafel::render
+target_link_libraries(aquafel_experiment_lib PUBLIC aquafel::core aquafel::io aquafel::render aquafel::eval
                       nlohmann_json::nlohmann_json Threads::Threads aquafel::cli PRIVATE aquafel::warnings)
 
 add_executable(aquafel-experiment experiment/main.cpp)

@@ -1,10 +1,7 @@
 #include "onboard.hpp"
 
-#include <arpa/inet.h>
 #include <fcntl.h>
 #include <gps.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -15,6 +12,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "aquafel/app/unique_fd.hpp"
 #include "aquafel/core/simulator.hpp"
 
 namespace aquafel::vehicle {
@@ -112,12 +110,11 @@ class ReplaySensor : public Sensor {
 /// Latest value from lines arriving on a UDP port (127.0.0.1 by default) or a serial device.
 class LineSensor : public Sensor {
  public:
-  explicit LineSensor(int fd) : fd_(fd) {}
-  ~LineSensor() override { ::close(fd_); }
+  explicit LineSensor(app::UniqueFd fd) : fd_(std::move(fd)) {}
   double read(Vec2) override {
     char buf[512];
     for (;;) {
-      const ssize_t n = ::read(fd_, buf, sizeof buf - 1);
+      const ssize_t n = ::read(fd_.get(), buf, sizeof buf - 1);
       if (n <= 0) break;
       pending_.append(buf, static_cast<std::size_t>(n));
       std::size_t nl;
@@ -132,32 +129,14 @@ class LineSensor : public Sensor {
   }
 
  private:
-  int fd_;
+  app::UniqueFd fd_;
   std::string pending_;
   double latest_ = NAN;
 };
 
-int open_udp(const std::string& addr, int port, bool bind_it) {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  if (fd < 0) throw std::runtime_error("socket: " + std::string(std::strerror(errno)));
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<std::uint16_t>(port));
-  if (inet_pton(AF_INET, addr.c_str(), &a.sin_addr) != 1) throw std::invalid_argument("bad IPv4 address '" + addr + "'");
-  if (bind_it) {
-    if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0)
-      throw std::runtime_error("cannot bind " + addr + ":" + std::to_string(port) + ": " + std::strerror(errno));
-    ::fcntl(fd, F_SETFL, O_NONBLOCK);
-  } else if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-    throw std::runtime_error("cannot reach " + addr + ":" + std::to_string(port) + ": " + std::strerror(errno));
-  }
-  return fd;
-}
-
 class LineWaypoints : public WaypointOutput {
  public:
-  LineWaypoints(int fd, const LakeMap& map) : fd_(fd), map_(&map) {}
-  ~LineWaypoints() override { ::close(fd_); }
+  LineWaypoints(app::UniqueFd fd, const LakeMap& map) : fd_(std::move(fd)), map_(&map) {}
   void send(Vec2 c, bool hold) override {
     double lat = NAN, lon = NAN;
     map_->lonlat_from_cells(c, &lon, &lat);
@@ -168,11 +147,11 @@ class LineWaypoints : public WaypointOutput {
     else
       std::snprintf(line, sizeof line, "$%s,%llu,,,%.3f,%.3f\r\n", hold ? "AQHLD" : "AQWPT",
                     static_cast<unsigned long long>(seq_++), c.x, c.y);
-    if (::write(fd_, line, std::strlen(line)) < 0) { /* an absent bridge must not stop the boat */ }
+    if (::write(fd_.get(), line, std::strlen(line)) < 0) { /* an absent bridge must not stop the boat */ }
   }
 
  private:
-  int fd_;
+  app::UniqueFd fd_;
   const LakeMap* map_;
   unsigned long long seq_ = 0;
 };
@@ -195,12 +174,12 @@ std::unique_ptr<Sensor> make_sensor(const std::string& spec, const GroundTruth& 
   if (kind == "udp" && !arg.empty()) {
     const auto f = split(arg, ':');
     return std::make_unique<LineSensor>(
-        open_udp(f.size() > 1 ? f[0] : "127.0.0.1", std::stoi(f.back()), true));
+        app::open_udp(f.size() > 1 ? f[0] : "127.0.0.1", std::stoi(f.back()), true));
   }
   if (kind == "serial" && !arg.empty()) {
-    const int fd = ::open(arg.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY);
-    if (fd < 0) throw std::runtime_error("cannot open " + arg + ": " + std::strerror(errno));
-    return std::make_unique<LineSensor>(fd);
+    app::UniqueFd fd(::open(arg.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY));
+    if (!fd) throw std::runtime_error("cannot open " + arg + ": " + std::strerror(errno));
+    return std::make_unique<LineSensor>(std::move(fd));
   }
   throw std::invalid_argument("unknown --sensor '" + spec + "' (simulated, replay:FILE, udp:[ADDR:]PORT, serial:DEVICE)");
 }
@@ -208,11 +187,11 @@ std::unique_ptr<Sensor> make_sensor(const std::string& spec, const GroundTruth& 
 std::unique_ptr<WaypointOutput> make_waypoint_output(const std::string& spec, const LakeMap& map) {
   if (spec.empty() || spec == "none") return nullptr;
   const auto f = split(spec, ':');
-  if (f[0] == "udp" && f.size() == 3) return std::make_unique<LineWaypoints>(open_udp(f[1], std::stoi(f[2]), false), map);
+  if (f[0] == "udp" && f.size() == 3) return std::make_unique<LineWaypoints>(app::open_udp(f[1], std::stoi(f[2]), false), map);
   if (f[0] == "serial" && f.size() == 2) {
-    const int fd = ::open(f[1].c_str(), O_WRONLY | O_NOCTTY | O_NONBLOCK);
-    if (fd < 0) throw std::runtime_error("cannot open " + f[1] + ": " + std::strerror(errno));
-    return std::make_unique<LineWaypoints>(fd, map);
+    app::UniqueFd fd(::open(f[1].c_str(), O_WRONLY | O_NOCTTY | O_NONBLOCK));
+    if (!fd) throw std::runtime_error("cannot open " + f[1] + ": " + std::strerror(errno));
+    return std::make_unique<LineWaypoints>(std::move(fd), map);
   }
   throw std::invalid_argument("unknown --waypoints '" + spec + "' (none, udp:HOST:PORT, serial:DEVICE)");
 }

@@ -7,6 +7,7 @@ add_library(aquafel_app
   src/id_claim.cpp
   src/role_run.cpp
   src/journal_file.cpp
+  src/unique_fd.cpp
 )
 add_library(aquafel::app ALIAS aquafel_app)
 target_include_directories(aquafel_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

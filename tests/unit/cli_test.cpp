@@ -193,3 +193,59 @@ TEST(ExperimentOptions, ParsesAndChecks) {
 }
 
 }  // namespace
+
+// ---- file descriptors of the onboard interfaces ---------------------------------------------
+#include <arpa/inet.h>
+#include <dirent.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+
+#include <type_traits>
+
+#include "aquafel/app/unique_fd.hpp"
+
+namespace {
+int open_fds() {
+  int n = 0;
+  if (DIR* d = opendir("/proc/self/fd")) {
+    while (readdir(d)) ++n;
+    closedir(d);
+  }
+  return n;
+}
+
+TEST(UniqueFd, IsMoveOnlyAndClosesOnce) {
+  static_assert(!std::is_copy_constructible_v<aquafel::app::UniqueFd>);
+  static_assert(!std::is_copy_assignable_v<aquafel::app::UniqueFd>);
+  static_assert(std::is_nothrow_move_constructible_v<aquafel::app::UniqueFd>);
+  const int before = open_fds();
+  {
+    aquafel::app::UniqueFd a(::open("/dev/null", O_RDONLY));
+    ASSERT_TRUE(a);
+    aquafel::app::UniqueFd b = std::move(a);
+    EXPECT_FALSE(a);
+    EXPECT_TRUE(b);
+    EXPECT_EQ(open_fds(), before + 1);
+  }
+  EXPECT_EQ(open_fds(), before);
+}
+
+TEST(OpenUdp, LeaksNoSocketWhenItFails) {
+  const int before = open_fds();
+  EXPECT_THROW(aquafel::app::open_udp("not-an-address", 5000, true), std::invalid_argument);
+  EXPECT_THROW(aquafel::app::open_udp("127.0.0.1", 0, true), std::invalid_argument);  // no port
+  // A port in use (bound here, on loopback; nothing is sent): the second bind fails.
+  aquafel::app::UniqueFd held(::socket(AF_INET, SOCK_DGRAM, 0));
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::bind(held.get(), reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  socklen_t len = sizeof a;
+  ASSERT_EQ(::getsockname(held.get(), reinterpret_cast<sockaddr*>(&a), &len), 0);
+  EXPECT_THROW(aquafel::app::open_udp("127.0.0.1", ntohs(a.sin_port), true), std::runtime_error);
+  held.reset();
+  EXPECT_EQ(open_fds(), before);
+}
+}  // namespace
+

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -197,5 +198,34 @@ TEST(Planner, InvalidMissionIsRejected) {
   EXPECT_THROW(simulate(lake().map, lake().truth, c), std::invalid_argument);
 }
 
+}  // namespace
+}  // namespace aquafel
+
+namespace aquafel {
+namespace {
+// A run's status is the server role's failure (simulator.cpp); an invalid mission never runs.
+TEST(Simulate, AnInvalidMissionIsRefusedNamingTheProblem) {
+  MissionConfig c = mission(Planner::kClassicPso, Profile::kReference);
+  c.vehicles = 0;
+  c.starts.clear();
+  try {
+    simulate(lake().map, lake().truth, c);
+    ADD_FAILURE() << "an invalid mission ran";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("vehicles must be >= 1"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Simulate, MaxIterationsEndsAMissionThatCannotUseItsBudget) {
+  MissionConfig c = mission(Planner::kClassicPso, Profile::kReference);
+  c.total_distance = 1e5;  // far beyond what the fleet travels in 30 iterations
+  c.check_interval = 0.0;
+  c.stuck_leader_stop = false;
+  c.max_iterations = 30;
+  const RunResult r = simulate(lake().map, lake().truth, c);
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  EXPECT_LE(r.iterations, 32);
+  EXPECT_GE(r.iterations, 30);
+}
 }  // namespace
 }  // namespace aquafel

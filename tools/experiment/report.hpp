@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "aquafel/eval/statistics.hpp"
 #include "experiment/experiment.hpp"
 
 namespace aquafel::tools {

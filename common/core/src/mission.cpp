@@ -69,6 +69,7 @@ std::vector<std::string> MissionConfig::validate() const {
   if (!(vmax > 0 && std::isfinite(vmax))) p.push_back("vmax must be finite and > 0");
   if (!(check_interval >= 0)) p.push_back("check_interval must be >= 0");
   if (!(lawnmower_step > 0)) p.push_back("lawnmower_step must be > 0");
+  if (max_iterations < 1) p.push_back("max_iterations must be >= 1");
   if (sensor_range_set && !(std::isfinite(sensor_range_lo) && std::isfinite(sensor_range_hi) &&
                             sensor_range_lo < sensor_range_hi))
     p.push_back("sensor range must be finite with lo < hi");

@@ -50,7 +50,7 @@ std::uint32_t PyRandom::next_u32() {
 
 double PyRandom::random() {
   const std::uint32_t a = next_u32() >> 5, b = next_u32() >> 6;
-  return (a * 67108864.0 + b) * (1.0 / 9007199254740992.0);
+  return (a * 67108864.0 + b) * kTwoToMinus53;  // a * 2^26 + b: 53 bits
 }
 
 VehicleRandom::VehicleRandom(std::uint64_t seed, int vehicle, StreamConfig config)
@@ -63,7 +63,7 @@ VehicleRandom::VehicleRandom(std::uint64_t seed, int vehicle, StreamConfig confi
 
 double VehicleRandom::uniform(double hi) {
   if (config_.fleet_stream) return fleet_.uniform(0.0, hi);
-  return hi * (double(own_() >> 11) * (1.0 / 9007199254740992.0));
+  return hi * unit_from_u64(own_());
 }
 
 void VehicleRandom::begin_update() {

@@ -4,16 +4,17 @@
 #include <cmath>
 #include <numeric>
 
+#include "aquafel/core/random.hpp"
+
 namespace aquafel {
 namespace {
-Vec2 water_point(const LakeMap& m, int water_index) {
-  const Cell c = m.water_cells()[water_index];
-  return {double(c.x), double(c.y)};
-}
 double mean_of(const std::vector<double>& v) {
   return std::accumulate(v.begin(), v.end(), 0.0) / double(v.size());
 }
 double max_of(const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); }
+bool all_finished(const std::vector<VehicleState>& states) {
+  return std::all_of(states.begin(), states.end(), [](const VehicleState& s) { return s.done; });
+}
 }  // namespace
 
 MissionServer::MissionServer(const LakeMap& map, const MissionConfig& config)
@@ -116,7 +117,7 @@ std::vector<Vec2> MissionServer::spread_targets(const std::vector<double>& sd) c
   std::vector<Vec2> picks;
   const double sep2 = config_.target_separation * config_.target_separation;
   for (int i : order) {
-    const Vec2 p = water_point(*map_, i);
+    const Vec2 p = map_->water_position(i);
     bool far = true;
     for (const Vec2& q : picks) far &= (p.x - q.x) * (p.x - q.x) + (p.y - q.y) * (p.y - q.y) >= sep2;
     if (far) picks.push_back(p);
@@ -156,16 +157,16 @@ void MissionServer::update_central_guidance() {
       }
       if (config_.spread_uncertainty_targets) guidance_[0].uncertainty_targets = spread_targets(sd);
     }
-    max_mean_ = water_point(*map_, mm);
-    max_uncertainty_ = water_point(*map_, mu);
+    max_mean_ = map_->water_position(mm);
+    max_uncertainty_ = map_->water_position(mu);
     guidance_[0].max_mean = max_mean_;
     guidance_[0].max_uncertainty = max_uncertainty_;
     ++guidance_[0].version;
   } else if (!config_.federated()) {
     const auto maxima = central_->maxima_per_region(zone_targets_);
     for (int k = 0; k < plan_.zones.size(); ++k) {
-      guidance_[1 + k].max_mean = water_point(*map_, maxima[k].max_mean);
-      guidance_[1 + k].max_uncertainty = water_point(*map_, maxima[k].max_uncertainty);
+      guidance_[1 + k].max_mean = map_->water_position(maxima[k].max_mean);
+      guidance_[1 + k].max_uncertainty = map_->water_position(maxima[k].max_uncertainty);
       ++guidance_[1 + k].version;
     }
   }
@@ -235,7 +236,7 @@ void MissionServer::begin_check_interval() {
     if (d <= e.d0) eps_ = e.start;
     else if (d >= e.df) eps_ = e.end;
     else eps_ -= e.delta;
-    const double val = double(eps_rng_() >> 11) * (1.0 / 9007199254740992.0);
+    const double val = unit_from_u64(eps_rng_());
     guidance_[0].coeff = eps_ >= val ? config_.explore : config_.exploit;
     ++guidance_[0].version;
   }
@@ -247,16 +248,14 @@ Step MissionServer::checks_after_iteration() {
   prev_max_ = mx;
   bool interval_over = mean_of(dist_) - interval_start_mean_ >= config_.check_interval;
   if (config_.stuck_leader_stop && leader_stuck) interval_over = true;
-  bool all_done = std::all_of(states_.begin(), states_.end(), [](const VehicleState& s) { return s.done; });
-  if (!interval_over && !all_done) return Step::kMove;
+  if (!interval_over && !all_finished(states_)) return Step::kMove;
   return end_check_interval();
 }
 
 Step MissionServer::end_check_interval() {
   const double mx = max_of(dist_);
   const bool stalled = config_.stuck_leader_stop && mx == interval_start_max_;
-  const bool all_done =
-      std::all_of(states_.begin(), states_.end(), [](const VehicleState& s) { return s.done; });
+  const bool all_done = all_finished(states_);
   const double phase_end = (phase_ == Phase::kExploration && config_.two_phase())
                                ? config_.exploration_distance
                                : config_.total_distance;
@@ -266,7 +265,7 @@ Step MissionServer::end_check_interval() {
     begin_check_interval();
     return Step::kSwitch;
   }
-  if (reached || stalled || all_done || tick_ > 100000) {
+  if (reached || stalled || all_done || tick_ > config_.max_iterations) {
     phase_ = Phase::kDone;
     return Step::kFinish;
   }
@@ -294,7 +293,7 @@ void MissionServer::switch_phase() {
     g.swarm = k;
     g.coeff = config_.exploit;
     g.inertia = config_.inertia;
-    g.max_mean = water_point(*map_, plan_.zones.centre[k]);
+    g.max_mean = map_->water_position(plan_.zones.centre[k]);
     g.max_uncertainty = max_uncertainty_;
     g.version = 1;
   }
@@ -324,8 +323,7 @@ void MissionServer::begin_exploitation() {
 }
 
 bool MissionServer::all_done() const {
-  return states_.size() == static_cast<std::size_t>(v_) &&
-         std::all_of(states_.begin(), states_.end(), [](const VehicleState& s) { return s.done; });
+  return states_.size() == static_cast<std::size_t>(v_) && all_finished(states_);
 }
 
 void MissionServer::on_zone_model(const ZoneModel& m) {

@@ -164,8 +164,7 @@ void VehicleAgent::on_zone_plan(const ZonePlan& plan, bool zone_memory) {
     state_.pbest = state_.position;
     state_.pbest_value = state_.reading;
   } else {
-    const Cell c = keeper_->map().water_cells()[plan.zones.centre[zone_]];
-    state_.pbest = {double(c.x), double(c.y)};
+    state_.pbest = keeper_->map().water_position(plan.zones.centre[zone_]);
     state_.pbest_value = -std::numeric_limits<double>::infinity();
   }
 }

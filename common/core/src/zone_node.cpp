@@ -8,12 +8,6 @@
 #include "aquafel/core/swarm_guide.hpp"
 
 namespace aquafel {
-namespace {
-Vec2 at(const LakeMap& m, int water_index) {
-  const Cell c = m.water_cells()[water_index];
-  return {double(c.x), double(c.y)};
-}
-}  // namespace
 
 ZoneNode::ZoneNode(const LakeMap& map, const MissionConfig& config, int zone)
     : map_(&map), config_(config), zone_(zone), screen_(plausibility_of(config)) {
@@ -51,7 +45,7 @@ void ZoneNode::on_plan(const ZonePlan& plan) {
   for (const Sample& s : prior_) learner_->add(s);
   guidance_.coeff = config_.exploit;
   guidance_.inertia = config_.inertia;
-  guidance_.max_mean = at(*map_, plan.zones.centre.at(zone_));
+  guidance_.max_mean = map_->water_position(plan.zones.centre.at(zone_));
   guidance_.max_uncertainty = plan.global_max_uncertainty;
   guidance_.version = 1;
 }
@@ -83,8 +77,8 @@ FitReport ZoneNode::end_sampling_event() {
   pending_.learner = zone_;
   if (learner_ && r.fits > 0) {
     const Learner::Maxima m = learner_->update_maxima();
-    guidance_.max_mean = at(*map_, m.max_mean);
-    guidance_.max_uncertainty = at(*map_, m.max_uncertainty);
+    guidance_.max_mean = map_->water_position(m.max_mean);
+    guidance_.max_uncertainty = map_->water_position(m.max_uncertainty);
     ++guidance_.version;
   }
   return r;

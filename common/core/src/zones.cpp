@@ -65,8 +65,7 @@ std::vector<int> assign_vehicles(const ActionZones& zones, const LakeMap& map,
   if (nz == 0) return zone_of;
   const int base = v / nz, extra = v - base * nz;
   for (int k = 0; k < nz; ++k) {
-    const Cell c = map.water_cells()[zones.centre[k]];
-    const Vec2 centre{double(c.x), double(c.y)};
+    const Vec2 centre = map.water_position(zones.centre[k]);
     for (int q = 0; q < base + (k < extra ? 1 : 0); ++q) {
       int pick = -1;
       double best = std::numeric_limits<double>::infinity();

@@ -52,6 +52,10 @@ const std::vector<MissionParam>& table() {
        "width of the unsafe band along the shore",
        [](MissionConfig& m, const ParamValue& v) { m.projection.margin = int(v.x); },
        [](const MissionConfig& m, double) { return std::to_string(m.projection.margin); }},
+      {"max_iterations", "mission", T::kInteger, "iterations", 1, 1e7, {},
+       "safety cap: the mission ends after this many PSO iterations",
+       [](MissionConfig& m, const ParamValue& v) { m.max_iterations = int(v.x); },
+       [](const MissionConfig& m, double) { return std::to_string(m.max_iterations); }},
       {"fleet_stream", "mission", T::kSwitch, "", 0, 1, {},
        "one fleet random stream (the authors' Python MT19937) instead of one per vehicle", AQ_SWITCH(fleet_stream)},
       // --- targets and zones

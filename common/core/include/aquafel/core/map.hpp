@@ -50,6 +50,12 @@ class LakeMap {
   int water_index(Cell c) const { return in_bounds(c) ? index_[flat(c)] : -1; }
   /// Water cells in y-major order (outer loop y = 0.., inner loop x = 0..).
   const std::vector<Cell>& water_cells() const { return cells_; }
+  /// The position (cells) the roles give a water cell as a target: its corner (x, y), as the
+  /// authors' code does (REFERENCE), not its centre.
+  Vec2 water_position(int water_index) const {
+    const Cell c = cells_[static_cast<std::size_t>(water_index)];
+    return {double(c.x), double(c.y)};
+  }
   int num_water() const { return static_cast<int>(cells_.size()); }
   int flat(Cell c) const { return c.y * width_ + c.x; }
   const std::vector<std::uint8_t>& occupancy() const { return water_; }

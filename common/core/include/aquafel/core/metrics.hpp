@@ -1,6 +1,6 @@
 #pragma once
-/// Metrics of the paper (Eqs. msecon, error, mse) on an estimate of the field, and the table
-/// statistics.
+/// Metrics of the paper (Eqs. msecon, error, mse) on an estimate of the field. (The tables'
+/// statistics are aquafel::eval's, aquafel/eval/statistics.hpp.)
 #include <vector>
 
 #include "aquafel/core/zones.hpp"
@@ -21,17 +21,5 @@ RunMetrics evaluate_run(const std::vector<double>& truth, const std::vector<doub
                         const ActionZones& gt_zones);
 
 double mean_squared_error(const std::vector<double>& a, const std::vector<double>& b);
-
-struct Summary {
-  int n = 0;
-  double mean = 0.0;
-  double sd = 0.0;       ///< sample standard deviation (ddof = 1)
-  double pm = 0.0;       ///< 1.96 * sd, the paper's "±" (a spread, not a CI)
-  double ci_lo = 0.0;    ///< 95 % confidence interval of the mean (Student t)
-  double ci_hi = 0.0;
-};
-Summary summarise(const std::vector<double>& values);
-/// Two-sided Student-t quantile t_{p, dof} (p = 0.975 for a 95 % interval).
-double student_t_quantile(double p, int dof);
 
 }  // namespace aquafel

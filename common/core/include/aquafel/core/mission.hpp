@@ -91,6 +91,9 @@ struct MissionConfig {
   ProjectionConfig projection;
   GpConfig gp;
   double lawnmower_step = 2.0;         ///< cells per iteration (lane spacing)
+  /// Safety cap: the mission ends after this many PSO iterations even when no vehicle reached
+  /// its budget (a fleet that cannot move any more).
+  int max_iterations = 100000;
   /// The sensor's plausible range (scenario sensor.range): samples outside it are refused.
   bool sensor_range_set = false;
   double sensor_range_lo = 0.0, sensor_range_hi = 0.0;

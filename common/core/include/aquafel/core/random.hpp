@@ -11,6 +11,12 @@ namespace aquafel {
 /// `random()` built from two 32-bit outputs (53 bits). The authors' code draws every PSO
 /// coefficient from this one stream, seeded with the ground truth's seed (REFERENCE §3, §5), so
 /// the reference profile can replay their exact draws.
+/// 2^-53: a 53-bit integer times this is a double uniform in [0, 1) (CPython's random() and the
+/// top 53 bits of a 64-bit draw).
+constexpr double kTwoToMinus53 = 1.0 / 9007199254740992.0;
+/// A double uniform in [0, 1) from the top 53 bits of a 64-bit draw (std::mt19937_64).
+inline double unit_from_u64(std::uint64_t draw) { return double(draw >> 11) * kTwoToMinus53; }
+
 class PyRandom {
  public:
   explicit PyRandom(std::uint64_t seed);
