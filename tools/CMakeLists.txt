@@ -6,6 +6,7 @@ add_library(aquafel_experiment_lib
   experiment/experiment.cpp
   experiment/report.cpp
   experiment/options.cpp
+  experiment/progress.cpp
 )
 target_include_directories(aquafel_experiment_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(aquafel_experiment_lib PUBLIC aquafel::core aquafel::io aquafel::render aquafel::eval

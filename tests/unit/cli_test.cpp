@@ -249,3 +249,27 @@ TEST(OpenUdp, LeaksNoSocketWhenItFails) {
 }
 }  // namespace
 
+// ---- progress of long experiments -----------------------------------------------------------
+#include "experiment/progress.hpp"
+
+namespace {
+TEST(Progress, LineShowsRunsElapsedAndEta) {
+  EXPECT_EQ(aquafel::tools::format_duration(42.4), "42s");
+  EXPECT_EQ(aquafel::tools::format_duration(187), "3m07s");
+  EXPECT_EQ(aquafel::tools::format_duration(3725), "1h02m");
+  const std::string l = aquafel::tools::progress_line(10, 40, "lawnmower seed 1", 62.0);
+  EXPECT_NE(l.find("[######..................] 10/40  25%"), std::string::npos) << l;
+  EXPECT_NE(l.find("lawnmower seed 1  1m02s, ETA 3m06s"), std::string::npos) << l;  // 6.2 s per run, 30 left
+  EXPECT_EQ(aquafel::tools::progress_line(40, 40, "x", 10.0).find("ETA"), std::string::npos);
+}
+
+TEST(Progress, IsSilentWhenNotATerminal) {
+  std::FILE* f = std::tmpfile();
+  ASSERT_NE(f, nullptr);
+  aquafel::tools::Progress p(f, true);
+  EXPECT_FALSE(p.drawing());
+  p.update(1, 2, "x");
+  EXPECT_EQ(std::ftell(f), 0L);
+  std::fclose(f);
+}
+}  // namespace

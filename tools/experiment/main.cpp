@@ -1,5 +1,4 @@
 /// aquafel-experiment: planners x ground truths for one fleet size, in one process.
-#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
@@ -11,6 +10,7 @@
 #include "aquafel/core/capacity.hpp"
 #include "experiment/experiment.hpp"
 #include "experiment/options.hpp"
+#include "experiment/progress.hpp"
 #include "experiment/report.hpp"
 
 #ifndef AQUAFEL_DEFAULT_MAP
@@ -20,15 +20,6 @@
 namespace {
 using namespace aquafel;
 
-void progress_bar(int done, int total, const std::string& label) {
-  if (!isatty(STDERR_FILENO)) return;
-  const int width = 30;
-  const int fill = total ? done * width / total : width;
-  std::fprintf(stderr, "\r[%.*s%*s] %d/%d %-32s", fill, "##############################",
-               width - fill, "", done, total, label.c_str());
-  if (done == total) std::fprintf(stderr, "\n");
-  std::fflush(stderr);
-}
 /// Refuses, before any run, a mission that is invalid or beyond the dense GP's capacity (a worker
 /// thread must not find out, nor run for hours).
 void check_missions(const std::string& map_path, const LakeMap& map,
@@ -92,7 +83,9 @@ int main(int argc, char** argv) {
       throw std::runtime_error("no ground truth for " + std::to_string(spec.vehicles) +
                                " vehicles in " + truths_path);
     std::filesystem::create_directories(out);
-    auto progress = quiet ? std::function<void(int, int, const std::string&)>() : progress_bar;
+    tools::Progress bar(stderr, !quiet);  // a terminal only: CI logs and pipes stay clean
+    std::function<void(int, int, const std::string&)> progress;
+    if (bar.drawing()) progress = [&bar](int done, int total, const std::string& label) { bar.update(done, total, label); };
     const auto t0 = std::chrono::steady_clock::now();
     if (sweep) {
       Planner p = Planner::kAquafelFederated;

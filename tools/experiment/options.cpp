@@ -84,7 +84,9 @@ cli::Outcome parse_experiment_options(int argc, const char* const* argv, Experim
   app.add_flag("--figures", o.figures, "write the figures");
   app.add_flag("--list-params", o.list_params,
                "print the mission parameter table (Markdown, as in docs/profiles.md) and exit");
-  app.add_flag("--quiet", o.quiet, "no progress line (it is shown only on a terminal anyway)");
+  app.add_flag("--quiet", o.quiet,
+               "no progress line (runs done, elapsed time, ETA: drawn on stderr only when it is a terminal, "
+               "so CI logs stay clean without it)");
   const cli::Outcome parsed = cli::parse(app, argc, argv, out_stream, err_stream);
   if (!parsed.proceed) return parsed;
   if (o.list_params) {
