@@ -1,6 +1,7 @@
 #pragma once
 /// Lake occupancy grid: which cells are water, the water-cell index (y-major order, the order of
 /// every grid the system exchanges), named points, and the rectangle's metric size.
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -9,11 +10,22 @@
 
 namespace aquafel {
 
-/// Where the grid lies on Earth (maps drawn from lon/lat outlines): an equirectangular
-/// projection about (lon0, lat0) with the grid's top-left corner at local metres (west, north).
+/// Lon/lat <-> local metres (x east, y north) of a georeference. The core only declares it; the
+/// one implementation is PROJ through GDAL at the edge (aquafel/io/geo.hpp).
+class GeoProjection {
+ public:
+  virtual ~GeoProjection() = default;
+  /// Local metres of a WGS84 longitude / latitude (degrees).
+  virtual Vec2 to_metres(double lon_deg, double lat_deg) const = 0;
+  virtual void to_lonlat(Vec2 metres, double* lon_deg, double* lat_deg) const = 0;
+};
+
+/// Where the grid lies on Earth (maps drawn from lon/lat outlines): a local projection about
+/// (lon0, lat0) with the grid's top-left corner at local metres (west, north).
 struct GeoReference {
   double lon0_deg = 0.0, lat0_deg = 0.0;
   double west_m = 0.0, north_m = 0.0;  ///< local metres (x east, y north) of the top-left corner
+  std::shared_ptr<const GeoProjection> projection;  ///< lon/lat <-> those metres (null: none)
 };
 
 class LakeMap {
@@ -38,6 +50,12 @@ class LakeMap {
   int water_index(Cell c) const { return in_bounds(c) ? index_[flat(c)] : -1; }
   /// Water cells in y-major order (outer loop y = 0.., inner loop x = 0..).
   const std::vector<Cell>& water_cells() const { return cells_; }
+  /// The position (cells) the roles give a water cell as a target: its corner (x, y), as the
+  /// authors' code does (REFERENCE), not its centre.
+  Vec2 water_position(int water_index) const {
+    const Cell c = cells_[static_cast<std::size_t>(water_index)];
+    return {double(c.x), double(c.y)};
+  }
   int num_water() const { return static_cast<int>(cells_.size()); }
   int flat(Cell c) const { return c.y * width_ + c.x; }
   const std::vector<std::uint8_t>& occupancy() const { return water_; }
@@ -49,7 +67,7 @@ class LakeMap {
   /// Georeference when the map came from lon/lat (nullptr otherwise).
   const GeoReference* georeference() const { return has_geo_ ? &geo_ : nullptr; }
   void set_georeference(const GeoReference& g) { geo_ = g, has_geo_ = true; }
-  /// Continuous cell position of a lon/lat (needs a georeference; false otherwise).
+  /// Continuous cell position of a lon/lat (needs a georeference with a projection; false otherwise).
   bool cells_from_lonlat(double lon_deg, double lat_deg, Vec2* cells) const;
   bool lonlat_from_cells(Vec2 cells, double* lon_deg, double* lat_deg) const;
   /// Area of water in km^2.
