@@ -1,7 +1,6 @@
 #include "aquafel/core/learner.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -238,11 +237,17 @@ const GaussianProcess& Learner::gp() const {
 
 int Learner::model_nodes() const { return model_->nodes(); }
 
+namespace {
+double (*g_clock)() = nullptr;  // the core has no clock: an edge lends one (set_learner_clock)
+}  // namespace
+
+void set_learner_clock(double (*now_s)()) { g_clock = now_s; }
+
 void Learner::timed(const std::function<void()>& predict) {
   if (!changed_) return predict();
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = g_clock ? g_clock() : 0.0;
   predict();
-  refresh_s_.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  if (g_clock) refresh_s_.push_back(g_clock() - t0);
   changed_ = false;
 }
 

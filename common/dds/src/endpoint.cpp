@@ -181,12 +181,12 @@ ReaderCore::ReaderCore(const Participant& participant, Topic topic, const Reader
   fdds::Topic* t = core.topic(topic, options.topic_name);
   impl_->type = core.type(topic);
   impl_->topic_name = t->get_name();
-  impl_->buffer = impl_->type->createData();
   fdds::TopicDescription* description = t;
-  if (!options.filter.empty()) {
+  if (!options.filter.empty()) {  // may throw (a bad expression): nothing is held yet
     impl_->filtered = core.create_filtered(t, options.filter, options.filter_parameters);
     description = impl_->filtered;
   }
+  impl_->buffer = impl_->type->createData();
   impl_->reader = core.subscriber->create_datareader(
       description, reader_qos(topic_spec(topic)), impl_.get(),
       fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());

@@ -2,7 +2,10 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "aquafel/core/learner.hpp"
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -16,6 +19,15 @@
 #include "aquafel/core/capacity.hpp"
 #include "aquafel/io/formats.hpp"
 #include "aquafel/io/mission_params.hpp"
+
+namespace {
+// Every tool that reads a scenario times its learners' refreshes (report.json "model") with the
+// steady clock: the core has none of its own.
+double steady_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+const bool kLearnerClockSet = (aquafel::set_learner_clock(&steady_seconds), true);
+}  // namespace
 
 namespace aquafel::io {
 namespace {

@@ -81,6 +81,11 @@ class Learner {
 void exploration_model(const LakeMap& map, const GpConfig& gp, const std::vector<Sample>& samples,
                        std::vector<double>& mean, std::vector<double>& stddev);
 
+/// The monotonic clock (seconds) learners time their refreshes with (refresh_seconds). The core
+/// reads no clock of its own: the edges set it (common/io does at start-up); unset, refreshes
+/// are not timed.
+void set_learner_clock(double (*now_s)());
+
 /// Size and refresh times of the first learner (the central one) with the refreshes of all.
 ModelStats model_stats(const LakeMap& map, const std::vector<const Learner*>& learners);
 
