@@ -246,7 +246,7 @@ TEST(Scenario, ValidTextParses) {
 
 TEST(Scenario, RadioBudgetTimersAreReadAndChecked) {
   const Scenario d = parse_scenario(scenario_text(), "s.yaml");
-  EXPECT_DOUBLE_EQ(d.dds.announcement_s, 5.0);
+  EXPECT_DOUBLE_EQ(d.dds.announcement_s, 1.0);
   EXPECT_DOUBLE_EQ(d.protocol.heartbeat_s, ProtocolConfig{}.heartbeat_s);
   const Scenario s = parse_scenario(
       scenario_text() + "dds: {announcement_s: 30}\nprotocol: {heartbeat_s: 5, lease_s: 20}\n", "s.yaml");

@@ -33,7 +33,7 @@ struct DdsConfig {
   bool security = true;
   /// Participant announcements every this many seconds after the start-up burst
   /// (dds::TransportOptions::announcement_s): the idle cost of discovery on a radio link.
-  double announcement_s = 5.0;
+  double announcement_s = 1.0;
 };
 
 /// A scripted fault (scenario `faults:` list, or aquafel-run --fault with the same YAML flow
