@@ -13,6 +13,7 @@
 
 namespace aquafel {
 namespace {
+using test::square_lake;
 
 Origin known(RoleKind r, int id) { return Origin{Origin::Kind::kKnown, Address{r, id}}; }
 
@@ -85,13 +86,6 @@ TEST(Admission, ScreenRefusesOutOfRangeAndTooFast) {
   EXPECT_EQ(screen.check(sample(0, 50, 10, 0.5, 4)).first, reason::kTooFast);  // a jump in no time
   EXPECT_EQ(screen.check(sample(0, 50, 10, 0.5, 4, 2)).first, "");  // a new boot has no reference
   EXPECT_EQ(screen.check(sample(1, 50, 10, 0.5, 4)).first, "");     // another vehicle neither
-}
-
-LakeMap square_lake() {
-  std::vector<std::uint8_t> water(30 * 20, 0);
-  for (int y = 2; y < 18; ++y)
-    for (int x = 2; x < 28; ++x) water[y * 30 + x] = 1;
-  return LakeMap(30, 20, water, 100.0, "square");
 }
 
 TEST(Admission, ServerAndZoneNodeCountRefusalsByReason) {

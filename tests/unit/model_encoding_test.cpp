@@ -15,6 +15,8 @@
 
 namespace aquafel {
 namespace {
+using test::sample;
+using test::square_lake;
 
 std::vector<double> ramp(int n, double lo, double hi) {
   std::vector<double> v(n);
@@ -126,21 +128,6 @@ TEST(ModelEncoding, Q8EdgeCases) {
 
 // q8-delta: the zone node sends differences from exploration_model(its exploration data) and the
 // server adds exploration_model(its exploration samples): the same function on the same samples.
-LakeMap square_lake() {
-  std::vector<std::uint8_t> water(30 * 20, 0);
-  for (int y = 2; y < 18; ++y)
-    for (int x = 2; x < 28; ++x) water[y * 30 + x] = 1;
-  return LakeMap(30, 20, water, 100.0, "square");
-}
-
-Sample sample(int vehicle, double x, double y, double value) {
-  Sample s;
-  s.vehicle = vehicle;
-  s.position = {x, y};
-  s.value = value;
-  return s;
-}
-
 TEST(ModelEncoding, Q8DeltaAddsBackTheSameExplorationModel) {
   const LakeMap map = square_lake();
   MissionConfig m = make_mission(Planner::kAquafelFederated, Profile::kReference, 4, 20.0);

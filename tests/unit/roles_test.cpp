@@ -12,27 +12,14 @@
 
 namespace aquafel {
 namespace {
-
-LakeMap square_lake() {
-  std::vector<std::uint8_t> water(30 * 20, 0);
-  for (int y = 2; y < 18; ++y)
-    for (int x = 2; x < 28; ++x) water[y * 30 + x] = 1;
-  return LakeMap(30, 20, water, 100.0, "square");
-}
+using test::sample;
+using test::square_lake;
 
 MissionConfig four_vehicles() {
   MissionConfig m = make_mission(Planner::kAquafelFederated, Profile::kReference, 4, 20.0);
   m.total_distance = 40;
   m.exploration_distance = 20;
   return m;
-}
-
-Sample sample(int vehicle, double x, double y, double value) {
-  Sample s;
-  s.vehicle = vehicle;
-  s.position = {x, y};
-  s.value = value;
-  return s;
 }
 
 TEST(ServerRole, RefusesAndCountsBadSamplesKeepingAcceptedData) {

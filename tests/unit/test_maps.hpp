@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "aquafel/core/map.hpp"
+#include "aquafel/core/messages.hpp"
 
 namespace aquafel::test {
 
@@ -65,6 +66,23 @@ inline std::vector<double> field_on_water(const LakeMap& map,
 inline double bump(Cell c, Cell c0, double h, double s) {
   const double dx = c.x - c0.x, dy = c.y - c0.y;
   return h * std::exp(-(dx * dx + dy * dy) / (2.0 * s * s));
+}
+
+/// A 30 x 20 map with a 26 x 16 square of water two cells inside its border.
+inline LakeMap square_lake() {
+  std::vector<std::uint8_t> water(30 * 20, 0);
+  for (int y = 2; y < 18; ++y)
+    for (int x = 2; x < 28; ++x) water[y * 30 + x] = 1;
+  return LakeMap(30, 20, water, 100.0, "square");
+}
+
+/// A sample of `vehicle` at (x, y) cells (seq, tick and boot left at their defaults).
+inline Sample sample(int vehicle, double x, double y, double value) {
+  Sample s;
+  s.vehicle = vehicle;
+  s.position = {x, y};
+  s.value = value;
+  return s;
 }
 
 }  // namespace aquafel::test
