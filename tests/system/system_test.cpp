@@ -233,7 +233,7 @@ TEST_P(FaultScenarios, MissionCompletesWithNoSampleLost) {
   EXPECT_EQ(r["delivery"]["lost"].get<long>(), 0) << r["delivery"].dump();
   EXPECT_GE(r["delivery"]["taken"].get<long>(), c.min_taken);
   EXPECT_TRUE(r["orphans"].empty()) << r["orphans"].dump();
-  EXPECT_LE(r["metrics"]["mse_lake"].get<double>(), c.max_mse_lake);
+  EXPECT_LE(r["metrics"]["mse_lake"].get<double>(), c.max_mse_lake) << "events: " << r["events"].dump();
   ASSERT_FALSE(r["faults"].empty());
   for (const auto& f : r["faults"]) {
     ASSERT_FALSE(f["at_s"].is_null()) << f.dump();

@@ -410,5 +410,53 @@ TEST(Faults, RealTimeServerRestartResumesFromItsJournalWithNothingLost) {
   EXPECT_EQ(o.result.delivery.accepted + o.result.delivery.rejected, o.taken);
 }
 
+// Real time: a zone node dies and the server takes its zone over; then the server is killed and
+// restarted. Its journal says the zone is its own, so the zone's samples replay into the hosted
+// model and the mission ends with the map of a take-over without a restart.
+TEST(Faults, RealTimeServerRestartAfterATakeOverStillLearnsTheZone) {
+  auto run = [](bool restart) {
+    Harness h;
+    h.faults.delay_s = 0.001;
+    h.protocol.node_takeover_s = 1.0;
+    h.crash_at({RoleKind::kNode, 0}, 0.45);
+    if (restart) h.crash_at({RoleKind::kServer, 0}, 0.8, 0.5);
+    h.extra = realtime();
+    return h.run();
+  };
+  const Outcome once = run(false);
+  ASSERT_TRUE(once.finished) << once.failure;
+  const Outcome o = run(true);
+  ASSERT_TRUE(o.finished) << o.failure;
+  EXPECT_EQ(o.stats.crashes, 2);
+  expect_none_lost(o);
+  int taken_over = 0;
+  for (const auto& e : o.result.events) taken_over += e.what == "zone taken over by the server";
+  EXPECT_EQ(taken_over, 1) << "the restarted server took the zone over again instead of resuming it";
+  EXPECT_LT(o.mse, 1.2 * once.mse) << "take-over without a restart: " << once.mse;
+}
+
+// A restarted server is a new participant that the fleet must discover (secured: authenticate)
+// again, which took more than the 15 s join lease on a loaded machine. The peers it knew from
+// its journal have the whole join window to be heard: here every zone node is cut off for 20 s
+// around the restart, and none is declared lost or has its zone taken.
+TEST(Faults, RestartedServerGivesTheNodesItKnewTheJoinWindow) {
+  Harness h;
+  h.faults.delay_s = 0.001;
+  h.extra = realtime();
+  FaultPlan::Crash c;
+  c.who = {RoleKind::kServer, 0};
+  c.at_s = 40.0;
+  c.restart_after_s = 0.5;
+  h.faults.crashes.push_back(c);
+  for (int k = 0; k < 4; ++k) h.faults.partitions.push_back({{RoleKind::kNode, k}, 40.0, 60.0});
+  const Outcome o = h.run();
+  ASSERT_TRUE(o.finished) << o.failure;
+  expect_none_lost(o);
+  for (const auto& e : o.result.events) {
+    EXPECT_NE(e.what, "lost") << to_string(e.peer);
+    EXPECT_NE(e.what, "zone taken over by the server") << to_string(e.peer);
+  }
+}
+
 }  // namespace
 }  // namespace aquafel

@@ -16,6 +16,7 @@ constexpr char kSwitchRecord = 'P';    // real time: the phase switch happened h
 constexpr char kBacklogRecord = 'B';   // lock-step: a sample received during FINISH
 constexpr char kEventRecord = 'V';     // a fault the server saw (the report's list)
 constexpr char kFitRecord = 'F';       // real time: a zone node's fits (what it learned)
+constexpr char kHostRecord = 'H';      // real time: the server took this zone over from its node
 }  // namespace
 
 ServerRole::ServerRole(const LakeMap& map, const MissionConfig& mission, ServerRoleConfig config,
@@ -70,6 +71,7 @@ void ServerRole::hear(const Address& from, double now) {
   if (it == peers_.end()) return;
   it->second.last_heard = now;
   it->second.settled = true;
+  it->second.rejoining = false;
 }
 
 void ServerRole::done(const std::string& failure) {
@@ -91,6 +93,7 @@ void ServerRole::start(double now, Outbox& out) {
       p.boot = 0;  // unknown until its Hello
       p.last_heard = now;
       p.settled = false;  // this boot's endpoints are being discovered
+      p.rejoining = p.joined;
     }
     log("resumed from the journal at command " + std::to_string(cmd_));
     record_event({address(), "resumed from the journal", now, now});
@@ -118,6 +121,7 @@ void ServerRole::on_hello(const Hello& h, double now, Outbox& out) {
   if (p.boot != h.boot) p.settled = false;  // a new boot: its endpoints are discovered again
   p.boot = h.boot;
   p.last_heard = now;
+  p.rejoining = false;
   if (back) {
     p.lost = false;
     if (h.from.role == RoleKind::kVehicle) lost_vehicles_.erase(h.from.id);
@@ -441,7 +445,8 @@ void ServerRole::check_leases(double now, Outbox& out) {
         now - plan_at_ > config_.protocol.join_lease_s)
       declare_lost(a, p, now);
     if (!p.joined || p.lost) continue;
-    const double lease = p.settled ? config_.protocol.lease_s : config_.protocol.join_lease_s;
+    const ProtocolConfig& pc = config_.protocol;
+    const double lease = p.rejoining ? std::max(pc.join_s, pc.join_lease_s) : p.settled ? pc.lease_s : pc.join_lease_s;
     if (now - p.last_heard > lease) declare_lost(a, p, now);
   }
 }
@@ -485,6 +490,14 @@ void ServerRole::host_zone(int zone, double now) {
   result_.delivery.accepted -= node_accepted_[zone];
   node_accepted_[zone] = 0;
   lost_nodes_.erase(zone);
+  // Real time has no step records: a restarted server must learn the zone again, and the
+  // journal's later samples of the zone are replayed into it.
+  if (journal_ && !replaying_ && !config_.lockstep) {
+    codec::Writer w;
+    w.put(kHostRecord);
+    w.put<std::int32_t>(zone);
+    journal_->append(w.str());
+  }
   if (!replaying_) {
     record_event({{RoleKind::kNode, zone}, "zone taken over by the server", now, now});
     log("zone " + std::to_string(zone) + ": its node did not come back; the server learns the zone now");
@@ -871,7 +884,7 @@ void ServerRole::realtime_fit_report(const FitReport& r) {
   // the node's count is not.
   auto& counted = node_accepted_[r.learner];
   const long fresh = r.total > 0 ? std::max<long>(0, static_cast<long>(r.total) - counted) : r.fits;
-  node_fits_ += fresh;
+  node_fits_ += static_cast<int>(fresh);
   result_.samples += static_cast<int>(fresh);
   result_.delivery.accepted += fresh;
   counted += fresh;
@@ -1059,6 +1072,8 @@ void ServerRole::replay() {
     } else if (tag == kSwitchRecord) {
       plan_tick_ = r.get<std::int64_t>("plan tick");
       server_.begin_exploitation();
+    } else if (tag == kHostRecord) {
+      host_zone(r.get<std::int32_t>("hosted zone"), 0.0);
     }
   }
   for (int v : lost_vehicles_) peers_[{RoleKind::kVehicle, v}].lost = true;

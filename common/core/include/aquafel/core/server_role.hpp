@@ -74,6 +74,9 @@ class ServerRole : public Role {
     std::uint32_t boot = 0;
     double last_heard = -kNever;
     bool settled = false;  ///< heard by something other than its Hello since it joined
+    /// Known from the journal and not heard since this server's restart: it has the whole join
+    /// window (join_s) to rediscover this new participant, as the fleet had at the start.
+    bool rejoining = false;
   };
   /// The command in flight and the answers it has so far.
   struct Pending {
