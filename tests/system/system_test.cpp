@@ -131,6 +131,33 @@ TEST(DistributedRun, IsolatedHostsReportWireBytesAndNothingLeaves) {
   expect_same_mission(d.report, p.report);
 }
 
+// Issue 10.3: each zone node on one of its zone's boats. Node K shares the first assigned
+// vehicle's host (network namespace); the hosts of nodes report nothing, as nothing runs there,
+// and the lock-step mission is the node-per-zone one, bit for bit.
+TEST(DistributedRun, NodeOnVehicleSharesItsBoatsHostAndGivesTheSameMission) {
+  if (geteuid() != 0) GTEST_SKIP() << "needs root for network namespaces";
+  const Outcome d = run_scenario("ypacarai-4asv-node-on-vehicle.yaml", "nov", 157, "--isolate");
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  expect_all_processes_ok(d.report, 9);
+  const auto& ifs = d.report["traffic"]["interfaces"];
+  ASSERT_EQ(ifs.size(), 5u) << ifs.dump();  // the server and four boats
+  int boats_with_a_node = 0;
+  for (const auto& [host, c] : ifs.items()) {
+    const std::string role = c["role"].get<std::string>();
+    EXPECT_NE(role.rfind("node/", 0), 0u) << host << " runs a node on its own host: " << role;
+    boats_with_a_node += role.find("+node/") != std::string::npos;
+    EXPECT_GT(c["tx_bytes"].get<long>(), 0) << host;
+  }
+  int nodes_started = 0;
+  for (const auto& pr : d.report["processes"]) nodes_started += pr["role"] == "node" && pr["started"].get<bool>();
+  EXPECT_GT(nodes_started, 0);
+  EXPECT_EQ(boats_with_a_node, nodes_started) << ifs.dump();  // one zone per vehicle here
+  EXPECT_EQ(d.report["traffic"]["leaked_packets"].get<long>(), 0);
+  const Outcome p = run_scenario("ypacarai-4asv-federated.yaml", "nov-ip", 157, "--in-process");
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  expect_same_mission(d.report, p.report);
+}
+
 TEST(Containers, ComposeFileIsValidAndNamesTheThreeServices) {
   const Outcome o = run("docker-compose -f " + kSrc + "/docker/compose.yaml config --services");
   if (o.exit_code == 127) GTEST_SKIP() << "docker-compose is not installed";

@@ -263,6 +263,22 @@ TEST(Scenario, RadioBudgetTimersAreReadAndChecked) {
   EXPECT_TRUE(contains(key, "retry_s")) << key;
 }
 
+TEST(Scenario, TopologyPlacesNodesAndRefusesContradictions) {
+  const Scenario d = parse_scenario(scenario_text(), "s.yaml");  // lock-step: nodes at start, own hosts
+  EXPECT_FALSE(d.nodes_at_plan);
+  EXPECT_FALSE(d.node_on_vehicle);
+  const Scenario v = parse_scenario(scenario_text() + "topology: {placement: node-on-vehicle}\n", "s.yaml");
+  EXPECT_TRUE(v.node_on_vehicle);
+  EXPECT_TRUE(v.nodes_at_plan);  // the boat is known from the plan
+  EXPECT_FALSE(parse_scenario(scenario_text() + "topology: {placement: node-per-zone}\n", "s.yaml").node_on_vehicle);
+  const std::string bad =
+      error_of([] { parse_scenario(scenario_text() + "topology: {placement: node-on-boat}\n", "s.yaml"); });
+  EXPECT_TRUE(contains(bad, "topology.placement must be node-per-zone or node-on-vehicle, not 'node-on-boat'")) << bad;
+  const std::string both = error_of(
+      [] { parse_scenario(scenario_text() + "topology: {nodes: at-start, placement: node-on-vehicle}\n", "s.yaml"); });
+  EXPECT_TRUE(contains(both, "node-on-vehicle needs nodes: at-plan")) << both;
+}
+
 TEST(Scenario, FaultsParseAndBadOnesNameTheProblem) {
   const FaultSpec rate = parse_fault("{rate_kbps: 64}", 4, true);
   EXPECT_EQ(rate.kind, FaultSpec::Kind::kRate);

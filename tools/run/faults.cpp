@@ -64,6 +64,7 @@ void FaultScript::tick(ProcessControl& control, double elapsed) {
           break;
         case io::FaultSpec::Kind::kLoss: net_->set_loss(f.loss); break;
         case io::FaultSpec::Kind::kPartition: net_->partition(index_of_(f.target), true); break;
+        case io::FaultSpec::Kind::kRate: break;  // shaped by the runner before the first process starts
       }
       if (f.kind == io::FaultSpec::Kind::kLoss) a.finished = true;
       if (f.kind == io::FaultSpec::Kind::kKill && f.restart_after_s < 0) a.finished = true;

@@ -83,10 +83,11 @@ class Control : public ProcessControl {
     ++*running_;
   }
   bool running(int i) const override { return out_->at(i).exit_code == -1; }
-  void start(int i, const std::vector<std::string>& extra_args) override {
+  void start(int i, const std::vector<std::string>& extra_args, const std::string& netns) override {
     auto& r = out_->at(i);
     if (r.started) return;
     extra_[i] = extra_args;
+    if (!netns.empty()) netns_[i] = netns;
     r.pid = spawn(spec(i));
     r.exit_code = -1;
     r.started = true;
@@ -98,9 +99,11 @@ class Control : public ProcessControl {
   ProcessSpec spec(int i) const {
     ProcessSpec s = specs_->at(i);
     if (auto it = extra_.find(i); it != extra_.end()) s.argv.insert(s.argv.end(), it->second.begin(), it->second.end());
+    if (auto it = netns_.find(i); it != netns_.end()) s.netns = it->second;
     return s;
   }
   std::map<int, std::vector<std::string>> extra_;
+  std::map<int, std::string> netns_;
   const std::vector<ProcessSpec>* specs_;
   std::vector<ProcessResult>* out_;
   std::size_t* running_;

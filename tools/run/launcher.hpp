@@ -35,9 +35,10 @@ class ProcessControl {
   /// Starts it again with the same command line; its log is appended to.
   virtual void restart(int index) = 0;
   virtual bool running(int index) const = 0;
-  /// Starts a deferred process, its command line extended by `extra_args` (kept for restarts);
-  /// no-op when it was started already.
-  virtual void start(int index, const std::vector<std::string>& extra_args) = 0;
+  /// Starts a deferred process, its command line extended by `extra_args` (kept for restarts),
+  /// in network namespace `netns` instead of its spec's when not empty (a role that shares
+  /// another's host); no-op when it was started already.
+  virtual void start(int index, const std::vector<std::string>& extra_args, const std::string& netns) = 0;
   virtual bool started(int index) const = 0;
 };
 /// Called every few milliseconds with the seconds since the start.

@@ -91,6 +91,7 @@ int main(int argc, char** argv) {
       };
       std::vector<std::string> tags;  ///< the role folders under DIR/roles/
       nlohmann::json wire_rates;      ///< --isolate: per-host rates (WireRates)
+      std::vector<std::string> host_roles;  ///< --isolate: the roles on each host ("" = unused)
       std::unique_ptr<tools::IsolatedNetwork> net;
       std::unique_ptr<tools::FaultScript> script;
       if (collect) {
@@ -143,15 +144,18 @@ int main(int argc, char** argv) {
           // sides of a pair must hear each other's announcement before a secured pair can
           // authenticate, so the side that starts first knows the other too, or announces when
           // the other is due (DdsPort, with the plan). One participant per host: one id probed.
+          // A node on a vehicle's host is found by its own announcements (it knows the server
+          // and its zone's vehicles), so nobody lists the node hosts it does not use.
           for (std::size_t i = 0; i < specs.size(); ++i) {
             std::string peers;
             for (std::size_t k = 0; k < specs.size(); ++k) {
-              if (k == i) continue;
+              if (k == i || (sc.node_on_vehicle && specs[k].role == "node")) continue;
               const bool wanted = specs[i].role == "server" || specs[k].role == "server" ||
                                   (specs[i].role == "node" && specs[k].role == "vehicle");
               if (wanted) peers += (peers.empty() ? "" : ",") + net->host(int(k)).address;
             }
             specs[i].netns = net->host(int(i)).netns;
+            if (sc.node_on_vehicle && specs[i].role == "node") continue;  // its host is known with the plan
             specs[i].argv.insert(specs[i].argv.end(), {"--transport", "udp", "--interfaces", net->host(int(i)).address,
                                                        "--peer-range", "1"});
             // A node started with the plan knows the server and its zone's vehicles only.
@@ -189,6 +193,9 @@ int main(int argc, char** argv) {
         // Rate limits hold for the whole run, from before the first process starts.
         std::vector<io::FaultSpec> timed;
         for (const auto& f : faults) {
+          if (sc.node_on_vehicle && f.kind == io::FaultSpec::Kind::kPartition && f.target.role == RoleKind::kNode)
+            throw std::runtime_error("fault " + f.text + ": with topology.placement node-on-vehicle a zone node shares "
+                                     "its boat's host; partition that vehicle instead");
           if (f.kind != io::FaultSpec::Kind::kRate) {
             timed.push_back(f);
             continue;
@@ -201,18 +208,32 @@ int main(int argc, char** argv) {
         }
         script = std::make_unique<tools::FaultScript>(timed, index_of, net.get(), dir + "/roles/server/progress.json");
         std::unique_ptr<tools::NodeStarter> nodes;
+        for (const auto& sp : specs) host_roles.push_back(sp.role + (sp.role == "server" ? "" : "/" + std::to_string(sp.id)));
         if (mission.federated() && sc.nodes_at_plan) {
           const int first_node = 1;  // specs: server, node 0..V-1, vehicles
           nodes = std::make_unique<tools::NodeStarter>(
               dir + "/roles/server/progress.json", mission.vehicles, [first_node](int k) { return first_node + k; },
               [&](int k, const std::vector<int>& assignment) {
-                std::vector<std::string> extra;
-                if (!net || !dds_profile.empty()) return extra;
+                tools::NodeStarter::Start start;
+                if (!net || !dds_profile.empty()) return start;
                 std::string peers = net->host(0).address;  // the server
+                int boat = -1;                              // node-on-vehicle: its host's spec index
                 for (std::size_t i = 0; i < specs.size(); ++i)
-                  if (specs[i].role == "vehicle" && specs[i].id < int(assignment.size()) && assignment[specs[i].id] == k)
+                  if (specs[i].role == "vehicle" && specs[i].id < int(assignment.size()) && assignment[specs[i].id] == k) {
                     peers += "," + net->host(int(i)).address;
-                return std::vector<std::string>{"--peers", peers};
+                    if (boat < 0) boat = int(i);
+                  }
+                start.args = {"--peers", peers};
+                if (!sc.node_on_vehicle) return start;
+                if (boat < 0) boat = first_node + mission.vehicles + k % mission.vehicles;  // a zone without vehicles
+                // The vehicle's participant holds the host's first participant id: the node
+                // takes the next, and its own announcements make it known to the others.
+                start.netns = net->host(boat).netns;
+                start.args.insert(start.args.begin(), {"--transport", "udp", "--interfaces", net->host(boat).address,
+                                                       "--peer-range", "1"});
+                host_roles[std::size_t(boat)] += "+node/" + std::to_string(k);
+                host_roles[std::size_t(first_node + k)] = "";  // its own host stays empty
+                return start;
               });
         }
         std::unique_ptr<tools::WireRates> rates;
@@ -272,9 +293,9 @@ int main(int argc, char** argv) {
       j["traffic"]["server_link"] = {{"in_bytes", server_in}, {"out_bytes", server_out}};
       if (net) {
         for (int i = 0; i < net->size(); ++i) {
+          if (host_roles.at(std::size_t(i)).empty()) continue;  // a node's host it left for a vehicle's
           const auto c = net->counters(i);
-          nlohmann::json h = {{"tx_bytes", c.first}, {"rx_bytes", c.second},
-                              {"role", specs[std::size_t(i)].role + (specs[std::size_t(i)].role == "server" ? "" : "/" + std::to_string(specs[std::size_t(i)].id))}};
+          nlohmann::json h = {{"tx_bytes", c.first}, {"rx_bytes", c.second}, {"role", host_roles[std::size_t(i)]}};
           if (wire_rates.contains("hosts") && wire_rates["hosts"].contains(net->host(i).name))
             h.update(wire_rates["hosts"][net->host(i).name]);
           j["traffic"]["interfaces"][net->host(i).name] = h;

@@ -2,7 +2,9 @@
 /// Zone nodes started with the plan (scenario `topology: {nodes: at-plan}`): the runner waits
 /// for the server's progress.json to name the zones that exist and their vehicles, then starts
 /// node K for each zone K, in an isolated network with the server and the zone's own vehicles
-/// as its only initial peers. Nodes of zones that do not exist never start.
+/// as its only initial peers. Nodes of zones that do not exist never start. With
+/// `topology: {placement: node-on-vehicle}` node K starts on the host of its zone's first vehicle
+/// (its network namespace), as it would run on one of its zone's boats.
 #include <functional>
 #include <string>
 #include <vector>
@@ -13,10 +15,15 @@ namespace aquafel::tools {
 
 class NodeStarter {
  public:
-  /// `node_index(k)`: the spec index of node k; `peers_of(k, assignment)`: the extra arguments
-  /// for node k (initial peers), "" = none.
+  /// How node k starts: extra arguments (interfaces, initial peers) and the namespace of the
+  /// host it shares ("" = its own).
+  struct Start {
+    std::vector<std::string> args;
+    std::string netns;
+  };
+  /// `node_index(k)`: the spec index of node k; `start_of(k, assignment)`: how it starts.
   NodeStarter(std::string progress_path, int nodes, std::function<int(int)> node_index,
-              std::function<std::vector<std::string>(int, const std::vector<int>&)> extra_args);
+              std::function<Start(int, const std::vector<int>&)> start_of);
   void tick(ProcessControl& control, double elapsed_s);
   bool done() const { return done_; }
   int zones() const { return zones_; }
@@ -26,7 +33,7 @@ class NodeStarter {
   std::string progress_path_;
   int nodes_;
   std::function<int(int)> node_index_;
-  std::function<std::vector<std::string>(int, const std::vector<int>&)> extra_args_;
+  std::function<Start(int, const std::vector<int>&)> start_of_;
   double last_read_ = -1.0, started_at_ = -1.0;
   bool done_ = false;
   int zones_ = -1;

@@ -393,13 +393,24 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   }
   s.nodes_at_plan = s.clock.mode == ClockMode::kRealTime;
   if (root["topology"].IsDefined()) {
-    const auto t = root["topology"];
-    check_keys(c, t, "topology", {"nodes"});
-    std::string nodes;
-    if (get(c, t, "nodes", &nodes, "topology")) {
+    const auto topo = root["topology"];
+    check_keys(c, topo, "topology", {"nodes", "placement"});
+    std::string nodes, placement;
+    if (get(c, topo, "nodes", &nodes, "topology")) {
       if (nodes == "at-plan") s.nodes_at_plan = true;
       else if (nodes == "at-start") s.nodes_at_plan = false;
-      else c.add(t["nodes"], "topology.nodes must be at-plan or at-start, not '" + nodes + "'");
+      else c.add(topo["nodes"], "topology.nodes must be at-plan or at-start, not '" + nodes + "'");
+    }
+    if (get(c, topo, "placement", &placement, "topology")) {
+      if (placement == "node-on-vehicle") s.node_on_vehicle = true;
+      else if (placement != "node-per-zone")
+        c.add(topo["placement"], "topology.placement must be node-per-zone or node-on-vehicle, not '" + placement + "'");
+    }
+    if (s.node_on_vehicle) {
+      if (!nodes.empty() && !s.nodes_at_plan)
+        c.add(topo["nodes"], "topology.placement node-on-vehicle needs nodes: at-plan (a node's boat is one of its "
+                          "zone's vehicles, known from the plan)");
+      s.nodes_at_plan = true;
     }
   }
   if (root["protocol"].IsDefined()) {

@@ -80,6 +80,11 @@ struct Scenario {
   /// field: no idle process on the radio), at-start in lock-step (the simulation waits for every
   /// node at the switch, so their secured join would be on its critical path).
   bool nodes_at_plan = false;
+  /// `topology: {placement: node-per-zone | node-on-vehicle}`: with node-on-vehicle, the zone
+  /// node runs on one of its zone's boats (with --isolate: in the first assigned vehicle's
+  /// network namespace, so the node and that vehicle talk off the radio). The boat is known
+  /// from the plan, so it implies nodes at-plan. The role stays its own process and code.
+  bool node_on_vehicle = false;
   bool zone_length_given = false;  ///< mission.zone_length_km was set explicitly
   std::vector<FaultSpec> faults;
   /// Notices for the reader ("FILE:LINE: mission.safe_targets is deprecated: use ..."); the
