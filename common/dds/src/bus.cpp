@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <deque>
 #include <optional>
+#include <stdexcept>
 
 #include "aquafel/dds/convert.hpp"
 #include "aquafel/dds/endpoint.hpp"
@@ -98,6 +99,20 @@ struct DdsPort::Impl {
         }));
   }
 
+  /// The sample with its synthetic record of options.sample_payload_bytes: a fixed pseudo-random
+  /// pattern of the sample's identity (not compressible, the same on a resend).
+  idl::Sample with_payload(idl::Sample s) const {
+    if (options.sample_payload_bytes == 0) return s;
+    std::vector<std::uint8_t> bytes(options.sample_payload_bytes);
+    std::uint64_t x = (s.seq() + 1) * 0x9E3779B97F4A7C15ull ^ (std::uint64_t(std::uint32_t(s.vehicle())) << 32);
+    for (auto& b : bytes) {
+      x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+      b = static_cast<std::uint8_t>(x);
+    }
+    s.payload(std::move(bytes));
+    return s;
+  }
+
   template <class Idl>
   void write(std::unique_ptr<Writer<Idl>>& w, const Idl& m) {
     if (!w) {
@@ -113,6 +128,9 @@ DdsPort::DdsPort(const Participant& participant, const Address& self, PortOption
   Impl& m = *impl_;
   m.participant = &participant;
   m.self = self;
+  if (options.sample_payload_bytes > kMaxSamplePayload)
+    throw std::invalid_argument("sample payload of " + std::to_string(options.sample_payload_bytes) +
+                                " bytes: at most " + std::to_string(kMaxSamplePayload));
   m.options = options;
   const Participant& p = participant;
   auto hello = [](const idl::Hello& x) { return from_idl(x); };
@@ -202,7 +220,7 @@ void DdsPort::publish(const Message& msg) {
         else if constexpr (std::is_same_v<T, Heartbeat>) m.write(m.heartbeat, to_idl(x));
         else if constexpr (std::is_same_v<T, Bye>) m.write(m.bye, to_idl(x));
         else if constexpr (std::is_same_v<T, VehicleState>) m.write(m.state, to_idl(x));
-        else if constexpr (std::is_same_v<T, SampleMsg>) m.write(m.sample, to_idl(x.sample, x.learner));
+        else if constexpr (std::is_same_v<T, SampleMsg>) m.write(m.sample, m.with_payload(to_idl(x.sample, x.learner)));
         else if constexpr (std::is_same_v<T, SampleAck>) m.write(m.ack, to_idl(x));
         else if constexpr (std::is_same_v<T, GuidanceMsg>) {
           idl::Guidance g = to_idl(x.guidance, x.tick);

@@ -459,7 +459,10 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   }
   if (root["sensor"].IsDefined()) {
     const auto n = root["sensor"];
-    check_keys(c, n, "sensor", {"range"});
+    check_keys(c, n, "sensor", {"range", "payload_bytes"});
+    if (get(c, n, "payload_bytes", &s.sample_payload_bytes, "sensor") &&
+        (s.sample_payload_bytes < 0 || s.sample_payload_bytes > 4096))
+      c.add(n["payload_bytes"], "sensor.payload_bytes must be in 0..4096");
     if (n.IsMap() && n["range"].IsDefined()) {
       std::vector<double> r;
       MissionConfig& mc = s.mission;

@@ -85,6 +85,10 @@ struct Scenario {
   /// network namespace, so the node and that vehicle talk off the radio). The boat is known
   /// from the plan, so it implies nodes at-plan. The role stays its own process and code.
   bool node_on_vehicle = false;
+  /// `sensor: {payload_bytes: N}`: each sample carries N bytes of further (synthetic) sensor
+  /// data on the wire, 0..4096 (a spectrum is about 1 KB); the learners ignore it. For measuring
+  /// what richer samples cost each mode (tools/tradeoff_study.py).
+  int sample_payload_bytes = 0;
   bool zone_length_given = false;  ///< mission.zone_length_km was set explicitly
   std::vector<FaultSpec> faults;
   /// Notices for the reader ("FILE:LINE: mission.safe_targets is deprecated: use ..."); the
