@@ -14,3 +14,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(BENCH_CAIRO REQUIRED IMPORTED_TARGET cairo)
 add_executable(aquafel_bench_plot bench_plot.cpp)
 target_link_libraries(aquafel_bench_plot PRIVATE PkgConfig::BENCH_CAIRO aquafel::warnings)
+
+# The federated/centralized trade-off study's plot (tools/tradeoff_study.py, issue 10).
+add_executable(aquafel_study_plot study_plot.cpp)
+target_link_libraries(aquafel_study_plot PRIVATE PkgConfig::BENCH_CAIRO aquafel::warnings)

@@ -14,44 +14,15 @@
 #include <string>
 #include <vector>
 
+#include "plot_axes.hpp"
+
 namespace {
 struct Row {
   std::string backend;
   double cells, samples, fit, mean, sd, refresh, rss;
 };
-
-struct Axes {
-  double x0, y0, w, h;        // pixel box
-  double lx0, lx1, ly0, ly1;  // log10 ranges
-  double px(double v) const { return x0 + (std::log10(v) - lx0) / (lx1 - lx0) * w; }
-  double py(double v) const { return y0 + h - (std::log10(v) - ly0) / (ly1 - ly0) * h; }
-};
-
-void text(cairo_t* c, double x, double y, const std::string& s, double size = 12) {
-  cairo_set_font_size(c, size);
-  cairo_move_to(c, x, y);
-  cairo_show_text(c, s.c_str());
-}
-
-void frame(cairo_t* c, const Axes& a, const std::string& title, const std::string& ylabel) {
-  cairo_set_source_rgb(c, 0.85, 0.85, 0.85);
-  cairo_set_line_width(c, 1);
-  for (int e = int(std::ceil(a.ly0)); e <= int(std::floor(a.ly1)); ++e) {
-    cairo_move_to(c, a.x0, a.py(std::pow(10.0, e)));
-    cairo_line_to(c, a.x0 + a.w, a.py(std::pow(10.0, e)));
-  }
-  cairo_stroke(c);
-  cairo_set_source_rgb(c, 0, 0, 0);
-  cairo_rectangle(c, a.x0, a.y0, a.w, a.h);
-  cairo_stroke(c);
-  for (int e = int(std::ceil(a.lx0)); e <= int(std::floor(a.lx1)); ++e)
-    text(c, a.px(std::pow(10.0, e)) - 12, a.y0 + a.h + 16, "1e" + std::to_string(e));
-  for (int e = int(std::ceil(a.ly0)); e <= int(std::floor(a.ly1)); ++e)
-    text(c, a.x0 - 40, a.py(std::pow(10.0, e)) + 4, "1e" + std::to_string(e));
-  text(c, a.x0, a.y0 - 10, title, 14);
-  text(c, a.x0 + a.w / 2 - 40, a.y0 + a.h + 34, "water cells");
-  text(c, a.x0 + 6, a.y0 + 16, ylabel);
-}
+using aquafel::bench::Axes;
+using aquafel::bench::text;
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -82,8 +53,8 @@ int main(int argc, char** argv) {
   cairo_paint(c);
   const Axes t{70, 40, 420, 360, 3.5, 6.3, -4, 3};
   const Axes m{620, 40, 420, 360, 3.5, 6.3, 1, 4};
-  frame(c, t, "time per sampling event (solid) and per ML-II fit (dashed)", "seconds");
-  frame(c, m, "peak RSS", "MB");
+  aquafel::bench::frame(c, t, "time per sampling event (solid) and per ML-II fit (dashed)", "water cells", "seconds");
+  aquafel::bench::frame(c, m, "peak RSS", "water cells", "MB");
   // One series per (backend, samples): colour by samples, marker shape by backend.
   std::map<std::pair<std::string, double>, std::vector<Row>> series;
   for (const Row& r : rows) series[{r.backend, r.samples}].push_back(r);
