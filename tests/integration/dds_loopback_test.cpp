@@ -16,6 +16,7 @@
 
 #include <fastdds/rtps/common/SerializedPayload.h>
 
+#include "aquafel/dds/bus.hpp"
 #include "aquafel/dds/convert.hpp"
 #include "aquafel/dds/endpoint.hpp"
 #include "aquafel/dds/participant.hpp"
@@ -374,6 +375,34 @@ TEST_F(DdsLoopback, EndpointsMayOutliveTheirParticipantHandle) {
   EXPECT_TRUE(w->write(to_idl(s)));
   w.reset();
   r.reset();
+}
+
+// sensor.payload_bytes: a vehicle's samples carry N further bytes on the wire, the same bytes on
+// a resend (a pattern of the sample's identity), and the learner's side reads the sample as ever.
+TEST_F(DdsLoopback, SamplesCarryTheScenariosSyntheticPayload) {
+  constexpr int kDomain = 111;
+  Participant vehicle(kDomain, "vehicle-0");
+  Participant server(kDomain, "server");
+  PortOptions options;
+  options.sample_payload_bytes = 1016;
+  DdsPort port(vehicle, {RoleKind::kVehicle, 0}, options);
+  Reader<aquafel_idl::Sample> reader(server);
+  ASSERT_TRUE(reader.wait_for_writers(1, kDiscovery));
+  const Sample s = make_sample(3, 4);
+  port.publish(SampleMsg{-1, s});
+  port.publish(SampleMsg{-1, s});  // a resend
+  port.publish(SampleMsg{-1, make_sample(4, 4)});
+  std::vector<aquafel_idl::Sample> got;
+  ASSERT_EQ(reader.take_n(got, 3, kDelivery), 3u);
+  for (const auto& g : got) EXPECT_EQ(g.payload().size(), 1016u);
+  EXPECT_EQ(got[0].payload(), got[1].payload());
+  EXPECT_NE(got[0].payload(), got[2].payload());
+  const auto zeros = std::count(got[0].payload().begin(), got[0].payload().end(), 0);
+  EXPECT_LT(zeros, 30) << "not a compressible run of zeros";
+  EXPECT_EQ(from_idl(got[0]).value, s.value);
+  PortOptions too_big;
+  too_big.sample_payload_bytes = kMaxSamplePayload + 1;
+  EXPECT_THROW(DdsPort(vehicle, {RoleKind::kVehicle, 1}, too_big), std::invalid_argument);
 }
 
 }  // namespace

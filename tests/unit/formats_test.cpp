@@ -279,6 +279,13 @@ TEST(Scenario, TopologyPlacesNodesAndRefusesContradictions) {
   EXPECT_TRUE(contains(both, "node-on-vehicle needs nodes: at-plan")) << both;
 }
 
+TEST(Scenario, SensorPayloadBytesAreReadAndBounded) {
+  EXPECT_EQ(parse_scenario(scenario_text(), "s.yaml").sample_payload_bytes, 0);
+  EXPECT_EQ(parse_scenario(scenario_text() + "sensor: {payload_bytes: 1016}\n", "s.yaml").sample_payload_bytes, 1016);
+  const std::string big = error_of([] { parse_scenario(scenario_text() + "sensor: {payload_bytes: 5000}\n", "s.yaml"); });
+  EXPECT_TRUE(contains(big, "sensor.payload_bytes must be in 0..4096")) << big;
+}
+
 TEST(Scenario, FaultsParseAndBadOnesNameTheProblem) {
   const FaultSpec rate = parse_fault("{rate_kbps: 64}", 4, true);
   EXPECT_EQ(rate.kind, FaultSpec::Kind::kRate);
