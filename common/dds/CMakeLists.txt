@@ -9,6 +9,7 @@ add_library(aquafel_dds
   src/bus.cpp
   src/convert.cpp
   src/endpoint.cpp
+  src/fix.cpp
   src/participant.cpp
   src/security.cpp
   src/topics.cpp

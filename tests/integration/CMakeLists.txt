@@ -12,6 +12,13 @@ gtest_discover_tests(aquafel_dds_convert_tests
   PROPERTIES LABELS unit TIMEOUT 60
   DISCOVERY_TIMEOUT 30)
 
+# The topic table and the NavSatFix conversion (no sockets, label "unit").
+add_executable(aquafel_dds_topics_tests dds_topics_test.cpp)
+target_link_libraries(aquafel_dds_topics_tests PRIVATE aquafel::dds aquafel::io GTest::gtest_main aquafel::warnings)
+gtest_discover_tests(aquafel_dds_topics_tests
+  PROPERTIES LABELS unit TIMEOUT 60
+  DISCOVERY_TIMEOUT 30)
+
 add_executable(aquafel_dds_loopback_tests dds_loopback_test.cpp)
 target_link_libraries(aquafel_dds_loopback_tests PRIVATE aquafel::dds GTest::gtest_main aquafel::warnings)
 gtest_discover_tests(aquafel_dds_loopback_tests
@@ -26,6 +33,16 @@ if(TARGET aquafel-pki)
   target_compile_definitions(aquafel_dds_security_tests PRIVATE AQUAFEL_PKI_EXE="$<TARGET_FILE:aquafel-pki>")
   add_dependencies(aquafel_dds_security_tests aquafel-pki)
   gtest_discover_tests(aquafel_dds_security_tests
+    PROPERTIES LABELS integration TIMEOUT 120 ENVIRONMENT "SKIP_DEFAULT_XML_FILE=1"
+    DISCOVERY_TIMEOUT 30)
+
+  # ROS 2 naming: plain Fast DDS readers with ROS 2 names and types read the fleet's writers,
+  # unsecured and secured (domains 200-209, label "integration").
+  add_executable(aquafel_dds_ros2_tests dds_ros2_test.cpp)
+  target_link_libraries(aquafel_dds_ros2_tests PRIVATE aquafel::dds aquafel::io GTest::gtest_main aquafel::warnings)
+  target_compile_definitions(aquafel_dds_ros2_tests PRIVATE AQUAFEL_PKI_EXE="$<TARGET_FILE:aquafel-pki>")
+  add_dependencies(aquafel_dds_ros2_tests aquafel-pki)
+  gtest_discover_tests(aquafel_dds_ros2_tests
     PROPERTIES LABELS integration TIMEOUT 120 ENVIRONMENT "SKIP_DEFAULT_XML_FILE=1"
     DISCOVERY_TIMEOUT 30)
 endif()

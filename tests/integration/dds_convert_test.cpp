@@ -528,13 +528,13 @@ TEST(DdsConvert, StatusAndTrafficCounters) {
 }
 
 TEST(DdsTopics, RegistryIsConsistent) {
-  ASSERT_EQ(all_topics().size(), 16u);
+  ASSERT_EQ(all_topics().size(), 17u);
   for (std::size_t i = 0; i < all_topics().size(); ++i) {
     const TopicSpec& s = all_topics()[i];
     EXPECT_EQ(static_cast<std::size_t>(s.topic), i);
     EXPECT_EQ(&topic_spec(s.topic), &s);
     Topic found;
-    ASSERT_TRUE(find_topic(s.name, &found));
+    ASSERT_TRUE(find_topic(wire_topic_name(s.name, false, 0), &found));
     EXPECT_EQ(found, s.topic);
     EXPECT_GE(s.max_instances, 0) << s.name;  // never -1
     EXPECT_GE(s.max_samples, 0) << s.name;

@@ -8,6 +8,7 @@
 
 #include "aquafel/dds/convert.hpp"
 #include "aquafel/dds/endpoint.hpp"
+#include "aquafel/dds/fix.hpp"
 
 namespace aquafel::dds {
 namespace idl = aquafel_idl;
@@ -63,6 +64,7 @@ struct DdsPort::Impl {
   std::unique_ptr<Writer<idl::ZonePlan>> plan;
   std::unique_ptr<Writer<idl::ExplorationData>> exploration;
   std::unique_ptr<Writer<idl::ModelGrid>> model;
+  std::unique_ptr<Writer<sensor_msgs::msg::NavSatFix>> fix;  ///< vehicles with options.fix_map
   std::vector<std::unique_ptr<detail::ReaderCore>> readers;
 
   /// A new plan (sent or received): its zone nodes are starting now (aquafel-run starts them
@@ -76,6 +78,9 @@ struct DdsPort::Impl {
     for (double after : {1.0, 2.0, 4.0, 8.0, 16.0}) announce_at.push_back(now + after);
     cv.notify_one();
   }
+
+  /// The port's clock (DdsPort::now).
+  double clock() const { return unix0 + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); }
 
   void push(Message&& m, const Origin& o) {
     {
@@ -175,6 +180,9 @@ DdsPort::DdsPort(const Participant& participant, const Address& self, PortOption
       m.read<idl::Guidance>(guidance);
       m.read<idl::SampleAck>(ack, ReaderOptions{"", "vehicle = %0", {id}});
       m.read<idl::FitReport>(report);
+      if (options.fix_map)
+        m.fix = std::make_unique<Writer<sensor_msgs::msg::NavSatFix>>(
+            p, WriterOptions{wire_topic_name(topic_name(Topic::kFix), false, self.id)});
       break;
   }
   m.heartbeat = std::make_unique<Writer<idl::Heartbeat>>(p);
@@ -183,9 +191,7 @@ DdsPort::DdsPort(const Participant& participant, const Address& self, PortOption
 
 DdsPort::~DdsPort() = default;
 
-double DdsPort::now() {
-  return impl_->unix0 + std::chrono::duration<double>(std::chrono::steady_clock::now() - impl_->t0).count();
-}
+double DdsPort::now() { return impl_->clock(); }
 
 long DdsPort::malformed() const { return impl_->malformed; }
 long DdsPort::refused() const { return impl_->refused; }
@@ -201,7 +207,10 @@ void DdsPort::publish(const Message& msg) {
         else if constexpr (std::is_same_v<T, Welcome>) m.write(m.welcome, to_idl(x));
         else if constexpr (std::is_same_v<T, Heartbeat>) m.write(m.heartbeat, to_idl(x));
         else if constexpr (std::is_same_v<T, Bye>) m.write(m.bye, to_idl(x));
-        else if constexpr (std::is_same_v<T, VehicleState>) m.write(m.state, to_idl(x));
+        else if constexpr (std::is_same_v<T, VehicleState>) {
+          m.write(m.state, to_idl(x));
+          if (m.fix) m.write(m.fix, to_idl(fix_of(*m.options.fix_map, x.position, m.clock(), x.vehicle)));
+        }
         else if constexpr (std::is_same_v<T, SampleMsg>) m.write(m.sample, to_idl(x.sample, x.learner));
         else if constexpr (std::is_same_v<T, SampleAck>) m.write(m.ack, to_idl(x));
         else if constexpr (std::is_same_v<T, GuidanceMsg>) {
@@ -214,7 +223,7 @@ void DdsPort::publish(const Message& msg) {
         else if constexpr (std::is_same_v<T, PlanMsg>) {
           m.write(m.plan, to_idl(x.plan, x.tick));
           std::lock_guard<std::mutex> lock(m.mutex);
-          m.plan_seen(x.tick, m.unix0 + std::chrono::duration<double>(std::chrono::steady_clock::now() - m.t0).count());
+          m.plan_seen(x.tick, m.clock());
         }
         else if constexpr (std::is_same_v<T, ExplorationData>) m.write(m.exploration, to_idl(x));
         else if constexpr (std::is_same_v<T, ZoneModelMsg>)

@@ -83,6 +83,7 @@ struct WriterCore::Impl : fdds::DataWriterListener {
   std::shared_ptr<ParticipantCore> core;
   fdds::TypeSupport type;
   std::string topic_name;
+  fdds::Publisher* publisher = nullptr;
   fdds::DataWriter* writer = nullptr;
   MatchCounter matched;
 
@@ -98,14 +99,15 @@ WriterCore::WriterCore(const Participant& participant, Topic topic, const Writer
   fdds::Topic* t = core.topic(topic, options.topic_name);
   impl_->type = core.type(topic);
   impl_->topic_name = t->get_name();
-  impl_->writer = core.publisher->create_datawriter(t, writer_qos(topic_spec(topic)), impl_.get(),
+  impl_->publisher = core.publisher_for(topic);
+  impl_->writer = impl_->publisher->create_datawriter(t, writer_qos(topic_spec(topic)), impl_.get(),
                                                     fdds::StatusMask::publication_matched());
   if (impl_->writer == nullptr) throw std::runtime_error("Fast DDS create_datawriter(" + impl_->topic_name + ") failed");
 }
 
 WriterCore::~WriterCore() {
   if (impl_->writer != nullptr) {
-    ReturnCode rc = impl_->core->publisher->delete_datawriter(impl_->writer);
+    ReturnCode rc = impl_->publisher->delete_datawriter(impl_->writer);
     if (rc != ReturnCode::RETCODE_OK) {
       std::fprintf(stderr, "aquafel::dds: delete_datawriter(%s) failed: %s\n", impl_->topic_name.c_str(),
                    return_code_name(rc));
@@ -144,6 +146,7 @@ struct ReaderCore::Impl : fdds::DataReaderListener {
   std::string topic_name;
   Sink sink;
   fdds::ContentFilteredTopic* filtered = nullptr;
+  fdds::Subscriber* subscriber = nullptr;
   fdds::DataReader* reader = nullptr;
   MatchCounter matched;
   void* buffer = nullptr;
@@ -181,13 +184,14 @@ ReaderCore::ReaderCore(const Participant& participant, Topic topic, const Reader
   fdds::Topic* t = core.topic(topic, options.topic_name);
   impl_->type = core.type(topic);
   impl_->topic_name = t->get_name();
+  impl_->subscriber = core.subscriber_for(topic);  // may throw: nothing is held yet
   fdds::TopicDescription* description = t;
   if (!options.filter.empty()) {  // may throw (a bad expression): nothing is held yet
     impl_->filtered = core.create_filtered(t, options.filter, options.filter_parameters);
     description = impl_->filtered;
   }
   impl_->buffer = impl_->type->createData();
-  impl_->reader = core.subscriber->create_datareader(
+  impl_->reader = impl_->subscriber->create_datareader(
       description, reader_qos(topic_spec(topic)), impl_.get(),
       fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());
   if (impl_->reader == nullptr) {
@@ -202,7 +206,7 @@ ReaderCore::~ReaderCore() {
     std::lock_guard<std::mutex> lock(impl_->callback_mutex);
     impl_->closed = true;
   }
-  ReturnCode rc = impl_->core->subscriber->delete_datareader(impl_->reader);
+  ReturnCode rc = impl_->subscriber->delete_datareader(impl_->reader);
   if (rc != ReturnCode::RETCODE_OK) {
     std::fprintf(stderr, "aquafel::dds: delete_datareader(%s) failed: %s\n", impl_->topic_name.c_str(),
                  return_code_name(rc));

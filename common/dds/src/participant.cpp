@@ -1,11 +1,5 @@
 // Transport profiles, the participant core (entities, topics, types, discovery bookkeeping).
-#include "aquafel_idl/guidanceTypeObject.h"
-#include "aquafel_idl/missionTypeObject.h"
-#include "aquafel_idl/modelTypeObject.h"
-#include "aquafel_idl/statusTypeObject.h"
-#include "aquafel_idl/vehicleTypeObject.h"
-#include "aquafel_idl/zonesTypeObject.h"
-#include "aquafel_idl/sessionTypeObject.h"
+#include "aquafel_idl/all_support.h"  // every IDL file's type supports and TypeObjects
 #include <arpa/inet.h>
 
 #include <algorithm>
@@ -23,15 +17,9 @@
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/attributes/LibrarySettingsAttributes.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <fastrtps/types/TypeObjectFactory.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
-#include "aquafel_idl/guidancePubSubTypes.h"
-#include "aquafel_idl/missionPubSubTypes.h"
-#include "aquafel_idl/modelPubSubTypes.h"
-#include "aquafel_idl/sessionPubSubTypes.h"
-#include "aquafel_idl/statusPubSubTypes.h"
-#include "aquafel_idl/vehiclePubSubTypes.h"
-#include "aquafel_idl/zonesPubSubTypes.h"
 #include "participant_core.hpp"
 #include "aquafel/core/types.hpp"
 
@@ -225,42 +213,38 @@ void check(const ReturnCode& rc, const std::string& call) {
 }
 
 namespace {
-fdds::TypeSupport make_type(Topic t) {
+/// The generated type support of a topic's type (under its IDL name).
+fdds::TopicDataType* new_type(Topic t) {
   switch (t) {
-    case Topic::kMission: return fdds::TypeSupport(new aquafel_idl::MissionPubSubType());
-    case Topic::kCommand: return fdds::TypeSupport(new aquafel_idl::CommandPubSubType());
-    case Topic::kVehicleState: return fdds::TypeSupport(new aquafel_idl::VehicleStatePubSubType());
-    case Topic::kSample: return fdds::TypeSupport(new aquafel_idl::SamplePubSubType());
-    case Topic::kGuidance: return fdds::TypeSupport(new aquafel_idl::GuidancePubSubType());
-    case Topic::kFitReport: return fdds::TypeSupport(new aquafel_idl::FitReportPubSubType());
-    case Topic::kZonePlan: return fdds::TypeSupport(new aquafel_idl::ZonePlanPubSubType());
-    case Topic::kModel: return fdds::TypeSupport(new aquafel_idl::ModelGridPubSubType());
-    case Topic::kStatus: return fdds::TypeSupport(new aquafel_idl::StatusPubSubType());
-    case Topic::kWaypoint: return fdds::TypeSupport(new aquafel_idl::WaypointPubSubType());
-    case Topic::kHello: return fdds::TypeSupport(new aquafel_idl::HelloPubSubType());
-    case Topic::kWelcome: return fdds::TypeSupport(new aquafel_idl::WelcomePubSubType());
-    case Topic::kHeartbeat: return fdds::TypeSupport(new aquafel_idl::HeartbeatPubSubType());
-    case Topic::kBye: return fdds::TypeSupport(new aquafel_idl::ByePubSubType());
-    case Topic::kSampleAck: return fdds::TypeSupport(new aquafel_idl::SampleAckPubSubType());
-    case Topic::kExploration: return fdds::TypeSupport(new aquafel_idl::ExplorationDataPubSubType());
+#define AQUAFEL_DDS_NEW_TYPE(e, ns, type, ...) \
+  case Topic::k##e: return new ns::type##PubSubType();
+    AQUAFEL_DDS_TOPICS(AQUAFEL_DDS_NEW_TYPE)
+#undef AQUAFEL_DDS_NEW_TYPE
   }
-  throw std::invalid_argument("make_type: unknown topic");
+  throw std::invalid_argument("new_type: unknown topic");
 }
-}  // namespace
 
-namespace {
-/// Content filters (DDS-SQL) need the TypeObjects in the factory; a generated type registers
-/// its own only when a sample is first constructed, so register all of them once up front.
+/// Content filters (DDS-SQL) need the TypeObjects in the factory, found by the topic's type
+/// name; a generated type registers its own only when a sample is first constructed, so
+/// register every file's types once up front (under their IDL names), then each topic's type
+/// under its ROS 2 name too (the same TypeObject: the wire layout is the same, only the name
+/// differs). In this order: making a TypeObject before its file registered crashes Fast DDS.
 void register_type_objects() {
   static std::once_flag once;
   std::call_once(once, [] {
-    registerguidanceTypes();
-    registermissionTypes();
-    registermodelTypes();
-    registerstatusTypes();
-    registervehicleTypes();
-    registerzonesTypes();
-    registersessionTypes();
+    aquafel_idl_register_types();
+    auto* factory = eprosima::fastrtps::types::TypeObjectFactory::get_instance();
+    auto add = [factory](const TopicSpec& spec, auto identifier, auto object) {
+      for (bool complete : {true, false}) {
+        const auto* id = identifier(complete);
+        factory->add_type_object(spec.ros_type_name, id, object(complete));
+      }
+    };
+#define AQUAFEL_DDS_REGISTER(e, ns, type, ...)                                                      \
+  add(topic_spec(Topic::k##e), [](bool c) { return ns::Get##type##Identifier(c); },                 \
+      [](bool c) { return ns::Get##type##Object(c); });
+    AQUAFEL_DDS_TOPICS(AQUAFEL_DDS_REGISTER)
+#undef AQUAFEL_DDS_REGISTER
   });
 }
 }  // namespace
@@ -292,7 +276,7 @@ void apply_security(const SecurityOptions& o, fdds::DomainParticipantQos& qos) {
 
 ParticipantCore::ParticipantCore(int domain_id, const std::string& participant_name,
                                  const TransportOptions& transport, const SecurityOptions& security)
-    : domain(domain_id), name(participant_name), secured(security.enabled) {
+    : domain(domain_id), name(participant_name), ros2_names(transport.ros2_names), secured(security.enabled) {
   if (domain_id < 0 || domain_id > 232) {
     throw std::invalid_argument("DDS domain id must be in 0..232, got " + std::to_string(domain_id));
   }
@@ -368,6 +352,8 @@ void ParticipantCore::destroy() noexcept {
   participant = nullptr;
   publisher = nullptr;
   subscriber = nullptr;
+  open_publisher = nullptr;
+  open_subscriber = nullptr;
 }
 
 
@@ -376,29 +362,56 @@ fdds::TypeSupport ParticipantCore::type(Topic t) {
   std::lock_guard<std::mutex> lock(mutex_);
   auto it = types_.find(t);
   if (it != types_.end()) return it->second;
-  fdds::TypeSupport ts = make_type(t);
-  if (ts.get_type_name() != topic_spec(t).type_name) {
-    throw std::logic_error("type name mismatch: registry says " + std::string(topic_spec(t).type_name) +
-                           ", generated code says " + ts.get_type_name());
+  const TopicSpec& spec = topic_spec(t);
+  fdds::TypeSupport ts(new_type(t));
+  if (ts.get_type_name() != spec.type_name || ts->m_isGetKeyDefined != spec.keyed) {
+    throw std::logic_error("topic table and generated code disagree: table says " + std::string(spec.type_name) +
+                           (spec.keyed ? " (keyed)" : " (key-less)") + ", generated code says " + ts.get_type_name() +
+                           (ts->m_isGetKeyDefined ? " (keyed)" : " (key-less)"));
   }
+  // ROS 2 names: the same generated type under its ROS 2 name, key-less where ROS 2 reads it
+  // (Exposure): ROS 2 matches type names (it sends no TypeInformation) and key-less readers.
+  ts->setName(wire_type_name(spec, ros2_names).c_str());
+  ts->m_isGetKeyDefined = wire_keyed(spec, ros2_names);
   check(ts.register_type(participant), "register_type(" + ts.get_type_name() + ")");
   types_.emplace(t, ts);
   return ts;
 }
 
+fdds::Publisher* ParticipantCore::publisher_for(Topic t) {
+  if (!secured || !open_partition(topic_spec(t))) return publisher;
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (open_publisher == nullptr) {  // the default partition: a secured ROS 2 reader matches it
+    open_publisher = participant->create_publisher(fdds::PublisherQos(), nullptr);
+    if (open_publisher == nullptr) throw std::runtime_error("Fast DDS create_publisher (default partition) failed");
+  }
+  return open_publisher;
+}
+
+fdds::Subscriber* ParticipantCore::subscriber_for(Topic t) {
+  if (!secured || !open_partition(topic_spec(t))) return subscriber;
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (open_subscriber == nullptr) {
+    open_subscriber = participant->create_subscriber(fdds::SubscriberQos(), nullptr);
+    if (open_subscriber == nullptr) throw std::runtime_error("Fast DDS create_subscriber (default partition) failed");
+  }
+  return open_subscriber;
+}
+
 fdds::Topic* ParticipantCore::topic(Topic t, const std::string& topic_name) {
   const TopicSpec& spec = topic_spec(t);
-  const std::string n = topic_name.empty() ? spec.name : topic_name;
+  const std::string n = wire_topic_name(topic_name.empty() ? spec.name : topic_name, ros2_names);
   fdds::TypeSupport ts = type(t);
+  const std::string type_name = ts.get_type_name();
   std::lock_guard<std::mutex> lock(mutex_);
   auto it = topics_.find(n);
   if (it != topics_.end()) {
-    if (it->second->get_type_name() != spec.type_name) {
+    if (it->second->get_type_name() != type_name) {
       throw std::invalid_argument("topic '" + n + "' already has type " + it->second->get_type_name());
     }
     return it->second;
   }
-  fdds::Topic* topic = participant->create_topic(n, spec.type_name, fdds::TopicQos());
+  fdds::Topic* topic = participant->create_topic(n, type_name, fdds::TopicQos());
   if (topic == nullptr) throw std::runtime_error("Fast DDS create_topic(" + n + ") failed");
   topics_.emplace(n, topic);
   return topic;

@@ -40,7 +40,13 @@ struct ParticipantCore {
   /// The topic of the registry entry under `name` ("" = the registry's name), created on first
   /// use (one fdds::Topic per name per participant, shared by its endpoints).
   fdds::Topic* topic(Topic t, const std::string& name);
+  /// The topic's type support, registered under its wire name (ROS 2's with ros2_names).
   fdds::TypeSupport type(Topic t);
+  /// Where a topic's writers / readers live: the publisher (subscriber) of the identity's
+  /// partition, or for an open topic (Exposure::kEchoOpen) of a secured participant one in the
+  /// default partition, created on first use.
+  fdds::Publisher* publisher_for(Topic t);
+  fdds::Subscriber* subscriber_for(Topic t);
   /// A content-filtered topic with a unique name (deleted with delete_filtered()).
   fdds::ContentFilteredTopic* create_filtered(fdds::Topic* related, const std::string& expression,
                                               const std::vector<std::string>& parameters);
@@ -51,6 +57,10 @@ struct ParticipantCore {
   fdds::DomainParticipant* participant = nullptr;
   fdds::Publisher* publisher = nullptr;
   fdds::Subscriber* subscriber = nullptr;
+  fdds::Publisher* open_publisher = nullptr;    ///< default partition (secured, open topics)
+  fdds::Subscriber* open_subscriber = nullptr;
+  /// Topic names "rt/aquafel/...", ROS 2 type names (TransportOptions::ros2_names).
+  bool ros2_names = false;
   TrafficCounters traffic;
 
   // Discovery bookkeeping (participant listener).

@@ -5,35 +5,40 @@
 namespace aquafel::dds {
 namespace {
 
-using R = Reliability;
-using D = Durability;
-using H = History;
-constexpr auto kHb = kHeartbeatPeriod;
+#define AQUAFEL_DDS_STR(x) #x
+#define AQUAFEL_DDS_XSTR(x) AQUAFEL_DDS_STR(x)
 
-// The registry (see common/dds/README.md for the reasons of each line). Resource limits:
-// 0 = unlimited. Fast DDS defaults (10 instances x 400 samples, 5000 samples) would make writes
-// fail with more than 10 vehicles / zones, so every keyed topic has unlimited instances.
-// clang-format off
-const std::vector<TopicSpec> kTopics = {
-  // topic               name                    type                        keyed  reliability    durability          history     depth  max_samples max_inst max_per_inst heartbeat
-  {Topic::kMission,      "aquafel/mission",      "aquafel_idl::Mission",      false, R::kReliable,   D::kTransientLocal, H::kKeepLast, 1,   0,          0,       0,           kHb},
-  {Topic::kCommand,      "aquafel/command",      "aquafel_idl::Command",      false, R::kReliable,   D::kVolatile,       H::kKeepAll,  1,   0,          0,       0,           kHb},
-  {Topic::kVehicleState, "aquafel/vehicle_state","aquafel_idl::VehicleState", true,  R::kReliable,   D::kVolatile,       H::kKeepLast, 4,   0,          0,       0,           kHb},
-  {Topic::kSample,       "aquafel/sample",       "aquafel_idl::Sample",       true,  R::kReliable,   D::kTransientLocal, H::kKeepAll,  1,   0,          0,       0,           kHb},
-  {Topic::kGuidance,     "aquafel/guidance",     "aquafel_idl::Guidance",     true,  R::kReliable,   D::kTransientLocal, H::kKeepLast, 1,   0,          0,       0,           kHb},
-  {Topic::kFitReport,    "aquafel/fit_report",   "aquafel_idl::FitReport",    true,  R::kReliable,   D::kVolatile,       H::kKeepLast, 8,   0,          0,       0,           kHb},
-  {Topic::kZonePlan,     "aquafel/zone_plan",    "aquafel_idl::ZonePlan",     false, R::kReliable,   D::kTransientLocal, H::kKeepLast, 1,   0,          0,       0,           kHb},
-  {Topic::kModel,        "aquafel/model",        "aquafel_idl::ModelGrid",    true,  R::kReliable,   D::kTransientLocal, H::kKeepLast, 1,   0,          0,       0,           kHb},
-  {Topic::kStatus,       "aquafel/status",       "aquafel_idl::Status",       true,  R::kBestEffort, D::kVolatile,       H::kKeepLast, 1,   0,          0,       0,           kHb},
-  {Topic::kWaypoint,     "aquafel/waypoint",     "aquafel_idl::Waypoint",     true,  R::kReliable,   D::kVolatile,       H::kKeepLast, 1,   0,          0,       0,           kHb},
-  {Topic::kHello,        "aquafel/hello",        "aquafel_idl::Hello",        true,  R::kReliable,   D::kVolatile,       H::kKeepLast, 4,   0,          0,       0,           kHb},
-  {Topic::kWelcome,      "aquafel/welcome",      "aquafel_idl::Welcome",      true,  R::kReliable,   D::kVolatile,       H::kKeepLast, 4,   0,          0,       0,           kHb},
-  {Topic::kHeartbeat,    "aquafel/heartbeat",    "aquafel_idl::Heartbeat",    true,  R::kBestEffort, D::kVolatile,       H::kKeepLast, 1,   0,          0,       0,           kHb},
-  {Topic::kBye,          "aquafel/bye",          "aquafel_idl::Bye",          true,  R::kReliable,   D::kVolatile,       H::kKeepLast, 1,   0,          0,       0,           kHb},
-  {Topic::kSampleAck,    "aquafel/sample_ack",   "aquafel_idl::SampleAck",    true,  R::kReliable,   D::kVolatile,       H::kKeepLast, 8,   0,          0,       0,           kHb},
-  {Topic::kExploration,  "aquafel/exploration",  "aquafel_idl::ExplorationData", true, R::kReliable, D::kTransientLocal,  H::kKeepLast, 1,   0,          0,       0,           kHb},
-};
-// clang-format on
+// The registry, from the table in topics.hpp (see common/dds/README.md for the reasons of each
+// line). Resource limits: 0 = unlimited. Fast DDS defaults (10 instances x 400 samples, 5000
+// samples) would make writes fail with more than 10 vehicles / zones, so every keyed topic has
+// unlimited instances.
+const std::vector<TopicSpec> kTopics = [] {
+  using namespace writers;
+  return std::vector<TopicSpec>{
+#define AQUAFEL_DDS_SPEC(e, ns, type, ros_pkg, name, keyed, ros, rel, dur, his, depth, who)                 \
+  TopicSpec{Topic::k##e,   name,           AQUAFEL_DDS_XSTR(ns) "::" #type,                                 \
+            #ros_pkg "::msg::dds_::" #type "_", keyed, Exposure::ros, Reliability::rel, Durability::dur, \
+            History::his,  depth,          who,                                                             \
+            0,             0,              0,                                                               \
+            kHeartbeatPeriod},
+      AQUAFEL_DDS_TOPICS(AQUAFEL_DDS_SPEC)
+#undef AQUAFEL_DDS_SPEC
+  };
+}();
+
+constexpr const char* kIdPlaceholder = "{id}";
+
+/// `name` with "{id}" matching any decimal id in `wire` at the same place.
+bool matches(const std::string& pattern, const std::string& wire) {
+  const auto at = pattern.find(kIdPlaceholder);
+  if (at == std::string::npos) return pattern == wire;
+  const std::string head = pattern.substr(0, at), tail = pattern.substr(at + std::string(kIdPlaceholder).size());
+  if (wire.size() <= head.size() + tail.size() || wire.compare(0, head.size(), head) != 0 ||
+      wire.compare(wire.size() - tail.size(), tail.size(), tail) != 0)
+    return false;
+  const std::string id = wire.substr(head.size(), wire.size() - head.size() - tail.size());
+  return id.find_first_not_of("0123456789") == std::string::npos;
+}
 
 }  // namespace
 
@@ -46,13 +51,33 @@ const TopicSpec& topic_spec(Topic topic) {
 }
 
 bool find_topic(const std::string& name, Topic* out) {
+  const std::string prefix = kRos2TopicPrefix;
+  const bool ros = name.compare(0, prefix.size(), prefix) == 0;
   for (const auto& t : kTopics) {
-    if (name == t.name) {
+    if (matches(t.name, name) || (ros && matches(t.name, name.substr(prefix.size())))) {
       if (out) *out = t.topic;
       return true;
     }
   }
   return false;
+}
+
+std::string wire_topic_name(const std::string& name, bool ros2_names, int id) {
+  std::string n = name;
+  const auto at = n.find(kIdPlaceholder);
+  if (at != std::string::npos) {
+    if (id < 0) throw std::invalid_argument("topic '" + name + "' needs a vehicle id");
+    n.replace(at, std::string(kIdPlaceholder).size(), std::to_string(id));
+  }
+  return ros2_names ? kRos2TopicPrefix + n : n;
+}
+
+std::string wire_type_name(const TopicSpec& spec, bool ros2_names) {
+  return ros2_names ? spec.ros_type_name : spec.type_name;
+}
+
+bool wire_keyed(const TopicSpec& spec, bool ros2_names) {
+  return spec.keyed && !(ros2_names && spec.ros != Exposure::kList);
 }
 
 }  // namespace aquafel::dds

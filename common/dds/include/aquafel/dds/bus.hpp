@@ -10,6 +10,7 @@
 #include <mutex>
 
 #include "aquafel/core/bus.hpp"
+#include "aquafel/core/map.hpp"
 #include "aquafel/dds/participant.hpp"
 
 namespace aquafel::dds {
@@ -20,6 +21,10 @@ struct PortOptions {
   /// Zone nodes start with the plan (scenario topology.nodes at-plan): a secured server or
   /// vehicle announces itself while they come up (see DdsPort::Impl::plan_seen).
   bool announce_on_plan = false;
+  /// A vehicle publishes a NavSatFix of each state it publishes on "aquafel/vehicle_N/fix"
+  /// (scenario dds.navsatfix), positioned with this map's georeference (dds/fix.hpp); null =
+  /// no fix topic. The map must outlive the port.
+  const LakeMap* fix_map = nullptr;
 };
 
 class DdsPort : public Port {

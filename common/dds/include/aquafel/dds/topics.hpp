@@ -7,60 +7,92 @@
 #include <string>
 #include <vector>
 
-namespace aquafel_idl {
-class Mission;
-class Command;
-class VehicleState;
-class Sample;
-class Guidance;
-class FitReport;
-class ZonePlan;
-class ModelGrid;
-class Status;
-class Waypoint;
-class Hello;
-class Welcome;
-class Heartbeat;
-class Bye;
-class SampleAck;
-class ExplorationData;
-}  // namespace aquafel_idl
+/// THE TOPIC TABLE: one line per topic; everything else (the Topic enum, the registry of QoS
+/// values, TopicOf<Idl>, the type supports, the TypeObject registration, the ROS 2 names, the
+/// permissions aquafel-pki writes) is generated from it. A new topic is one line here (and its
+/// struct in an idl/*.idl file). Columns:
+///   enumerator  Topic::k<enumerator>
+///   ns, type    the generated C++ type ns::type (IDL module ns, struct type)
+///   ros_pkg     the ROS 2 package of its ROS type name (ros_pkg::msg::dds_::type_)
+///   name        DDS topic name (ROS 2 naming adds "rt/"); "{id}" = the writing vehicle's id
+///   keyed       the IDL struct has @key members
+///   ros         what ROS 2 can do with it under ros2_names (Exposure)
+///   rel dur his depth   QoS (TopicSpec)
+///   writers     which roles' identities may write it (WriterRoles flags; aquafel-pki grants them)
+// clang-format off
+#define AQUAFEL_DDS_TOPICS(X) \
+  /* enumerator   ns           type             ros_pkg       name                     keyed  ros          rel        dur              his        depth writers */ \
+  X(Mission,      aquafel_idl, Mission,         aquafel_msgs, "aquafel/mission",       false, kEcho,       kReliable, kTransientLocal, kKeepLast, 1,    kS)          \
+  X(Command,      aquafel_idl, Command,         aquafel_msgs, "aquafel/command",       false, kEcho,       kReliable, kVolatile,       kKeepAll,  1,    kS)          \
+  X(VehicleState, aquafel_idl, VehicleState,    aquafel_msgs, "aquafel/vehicle_state", true,  kList,       kReliable, kVolatile,       kKeepLast, 4,    kV)          \
+  X(Sample,       aquafel_idl, Sample,          aquafel_msgs, "aquafel/sample",        true,  kEcho,       kReliable, kTransientLocal, kKeepAll,  1,    kV)          \
+  X(Guidance,     aquafel_idl, Guidance,        aquafel_msgs, "aquafel/guidance",      true,  kList,       kReliable, kTransientLocal, kKeepLast, 1,    kS | kN)     \
+  X(FitReport,    aquafel_idl, FitReport,       aquafel_msgs, "aquafel/fit_report",    true,  kList,       kReliable, kVolatile,       kKeepLast, 8,    kS | kN)     \
+  X(ZonePlan,     aquafel_idl, ZonePlan,        aquafel_msgs, "aquafel/zone_plan",     false, kEcho,       kReliable, kTransientLocal, kKeepLast, 1,    kS)          \
+  X(Model,        aquafel_idl, ModelGrid,       aquafel_msgs, "aquafel/model",         true,  kList,       kReliable, kTransientLocal, kKeepLast, 1,    kN)          \
+  X(Status,       aquafel_idl, Status,          aquafel_msgs, "aquafel/status",        true,  kList,       kBestEffort, kVolatile,     kKeepLast, 1,    kS | kN | kV) \
+  X(Waypoint,     aquafel_idl, Waypoint,        aquafel_msgs, "aquafel/waypoint",      true,  kList,       kReliable, kVolatile,       kKeepLast, 1,    kV)          \
+  X(Hello,        aquafel_idl, Hello,           aquafel_msgs, "aquafel/hello",         true,  kList,       kReliable, kVolatile,       kKeepLast, 4,    kN | kV)     \
+  X(Welcome,      aquafel_idl, Welcome,         aquafel_msgs, "aquafel/welcome",       true,  kList,       kReliable, kVolatile,       kKeepLast, 4,    kS)          \
+  X(Heartbeat,    aquafel_idl, Heartbeat,       aquafel_msgs, "aquafel/heartbeat",     true,  kList,       kBestEffort, kVolatile,     kKeepLast, 1,    kS | kN | kV) \
+  X(Bye,          aquafel_idl, Bye,             aquafel_msgs, "aquafel/bye",           true,  kList,       kReliable, kVolatile,       kKeepLast, 1,    kS | kN | kV) \
+  X(SampleAck,    aquafel_idl, SampleAck,       aquafel_msgs, "aquafel/sample_ack",    true,  kList,       kReliable, kVolatile,       kKeepLast, 8,    kS | kN)     \
+  X(Exploration,  aquafel_idl, ExplorationData, aquafel_msgs, "aquafel/exploration",   true,  kList,       kReliable, kTransientLocal, kKeepLast, 1,    kS)          \
+  X(Fix,          sensor_msgs::msg, NavSatFix,  sensor_msgs,  "aquafel/vehicle_{id}/fix", false, kEchoOpen, kReliable, kVolatile,       kKeepLast, 1,    kV)
+// clang-format on
+
+#define AQUAFEL_DDS_DECLARE_TYPE(e, ns, type, ...) namespace ns { class type; }
+AQUAFEL_DDS_TOPICS(AQUAFEL_DDS_DECLARE_TYPE)
+#undef AQUAFEL_DDS_DECLARE_TYPE
 
 namespace aquafel::dds {
 
 enum class Topic {
-  kMission,
-  kCommand,
-  kVehicleState,
-  kSample,
-  kGuidance,
-  kFitReport,
-  kZonePlan,
-  kModel,
-  kStatus,
-  kWaypoint,
-  kHello,
-  kWelcome,
-  kHeartbeat,
-  kBye,
-  kSampleAck,
-  kExploration,
+#define AQUAFEL_DDS_ENUMERATOR(e, ...) k##e,
+  AQUAFEL_DDS_TOPICS(AQUAFEL_DDS_ENUMERATOR)
+#undef AQUAFEL_DDS_ENUMERATOR
 };
 
 enum class Reliability { kBestEffort, kReliable };
 enum class Durability { kVolatile, kTransientLocal };
 enum class History { kKeepLast, kKeepAll };
 
+/// What a ROS 2 node (rmw_fastrtps) can do with a topic when the fleet runs with ROS 2 names
+/// (TransportOptions::ros2_names). ROS 2 readers are key-less, and Fast DDS matches a writer
+/// and a reader only if both are keyed or both key-less.
+enum class Exposure {
+  /// `ros2 topic list` shows it; it keeps its key (its history is per instance: the server's
+  /// guidance per swarm, acks per vehicle, ...), so `ros2 topic echo` does not match it.
+  kList,
+  /// Key-less under ROS 2 names (unkeyed already, or each writer writes one instance and the
+  /// history is the same), so `ros2 topic echo` reads it; written in the identity's partition
+  /// when secured (a ROS 2 reader, in the default partition, then does not match).
+  kEcho,
+  /// As kEcho, and written in the default partition even when secured, so a secured ROS 2
+  /// monitor (an enclave of the fleet's monitor identity) reads it.
+  kEchoOpen,
+};
+
+/// Which roles' identities may write a topic (flags; aquafel-pki grants exactly these).
+namespace writers {
+inline constexpr unsigned kS = 1;  ///< the server
+inline constexpr unsigned kN = 2;  ///< zone nodes
+inline constexpr unsigned kV = 4;  ///< vehicles
+}  // namespace writers
+
 /// QoS of a topic, used by both its writers and its readers (so they always match).
 struct TopicSpec {
   Topic topic;
-  const char* name;       ///< DDS topic name, e.g. "aquafel/sample"
+  const char* name;       ///< DDS topic name, e.g. "aquafel/sample" ("{id}": the vehicle's id)
   const char* type_name;  ///< registered IDL type name, e.g. "aquafel_idl::Sample"
+  const char* ros_type_name;  ///< its ROS 2 type name, e.g. "aquafel_msgs::msg::dds_::Sample_"
   bool keyed;
+  Exposure ros;
   Reliability reliability;
   Durability durability;
   History history;
   int depth;  ///< keep-last depth per instance (ignored for keep-all)
+  unsigned writers;  ///< writers::kS | kN | kV
   /// Resource limits; 0 = unlimited (never -1: write() fails with it in Fast DDS 2.9.1).
   int max_samples;
   int max_instances;
@@ -90,27 +122,29 @@ const TopicSpec& topic_spec(Topic topic);
 /// All topics, in enum order.
 const std::vector<TopicSpec>& all_topics();
 inline const char* topic_name(Topic topic) { return topic_spec(topic).name; }
-/// The topic of a DDS topic name, or false.
+/// The topic of a DDS topic name (either naming; "{id}" topics match any vehicle), or false.
 bool find_topic(const std::string& name, Topic* out);
+
+/// ROS 2 names a topic "/aquafel/sample" and puts it on DDS as "rt/aquafel/sample".
+inline constexpr const char* kRos2TopicPrefix = "rt/";
+/// The DDS name of topic `name` ("{id}" replaced by `id`): as is, or "rt/" + it with ROS 2 names.
+std::string wire_topic_name(const std::string& name, bool ros2_names, int id = -1);
+/// The DDS type name of the topic's type: the IDL name, or the ROS 2 name with ROS 2 names.
+std::string wire_type_name(const TopicSpec& spec, bool ros2_names);
+/// The type is keyed on the wire: keyed, unless ROS 2 names make it key-less (Exposure).
+bool wire_keyed(const TopicSpec& spec, bool ros2_names);
+/// Written in the default partition (a secured ROS 2 reader can match it).
+inline bool open_partition(const TopicSpec& spec) { return spec.ros == Exposure::kEchoOpen; }
 
 /// Which topic an IDL type travels on (compile error for a type that is not in the registry).
 template <class Idl>
 struct TopicOf;
-template <> struct TopicOf<aquafel_idl::Mission> { static constexpr Topic value = Topic::kMission; };
-template <> struct TopicOf<aquafel_idl::Command> { static constexpr Topic value = Topic::kCommand; };
-template <> struct TopicOf<aquafel_idl::VehicleState> { static constexpr Topic value = Topic::kVehicleState; };
-template <> struct TopicOf<aquafel_idl::Sample> { static constexpr Topic value = Topic::kSample; };
-template <> struct TopicOf<aquafel_idl::Guidance> { static constexpr Topic value = Topic::kGuidance; };
-template <> struct TopicOf<aquafel_idl::FitReport> { static constexpr Topic value = Topic::kFitReport; };
-template <> struct TopicOf<aquafel_idl::ZonePlan> { static constexpr Topic value = Topic::kZonePlan; };
-template <> struct TopicOf<aquafel_idl::ModelGrid> { static constexpr Topic value = Topic::kModel; };
-template <> struct TopicOf<aquafel_idl::Status> { static constexpr Topic value = Topic::kStatus; };
-template <> struct TopicOf<aquafel_idl::Waypoint> { static constexpr Topic value = Topic::kWaypoint; };
-template <> struct TopicOf<aquafel_idl::Hello> { static constexpr Topic value = Topic::kHello; };
-template <> struct TopicOf<aquafel_idl::Welcome> { static constexpr Topic value = Topic::kWelcome; };
-template <> struct TopicOf<aquafel_idl::Heartbeat> { static constexpr Topic value = Topic::kHeartbeat; };
-template <> struct TopicOf<aquafel_idl::Bye> { static constexpr Topic value = Topic::kBye; };
-template <> struct TopicOf<aquafel_idl::SampleAck> { static constexpr Topic value = Topic::kSampleAck; };
-template <> struct TopicOf<aquafel_idl::ExplorationData> { static constexpr Topic value = Topic::kExploration; };
+#define AQUAFEL_DDS_TOPIC_OF(e, ns, type, ...) \
+  template <>                                 \
+  struct TopicOf<ns::type> {                  \
+    static constexpr Topic value = Topic::k##e; \
+  };
+AQUAFEL_DDS_TOPICS(AQUAFEL_DDS_TOPIC_OF)
+#undef AQUAFEL_DDS_TOPIC_OF
 
 }  // namespace aquafel::dds

@@ -36,6 +36,10 @@ struct TransportOptions {
   double announcement_s = 1.0;
   int initial_announcements = 5;
   double initial_announcement_s = 0.1;
+  /// ROS 2 naming (scenario dds.ros2_names, --ros2-names): topics "rt/aquafel/...", types
+  /// "aquafel_msgs::msg::dds_::Sample_", ..., so ROS 2 tools see the fleet (common/dds/topics.hpp,
+  /// Exposure). Every participant of a fleet must use the same naming, or they do not match.
+  bool ros2_names = false;
   std::string xml_file;     ///< xml profile only
   std::string xml_profile;  ///< xml profile only
 };
