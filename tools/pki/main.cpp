@@ -14,6 +14,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <random>
 #include <sstream>
@@ -24,6 +25,7 @@
 
 #include "aquafel/cli/cli.hpp"
 #include "aquafel/dds/security.hpp"
+#include "aquafel/dds/topics.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -49,15 +51,11 @@ now for D days (default 365; CAs --ca-days, default 3650). Layout of DIR:
 Every role takes --pki DIR; aquafel-run makes a fresh fleet under OUT/pki when given none.
 Exit status: 0 ok, 1 error (message on stderr), 2 bad usage.)";
 
-// Topics each kind of role writes (least privilege); everyone may read aquafel/*.
-const std::vector<std::string> kServerTopics = {"mission", "command", "welcome", "guidance", "fit_report",
-                                                "zone_plan", "exploration", "sample_ack", "heartbeat",
-                                                "bye", "status"};
-const std::vector<std::string> kNodeTopics = {"hello", "heartbeat", "bye", "guidance", "fit_report",
-                                              "sample_ack", "model", "status"};
-const std::vector<std::string> kVehicleTopics = {"hello", "heartbeat", "bye", "vehicle_state", "sample",
-                                                 "waypoint", "status"};
-
+// ROS 2's own topics that a ROS 2 node (the monitor's enclave: ros2 topic echo) writes and
+// reads: the graph (ros_discovery_info), its log (rosout), parameter events and the parameter
+// services (rq/ requests, rr/ replies). None of them is read by a role.
+const std::vector<std::string> kRos2NodePublishes = {"ros_discovery_info", "rt/rosout", "rt/parameter_events", "rr/*"};
+const std::vector<std::string> kRos2NodeSubscribes = {"ros_discovery_info", "rt/parameter_events", "rq/*"};
 
 void run(const std::vector<std::string>& argv) {
   std::vector<char*> a;
@@ -192,12 +190,49 @@ std::string governance_xml() {
 )";
 }
 
+/// The writer flag of an identity (aquafel/dds/topics.hpp, writers::) and its vehicle id (or -1).
+unsigned writer_flag(const std::string& tag, int* vehicle) {
+  namespace w = aquafel::dds::writers;
+  *vehicle = -1;
+  if (tag == "server") return w::kS;
+  if (tag.rfind("node-", 0) == 0) return w::kN;
+  if (tag.rfind("vehicle-", 0) == 0) {
+    *vehicle = std::stoi(tag.substr(8));
+    return w::kV;
+  }
+  return 0;  // monitor: writes nothing of the fleet's
+}
+
+/// One allow rule's publish or subscribe part: the topics, each under both namings (plain and
+/// ROS 2's "rt/": one PKI serves both), in `partitions` (none = the default partition only).
+void criteria(std::ostringstream& x, const char* kind, const std::vector<std::string>& topics,
+              const std::vector<std::string>& partitions) {
+  x << "        <" << kind << ">\n          <topics>\n";
+  for (const auto& t : topics) x << "            <topic>" << t << "</topic>\n";
+  x << "          </topics>\n";
+  if (!partitions.empty()) {
+    x << "          <partitions>\n";
+    for (const auto& p : partitions) x << "            <partition>" << p << "</partition>\n";
+    x << "          </partitions>\n";
+  }
+  x << "        </" << kind << ">\n";
+}
+
+std::vector<std::string> both_namings(const std::string& name, int id = -1) {
+  return {aquafel::dds::wire_topic_name(name, false, id), aquafel::dds::wire_topic_name(name, true, id)};
+}
+
 std::string permissions_xml(const std::string& tag, const std::string& subject_rfc2253, std::time_t from,
                             std::time_t to) {
-  const std::vector<std::string>* topics = nullptr;
-  if (tag == "server") topics = &kServerTopics;
-  else if (tag.rfind("node-", 0) == 0) topics = &kNodeTopics;
-  else if (tag.rfind("vehicle-", 0) == 0) topics = &kVehicleTopics;
+  // What this identity writes, from the topic table's writers column (least privilege): the
+  // fleet's topics in its own partition, the open ones (a vehicle's own fix) in the default one.
+  int vehicle = -1;
+  const unsigned flag = writer_flag(tag, &vehicle);
+  std::vector<std::string> own, open;
+  for (const auto& t : aquafel::dds::all_topics()) {
+    if (!(t.writers & flag)) continue;
+    for (const auto& n : both_namings(t.name, vehicle)) (aquafel::dds::open_partition(t) ? open : own).push_back(n);
+  }
   std::ostringstream x;
   x << R"(<?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
@@ -209,27 +244,28 @@ std::string permissions_xml(const std::string& tag, const std::string& subject_r
         <not_before>)" << utc(from) << R"(</not_before>
         <not_after>)" << utc(to) << R"(</not_after>
       </validity>
-      <allow_rule>
-        <domains>
-          <id_range><min>0</min><max>232</max></id_range>
-        </domains>
 )";
-  if (topics) {
-    x << "        <publish>\n          <topics>\n";
-    for (const auto& t : *topics) x << "            <topic>aquafel/" << t << "</topic>\n";
-    x << "          </topics>\n          <partitions>\n            <partition>"
-      << aquafel::dds::identity_partition(tag) << "</partition>\n          </partitions>\n        </publish>\n";
-  }
-  x << R"(        <subscribe>
-          <topics>
-            <topic>aquafel/*</topic>
-          </topics>
-          <partitions>
-            <partition>*</partition>
-          </partitions>
-        </subscribe>
-      </allow_rule>
-      <default>DENY</default>
+  auto rule = [&x](const std::function<void()>& body) {
+    x << "      <allow_rule>\n        <domains>\n          <id_range><min>0</min><max>232</max></id_range>\n"
+         "        </domains>\n";
+    body();
+    x << "      </allow_rule>\n";
+  };
+  const std::vector<std::string> everything = both_namings("aquafel/*");
+  rule([&] {
+    if (!own.empty()) criteria(x, "publish", own, {aquafel::dds::identity_partition(tag)});
+    criteria(x, "subscribe", everything, {"*"});
+  });
+  rule([&] {  // the default partition: open topics (fixes), which a ROS 2 reader matches
+    if (!open.empty()) criteria(x, "publish", open, {});
+    criteria(x, "subscribe", everything, {});
+  });
+  if (tag == "monitor")  // a ROS 2 node in the monitor's enclave needs ROS 2's own topics
+    rule([&] {
+      criteria(x, "publish", kRos2NodePublishes, {});
+      criteria(x, "subscribe", kRos2NodeSubscribes, {});
+    });
+  x << R"(      <default>DENY</default>
     </grant>
   </permissions>
 </dds>
