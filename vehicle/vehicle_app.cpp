@@ -194,7 +194,8 @@ struct VehicleApp::Impl {
     role.on_sample_recovered = [this](const Sample& s) { record(s, double(s.tick), false); };
     role.on_failsafe = [this](bool holding, double now) { record_failsafe(holding, now); };
     if (position) log->info("position from {}: waiting for a fix", position->describe());
-    dds::DdsPort port(participant, role.address(), {scenario.nodes_at_plan});
+    dds::DdsPort port(participant, role.address(),
+                      {scenario.nodes_at_plan, app::role_navsatfix(opt, scenario) ? &map : nullptr});
     log->info("joining mission {} as vehicle {} at ({:.1f}, {:.1f})", scenario.name, id,
               role.agent().state().position.x, role.agent().state().position.y);
     const std::string failure = run_role(role, port, app::stop_requested);

@@ -86,6 +86,7 @@ int main(int argc, char** argv) {
                   dir + "/roles/" + tag, "--timeout", std::to_string(std::max(5.0, timeout_s / 2))};
         if (role != "server") p.argv.insert(p.argv.end(), {"--id", std::to_string(id)});
         if (domain >= 0) p.argv.insert(p.argv.end(), {"--domain", std::to_string(domain)});
+        if (opt.ros2_names || sc.dds.ros2_names) p.argv.push_back("--ros2-names");
         p.log_path = dir + "/logs/" + tag + ".log";
         specs.push_back(p);
       };

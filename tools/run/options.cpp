@@ -59,6 +59,10 @@ cli::Outcome parse_run_options(int argc, const char* const* argv, RunOptions* ou
   app.add_option("--timeout", o.timeout_s, "stop every process after S seconds (default 120)")
       ->check(CLI::Range(1.0, 86400.0))
       ->type_name("S");
+  app.add_flag("--ros2-names", o.ros2_names,
+               "ROS 2 naming for every role (--ros2-names on each; as the scenario's dds: {ros2_names: "
+               "true}): topics rt/aquafel/..., ROS 2 type names, so ROS 2 tools on the same domain read the "
+               "fleet (README, \"From ROS 2\")");
   app.add_flag("--no-figures{false}", o.figures, "skip the PNG figures");
   app.add_flag("--no-faults", o.no_faults, "ignore the scenario's faults: list (its clean twin)");
   app.add_option("--fault", o.fault_texts,

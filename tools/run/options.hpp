@@ -16,6 +16,7 @@ struct RunOptions {
   std::string dds_profile, pki, capture;
   std::vector<std::string> fault_texts;
   bool no_faults = false;
+  bool ros2_names = false;  ///< --ros2-names: every role with ROS 2 naming (or the scenario's dds.ros2_names)
   double timeout_s = 120.0;
 };
 

@@ -81,6 +81,10 @@ cli::Outcome parse_role_options(int argc, const char* const* argv, RoleProgram p
       ->type_name("N");
   app.add_option("--xml", o.transport.xml_file, "xml: Fast DDS XML profiles file")->type_name("FILE");
   app.add_option("--xml-profile", o.transport.xml_profile, "xml: its participant profile")->type_name("NAME");
+  app.add_flag("--ros2-names", o.ros2_names,
+               "ROS 2 naming: topics rt/aquafel/... and types aquafel_msgs::msg::dds_::..._, so ROS 2 tools "
+               "(Fast DDS RMW, same domain) see the fleet; every role of a fleet must agree (default: the "
+               "scenario's dds.ros2_names; aquafel-run passes it to every role)");
   app.add_option("--out", o.out, "write this role's results and traffic counters into DIR")->type_name("DIR");
   app.add_option("--pki", o.pki,
                  "DDS Security: the fleet's PKI folder (aquafel-pki init / export); default $AQUAFEL_PKI, "
@@ -156,6 +160,7 @@ dds::TransportOptions role_transport(const RoleOptions& o, const io::Scenario& s
   dds::TransportOptions t = o.transport;
   t.announcement_s = s.dds.announcement_s;  // the scenario's, whatever the transport
   t.initial_announcement_s = std::min(t.initial_announcement_s, t.announcement_s);
+  t.ros2_names = o.ros2_names || s.dds.ros2_names;
   if (o.transport_given) return t;
   t.profile = s.dds.transport;
   if (!s.dds.profiles_file.empty() && t.xml_file.empty()) t.xml_file = s.dds.profiles_file;
@@ -164,6 +169,10 @@ dds::TransportOptions role_transport(const RoleOptions& o, const io::Scenario& s
 
 int role_domain(const RoleOptions& o, const io::Scenario& s) {
   return o.domain >= 0 ? o.domain : s.dds.domain;
+}
+
+bool role_navsatfix(const RoleOptions& o, const io::Scenario& s) {
+  return s.dds.navsatfix.value_or(role_transport(o, s).ros2_names);
 }
 
 std::string role_pki_dir(const RoleOptions& o) {

@@ -22,6 +22,7 @@ struct RoleOptions {
   int domain = -1;              ///< DDS domain; -1 = the scenario's dds.domain
   dds::TransportOptions transport;
   bool transport_given = false;
+  bool ros2_names = false;      ///< --ros2-names: ROS 2 topic and type names (or the scenario's dds.ros2_names)
   std::string out;              ///< folder for this role's result and traffic files ("" = none)
   std::string pki;              ///< PKI folder (aquafel-pki); "" = $AQUAFEL_PKI, else /etc/aquafel/pki
   std::string identity;         ///< identity in the PKI ("" = the role's own: server, node/K, vehicle/N)
@@ -58,6 +59,8 @@ std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const std::
 /// Transport of the role: the command line's, else the scenario's dds.transport.
 dds::TransportOptions role_transport(const RoleOptions& o, const io::Scenario& s);
 int role_domain(const RoleOptions& o, const io::Scenario& s);
+/// The vehicle publishes NavSatFix fixes: the scenario's dds.navsatfix, else as ROS 2 naming.
+bool role_navsatfix(const RoleOptions& o, const io::Scenario& s);
 
 /// The PKI folder of the role: --pki, else $AQUAFEL_PKI, else /etc/aquafel/pki.
 std::string role_pki_dir(const RoleOptions& o);

@@ -34,6 +34,11 @@ struct DdsConfig {
   /// Participant announcements every this many seconds after the start-up burst
   /// (dds::TransportOptions::announcement_s): the idle cost of discovery on a radio link.
   double announcement_s = 1.0;
+  /// ROS 2 naming (dds::TransportOptions::ros2_names): topics "rt/aquafel/...", ROS 2 type
+  /// names, so `ros2 topic echo /aquafel/sample` reads a running fleet (README, "From ROS 2").
+  bool ros2_names = false;
+  /// Vehicles publish sensor_msgs/NavSatFix on "aquafel/vehicle_N/fix"; unset = as ros2_names.
+  std::optional<bool> navsatfix;
 };
 
 /// A scripted fault (scenario `faults:` list, or aquafel-run --fault with the same YAML flow
