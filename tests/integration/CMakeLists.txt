@@ -15,6 +15,7 @@ gtest_discover_tests(aquafel_dds_convert_tests
 # The topic table and the NavSatFix conversion (no sockets, label "unit").
 add_executable(aquafel_dds_topics_tests dds_topics_test.cpp)
 target_link_libraries(aquafel_dds_topics_tests PRIVATE aquafel::dds aquafel::io GTest::gtest_main aquafel::warnings)
+target_compile_definitions(aquafel_dds_topics_tests PRIVATE AQUAFEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(aquafel_dds_topics_tests
   PROPERTIES LABELS unit TIMEOUT 60
   DISCOVERY_TIMEOUT 30)
@@ -40,7 +41,8 @@ if(TARGET aquafel-pki)
   # unsecured and secured (domains 200-209, label "integration").
   add_executable(aquafel_dds_ros2_tests dds_ros2_test.cpp)
   target_link_libraries(aquafel_dds_ros2_tests PRIVATE aquafel::dds aquafel::io GTest::gtest_main aquafel::warnings)
-  target_compile_definitions(aquafel_dds_ros2_tests PRIVATE AQUAFEL_PKI_EXE="$<TARGET_FILE:aquafel-pki>")
+  target_compile_definitions(aquafel_dds_ros2_tests PRIVATE AQUAFEL_PKI_EXE="$<TARGET_FILE:aquafel-pki>"
+                             AQUAFEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(aquafel_dds_ros2_tests aquafel-pki)
   gtest_discover_tests(aquafel_dds_ros2_tests
     PROPERTIES LABELS integration TIMEOUT 120 ENVIRONMENT "SKIP_DEFAULT_XML_FILE=1"

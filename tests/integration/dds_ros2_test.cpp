@@ -156,6 +156,20 @@ void expect_sample(const aquafel_idl::Sample& s, int id) {
   EXPECT_EQ(s.learner(), -1);
 }
 
+/// Once both readers matched, vehicle 0's port publishes a state and a sample, and they read
+/// its fix and its sample.
+void expect_delivered(DdsPort& port, FixReader& fixes, SampleReader& samples) {
+  ASSERT_TRUE(fixes.matched(kDiscovery));
+  ASSERT_TRUE(samples.matched(kDiscovery));
+  publish_state_and_sample(port, 0);
+  sensor_msgs::msg::NavSatFix f;
+  ASSERT_TRUE(fixes.take(f, 10s));
+  expect_fix_at_centre(f, 0);
+  aquafel_idl::Sample s;
+  ASSERT_TRUE(samples.take(s, 10s));
+  expect_sample(s, 0);
+}
+
 TEST(DdsRos2, DefaultNamingIsUnchanged) {
   Participant plain(200, "plain");
   Participant ros(200, "ros", ros2_naming());
@@ -168,20 +182,18 @@ TEST(DdsRos2, ARos2ReaderGetsSamplesAndFixesFromAVehicle) {
   set_intraprocess_delivery(false);
   const LakeMap map = georeferenced_map();
   Participant vehicle(201, "aquafel-vehicle-0", ros2_naming());
-  Participant monitor(201, "ros2-node");  // only plain Fast DDS entities on it
+  // The ROS 2 side's participant with the profile a ROS 2 node would load
+  // (ros2/fastdds-localhost.xml); only plain Fast DDS entities on it.
+  TransportOptions ros2_profile;
+  ros2_profile.profile = "xml";
+  ros2_profile.xml_file = std::string(AQUAFEL_SOURCE_DIR) + "/ros2/fastdds-localhost.xml";
+  ros2_profile.xml_profile = "aquafel_localhost";
+  Participant monitor(201, "ros2-node", ros2_profile);
   SampleReader samples(monitor, "rt/aquafel/sample", kSampleType);
   FixReader fixes(monitor, "rt/aquafel/vehicle_0/fix", kFixType);
   StateReader states(monitor, "rt/aquafel/vehicle_state", kStateType);
   DdsPort port(vehicle, {RoleKind::kVehicle, 0}, PortOptions{false, &map});
-  ASSERT_TRUE(samples.matched(kDiscovery));
-  ASSERT_TRUE(fixes.matched(kDiscovery));
-  publish_state_and_sample(port, 0);
-  sensor_msgs::msg::NavSatFix f;
-  ASSERT_TRUE(fixes.take(f, 10s));
-  expect_fix_at_centre(f, 0);
-  aquafel_idl::Sample s;
-  ASSERT_TRUE(samples.take(s, 10s));
-  expect_sample(s, 0);
+  expect_delivered(port, fixes, samples);
   // A keyed topic keeps its key (Exposure::kList): a key-less ROS 2 reader never matches it.
   EXPECT_FALSE(states.matched(kNoMatch));
 }
@@ -211,15 +223,7 @@ TEST(DdsRos2, SecuredTheMonitorsEnclaveReadsFixesAndOnlyTheOwnerWritesThem) {
     // Access control: vehicle 1 may write its own fix only.
     EXPECT_THROW(Writer<sensor_msgs::msg::NavSatFix>(other, WriterOptions{"aquafel/vehicle_0/fix"}), std::runtime_error);
     Writer<sensor_msgs::msg::NavSatFix> own(other, WriterOptions{"aquafel/vehicle_1/fix"});
-    ASSERT_TRUE(fixes.matched(kDiscovery));
-    ASSERT_TRUE(samples.matched(kDiscovery));
-    publish_state_and_sample(port, 0);
-    sensor_msgs::msg::NavSatFix f;
-    ASSERT_TRUE(fixes.take(f, 10s));
-    expect_fix_at_centre(f, 0);
-    aquafel_idl::Sample s;
-    ASSERT_TRUE(samples.take(s, 10s));
-    expect_sample(s, 0);
+    expect_delivered(port, fixes, samples);
     EXPECT_FALSE(ros2_samples.matched(kNoMatch));
   }
   fs::remove_all(fleet);

@@ -1,10 +1,15 @@
 // The topic table (common/dds/topics.hpp) and the NavSatFix conversion: names, ROS 2 names,
-// keys, writers, the fix of a position and NavSatFix's wire layout. No sockets (label "unit").
+// keys, writers, the fix of a position and NavSatFix's wire layout; ros2/aquafel_msgs against
+// the IDL. No sockets (label "unit").
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <map>
+#include <regex>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -182,6 +187,67 @@ TEST(NavSatFix, SerializesWithRos2sLayout) {
   EXPECT_TRUE(std::isnan(at<double>(b, 40)));             // altitude
   EXPECT_EQ(at<double>(b, 48 + 8 * 8), 2.5);              // position_covariance[8]
   EXPECT_EQ(at<std::uint8_t>(b, 120), 2u);                // position_covariance_type
+}
+
+// ---- ros2/aquafel_msgs ------------------------------------------------------------------------
+
+std::string read_text(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+/// The fields (ROS 2 type, name) of struct `name` in an IDL file, in order, IDL types mapped to
+/// ROS 2's (an enum is 4 bytes on the wire: uint32).
+std::vector<std::pair<std::string, std::string>> idl_fields(const std::string& idl, const std::string& name) {
+  static const std::map<std::string, std::string> ros = {
+      {"long", "int32"},          {"unsigned long", "uint32"}, {"long long", "int64"},
+      {"unsigned long long", "uint64"}, {"double", "float64"},  {"boolean", "bool"},
+      {"string", "string"},       {"octet", "uint8"},          {"Phase", "uint32"},
+      {"CommandKind", "uint32"}};
+  const std::string text = read_text(idl);
+  const auto begin = text.find("struct " + name + "\n");
+  EXPECT_NE(begin, std::string::npos) << name;
+  const std::string body = text.substr(begin, text.find("};", begin) - begin);
+  std::vector<std::pair<std::string, std::string>> out;
+  const std::regex field(R"(^\s*(?:@key\s+)?(sequence<)?([a-zA-Z ]+?)>?\s+(\w+);)");
+  std::istringstream lines(body);
+  for (std::string line; std::getline(lines, line);) {
+    std::smatch m;
+    if (!std::regex_search(line, m, field)) continue;
+    EXPECT_TRUE(ros.count(m[2])) << "no ROS 2 type for IDL '" << m[2] << "' in " << name;
+    out.emplace_back(ros.count(m[2]) ? ros.at(m[2]) + (m[1].matched ? "[]" : "") : "?", m[3]);
+  }
+  return out;
+}
+
+/// The fields of a .msg file (constants and comments skipped).
+std::vector<std::pair<std::string, std::string>> msg_fields(const std::string& path) {
+  std::vector<std::pair<std::string, std::string>> out;
+  std::istringstream lines(read_text(path));
+  for (std::string line; std::getline(lines, line);) {
+    line = line.substr(0, line.find('#'));
+    std::istringstream words(line);
+    std::string type, name;
+    if (!(words >> type >> name) || name.find('=') != std::string::npos) continue;
+    out.emplace_back(type, name);
+  }
+  return out;
+}
+
+TEST(Ros2Messages, EveryEchoableTopicHasItsMsgFieldForField) {
+  const std::string src = AQUAFEL_SOURCE_DIR;
+  const std::map<std::string, std::string> idl_of = {
+      {"Sample", "vehicle"}, {"Mission", "mission"}, {"Command", "mission"}, {"ZonePlan", "zones"}};
+  for (const auto& t : all_topics()) {
+    if (t.ros == Exposure::kList || t.topic == Topic::kFix) continue;  // NavSatFix is ROS 2's own
+    const std::string type = std::string(t.type_name).substr(std::string("aquafel_idl::").size());
+    ASSERT_TRUE(idl_of.count(type)) << "an echoable topic without ros2/aquafel_msgs/msg/" << type << ".msg";
+    const auto idl = idl_fields(src + "/idl/" + idl_of.at(type) + ".idl", type);
+    EXPECT_FALSE(idl.empty()) << type;
+    EXPECT_EQ(msg_fields(src + "/ros2/aquafel_msgs/msg/" + type + ".msg"), idl) << type;
+  }
 }
 
 }  // namespace

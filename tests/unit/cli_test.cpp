@@ -58,6 +58,26 @@ TEST(RoleOptions, ParsesEveryOptionIntoItsField) {
   EXPECT_EQ(r.options.sensor, "udp:5000");
 }
 
+TEST(RoleOptions, Ros2NamesComeFromTheFlagOrTheScenario) {
+  io::Scenario s;
+  const auto plain = role(app::RoleProgram::kVehicle, {"--scenario", "s.yaml", "--id", "0"});
+  ASSERT_TRUE(plain.outcome.proceed) << plain.err;
+  EXPECT_FALSE(app::role_transport(plain.options, s).ros2_names);
+  EXPECT_FALSE(app::role_navsatfix(plain.options, s));
+  const auto flag = role(app::RoleProgram::kServer, {"--scenario", "s.yaml", "--ros2-names"});
+  ASSERT_TRUE(flag.outcome.proceed) << flag.err;
+  EXPECT_TRUE(app::role_transport(flag.options, s).ros2_names);
+  EXPECT_TRUE(app::role_navsatfix(flag.options, s));  // fixes follow ROS 2 names by default
+  s.dds.navsatfix = false;
+  EXPECT_FALSE(app::role_navsatfix(flag.options, s));
+  s = io::Scenario{};
+  s.dds.ros2_names = true;  // the scenario's dds.ros2_names, with the transport given too
+  const auto udp = role(app::RoleProgram::kNode, {"--scenario", "s.yaml", "--id", "1", "--transport", "udp",
+                                                  "--interfaces", "10.0.0.1", "--peers", "10.0.0.2"});
+  ASSERT_TRUE(udp.outcome.proceed) << udp.err;
+  EXPECT_TRUE(app::role_transport(udp.options, s).ros2_names);
+}
+
 TEST(RoleOptions, AutoIdAndTheZoneAliasAreAccepted) {
   EXPECT_EQ(role(app::RoleProgram::kNode, {"--scenario", "s", "--id", "auto"}).options.id, app::RoleOptions::kAutoId);
   EXPECT_EQ(role(app::RoleProgram::kNode, {"--scenario", "s", "--zone", "2"}).options.id, 2);
@@ -130,7 +150,7 @@ TEST(RunOptions, ParsesAndChecks) {
   tools::RunOptions o;
   std::string err;
   ASSERT_TRUE(run({"s.yaml", "--out", "d", "--fault", "{loss: 0.2}", "--fault", "{at: 0.4, kill: vehicle/2}",
-                   "--timeout", "30", "--no-figures", "--domain", "3"},
+                   "--timeout", "30", "--no-figures", "--domain", "3", "--ros2-names"},
                   &o, &err)
                   .proceed)
       << err;
@@ -139,6 +159,7 @@ TEST(RunOptions, ParsesAndChecks) {
   EXPECT_FALSE(o.figures);
   EXPECT_DOUBLE_EQ(o.timeout_s, 30.0);
   EXPECT_EQ(o.domain, 3);
+  EXPECT_TRUE(o.ros2_names);
   for (const auto& [args, option] : std::vector<std::pair<std::vector<std::string>, std::string>>{
            {{"s.yaml", "--out", "d", "--timeout", "soon"}, "--timeout"},
            {{"s.yaml", "--out", "d", "--timeout", "0"}, "--timeout"},

@@ -263,6 +263,19 @@ TEST(Scenario, RadioBudgetTimersAreReadAndChecked) {
   EXPECT_TRUE(contains(key, "retry_s")) << key;
 }
 
+TEST(Scenario, Ros2NamesAndNavSatFixAreRead) {
+  const Scenario d = parse_scenario(scenario_text(), "s.yaml");
+  EXPECT_FALSE(d.dds.ros2_names);
+  EXPECT_FALSE(d.dds.navsatfix.has_value());  // then as ros2_names
+  const Scenario r = parse_scenario(scenario_text() + "dds: {ros2_names: true}\n", "s.yaml");
+  EXPECT_TRUE(r.dds.ros2_names);
+  EXPECT_FALSE(r.dds.navsatfix.has_value());
+  const Scenario n = parse_scenario(scenario_text() + "dds: {ros2_names: true, navsatfix: false}\n", "s.yaml");
+  EXPECT_EQ(n.dds.navsatfix, std::optional<bool>(false));
+  const std::string bad = error_of([] { parse_scenario(scenario_text() + "dds: {ros2_names: maybe}\n", "s.yaml"); });
+  EXPECT_TRUE(contains(bad, "ros2_names")) << bad;
+}
+
 TEST(Scenario, FaultsParseAndBadOnesNameTheProblem) {
   const FaultSpec rate = parse_fault("{rate_kbps: 64}", 4, true);
   EXPECT_EQ(rate.kind, FaultSpec::Kind::kRate);

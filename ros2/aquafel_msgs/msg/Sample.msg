@@ -1,0 +1,10 @@
+# aquafel/sample (idl/vehicle.idl Sample): one water-quality sample. Positions in cells
+# (x east, y south); (vehicle, boot, seq) identifies it across restarts.
+int32 vehicle
+uint32 boot
+uint64 seq
+int64 tick
+float64 x
+float64 y
+float64 value
+int32 learner    # who fits it: -1 the server, k zone node k
