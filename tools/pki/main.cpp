@@ -40,9 +40,14 @@ init    makes a new fleet in DIR: an identity CA and a separate permissions CA (
 issue   adds (or with --force renews) one identity of an existing fleet, e.g. a new boat:
         aquafel-pki issue DIR vehicle/7
 export  copies what one role needs into OUT (the CA certificates, the governance, its own
-        identity; no CA key), e.g. for a boat's /etc/aquafel/pki
+        identity; no CA key), e.g. for a boat's /etc/aquafel/pki; with --ros2-enclave as a ROS 2
+        security enclave (aquafel-pki export DIR monitor KEYSTORE/enclaves/aquafel_monitor
+        --ros2-enclave: ROS 2 tools then read the fleet's fixes, README "From ROS 2")
 check   checks one identity's files as every role does at start (dates, signatures, subject)
 
+Permissions follow the topic table (common/dds/topics.hpp): each identity publishes the topics
+its role writes, in its partition, under both namings (aquafel/x and ROS 2's rt/aquafel/x); a
+vehicle also its own fix (aquafel/vehicle_N/fix, default partition); everyone reads aquafel/*.
 IDENTITY is server, node/K, vehicle/N or monitor. Certificates and permissions are valid from
 now for D days (default 365; CAs --ca-days, default 3650). Layout of DIR:
   ca/identity_ca.pem ca/permissions_ca.pem (and their .key: keep them off the boats)
@@ -354,6 +359,11 @@ int main(int argc, char** argv) {
   export_cmd->add_option("DIR", dir_arg, "the fleet's folder")->required();
   export_cmd->add_option("IDENTITY", identity, "server, node/K, vehicle/N or monitor")->required();
   export_cmd->add_option("OUT", out_arg, "the folder to fill")->required();
+  bool ros2_enclave = false;
+  export_cmd->add_flag("--ros2-enclave", ros2_enclave,
+                       "fill OUT as a ROS 2 security enclave instead (KEYSTORE/enclaves/NAME: "
+                       "identity_ca.cert.pem, cert.pem, key.pem, permissions_ca.cert.pem, governance.p7s, "
+                       "permissions.p7s), e.g. of the monitor, for ros2 topic echo on a secured fleet");
   CLI::App* check_cmd = app.add_subcommand("check", "check one identity's files as every role does at start");
   check_cmd->add_option("DIR", dir_arg, "the fleet's folder")->required();
   check_cmd->add_option("IDENTITY", identity, "server, node/K, vehicle/N or monitor")->required();
@@ -410,6 +420,21 @@ int main(int argc, char** argv) {
       issue(f, tag, days, force);
       std::printf("%s: %s/identities/%s (valid %d days)\n", tag.c_str(), f.dir.c_str(), tag.c_str(), days);
       return check(f.dir, tag);
+    } else if (cmd == "export" && ros2_enclave) {
+      // rmw_fastrtps reads these six names from the enclave folder (ROS 2 Humble and later).
+      const std::string dir = fs::absolute(pos[1]).lexically_normal().string(), tag = tag_of(pos[2]), out = pos[3];
+      const std::string id = dir + "/identities/" + tag;
+      fs::create_directories(out);
+      ::chmod(out.c_str(), 0700);
+      const auto opt = fs::copy_options::overwrite_existing;
+      const std::vector<std::pair<std::string, std::string>> files = {
+          {dir + "/ca/identity_ca.pem", "identity_ca.cert.pem"}, {dir + "/ca/permissions_ca.pem", "permissions_ca.cert.pem"},
+          {dir + "/governance.p7s", "governance.p7s"},           {id + "/cert.pem", "cert.pem"},
+          {id + "/key.pem", "key.pem"},                          {id + "/permissions.p7s", "permissions.p7s"}};
+      for (const auto& [from, name] : files) fs::copy_file(from, out + "/" + name, opt);
+      ::chmod((out + "/key.pem").c_str(), 0600);
+      std::printf("%s: ROS 2 enclave in %s\n", tag.c_str(), out.c_str());
+      return check(dir, tag);
     } else if (cmd == "export") {
       const std::string dir = fs::absolute(pos[1]).lexically_normal().string(), tag = tag_of(pos[2]), out = pos[3];
       fs::create_directories(out + "/ca");
