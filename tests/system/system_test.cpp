@@ -330,8 +330,8 @@ std::string make_pki(const std::string& tag, int vehicles, int nodes) {
   return dir;
 }
 
-/// The scenario with dds.security off (the explicit, insecure opt-out), as a file in a temp dir.
-std::string insecure_copy(const std::string& scenario) {
+/// The scenario with `dds_keys` ("key: value, ") added to its dds mapping, as a file in a temp dir.
+std::string scenario_copy(const std::string& scenario, const std::string& dds_keys, const std::string& tag) {
   std::ifstream in(kSrc + "/scenarios/" + scenario);
   std::stringstream s;
   s << in.rdbuf();
@@ -339,11 +339,14 @@ std::string insecure_copy(const std::string& scenario) {
   const auto m = text.find("map: maps/");
   text.replace(m, 10, "map: " + kSrc + "/scenarios/maps/");
   const auto d = text.find("dds: {");
-  text.replace(d, 6, "dds: {security: off, ");
-  const std::string path = temp_dir("insecure") + "/" + scenario;
+  text.replace(d, 6, "dds: {" + dds_keys);
+  const std::string path = temp_dir(tag) + "/" + scenario;
   std::ofstream(path) << text;
   return path;
 }
+
+/// The scenario with dds.security off (the explicit, insecure opt-out), as a file in a temp dir.
+std::string insecure_copy(const std::string& scenario) { return scenario_copy(scenario, "security: off, ", "insecure"); }
 
 Outcome run_file(const std::string& scenario_path, const std::string& tag, int domain, const std::string& extra = "",
                  int timeout_s = 90) {
@@ -593,5 +596,27 @@ TEST(Security, ContainerTopologyAndRealTimeRunSecuredAsUnsecured) {
     EXPECT_LT(o->report["metrics"]["mse_lake"].get<double>(), 0.01);
     EXPECT_GT(o->report["samples"].get<int>(), 100);
     sec::expect_fleet_samples_only(o->report);
+  }
+}
+
+// ---- ROS 2 naming (issue 13 item 4): domain 203 ---------------------------------------------
+
+TEST(Ros2Names, SecuredLockStepMissionUnderRos2NamesEqualsTheInProcessRun) {
+  // dds: {ros2_names: true}: topics rt/aquafel/..., ROS 2 type names, and (its default with
+  // ROS 2 names) every vehicle's NavSatFix; the same samples and bit-identical metrics.
+  const Outcome d = sec::run_file(sec::scenario_copy("ypacarai-2asv-federated.yaml", "ros2_names: true, ", "ros2-scenario"),
+                                  "ros2", 203);
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  EXPECT_TRUE(d.report["security"]["enabled"].get<bool>());
+  expect_all_processes_ok(d.report, 1 + 2 + 2);
+  const Outcome p = run_scenario("ypacarai-2asv-federated.yaml", "ros2-ip", 203, "--in-process");
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  expect_same_mission(d.report, p.report);
+  const auto& topics = d.report["traffic"]["topics"];
+  EXPECT_TRUE(topics.contains("rt/aquafel/sample")) << topics.dump();
+  EXPECT_FALSE(topics.contains("aquafel/sample")) << topics.dump();
+  for (const char* fix : {"rt/aquafel/vehicle_0/fix", "rt/aquafel/vehicle_1/fix"}) {
+    ASSERT_TRUE(topics.contains(fix)) << topics.dump();
+    EXPECT_GT(topics[fix]["bytes"].get<long>(), 0);
   }
 }
