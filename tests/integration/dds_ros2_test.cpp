@@ -9,10 +9,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
-#include <filesystem>
-#include <string>
-#include <thread>
-
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
@@ -21,6 +17,9 @@
 #include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <filesystem>
+#include <string>
+#include <thread>
 
 #include "aquafel/dds/bus.hpp"
 #include "aquafel/dds/convert.hpp"
@@ -80,7 +79,8 @@ class Ros2Reader {
     const auto end = std::chrono::steady_clock::now() + timeout;
     fdds::SubscriptionMatchedStatus s;
     do {
-      if (reader_ && reader_->get_subscription_matched_status(s) == ReturnCode_t::RETCODE_OK && s.current_count > 0)
+      if (reader_ && reader_->get_subscription_matched_status(s) == ReturnCode_t::RETCODE_OK &&
+          s.current_count > 0)
         return true;
       std::this_thread::sleep_for(20ms);
     } while (std::chrono::steady_clock::now() < end);
@@ -207,11 +207,15 @@ TEST(DdsRos2, SecuredTheMonitorsEnclaveReadsFixesAndOnlyTheOwnerWritesThem) {
   set_intraprocess_delivery(false);
   const fs::path fleet = fs::temp_directory_path() / ("aquafel-ros2-" + std::to_string(getpid()));
   fs::remove_all(fleet);
-  ASSERT_EQ(sh(std::string(AQUAFEL_PKI_EXE) + " init " + fleet.string() + " --vehicles 2 --nodes 0 > /dev/null"), 0);
+  ASSERT_EQ(sh(std::string(AQUAFEL_PKI_EXE) + " init " + fleet.string() +
+               " --vehicles 2 --nodes 0 > /dev/null"),
+            0);
   const LakeMap map = georeferenced_map();
   {
-    Participant vehicle(202, "aquafel-vehicle-0", ros2_naming(), pki_identity(fleet.string(), "vehicle-0"));
-    Participant other(202, "aquafel-vehicle-1", ros2_naming(), pki_identity(fleet.string(), "vehicle-1"));
+    Participant vehicle(202, "aquafel-vehicle-0", ros2_naming(),
+                        pki_identity(fleet.string(), "vehicle-0"));
+    Participant other(202, "aquafel-vehicle-1", ros2_naming(),
+                      pki_identity(fleet.string(), "vehicle-1"));
     Participant monitor(202, "ros2-node", {}, pki_identity(fleet.string(), "monitor"));
     ASSERT_TRUE(monitor.secured());
     FixReader fixes(monitor, "rt/aquafel/vehicle_0/fix", kFixType);
@@ -221,7 +225,8 @@ TEST(DdsRos2, SecuredTheMonitorsEnclaveReadsFixesAndOnlyTheOwnerWritesThem) {
     SampleReader samples(monitor, "rt/aquafel/sample", kSampleType, "vehicle.*");
     DdsPort port(vehicle, {RoleKind::kVehicle, 0}, PortOptions{false, &map});
     // Access control: vehicle 1 may write its own fix only.
-    EXPECT_THROW(Writer<sensor_msgs::msg::NavSatFix>(other, WriterOptions{"aquafel/vehicle_0/fix"}), std::runtime_error);
+    EXPECT_THROW(Writer<sensor_msgs::msg::NavSatFix>(other, WriterOptions{"aquafel/vehicle_0/fix"}),
+                 std::runtime_error);
     Writer<sensor_msgs::msg::NavSatFix> own(other, WriterOptions{"aquafel/vehicle_1/fix"});
     expect_delivered(port, fixes, samples);
     EXPECT_FALSE(ros2_samples.matched(kNoMatch));

@@ -52,7 +52,8 @@ TEST(TopicTable, Ros2NamesPrefixEveryTopicWithRt) {
   EXPECT_EQ(wire_topic_name("aquafel/sample", true), "rt/aquafel/sample");
   EXPECT_EQ(wire_topic_name(topic_name(Topic::kFix), true, 3), "rt/aquafel/vehicle_3/fix");
   EXPECT_EQ(wire_topic_name(topic_name(Topic::kFix), false, 12), "aquafel/vehicle_12/fix");
-  EXPECT_THROW(wire_topic_name(topic_name(Topic::kFix), true), std::invalid_argument);  // whose fix?
+  EXPECT_THROW(wire_topic_name(topic_name(Topic::kFix), true),
+               std::invalid_argument);  // whose fix?
   Topic found{};
   ASSERT_TRUE(find_topic("rt/aquafel/sample", &found));
   EXPECT_EQ(found, Topic::kSample);
@@ -80,16 +81,16 @@ TEST(TopicTable, Ros2NamesDropTheKeyOnlyWhereRos2Reads) {
 
 TEST(TopicTable, WritersAreTheRolesThatWriteEachTopic) {
   // The permissions aquafel-pki grants (were hand-written lists before the table).
-  const std::set<std::string> server = {"aquafel/mission",    "aquafel/command",    "aquafel/welcome",
-                                        "aquafel/guidance",   "aquafel/fit_report", "aquafel/zone_plan",
-                                        "aquafel/exploration", "aquafel/sample_ack", "aquafel/heartbeat",
-                                        "aquafel/bye",        "aquafel/status"};
-  const std::set<std::string> node = {"aquafel/hello",      "aquafel/heartbeat", "aquafel/bye",
-                                      "aquafel/guidance",   "aquafel/fit_report", "aquafel/sample_ack",
-                                      "aquafel/model",      "aquafel/status"};
-  const std::set<std::string> vehicle = {"aquafel/hello",  "aquafel/heartbeat", "aquafel/bye",
-                                         "aquafel/vehicle_state", "aquafel/sample", "aquafel/waypoint",
-                                         "aquafel/status", "aquafel/vehicle_{id}/fix"};
+  const std::set<std::string> server = {
+      "aquafel/mission",    "aquafel/command",   "aquafel/welcome",     "aquafel/guidance",
+      "aquafel/fit_report", "aquafel/zone_plan", "aquafel/exploration", "aquafel/sample_ack",
+      "aquafel/heartbeat",  "aquafel/bye",       "aquafel/status"};
+  const std::set<std::string> node = {
+      "aquafel/hello",      "aquafel/heartbeat",  "aquafel/bye",   "aquafel/guidance",
+      "aquafel/fit_report", "aquafel/sample_ack", "aquafel/model", "aquafel/status"};
+  const std::set<std::string> vehicle = {
+      "aquafel/hello",  "aquafel/heartbeat", "aquafel/bye",    "aquafel/vehicle_state",
+      "aquafel/sample", "aquafel/waypoint",  "aquafel/status", "aquafel/vehicle_{id}/fix"};
   EXPECT_EQ(written_by(writers::kS), server);
   EXPECT_EQ(written_by(writers::kN), node);
   EXPECT_EQ(written_by(writers::kV), vehicle);
@@ -175,18 +176,18 @@ TEST(NavSatFix, SerializesWithRos2sLayout) {
   ASSERT_TRUE(type.serialize(&m, &payload));
   std::vector<unsigned char> b(payload.data, payload.data + payload.length);
   ASSERT_EQ(b.size(), 4u + 121u);
-  EXPECT_EQ(b[1], 1u);  // CDR_LE
-  EXPECT_EQ(at<std::int32_t>(b, 0), 100);                 // stamp.sec
-  EXPECT_EQ(at<std::uint32_t>(b, 4), 500000000u);         // stamp.nanosec
-  EXPECT_EQ(at<std::uint32_t>(b, 8), 4u);                 // frame_id length with its NUL
+  EXPECT_EQ(b[1], 1u);                             // CDR_LE
+  EXPECT_EQ(at<std::int32_t>(b, 0), 100);          // stamp.sec
+  EXPECT_EQ(at<std::uint32_t>(b, 4), 500000000u);  // stamp.nanosec
+  EXPECT_EQ(at<std::uint32_t>(b, 8), 4u);          // frame_id length with its NUL
   EXPECT_EQ(std::string(reinterpret_cast<const char*>(b.data() + 4 + 12)), "gps");
-  EXPECT_EQ(at<std::int8_t>(b, 16), 0);                   // status.status
-  EXPECT_EQ(at<std::uint16_t>(b, 18), 1u);                // status.service
-  EXPECT_EQ(at<double>(b, 24), -25.5);                    // latitude
-  EXPECT_EQ(at<double>(b, 32), -57.25);                   // longitude
-  EXPECT_TRUE(std::isnan(at<double>(b, 40)));             // altitude
-  EXPECT_EQ(at<double>(b, 48 + 8 * 8), 2.5);              // position_covariance[8]
-  EXPECT_EQ(at<std::uint8_t>(b, 120), 2u);                // position_covariance_type
+  EXPECT_EQ(at<std::int8_t>(b, 16), 0);        // status.status
+  EXPECT_EQ(at<std::uint16_t>(b, 18), 1u);     // status.service
+  EXPECT_EQ(at<double>(b, 24), -25.5);         // latitude
+  EXPECT_EQ(at<double>(b, 32), -57.25);        // longitude
+  EXPECT_TRUE(std::isnan(at<double>(b, 40)));  // altitude
+  EXPECT_EQ(at<double>(b, 48 + 8 * 8), 2.5);   // position_covariance[8]
+  EXPECT_EQ(at<std::uint8_t>(b, 120), 2u);     // position_covariance_type
 }
 
 // ---- ros2/aquafel_msgs ------------------------------------------------------------------------
@@ -200,12 +201,14 @@ std::string read_text(const std::string& path) {
 
 /// The fields (ROS 2 type, name) of struct `name` in an IDL file, in order, IDL types mapped to
 /// ROS 2's (an enum is 4 bytes on the wire: uint32).
-std::vector<std::pair<std::string, std::string>> idl_fields(const std::string& idl, const std::string& name) {
+std::vector<std::pair<std::string, std::string>> idl_fields(const std::string& idl,
+                                                            const std::string& name) {
   static const std::map<std::string, std::string> ros = {
-      {"long", "int32"},          {"unsigned long", "uint32"}, {"long long", "int64"},
-      {"unsigned long long", "uint64"}, {"double", "float64"},  {"boolean", "bool"},
-      {"string", "string"},       {"octet", "uint8"},          {"Phase", "uint32"},
-      {"CommandKind", "uint32"}};
+      {"long", "int32"},      {"unsigned long", "uint32"},
+      {"long long", "int64"}, {"unsigned long long", "uint64"},
+      {"double", "float64"},  {"boolean", "bool"},
+      {"string", "string"},   {"octet", "uint8"},
+      {"Phase", "uint32"},    {"CommandKind", "uint32"}};
   const std::string text = read_text(idl);
   const auto begin = text.find("struct " + name + "\n");
   EXPECT_NE(begin, std::string::npos) << name;
@@ -243,7 +246,8 @@ TEST(Ros2Messages, EveryEchoableTopicHasItsMsgFieldForField) {
   for (const auto& t : all_topics()) {
     if (t.ros == Exposure::kList || t.topic == Topic::kFix) continue;  // NavSatFix is ROS 2's own
     const std::string type = std::string(t.type_name).substr(std::string("aquafel_idl::").size());
-    ASSERT_TRUE(idl_of.count(type)) << "an echoable topic without ros2/aquafel_msgs/msg/" << type << ".msg";
+    ASSERT_TRUE(idl_of.count(type))
+        << "an echoable topic without ros2/aquafel_msgs/msg/" << type << ".msg";
     const auto idl = idl_fields(src + "/idl/" + idl_of.at(type) + ".idl", type);
     EXPECT_FALSE(idl.empty()) << type;
     EXPECT_EQ(msg_fields(src + "/ros2/aquafel_msgs/msg/" + type + ".msg"), idl) << type;
