@@ -176,6 +176,9 @@ TEST(DdsRos2, DefaultNamingIsUnchanged) {
   EXPECT_EQ(Writer<aquafel_idl::Sample>(plain).topic_name(), "aquafel/sample");
   EXPECT_EQ(Writer<aquafel_idl::Sample>(ros).topic_name(), "rt/aquafel/sample");
   EXPECT_EQ(Writer<aquafel_idl::Guidance>(ros).topic_name(), "rt/aquafel/guidance");
+  // dds: {navsatfix: true} without ROS 2 names: the fix under its plain name.
+  EXPECT_EQ(Writer<sensor_msgs::msg::NavSatFix>(plain, WriterOptions{"aquafel/vehicle_0/fix"}).topic_name(),
+            "aquafel/vehicle_0/fix");
 }
 
 TEST(DdsRos2, ARos2ReaderGetsSamplesAndFixesFromAVehicle) {
