@@ -10,6 +10,7 @@
 #include <mutex>
 
 #include "aquafel/core/bus.hpp"
+#include "aquafel/core/map.hpp"
 #include "aquafel/dds/participant.hpp"
 
 namespace aquafel::dds {
@@ -23,6 +24,10 @@ struct PortOptions {
   /// Bytes of further sensor data each published sample carries (scenario sensor.payload_bytes,
   /// at most kMaxSamplePayload): a synthetic record, for measuring richer samples on the wire.
   std::size_t sample_payload_bytes = 0;
+  /// A vehicle publishes a NavSatFix of each state it publishes on "aquafel/vehicle_N/fix"
+  /// (scenario dds.navsatfix), positioned with this map's georeference (dds/fix.hpp); null =
+  /// no fix topic. The map must outlive the port.
+  const LakeMap* fix_map = nullptr;
 };
 constexpr std::size_t kMaxSamplePayload = 4096;  ///< the IDL bound of Sample.payload
 
