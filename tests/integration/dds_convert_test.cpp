@@ -301,7 +301,9 @@ TEST(DdsConvert, CompactModelsDeliverTheNodesValuesExactly) {
     } else {
       EXPECT_LT(w.payload().size(), 2 * m.cells.size() * bytes_per_value(c.encoding)) << spelling;
     }
-    if (quantized(c.encoding)) EXPECT_LT(3 * bytes, f32_bytes) << spelling;
+    if (quantized(c.encoding)) {
+      EXPECT_LT(3 * bytes, f32_bytes) << spelling;
+    }
   }
   // Without the node's codes the converter encodes the values itself (not for q8-delta).
   const ZoneModel q = from_idl(to_idl(raw, ModelCoding{ModelEncoding::kQ8, false}));

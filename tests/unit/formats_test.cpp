@@ -284,6 +284,7 @@ TEST(Scenario, SensorPayloadBytesAreReadAndBounded) {
   EXPECT_EQ(parse_scenario(scenario_text() + "sensor: {payload_bytes: 1016}\n", "s.yaml").sample_payload_bytes, 1016);
   const std::string big = error_of([] { parse_scenario(scenario_text() + "sensor: {payload_bytes: 5000}\n", "s.yaml"); });
   EXPECT_TRUE(contains(big, "sensor.payload_bytes must be in 0..4096")) << big;
+}
 
 TEST(Scenario, Ros2NamesAndNavSatFixAreRead) {
   const Scenario d = parse_scenario(scenario_text(), "s.yaml");

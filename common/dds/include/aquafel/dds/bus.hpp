@@ -21,13 +21,13 @@ struct PortOptions {
   /// Zone nodes start with the plan (scenario topology.nodes at-plan): a secured server or
   /// vehicle announces itself while they come up (see DdsPort::Impl::plan_seen).
   bool announce_on_plan = false;
-  /// Bytes of further sensor data each published sample carries (scenario sensor.payload_bytes,
-  /// at most kMaxSamplePayload): a synthetic record, for measuring richer samples on the wire.
-  std::size_t sample_payload_bytes = 0;
   /// A vehicle publishes a NavSatFix of each state it publishes on "aquafel/vehicle_N/fix"
   /// (scenario dds.navsatfix), positioned with this map's georeference (dds/fix.hpp); null =
   /// no fix topic. The map must outlive the port.
   const LakeMap* fix_map = nullptr;
+  /// Bytes of further sensor data each published sample carries (scenario sensor.payload_bytes,
+  /// at most kMaxSamplePayload): a synthetic record, for measuring richer samples on the wire.
+  std::size_t sample_payload_bytes = 0;
 };
 constexpr std::size_t kMaxSamplePayload = 4096;  ///< the IDL bound of Sample.payload
 
