@@ -45,6 +45,7 @@ struct Outcome {
   long taken = 0;            ///< every sample every vehicle instance took
   double mse = 0.0;
   bool finished = false;
+  std::vector<std::string> vehicle_failures;  ///< each live vehicle's failure ("" = ended well)
 };
 
 struct Harness {
@@ -95,6 +96,8 @@ struct Harness {
     o.stats = b.run(3600.0);
     bus = nullptr;
     for (auto& [k, n] : taken) o.taken += n;
+    for (int v = 0; v < config.vehicles; ++v)
+      if (Role* r = b.role({RoleKind::kVehicle, v})) o.vehicle_failures.push_back(r->failure());
     auto* s = dynamic_cast<ServerRole*>(b.role({RoleKind::kServer, 0}));
     o.finished = s && s->finished() && s->failure().empty() && !s->result().mean.empty();
     if (s) {
@@ -456,6 +459,35 @@ TEST(Faults, RestartedServerGivesTheNodesItKnewTheJoinWindow) {
     EXPECT_NE(e.what, "lost") << to_string(e.peer);
     EXPECT_NE(e.what, "zone taken over by the server") << to_string(e.peer);
   }
+}
+
+// A vehicle cut off near the end of a lock-step mission is declared lost (it did not answer for
+// answer_s) and the mission finishes without it; the link heals just after. The server repeats
+// SHUTDOWN for bye_s to every peer that joined, lost or not, so the vehicle ends with the
+// mission instead of waiting out server_gone_s and failing. (A starved 16-ASV run declared every
+// vehicle lost at FINISH; they all waited 300 s for a server that had gone.)
+TEST(Faults, VehicleDeclaredLostAtTheEndStillGetsTheShutdown) {
+  Harness clean;
+  clean.faults.delay_s = 0.001;
+  const Outcome c = clean.run();
+  ASSERT_TRUE(c.finished) << c.failure;
+  const double end = c.stats.end_s;
+  Harness h;
+  h.faults.delay_s = 0.001;
+  h.protocol.answer_s = 1.0;
+  h.protocol.server_gone_s = 30.0;
+  // Cut off from the mission's middle (it lasts under 0.1 s of bus time): lost after answer_s,
+  // the rest runs without it in a few ms, and the heal falls inside bye_s after the end.
+  h.faults.partitions.push_back({{RoleKind::kVehicle, 1}, end / 2, end / 2 + 2 * h.protocol.answer_s + 0.5});
+  const Outcome o = h.run();
+  ASSERT_TRUE(o.finished) << o.failure;
+  bool lost = false;
+  for (const auto& e : o.result.events) lost |= e.peer == Address{RoleKind::kVehicle, 1} && e.what == "lost";
+  ASSERT_TRUE(lost) << "the partition did not make vehicle/1 lost: adjust its window (clean end " << end << " s)";
+  ASSERT_EQ(o.vehicle_failures.size(), 4u);
+  for (std::size_t v = 0; v < o.vehicle_failures.size(); ++v)
+    EXPECT_EQ(o.vehicle_failures[v], "") << "vehicle/" << v;
+  EXPECT_LT(o.stats.end_s, end + 10.0) << "a vehicle waited for the server that had gone";
 }
 
 }  // namespace

@@ -74,6 +74,15 @@ void ServerRole::hear(const Address& from, double now) {
   it->second.rejoining = false;
 }
 
+// A peer declared lost may be alive behind a slow or healing link (a starved machine answered
+// after answer_s): SHUTDOWN is repeated for bye_s to every peer that ever joined, lost or not,
+// so the living ones end too instead of waiting out server_gone_s.
+bool ServerRole::all_said_bye() const {
+  for (const auto& [a, p] : peers_)
+    if (p.joined && !pending_.byes.count(a)) return false;
+  return true;
+}
+
 void ServerRole::done(const std::string& failure) {
   failure_ = failure;
   stage_ = Stage::kDone;
@@ -248,10 +257,7 @@ void ServerRole::handle(const Message& m, double now, Outbox& out) {
     hear(b->from, now);
     if (stage_ != Stage::kShutdown) return;
     pending_.byes.insert(b->from);
-    bool all = true;
-    for (const auto& [a, p] : peers_)
-      if (p.joined && !p.lost && !pending_.byes.count(a)) all = false;
-    if (all) stage_ = Stage::kDone;  // everyone said goodbye: no need to wait out bye_s
+    if (all_said_bye()) stage_ = Stage::kDone;  // everyone said goodbye: no need to wait out bye_s
     return;
   }
   if (const auto* st = std::get_if<VehicleState>(&m)) {
@@ -405,10 +411,7 @@ void ServerRole::tick_time(double now, Outbox& out) {
     }
   }
   if (stage_ == Stage::kShutdown) {
-    bool all = true;
-    for (const auto& [a, p] : peers_)
-      if (p.joined && !p.lost && !pending_.byes.count(a)) all = false;
-    if (all || now - shutdown_at_ >= pc.bye_s) {
+    if (all_said_bye() || now - shutdown_at_ >= pc.bye_s) {
       stage_ = Stage::kDone;
       return;
     }

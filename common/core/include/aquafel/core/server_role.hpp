@@ -68,6 +68,7 @@ class ServerRole : public Role {
 
  private:
   enum class Stage { kJoining, kRunning, kShutdown, kDone };
+  bool all_said_bye() const;
   struct Peer {
     bool joined = false;
     bool lost = false;
