@@ -5,8 +5,8 @@
     x mode {federated, centralized}
 
 with aquafel-run --isolate (root: every process in its own network namespace, the bridge's
-counters give the bytes on the wire), in lock-step on the Ypacarai map after a 10 km
-exploration, and writes DIR/study.csv, DIR/study.md and, with aquafel_study_plot (tests/bench), DIR/study.png.
+counters give the bytes on the wire), in lock-step (zone nodes from the start, the lock-step
+default) on the Ypacarai map after a 10 km exploration, and writes DIR/study.csv, DIR/study.md and, with aquafel_study_plot (tests/bench), DIR/study.png.
 
 At the server link it records the payload (serialized bytes the server's readers took plus what
 its writers sent: the runner's server_link) and the wire (the server host's interface, tx + rx:
@@ -26,6 +26,7 @@ RUN = os.environ.get("AQUAFEL_RUN", os.path.join(ROOT, "build", "tools", "aquafe
 PLOT = os.path.join(ROOT, "build", "tests", "bench", "aquafel_study_plot")
 PAYLOAD_NAMES = {0: "1 value", 32: "5 parameters", 1016: "1 KB"}
 FIELDS = ["fleet", "payload_bytes", "payload", "exploitation_km", "mode", "ok", "wall_s", "samples", "mse_lake",
+          "peers_lost",
           "server_payload_in", "server_payload_out", "server_wire_tx", "server_wire_rx", "all_wire_tx",
           "delivered_payload"]
 
@@ -48,7 +49,6 @@ truth:
 seed: 1
 clock: {{mode: lockstep}}
 dds: {{domain: 96, transport: localhost{", security: off" if insecure else ""}}}
-topology: {{nodes: at-plan}}
 sensor: {{range: [0, 1], payload_bytes: {payload}}}
 """
     path = os.path.join(d, "scenario.yaml")
@@ -73,7 +73,10 @@ def measure(d, fleet, payload, km, mode, insecure):
     r = json.load(open(path))
     t = r["traffic"]
     server = next(h for h in t["interfaces"].values() if h["role"] == "server")
+    # A peer declared lost (a starved machine) changes the mission: such a run is flagged.
+    lost = sum(1 for e in r.get("events", []) if e["what"] in ("lost", "never joined"))
     row.update(ok=1, wall_s=round(r["wall_s"], 2), samples=r["samples"], mse_lake=r["metrics"]["mse_lake"],
+               peers_lost=lost,
                server_payload_in=t["server_link"]["in_bytes"], server_payload_out=t["server_link"]["out_bytes"],
                server_wire_tx=server["tx_bytes"], server_wire_rx=server["rx_bytes"],
                all_wire_tx=sum(h["tx_bytes"] for h in t["interfaces"].values()),
@@ -101,8 +104,9 @@ def table(rows):
         fw = f["server_wire_tx"] + f["server_wire_rx"]
         cw = c["server_wire_tx"] + c["server_wire_rx"]
         mark = lambda a, b: f"**{a / b:.2f}**" if a < b else f"{a / b:.2f}"
+        flag = " (peers lost: %d / %d)" % (f["peers_lost"], c["peers_lost"]) if f["peers_lost"] or c["peers_lost"] else ""
         out.append(f"| {fleet} | {PAYLOAD_NAMES.get(payload, payload)} | {km} km | {kb(fp)} / {kb(cp)} | "
-                   f"{kb(fw)} / {kb(cw)} | {mark(fp, cp)} | {mark(fw, cw)} | {f['samples']} / {c['samples']} |")
+                   f"{kb(fw)} / {kb(cw)} | {mark(fp, cp)} | {mark(fw, cw)} | {f['samples']} / {c['samples']}{flag} |")
     return "\n".join(out)
 
 
