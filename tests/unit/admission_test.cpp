@@ -154,6 +154,31 @@ TEST(Admission, RunRoleKeepsForgedMessagesFromTheRoleAndCountsThem) {
   EXPECT_EQ(role.rejections().at(reason::kUnknownWriter), 1);
 }
 
+// A port whose clock stands still (the role's timer is long due) with a backlog queued, as after
+// a step that blocked the role for seconds.
+struct BacklogPort : ScriptPort {
+  double now() override { return 10.0; }
+};
+
+struct FirstPollRole : CountingRole {
+  int heard_at_first_poll = -1;
+  void on_time(double now, Outbox& out) override {
+    if (heard_at_first_poll < 0) heard_at_first_poll = heard;
+    CountingRole::on_time(now, out);
+  }
+};
+
+// The whole backlog reaches the role before its timers run: leases checked after a long step
+// would otherwise find every peer whose heartbeat is still queued silent.
+TEST(Admission, RunRoleHandsTheRoleItsBacklogBeforeItsTimers) {
+  BacklogPort port;
+  for (int i = 0; i < 200; ++i)
+    port.script.push_back({Heartbeat{{RoleKind::kVehicle, i % 4}, 1}, known(RoleKind::kVehicle, i % 4)});
+  FirstPollRole role;
+  EXPECT_EQ(run_role(role, port, {}), "");
+  EXPECT_EQ(role.heard_at_first_poll, 200);
+}
+
 TEST(Admission, CleanMissionsRefuseNothingWithTheSpeedCheck) {
   const LakeMap map = test::ellipse_map(60, 90);
   const GroundTruth truth = shekel_truth(map, {{18.0, 25.0, 40.0}, {42.0, 66.0, 90.0}});

@@ -131,6 +131,10 @@ InMemoryBus::Stats InMemoryBus::run(double until_s) {
   return stats_;
 }
 
+namespace {
+constexpr double kDrainS = 0.05;  ///< run_role: at most this long on queued messages before the timers
+}  // namespace
+
 std::string run_role(Role& role, Port& port, const std::function<bool()>& stop_requested,
                      const std::function<void()>& idle) {
   Outbox out;
@@ -151,7 +155,7 @@ std::string run_role(Role& role, Port& port, const std::function<bool()>& stop_r
     }
     // Wake at the role's time, and at least every 100 ms to see a stop request.
     const double deadline = std::min(role.wake_at(), port.now() + 0.1);
-    if (port.receive(deadline, m, origin)) {
+    auto handle = [&]() {
       const std::string refused = check_origin(m, origin);
       if (refused.empty()) {
         role.on_message(m, port.now(), out);
@@ -159,6 +163,14 @@ std::string run_role(Role& role, Port& port, const std::function<bool()>& stop_r
       } else {
         role.refuse(refused);
       }
+    };
+    if (port.receive(deadline, m, origin)) {
+      handle();
+      // What is already queued goes in before the timers (for up to kDrainS): after a long step
+      // (a zone take-over's fit took 2.6 s) every peer's heartbeat is waiting, and leases
+      // checked first found the whole fleet silent and declared it lost.
+      const double until = port.now() + kDrainS;
+      while (port.now() < until && port.receive(port.now(), m, origin)) handle();
     }
     const double now = port.now();
     if (now >= role.wake_at()) {
