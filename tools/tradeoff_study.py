@@ -5,8 +5,8 @@
     x mode {federated, centralized}
 
 with aquafel-run --isolate (root: every process in its own network namespace, the bridge's
-counters give the bytes on the wire), in lock-step (zone nodes from the start, the lock-step
-default) on the Ypacarai map after a 10 km exploration, and writes DIR/study.csv, DIR/study.md and, with aquafel_study_plot (tests/bench), DIR/study.png.
+counters give the bytes on the wire), in lock-step (zone nodes with the plan, the default) on
+the Ypacarai map after a 10 km exploration, and writes DIR/study.csv, DIR/study.md and, with aquafel_study_plot (tests/bench), DIR/study.png.
 
 At the server link it records the payload (serialized bytes the server's readers took plus what
 its writers sent: the runner's server_link) and the wire (the server host's interface, tx + rx:

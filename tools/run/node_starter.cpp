@@ -15,7 +15,19 @@ NodeStarter::NodeStarter(std::string progress_path, int nodes, std::function<int
       start_of_(std::move(start_of)) {}
 
 void NodeStarter::tick(ProcessControl& control, double elapsed_s) {
-  if (done_ || elapsed_s - last_read_ < 0.02) return;
+  if (done_) return;
+  if (zones_ >= 0) {  // the plan is known: the next node, once the last one had its share of the CPU
+    if (elapsed_s - last_start_ < kStaggerS) return;
+    const int k = next_;
+    const Start s = start_of_(k, assignment_);
+    control.start(node_index_(k), s.args, s.netns);
+    last_start_ = elapsed_s;
+    if (++next_ < std::min(zones_, nodes_)) return;
+    std::fprintf(stderr, "aquafel-run: started %d zone node(s) by %.2f s\n", next_, elapsed_s);
+    done_ = true;
+    return;
+  }
+  if (elapsed_s - last_read_ < 0.02) return;
   last_read_ = elapsed_s;
   std::ifstream in(progress_path_);
   if (!in) return;
@@ -24,15 +36,14 @@ void NodeStarter::tick(ProcessControl& control, double elapsed_s) {
   const auto j = nlohmann::json::parse(ss.str(), nullptr, false);
   if (j.is_discarded() || !j.contains("plan")) return;  // being replaced, or no plan yet
   zones_ = j["plan"].at("zones").get<int>();
-  const auto assignment = j["plan"].at("assignment").get<std::vector<int>>();
-  for (int k = 0; k < nodes_ && k < zones_; ++k) {
-    const Start s = start_of_(k, assignment);
-    control.start(node_index_(k), s.args, s.netns);
-  }
-  std::fprintf(stderr, "aquafel-run: the plan has %d zone(s): started %d zone node(s) at %.2f s\n", zones_,
-               std::min(zones_, nodes_), elapsed_s);
+  assignment_ = j["plan"].at("assignment").get<std::vector<int>>();
+  std::fprintf(stderr, "aquafel-run: the plan has %d zone(s) at %.2f s: starting their nodes\n", zones_, elapsed_s);
   started_at_ = elapsed_s;
-  done_ = true;
+  if (std::min(zones_, nodes_) <= 0) {
+    done_ = true;
+    return;
+  }
+  tick(control, elapsed_s);  // the first at once
 }
 
 }  // namespace aquafel::tools

@@ -4,7 +4,9 @@
 /// node K for each zone K, in an isolated network with the server and the zone's own vehicles
 /// as its only initial peers. Nodes of zones that do not exist never start. With
 /// `topology: {placement: node-on-vehicle}` node K starts on the host of its zone's first vehicle
-/// (its network namespace), as it would run on one of its zone's boats.
+/// (its network namespace), as it would run on one of its zone's boats. Nodes start kStaggerS
+/// apart: sixteen secured participants starting at once starved two cores for over the 4 s
+/// lease (every vehicle was declared lost).
 #include <functional>
 #include <string>
 #include <vector>
@@ -34,9 +36,11 @@ class NodeStarter {
   int nodes_;
   std::function<int(int)> node_index_;
   std::function<Start(int, const std::vector<int>&)> start_of_;
-  double last_read_ = -1.0, started_at_ = -1.0;
+  static constexpr double kStaggerS = 0.25;
+  double last_read_ = -1.0, started_at_ = -1.0, last_start_ = -1e9;
   bool done_ = false;
-  int zones_ = -1;
+  int zones_ = -1, next_ = 0;
+  std::vector<int> assignment_;
 };
 
 }  // namespace aquafel::tools
