@@ -13,6 +13,8 @@ its writers sent: the runner's server_link) and the wire (the server host's inte
 every RTPS, discovery and security byte). The payloads beyond one value are synthetic
 (`sensor: {payload_bytes: N}`: N bytes of further sensor data on every sample, which no learner
 reads): 5 parameters = 4 more doubles (32 B), 1 KB = a spectrum-sized record (1016 B more).
+There are no faults in these runs, so the lease is 30 s (heartbeats stay at 0.5 s): a 16-ASV
+secured start-up of 33 processes on two cores must not be taken for lost peers.
 
 Usage: sudo tools/tradeoff_study.py DIR [--fleets 4,8,16] [--payloads 0,32,1016]
        [--lengths 10,20] [--modes federated,centralized] [--insecure] [--resume]
@@ -50,6 +52,7 @@ seed: 1
 clock: {{mode: lockstep}}
 dds: {{domain: 96, transport: localhost{", security: off" if insecure else ""}}}
 sensor: {{range: [0, 1], payload_bytes: {payload}}}
+protocol: {{heartbeat_s: 0.5, lease_s: 30}}  # no faults here: 33 secured processes start on two cores
 """
     path = os.path.join(d, "scenario.yaml")
     with open(path, "w") as f:

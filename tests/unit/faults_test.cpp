@@ -217,6 +217,23 @@ TEST(Faults, ZoneNodesThatJoinOnlyAfterThePlanGiveTheCleanResult) {
   expect_none_lost(o);
 }
 
+// Nodes slower to join than a command's answer time (answer_s) but within the join lease are
+// waited for: the mission is the clean one.
+TEST(Faults, ZoneNodesSlowerThanTheAnswerTimeAreWaitedForUntilTheJoinLease) {
+  const Outcome clean = clean_run();
+  Harness h;
+  h.faults.delay_s = 0.001;
+  h.protocol.answer_s = 5.0;
+  h.protocol.join_lease_s = 30.0;
+  for (int k = 0; k < 4; ++k) h.faults.partitions.push_back({{RoleKind::kNode, k}, 0.0, 20.0});
+  const Outcome o = h.run();
+  ASSERT_TRUE(o.finished) << o.failure;
+  EXPECT_TRUE(o.result.events.empty()) << "a node was declared lost: " << to_string(o.result.events.front().peer);
+  EXPECT_EQ(o.result.mean, clean.result.mean);
+  EXPECT_GT(o.stats.end_s, 20.0);
+  expect_none_lost(o);
+}
+
 TEST(Faults, ZoneNodeThatNeverJoinsIsLostAfterTheJoinLeaseAndItsZoneTakenOver) {
   Harness h;
   h.faults.delay_s = 0.001;

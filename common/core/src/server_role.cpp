@@ -309,6 +309,7 @@ void ServerRole::handle(const Message& m, double now, Outbox& out) {
     if (config_.lockstep) {
       if (pending_.active && fr->tick == pending_.cmd.tick && pending_.cmd.kind != CommandKind::kFinish) {
         pending_.reports[k] = fr->report;
+        nodes_answered_.insert(k);
         pending_.last = "node report";
         pending_.last_from = a;
       }
@@ -427,10 +428,14 @@ void ServerRole::tick_time(double now, Outbox& out) {
   if (pending_.active) {
     if (!fleet_gone(now) && complete()) finish_step(now, out);
     // A peer that is heard but does not answer for answer_s is lost all the same (bounded
-    // repeats: the step goes on without it).
+    // repeats: the step goes on without it). A zone node that has not answered yet has the join
+    // lease from the plan to join and answer: it starts with the plan (sixteen secured nodes on
+    // two cores took over 15 s), and check_leases ends that wait.
     if (pending_.active && now - pending_.issued > pc.answer_s) {
-      for (const Address& a : missing())
-        declare_lost(a, peers_.at(a), now);
+      for (const Address& a : missing()) {
+        const bool joining = a.role == RoleKind::kNode && !nodes_answered_.count(a.id) && now - plan_at_ <= pc.join_lease_s;
+        if (!joining) declare_lost(a, peers_.at(a), now);
+      }
       if (complete()) finish_step(now, out);
     }
     if (pending_.active && now >= pending_.next_retry) send_command(now, out);

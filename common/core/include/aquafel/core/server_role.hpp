@@ -189,6 +189,7 @@ class ServerRole : public Role {
   double all_lost_since_ = kNever;
   double fleet_changed_ = -kNever;  ///< last time a vehicle was declared lost or came back
   int node_fits_ = 0;
+  std::set<int> nodes_answered_;  ///< zone nodes that answered a command (joined and ready)
   std::map<int, long> node_accepted_;  ///< samples each zone node reported learned
 };
 
