@@ -214,7 +214,9 @@ TEST(Gmrf, TakahashiMatchesDenseInverseForHigherAlphaAndACoarseMesh) {
     c.mesh_spacing = variant == 0 ? 1 : 2;
     Gmrf g(map, c);
     EXPECT_EQ(g.mesh_spacing(), c.mesh_spacing);
-    if (variant > 0) EXPECT_LT(g.num_nodes(), map.num_water() / 2);
+    if (variant > 0) {
+      EXPECT_LT(g.num_nodes(), map.num_water() / 2);
+    }
     const int n = map.num_water();
     const Eigen::MatrixXd a = Eigen::MatrixXd(g.observation_matrix());
     Eigen::VectorXd y = Eigen::VectorXd::Zero(n);

@@ -139,7 +139,8 @@ void NodeRole::on_message(const Message& m, double now, Outbox& out) {
     }
   } else if (const auto* d = std::get_if<ExplorationData>(&m)) {
     link_.heard(now);
-    if (d->zone == zone_ && (!data_ || d->tick > data_->tick)) data_ = *d;
+    const bool ours = d->zone == zone_ || d->zone == ExplorationData::kEveryZone;
+    if (ours && (!data_ || d->tick > data_->tick)) data_ = *d;
   } else if (const auto* st = std::get_if<VehicleState>(&m)) {
     if (st->vehicle < 0 || st->vehicle >= mission_.vehicles) return;
     states_[st->vehicle] = *st;

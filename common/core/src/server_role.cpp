@@ -595,7 +595,13 @@ void ServerRole::send_command(double now, Outbox& out) {
   } else {
     if (c.attempt > 0) {
       publish_guidance(c.tick - 1, out);
-      if (c.kind == CommandKind::kSwitch) send_plan(out);
+      if (c.kind == CommandKind::kSwitch) {
+        // The central data set again only while a node has not answered (on DDS a late node
+        // also has it from the writer's history: transient-local).
+        bool waiting = false;
+        for (int k = 0; k < num_zones(); ++k) waiting |= node_expected(k) && !pending_.reports.count(k);
+        send_plan(out, nullptr, waiting);
+      }
     }
     out.send(c);
   }
@@ -806,16 +812,21 @@ void ServerRole::publish_guidance(std::int64_t stamp, Outbox& out) {
   for (auto& [k, n] : hosted_) out.send(GuidanceMsg{stamp, n->guidance(), -1, config_.boot});
 }
 
-void ServerRole::send_plan(Outbox& out, const Address* only) {
+void ServerRole::send_plan(Outbox& out, const Address* only, bool with_data) {
   const std::int64_t tick = plan_tick_;
   if (!only || only->role == RoleKind::kVehicle || only->role == RoleKind::kNode)
     out.send(PlanMsg{tick, server_.zone_plan()});
-  if (!mission_.federated()) return;
-  for (int k = 0; k < num_zones(); ++k) {
-    if (hosted_zones_.count(k)) continue;
-    if (only && !(only->role == RoleKind::kNode && only->id == k)) continue;
-    out.send(ExplorationData{k, tick, server_.central_samples()});
+  if (!mission_.federated() || !with_data) return;
+  if (only) {
+    if (only->role == RoleKind::kNode && only->id < num_zones() && !hosted_zones_.count(only->id))
+      out.send(ExplorationData{only->id, tick, server_.central_samples()});
+    return;
   }
+  // One message for every node, not one per zone: the topic is fragmented, so it has no content
+  // filter (Fast DDS 2.9), and every node would receive every zone's copy (16 ASVs: 16 x 16).
+  bool any = false;
+  for (int k = 0; k < num_zones(); ++k) any |= !hosted_zones_.count(k);
+  if (any) out.send(ExplorationData{ExplorationData::kEveryZone, tick, server_.central_samples()});
 }
 
 void ServerRole::stop(double now, Outbox& out) {

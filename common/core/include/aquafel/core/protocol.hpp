@@ -109,8 +109,11 @@ struct PlanMsg {
 };
 
 /// The central data set a zone node starts from, in the server's order (sent at the switch).
+/// Every node starts from the same set, so the server sends it once for all (zone kEveryZone)
+/// and only re-sends it to one node by its zone (a node that joins or restarts later).
 struct ExplorationData {
-  int zone = -1;
+  static constexpr int kEveryZone = -1;
+  int zone = kEveryZone;
   std::int64_t tick = 0;
   std::vector<Sample> samples;
 };

@@ -125,7 +125,8 @@ class ServerRole : public Role {
   void revive(const Address& a, double now, Outbox& out);
   /// Every vehicle is lost, for less than server_gone_s: hold rather than end the mission.
   bool fleet_gone(double now);
-  void send_plan(Outbox& out, const Address* only = nullptr);
+  /// The plan, and (`with_data`) the central data set the zone nodes start from.
+  void send_plan(Outbox& out, const Address* only = nullptr, bool with_data = true);
   void publish_guidance(std::int64_t stamp, Outbox& out);
   void accept_sample(const Sample& s, Outbox& out);
   /// Deduplicates on (vehicle, boot, seq); a duplicate is counted and acknowledged again.
