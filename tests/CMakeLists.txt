@@ -7,6 +7,7 @@ add_executable(aquafel_core_tests
   unit/truth_test.cpp
   unit/zones_test.cpp
   unit/water_keeper_test.cpp
+  unit/land_route_test.cpp
   unit/planner_test.cpp
   unit/metrics_test.cpp
   unit/random_test.cpp
@@ -21,6 +22,7 @@ gtest_discover_tests(aquafel_core_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT
 if(AQUAFEL_BUILD_APPS)
   add_executable(aquafel_io_tests
     unit/geojson_test.cpp
+    unit/island_lake_test.cpp
     unit/render_test.cpp
     unit/formats_test.cpp
     unit/mission_params_test.cpp

@@ -11,6 +11,7 @@ add_library(aquafel_core
   src/selected_inverse.cpp
   src/truth.cpp
   src/water_keeper.cpp
+  src/land_route.cpp
   src/zones.cpp
   src/metrics.cpp
   src/fusion.cpp

@@ -23,6 +23,8 @@ VehicleConfig vehicle_config(const MissionConfig& config, int vehicle) {
   vc.vmax = config.vmax;
   vc.budget = config.total_distance;
   vc.clip_to_budget = config.clip_to_budget;
+  vc.keep_off_land = config.keep_off_land;
+  vc.route_round_islands = config.route_round_islands;
   vc.lawnmower_step = config.lawnmower_step;
   vc.lawnmower_axis = vehicle % 2;
   vc.lawnmower_first_sample_shifted = config.lawnmower_first_sample_shifted;

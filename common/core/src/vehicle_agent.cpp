@@ -49,6 +49,10 @@ void VehicleAgent::advance_to(Vec2 target) {
   if (config_.clip_to_budget && state_.distance >= config_.budget - 1e-9) state_.done = true;
 }
 
+Vec2 VehicleAgent::off_land(Vec2 from, Vec2 to) const {
+  return config_.keep_off_land ? keeper_->around_land(from, to) : to;
+}
+
 Vec2 VehicleAgent::swarm_target(const Guidance& g) {
   const Vec2 x = state_.position;
   const Vec2 un = id_ < static_cast<int>(g.uncertainty_targets.size())
@@ -71,14 +75,21 @@ Vec2 VehicleAgent::swarm_target(const Guidance& g) {
   v.x = std::clamp(v.x, -config_.vmax, config_.vmax);
   v.y = std::clamp(v.y, -config_.vmax, config_.vmax);
   const Vec2 attempted = x + v;
+  if (config_.route_round_islands && keeper_->crosses_island(x, wanted)) {
+    // The swarm pulls across an island: a step as long as the clamped one round it.
+    const Vec2 to = keeper_->toward(x, keeper_->project(wanted).position, v.norm());
+    state_.velocity = keeper_->config().mode == ProjectionMode::kRowShift ? v : to - x;
+    return to;
+  }
   if (keeper_->config().mode == ProjectionMode::kRowShift) {
     state_.velocity = v;  // the authors' code keeps the velocity
-    return keeper_->project(attempted).position;
+    return off_land(x, keeper_->project(attempted).position);
   }
   Vec2 to = keeper_->slide(x, attempted);
   if (distance(x, to) < 0.25 * std::max(1e-9, v.norm())) ++stalled_;
   else stalled_ = 0;
   if (stalled_ >= 2) to = keeper_->path_step(x, wanted, config_.vmax);  // around the land
+  to = off_land(x, to);
   state_.velocity = to - x;
   return to;
 }
@@ -107,7 +118,7 @@ void VehicleAgent::move_lawnmower() {
       n = keeper_->project(n).position;
     }
   }
-  advance_to(n);
+  advance_to(off_land(c, n));
 }
 
 const VehicleState& VehicleAgent::step(const Guidance& g, std::int64_t tick) {

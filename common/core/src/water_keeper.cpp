@@ -48,6 +48,7 @@ WaterKeeper::WaterKeeper(const LakeMap& map, ProjectionConfig config)
         safe_min_y_ = std::min(safe_min_y_, y);
         safe_max_y_ = std::max(safe_max_y_, y);
       }
+  find_islands();
   if (num_safe_ == 0)
     throw std::invalid_argument("map '" + map.name() + "' has no safe cell with a margin of " +
                                 std::to_string(m) + " cells");

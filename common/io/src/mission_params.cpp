@@ -42,6 +42,12 @@ const std::vector<MissionParam>& table() {
        "a check interval ends when the leading vehicle did not move", AQ_SWITCH(stuck_leader_stop)},
       {"clip_to_budget", "mission", T::kSwitch, "", 0, 1, {},
        "vehicles stop exactly at their distance budget", AQ_SWITCH(clip_to_budget)},
+      {"keep_off_land", "mission", T::kSwitch, "", 0, 1, {},
+       "no straight step crosses land: a step that would cross it goes round (0: the authors' motion)",
+       AQ_SWITCH(keep_off_land)},
+      {"route_round_islands", "mission", T::kSwitch, "", 0, 1, {},
+       "a swarm pull across an island is followed round it (0: the vehicle stays on the near shore)",
+       AQ_SWITCH(route_round_islands)},
       {"projection", "mission", T::kChoice, "", 0, 0, {"row_shift", "nearest_safe"},
        "how a position on land is put back into the safe water",
        [](MissionConfig& m, const ParamValue& v) {

@@ -89,4 +89,9 @@ class LakeMap {
   bool has_geo_ = false;
 };
 
+/// True when the straight segment a -> b (cells) enters no land cell and stays on the grid: every
+/// cell whose interior it crosses is water (grid traversal, Amanatides & Woo 1987; O(cells
+/// crossed)). Passing exactly through a cell corner touches neither of the two cells beside it.
+bool segment_on_water(const LakeMap& map, Vec2 a, Vec2 b);
+
 }  // namespace aquafel

@@ -70,6 +70,13 @@ struct MissionConfig {
   double check_interval = 10.0;        ///< phase checks every this much mean fleet travel (cells)
   bool stuck_leader_stop = true;       ///< a check interval ends if the leader did not move
   bool clip_to_budget = false;         ///< vehicles stop exactly at total_distance
+  /// No step crosses land: a step that would cross it goes round instead (WaterKeeper::around_land).
+  /// false = the authors' motion, whose row-shift projection can carry a vehicle across a
+  /// peninsula or an island.
+  bool keep_off_land = true;
+  /// When the swarm pulls a vehicle across an island, it steps along the shortest safe route
+  /// round the island instead (the authors' projection leaves it on the near shore).
+  bool route_round_islands = false;
   Coefficients classic{2.0, 2.0, 0.0, 0.0};
   Coefficients explore{2.0187, 0.0, 3.2697, 0.0};
   Coefficients exploit{3.6845, 1.5614, 0.0, 3.1262};

@@ -23,6 +23,10 @@ struct VehicleConfig {
   double vmax = 3.0;              ///< cells per iteration per axis
   double budget = 200.0;          ///< cells
   bool clip_to_budget = false;
+  /// Every step's straight segment stays on water (WaterKeeper::around_land).
+  bool keep_off_land = true;
+  /// A swarm pull across an island is followed round it (WaterKeeper::toward).
+  bool route_round_islands = false;
   double lawnmower_step = 2.0;    ///< cells
   /// Lawnmower sweep axis: 0 = along x (even vehicles in the authors' code), 1 = along y.
   int lawnmower_axis = 0;
@@ -69,6 +73,8 @@ class VehicleAgent {
   Vec2 swarm_target(const Guidance& g);
   void move_lawnmower();
   void advance_to(Vec2 target);
+  /// `to`, or where the vehicle gets without crossing land (config_.keep_off_land).
+  Vec2 off_land(Vec2 from, Vec2 to) const;
   double uniform(double hi) { return rng_.uniform(hi); }
 
   int id_;

@@ -52,6 +52,19 @@ class WaterKeeper {
   /// (8-connected breadth-first distances): gets a vehicle out of a bay whose straight line to
   /// its target crosses land. Returns `from` when the goal is unreachable.
   Vec2 path_step(Vec2 from, Vec2 goal, double max_len) const;
+  /// Where a vehicle at `from` that wants to go to `to` (safe) ends this step without crossing
+  /// land: `to` when the straight segment stays on water (segment_on_water); otherwise the
+  /// farthest point of the shortest safe route to `to` (A* on safe cells, 8-connected, no corner
+  /// cutting past land) that is in straight sight of `from` and no farther from it than `to` is,
+  /// so islands and peninsulas are gone round, never crossed. `from` when `to` is unreachable.
+  Vec2 around_land(Vec2 from, Vec2 to) const { return toward(from, to, distance(from, to)); }
+  /// A step of at most `reach` cells from `from` toward `goal` (safe) that crosses no land: along
+  /// the straight segment when it stays on water, else along the shortest safe route as above.
+  Vec2 toward(Vec2 from, Vec2 goal, double reach) const;
+  /// An island cell: land not 8-connected through land to the grid's border.
+  bool is_island(Cell c) const { return map_->in_bounds(c) && island_[map_->flat(c)] != 0; }
+  /// True when the straight segment a -> b passes through an island cell.
+  bool crosses_island(Vec2 a, Vec2 b) const;
 
  private:
   struct Run {
@@ -63,6 +76,10 @@ class WaterKeeper {
   std::vector<std::vector<Run>> rows_;  ///< safe runs per row (kRowShift)
   int safe_min_y_ = 0, safe_max_y_ = 0;
   int num_safe_ = 0;
+  /// Shortest safe route of cells from `s` to `g` (both included; empty when unreachable).
+  std::vector<Cell> safe_route(Cell s, Cell g) const;
+  void find_islands();
+  std::vector<std::uint8_t> island_;  ///< per cell: island land (find_islands)
 };
 
 }  // namespace aquafel
