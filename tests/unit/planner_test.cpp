@@ -9,6 +9,7 @@
 #include "aquafel/core/mission.hpp"
 #include "aquafel/core/random.hpp"
 #include "aquafel/core/simulator.hpp"
+#include "aquafel/core/swarm_guide.hpp"
 #include "aquafel/core/truth.hpp"
 #include "test_maps.hpp"
 
@@ -227,5 +228,27 @@ TEST(Simulate, MaxIterationsEndsAMissionThatCannotUseItsBudget) {
   EXPECT_LE(r.iterations, 32);
   EXPECT_GE(r.iterations, 30);
 }
+}  // namespace
+}  // namespace aquafel
+
+namespace aquafel {
+namespace {
+
+TEST(ZoneCoefficients, ExploitUntilASampleLiesAtThePeakThenMapTheZone) {
+  MissionConfig m = make_mission(Planner::kAquafelFederated, Profile::kImproved, 4, 60.0);
+  ASSERT_TRUE(m.zone_map_after_peak);
+  const Vec2 peak{20.5, 30.5};
+  const Coefficients before = zone_coefficients(m, {{10.5, 30.5}}, peak);
+  EXPECT_EQ(before.c1, m.exploit.c1);
+  EXPECT_EQ(before.c3, m.exploit.c3);
+  const Coefficients after = zone_coefficients(m, {{10.5, 30.5}, {21.5, 31.5}}, peak);
+  EXPECT_EQ(after.c1, m.explore.c1);
+  EXPECT_EQ(after.c2, m.explore.c2);
+  EXPECT_EQ(after.c3, m.explore.c3);
+  EXPECT_EQ(after.c4, m.exploit.c4);
+  const MissionConfig ref = make_mission(Planner::kAquafelFederated, Profile::kReference, 4, 60.0);
+  EXPECT_EQ(zone_coefficients(ref, {peak}, peak).c3, ref.exploit.c3);  // the authors' exploitation
+}
+
 }  // namespace
 }  // namespace aquafel

@@ -122,6 +122,7 @@ MissionConfig make_mission(Planner planner, Profile profile, int vehicles,
       m.check_interval = 0.0;
       m.clip_to_budget = true;
       m.route_round_islands = true;
+      m.zone_map_after_peak = true;
       m.epsilon = {65.0, 135.0, 0.13, 0.95, 0.05};
       break;
   }

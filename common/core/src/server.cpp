@@ -97,6 +97,10 @@ bool MissionServer::on_sample(const Sample& s) {
   }
   screen_.accept(s);
   if (phase_ == Phase::kExploration) central_samples_.push_back(s);
+  const int zone = phase_ == Phase::kExploitation && s.vehicle < static_cast<int>(plan_.assignment.size())
+                       ? plan_.assignment[s.vehicle]
+                       : -1;
+  if (zone >= 0 && zone < static_cast<int>(zone_positions_.size())) zone_positions_[zone].push_back(s.position);
   ls_[s.vehicle] = central_->add_and_fit(s);
   return true;
 }
@@ -167,6 +171,7 @@ void MissionServer::update_central_guidance() {
     for (int k = 0; k < plan_.zones.size(); ++k) {
       guidance_[1 + k].max_mean = map_->water_position(maxima[k].max_mean);
       guidance_[1 + k].max_uncertainty = map_->water_position(maxima[k].max_uncertainty);
+      guidance_[1 + k].coeff = zone_coefficients(config_, zone_positions_[k], guidance_[1 + k].max_mean);
       ++guidance_[1 + k].version;
     }
   }
@@ -294,6 +299,7 @@ void MissionServer::switch_phase() {
   if (config_.targets_in_safe_area)
     for (auto& r : zone_targets_) r = keeper_.safe_subset(r);
   guidance_.resize(1 + plan_.zones.size());
+  zone_positions_.assign(plan_.zones.size(), {});
   for (int k = 0; k < plan_.zones.size(); ++k) {
     Guidance& g = guidance_[1 + k];
     g.swarm = k;

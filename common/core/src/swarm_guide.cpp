@@ -2,6 +2,18 @@
 
 namespace aquafel {
 
+Coefficients zone_coefficients(const MissionConfig& m, const std::vector<Vec2>& zone_samples,
+                               Vec2 peak) {
+  if (!m.zone_map_after_peak) return m.exploit;
+  for (Vec2 p : zone_samples)
+    if (distance(p, peak) <= m.peak_pin_radius) {
+      Coefficients c = m.explore;
+      c.c4 = m.exploit.c4;
+      return c;
+    }
+  return m.exploit;
+}
+
 bool zone_best(const std::vector<VehicleState>& states, const std::vector<int>& members,
                ZoneBestRule rule, Vec2* best) {
   const VehicleState* pick = nullptr;

@@ -69,6 +69,7 @@ bool ZoneNode::on_sample(const Sample& s) {
   if (verdict.first.empty()) verdict = screen_.check(s);
   if (!verdict.first.empty()) return refuse(verdict.first, verdict.second);
   screen_.accept(s);
+  zone_positions_.push_back(s.position);
   const double ls = learner_->add_and_fit(s);
   ++accepted_;
   pending_.vehicles.push_back(s.vehicle);
@@ -85,6 +86,7 @@ FitReport ZoneNode::end_sampling_event() {
     const Learner::Maxima m = learner_->update_maxima();
     guidance_.max_mean = map_->water_position(m.max_mean);
     guidance_.max_uncertainty = map_->water_position(m.max_uncertainty);
+    guidance_.coeff = zone_coefficients(config_, zone_positions_, guidance_.max_mean);
     ++guidance_.version;
   }
   return r;

@@ -80,6 +80,11 @@ struct MissionConfig {
   Coefficients classic{2.0, 2.0, 0.0, 0.0};
   Coefficients explore{2.0187, 0.0, 3.2697, 0.0};
   Coefficients exploit{3.6845, 1.5614, 0.0, 3.1262};
+  /// AquaFeL exploitation: once a zone sample lies within `peak_pin_radius` cells of the zone's
+  /// estimated peak, the sub-swarm takes the exploration c1, c2, c3 (toward the zone's most
+  /// uncertain cell) with the exploitation c4 and maps its zone (zone_coefficients).
+  bool zone_map_after_peak = false;
+  double peak_pin_radius = 2.0;  ///< cells
   EpsilonSchedule epsilon;
   ZoneConfig zones;
   ZoneBestRule zone_best = ZoneBestRule::kBestCurrentMember;

@@ -102,6 +102,7 @@ class MissionServer {
   WaterKeeper keeper_;
   std::vector<int> target_cells_;  ///< water indices eligible as swarm targets
   std::vector<std::vector<int>> zone_targets_;  ///< per zone, its cells eligible as targets
+  std::vector<std::vector<Vec2>> zone_positions_;  ///< per zone, its samples (centralized exploitation)
   int v_;
   Phase phase_ = Phase::kExploration;
   std::unique_ptr<Learner> central_;

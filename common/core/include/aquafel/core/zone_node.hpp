@@ -61,6 +61,7 @@ class ZoneNode {
   std::unique_ptr<Learner> learner_;
   std::vector<int> cells_;
   std::vector<int> members_;
+  std::vector<Vec2> zone_positions_;  ///< where the zone's accepted samples were taken
   Guidance guidance_;
   FitReport pending_;
   int rejected_ = 0;
