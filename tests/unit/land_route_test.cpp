@@ -87,69 +87,73 @@ void expect_track_on_water(const LakeMap& m, const std::vector<Vec2>& t, const s
   }
 }
 
+/// One vehicle on island_lake() with the test's projection mode, stepped with fixed guidance.
+class IslandDrive {
+ public:
+  explicit IslandDrive(ProjectionMode mode) : keeper_(map_, [&] {
+    ProjectionConfig pc;
+    pc.mode = mode;
+    return pc;
+  }()) {
+    config_.budget = 1e9;
+  }
+  const LakeMap& map() const { return map_; }
+  VehicleConfig& config() { return config_; }
+  /// The track of `ticks` steps from `start`; `nearest` (optional) = closest approach to `goal`.
+  std::vector<Vec2> drive(Vec2 start, std::uint64_t seed, const Guidance& g, int ticks,
+                          Vec2 goal = {}, double* nearest = nullptr) {
+    VehicleAgent v(0, start, keeper_, config_, seed, sensor_);
+    for (int tick = 1; tick <= ticks; ++tick) {
+      v.step(g, tick);
+      if (nearest) *nearest = std::min(*nearest, distance(v.state().position, goal));
+    }
+    return v.track();
+  }
+
+ private:
+  LakeMap map_ = island_lake();
+  WaterKeeper keeper_;
+  Still sensor_;
+  VehicleConfig config_;
+};
+
+/// Every swarm target at `goal`.
+Guidance pull_to(Vec2 goal) {
+  Guidance g;
+  g.coeff = {0.0, 2.0, 2.0, 2.0};
+  g.inertia = 0.5;
+  g.gbest = g.max_uncertainty = g.max_mean = goal;
+  return g;
+}
+
 // No swarm pull (c = 0, inertia 1): each vehicle keeps its initial velocity, south-east at a
 // seeded angle, from north-west of the island onto it. Its steps end on land; the projection
 // (row shift: along the row, often to the island's far side) must not carry it across.
 TEST_P(IslandCrossing, AVehicleDriftingOntoTheIslandNeverCrossesIt) {
-  const LakeMap m = island_lake();
-  ProjectionConfig pc;
-  pc.mode = GetParam();
-  const WaterKeeper keeper(m, pc);
-  Still sensor;
-  VehicleConfig vc;
-  vc.budget = 1e9;
+  IslandDrive d(GetParam());
   Guidance g;
   g.coeff = {0.0, 0.0, 0.0, 0.0};
-  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
-    VehicleAgent v(0, {14.5, 6.5}, keeper, vc, seed, sensor);
-    for (int tick = 1; tick <= 40; ++tick) v.step(g, tick);
-    expect_track_on_water(m, v.track(), "seed " + std::to_string(seed));
-  }
+  for (std::uint64_t seed = 1; seed <= 40; ++seed)
+    expect_track_on_water(d.map(), d.drive({14.5, 6.5}, seed, g, 40), "seed " + std::to_string(seed));
 }
 
 // Every swarm target on the far side: the step points straight across the island.
 TEST_P(IslandCrossing, AVehicleGuidedToTheFarSideNeverCrossesTheIsland) {
-  const LakeMap m = island_lake();
-  ProjectionConfig pc;
-  pc.mode = GetParam();
-  const WaterKeeper keeper(m, pc);
-  Still sensor;
-  VehicleConfig vc;
-  vc.budget = 1e9;
-  Guidance g;
-  g.coeff = {0.0, 2.0, 2.0, 2.0};
-  g.inertia = 0.5;
-  g.gbest = g.max_uncertainty = g.max_mean = {50.5, 20.5};
-  for (const Vec2 start : {Vec2{10.5, 19.5}, Vec2{12.5, 9.5}, Vec2{15.5, 30.5}}) {
-    VehicleAgent v(0, start, keeper, vc, 11, sensor);
-    for (int tick = 1; tick <= 300; ++tick) v.step(g, tick);
-    expect_track_on_water(m, v.track(), "from " + std::to_string(start.x));
-  }
+  IslandDrive d(GetParam());
+  for (const Vec2 start : {Vec2{10.5, 19.5}, Vec2{12.5, 9.5}, Vec2{15.5, 30.5}})
+    expect_track_on_water(d.map(), d.drive(start, 11, pull_to({50.5, 20.5}), 300),
+                          "from " + std::to_string(start.x));
 }
 
 // With route_round_islands (the improved profile) the same pull is followed round the island.
 TEST_P(IslandCrossing, WithRouteRoundIslandsAVehicleGuidedToTheFarSideGetsThere) {
-  const LakeMap m = island_lake();
-  ProjectionConfig pc;
-  pc.mode = GetParam();
-  const WaterKeeper keeper(m, pc);
-  Still sensor;
-  VehicleConfig vc;
-  vc.budget = 1e9;
-  vc.route_round_islands = true;
-  Guidance g;
-  g.coeff = {0.0, 2.0, 2.0, 2.0};
-  g.inertia = 0.5;
+  IslandDrive d(GetParam());
+  d.config().route_round_islands = true;
   const Vec2 goal{50.5, 20.5};
-  g.gbest = g.max_uncertainty = g.max_mean = goal;
-  VehicleAgent v(0, {10.5, 19.5}, keeper, vc, 11, sensor);
   double nearest = 1e9;
-  for (int tick = 1; tick <= 100; ++tick) {
-    v.step(g, tick);
-    nearest = std::min(nearest, distance(v.state().position, goal));
-  }
-  expect_track_on_water(m, v.track(), "route");
-  EXPECT_LT(nearest, 4.0) << "it ends at " << v.state().position.x << "," << v.state().position.y;
+  const auto track = d.drive({10.5, 19.5}, 11, pull_to(goal), 100, goal, &nearest);
+  expect_track_on_water(d.map(), track, "route");
+  EXPECT_LT(nearest, 4.0) << "it ends at " << track.back().x << "," << track.back().y;
 }
 
 TEST(Islands, LandEnclosedByWaterIsAnIslandAndTheShoreIsNot) {
