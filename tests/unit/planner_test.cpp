@@ -241,7 +241,7 @@ TEST(ZoneCoefficients, ExploitUntilASampleLiesAtThePeakThenMapTheZone) {
   const Coefficients before = zone_coefficients(m, {{10.5, 30.5}}, peak);
   EXPECT_EQ(before.c1, m.exploit.c1);
   EXPECT_EQ(before.c3, m.exploit.c3);
-  const Coefficients after = zone_coefficients(m, {{10.5, 30.5}, {21.5, 31.5}}, peak);
+  const Coefficients after = zone_coefficients(m, {{10.5, 30.5}, {21.0, 31.0}}, peak);
   EXPECT_EQ(after.c1, m.explore.c1);
   EXPECT_EQ(after.c2, m.explore.c2);
   EXPECT_EQ(after.c3, m.explore.c3);

@@ -84,7 +84,7 @@ struct MissionConfig {
   /// estimated peak, the sub-swarm takes the exploration c1, c2, c3 (toward the zone's most
   /// uncertain cell) with the exploitation c4 and maps its zone (zone_coefficients).
   bool zone_map_after_peak = false;
-  double peak_pin_radius = 2.0;  ///< cells
+  double peak_pin_radius = 1.0;  ///< cells
   EpsilonSchedule epsilon;
   ZoneConfig zones;
   ZoneBestRule zone_best = ZoneBestRule::kBestCurrentMember;
