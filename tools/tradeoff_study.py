@@ -113,6 +113,39 @@ def table(rows):
     return "\n".join(out)
 
 
+def crossovers(rows):
+    """Markdown: per fleet and payload, the exploitation length at which federated starts to cost
+    the server less than centralized, extrapolated linearly from the measured lengths (each
+    mode's fixed cost plus its cost per km of exploitation)."""
+    by = {(r["fleet"], r["payload_bytes"], r["exploitation_km"], r["mode"]): r for r in rows if r["ok"]}
+    out = ["| fleet | sample payload | per km of exploitation, fed / cent [KB] (payload) | payload crossover | "
+           "per km, fed / cent [KB] (wire) | wire crossover |", "|---|---|---|---|---|---|"]
+    for (fleet, payload) in sorted({k[:2] for k in by}):
+        kms = sorted({k[2] for k in by if k[:2] == (fleet, payload)})
+        if len(kms) < 2:
+            continue
+        a, b = kms[0], kms[-1]
+        try:
+            f = [by[(fleet, payload, km, "federated")] for km in (a, b)]
+            c = [by[(fleet, payload, km, "centralized")] for km in (a, b)]
+        except KeyError:
+            continue
+        cells = []
+        for pick in (lambda r: r["server_payload_in"] + r["server_payload_out"],
+                     lambda r: r["server_wire_tx"] + r["server_wire_rx"]):
+            fa, fb, ca, cb = pick(f[0]), pick(f[1]), pick(c[0]), pick(c[1])
+            fs, cs = (fb - fa) / (b - a), (cb - ca) / (b - a)
+            if fa <= ca:
+                at = f"below {a} km"
+            elif cs > fs:
+                at = f"{a + (fa - ca) / (cs - fs):.0f} km"
+            else:
+                at = "none (federated grows as fast)"
+            cells += [f"{fs / 1000:.1f} / {cs / 1000:.1f}", at]
+        out.append(f"| {fleet} | {PAYLOAD_NAMES.get(payload, payload)} | " + " | ".join(cells) + " |")
+    return "\n".join(out)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("out")
@@ -149,7 +182,7 @@ def main():
         w.writeheader()
         for r in rows:
             w.writerow(r)
-    md = table(rows)
+    md = table(rows) + "\n\n" + crossovers(rows)
     open(os.path.join(a.out, "study.md"), "w").write(md + "\n")
     print(md)
     if os.path.exists(PLOT):
