@@ -545,7 +545,10 @@ WireScan scan_capture(const std::string& pcap, const std::string& out_dir) {
   const std::string wire = s.str();
   w.bytes = static_cast<long>(wire.size());
   for (auto at = wire.find("aquafel/"); at != std::string::npos; at = wire.find("aquafel/", at + 1)) {
-    if (at >= 7 && wire.compare(at - 7, 7, "<topic>") == 0) ++w.in_permissions;
+    // In the permissions documents of the handshakes: <topic>aquafel/..., <topic>rt/aquafel/...
+    const bool granted = (at >= 7 && wire.compare(at - 7, 7, "<topic>") == 0) ||
+                         (at >= 10 && wire.compare(at - 10, 10, "<topic>rt/") == 0);
+    if (granted) ++w.in_permissions;
     else w.topic_names = true;
   }
   for (const auto& e : fs::directory_iterator(out_dir + "/roles")) {
