@@ -68,7 +68,7 @@ struct ServerApp::Impl {
               mission.federated() ? mission.vehicles : 0, to_string(mission.planner), to_string(mission.profile),
               realtime() ? "real time" : "lock-step");
 
-    dds::DdsPort port(participant, role.address(), {scenario.nodes_at_plan});
+    dds::DdsPort port(participant, role.address(), {app::announce_on_plan(scenario)});
     const double start = port.now();
     if (opt.pause_guidance_at_s >= 0) {  // fault injection for tests: no guidance for a while
       port.drop_outgoing = [this, &port, start](const Message& m) {

@@ -195,7 +195,7 @@ struct VehicleApp::Impl {
     role.on_failsafe = [this](bool holding, double now) { record_failsafe(holding, now); };
     if (position) log->info("position from {}: waiting for a fix", position->describe());
     dds::PortOptions port_options;
-    port_options.announce_on_plan = scenario.nodes_at_plan;
+    port_options.announce_on_plan = app::announce_on_plan(scenario);
     port_options.sample_payload_bytes = static_cast<std::size_t>(scenario.sample_payload_bytes);
     port_options.fix_map = app::role_navsatfix(opt, scenario) ? &map : nullptr;
     dds::DdsPort port(participant, role.address(), port_options);

@@ -464,6 +464,10 @@ TEST(DdsConvert, SessionMessagesRoundTrip) {
   const ExplorationData rd = from_idl(to_idl(d));
   EXPECT_EQ(rd.samples.size(), 2u);
   EXPECT_EQ(rd.samples[1].value, 0.25);
+  d.zone = ExplorationData::kEveryZone;  // the one copy for every zone node
+  EXPECT_EQ(from_idl(to_idl(d)).zone, ExplorationData::kEveryZone);
+  d.zone = -2;
+  EXPECT_THROW(from_idl(to_idl(d)), std::invalid_argument);
   aquafel_idl::Heartbeat bad_hb;
   bad_hb.id(-4);
   EXPECT_THROW(from_idl(bad_hb), std::invalid_argument);

@@ -28,6 +28,13 @@ ProtocolConfig protocol_config(const RoleOptions& o, const io::Scenario& s) {
 // Four republications per guidance timeout, so a vehicle's watchdog never trips while its
 // learner lives even when one or two are lost; changed guidance goes out at once. At real speed
 // (120 s timeout) that is every 30 s; at time scale 400, every 75 ms.
+// Re-announcing for the nodes that start with the plan helps only when announcements are rare
+// (a radio link: 120 s); with the default 1 s a newcomer hears us within a second anyway. And a
+// re-announcement (a user_data change) is not free: in the compose deployment, lock-step, the
+// vehicles' answers to the switch did not reach the server for 15 s, through the 1-2-4-8 s
+// re-announcements.
+bool announce_on_plan(const io::Scenario& s) { return s.nodes_at_plan && s.dds.announcement_s > 5.0; }
+
 double guidance_period_s(const io::Scenario& s) {
   return s.clock.guidance_timeout_s / s.clock.time_scale / 4.0;
 }

@@ -636,7 +636,7 @@ aquafel_idl::ExplorationData to_idl(const ExplorationData& m) {
 
 ExplorationData from_idl(const aquafel_idl::ExplorationData& m) {
   ExplorationData o;
-  if (m.zone() < 0) bad("ExplorationData: negative zone");
+  if (m.zone() < ExplorationData::kEveryZone) bad("ExplorationData: zone below -1 (every zone)");
   o.zone = m.zone();
   o.tick = m.tick();
   o.samples.reserve(m.samples().size());

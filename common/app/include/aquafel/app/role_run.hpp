@@ -15,6 +15,9 @@ namespace aquafel::app {
 /// Protocol timers: joining and the server's silence are bounded by --timeout.
 ProtocolConfig protocol_config(const RoleOptions& options, const io::Scenario& scenario);
 
+/// Secured server and vehicles re-announce themselves while the zone nodes start with the plan,
+/// when the scenario announces rarely (dds.announcement_s > 5 s).
+bool announce_on_plan(const io::Scenario& scenario);
 /// Real time: how often a learner republishes guidance, well inside the vehicles' failsafe
 /// timeout at the scenario's time scale (and at most every 0.25 s).
 double guidance_period_s(const io::Scenario& scenario);
