@@ -53,6 +53,7 @@ clock: {{mode: lockstep}}
 dds: {{domain: 96, transport: localhost{", security: off" if insecure else ""}}}
 sensor: {{range: [0, 1], payload_bytes: {payload}}}
 protocol: {{heartbeat_s: 0.5, lease_s: 30}}  # no faults here: 33 secured processes start on two cores
+topology: {{nodes: at-plan}}
 """
     path = os.path.join(d, "scenario.yaml")
     with open(path, "w") as f:

@@ -264,8 +264,9 @@ TEST(Scenario, RadioBudgetTimersAreReadAndChecked) {
 }
 
 TEST(Scenario, TopologyPlacesNodesAndRefusesContradictions) {
-  const Scenario d = parse_scenario(scenario_text(), "s.yaml");  // lock-step too: nodes with the plan
-  EXPECT_TRUE(d.nodes_at_plan);
+  const Scenario d = parse_scenario(scenario_text(), "s.yaml");  // lock-step: nodes at the start
+  EXPECT_FALSE(d.nodes_at_plan);
+  EXPECT_TRUE(parse_scenario(scenario_text() + "topology: {nodes: at-plan}\n", "s.yaml").nodes_at_plan);
   EXPECT_FALSE(parse_scenario(scenario_text() + "topology: {nodes: at-start}\n", "s.yaml").nodes_at_plan);
   EXPECT_FALSE(d.node_on_vehicle);
   const Scenario v = parse_scenario(scenario_text() + "topology: {placement: node-on-vehicle}\n", "s.yaml");

@@ -394,7 +394,10 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     get(c, d, "profiles_file", &s.dds.profiles_file, "dds");
     if (s.dds.domain < 0 || s.dds.domain > 232) c.add(d["domain"], "dds.domain must be in 0..232");
   }
-  s.nodes_at_plan = true;  // both clocks (docs/benchmarks.md "Two topologies": at-start cost 2.6-6.5x the wire)
+  // At-plan costs far less wire (docs/benchmarks.md "Two topologies"), but in lock-step the nodes'
+  // secured join then falls on the switch: at 20 % loss a node took over the join lease and its
+  // zone was taken over (CI: lockstep_loss). So lock-step keeps at-start by default.
+  s.nodes_at_plan = s.clock.mode == ClockMode::kRealTime;
   if (root["topology"].IsDefined()) {
     const auto topo = root["topology"];
     check_keys(c, topo, "topology", {"nodes", "placement"});

@@ -80,11 +80,11 @@ struct Scenario {
   /// its defaults. Wall seconds.
   ProtocolConfig protocol;
   /// Deployment (`topology: {nodes: at-plan | at-start}`, node-per-zone): aquafel-run starts the
-  /// zone nodes with the plan, only for the zones that exist (at-plan, the default in both
-  /// clocks), or with the mission, one per possible zone (at-start: idle ones stay idle, and each
-  /// node meets every vehicle: in lock-step, secured, 2.6x the wire at 4 ASVs and 6.5x at 8, and
-  /// slower, although their joins are off the switch's critical path).
-  bool nodes_at_plan = true;
+  /// zone nodes with the plan, only for the zones that exist (at-plan, the default in real time),
+  /// or with the mission, one per possible zone (at-start, the default in lock-step: idle ones
+  /// stay idle and each node meets every vehicle, 2.6x the wire at 4 ASVs and 6.5x at 8 secured,
+  /// but the nodes' joins stay off the switch, which at 20 % loss took over the join lease).
+  bool nodes_at_plan = false;
   /// `topology: {placement: node-per-zone | node-on-vehicle}`: with node-on-vehicle, the zone
   /// node runs on one of its zone's boats (with --isolate: in the first assigned vehicle's
   /// network namespace, so the node and that vehicle talk off the radio). The boat is known

@@ -1,0 +1,15 @@
+# Open (issue 8): the server SIGKILLed at half the mission, about when it switches to exploitation, and restarted 3 s later. In 2 of about 20 runs (two CI runs) the lake MSE came out 0.0049 instead of 0.0005-0.0012, with no peer lost or zone taken over; not in CI until that is understood.
+name: realtime-server-restart-at-switch
+map: ../maps/ypacarai.geojson
+cell_size_m: 100
+vehicles: 4
+planner: aquafel_federated
+profile: reference
+distances_km: {exploration: 10, total: 20}
+truth:
+  generate: {seed: 1000001}
+seed: 1
+clock: {mode: realtime, time_scale: 400, speed_mps: 2.0, guidance_timeout_s: 120}
+dds: {domain: 72, transport: localhost}
+faults:
+  - {at: 0.5, kill: server, restart_after_s: 3}
