@@ -19,6 +19,8 @@ struct NodeApp::Impl {
   std::shared_ptr<spdlog::logger> log;
   int zone;
   dds::Participant participant;
+  /// The role's DDS endpoints end with the process (exit_role), not with run(): see exit_role.
+  std::unique_ptr<dds::DdsPort> port_;
 
   Impl(const app::RoleOptions& o, const io::Scenario& s)
       : opt(o),
@@ -48,7 +50,8 @@ struct NodeApp::Impl {
     }
     NodeRole role(map, mission, zone, c, journal.get());
     role.on_log = [this](const std::string& l) { log->info("{}", l); };
-    dds::DdsPort port(participant, role.address());
+    port_ = std::make_unique<dds::DdsPort>(participant, role.address());
+    dds::DdsPort& port = *port_;
     log->info("zone node {} ready", zone);
     const std::string failure = run_role(role, port, app::stop_requested);
     if (!opt.out.empty()) app::write_rejections(opt.out + "/rejections.json", role.rejections());

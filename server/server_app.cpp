@@ -22,6 +22,10 @@ struct ServerApp::Impl {
   MissionConfig mission;
   std::shared_ptr<spdlog::logger> log;
   dds::Participant participant;
+  /// The role's DDS endpoints end with the process (exit_role), not with run(): see exit_role.
+  std::unique_ptr<dds::Writer<aquafel_idl::Mission>> announce_;
+  std::unique_ptr<dds::DdsPort> port_;
+  std::unique_ptr<app::IdBroker> broker_;
 
   Impl(const app::RoleOptions& o, const io::Scenario& s)
       : opt(o),
@@ -37,7 +41,8 @@ struct ServerApp::Impl {
   int run() {
     const auto t0 = std::chrono::steady_clock::now();
     // The announcement for monitors and late joiners (transient local).
-    dds::Writer<aquafel_idl::Mission> announce(participant);
+    announce_ = std::make_unique<dds::Writer<aquafel_idl::Mission>>(participant);
+    dds::Writer<aquafel_idl::Mission>& announce = *announce_;
     dds::MissionInfo info;
     info.scenario = scenario.name;
     info.map = map.name();
@@ -68,7 +73,8 @@ struct ServerApp::Impl {
               mission.federated() ? mission.vehicles : 0, to_string(mission.planner), to_string(mission.profile),
               realtime() ? "real time" : "lock-step");
 
-    dds::DdsPort port(participant, role.address(), {app::announce_on_plan(scenario)});
+    port_ = std::make_unique<dds::DdsPort>(participant, role.address(), dds::PortOptions{app::announce_on_plan(scenario)});
+    dds::DdsPort& port = *port_;
     const double start = port.now();
     if (opt.pause_guidance_at_s >= 0) {  // fault injection for tests: no guidance for a while
       port.drop_outgoing = [this, &port, start](const Message& m) {
@@ -77,7 +83,8 @@ struct ServerApp::Impl {
                t < opt.pause_guidance_at_s + opt.pause_guidance_for_s;
       };
     }
-    app::IdBroker broker(participant, mission.vehicles, mission.federated() ? mission.vehicles : 0);
+    broker_ = std::make_unique<app::IdBroker>(participant, mission.vehicles, mission.federated() ? mission.vehicles : 0);
+    app::IdBroker& broker = *broker_;
     // Progress for supervisors (aquafel-run's faults at a fraction of the mission).
     double last_progress = -1.0, progress_at = 0.0;
     bool plan_written = false;

@@ -99,6 +99,8 @@ struct VehicleApp::Impl {
   std::set<std::pair<std::uint32_t, std::uint64_t>> stored;  ///< (boot, seq) in the store
   dds::Participant participant;
   int id;
+  /// The role's DDS endpoints end with the process (exit_role), not with run(): see exit_role.
+  std::unique_ptr<dds::DdsPort> port_;
 
   Impl(const app::RoleOptions& o, const io::Scenario& s)
       : opt(o),
@@ -198,7 +200,8 @@ struct VehicleApp::Impl {
     port_options.announce_on_plan = app::announce_on_plan(scenario);
     port_options.sample_payload_bytes = static_cast<std::size_t>(scenario.sample_payload_bytes);
     port_options.fix_map = app::role_navsatfix(opt, scenario) ? &map : nullptr;
-    dds::DdsPort port(participant, role.address(), port_options);
+    port_ = std::make_unique<dds::DdsPort>(participant, role.address(), port_options);
+    dds::DdsPort& port = *port_;
     log->info("joining mission {} as vehicle {} at ({:.1f}, {:.1f})", scenario.name, id,
               role.agent().state().position.x, role.agent().state().position.y);
     const std::string failure = run_role(role, port, app::stop_requested);

@@ -30,8 +30,11 @@ std::uint32_t boot_id();
 
 /// Ends the process with `code` once the role's files are written, without tearing Fast DDS
 /// down: Fast DDS 2.9.1 can abort (PDP::check_remote_participant_liveliness assertion) when a
-/// participant is destroyed while a SIGKILLed peer's lease expires (seen in CI). Logs and
-/// streams are flushed first.
+/// participant is destroyed while a SIGKILLed peer's lease expires (seen in CI). The roles'
+/// endpoints (port, writers, readers) end here too, not with their scope: deleting a role's
+/// readers and writers while the whole fleet leaves at the mission's end corrupted Fast DDS's
+/// heap in 3 of about 8 CI runs ("double free or corruption", "malloc(): mismatching
+/// next->prev_size" in a vehicle after its last log line). Logs and streams are flushed first.
 [[noreturn]] void exit_role(int code);
 
 /// Runs `body` (returns the exit code); an exception is logged and gives exit code 1. Then, with
