@@ -46,6 +46,7 @@ struct Outcome {
   double mse = 0.0;
   bool finished = false;
   std::vector<std::string> vehicle_failures;  ///< each live vehicle's failure ("" = ended well)
+  ZonePlan plan;  ///< the (last) server's zone plan
 };
 
 struct Harness {
@@ -103,6 +104,7 @@ struct Harness {
     if (s) {
       o.result = s->result();
       o.failure = s->failure();
+      o.plan = s->mission().zone_plan();
       if (o.stats.timed_out) o.failure += " still waiting: " + s->waiting_for();
       if (!o.result.mean.empty()) o.mse = mean_squared_error(l.truth.on_water(l.map), o.result.mean);
     }
@@ -372,6 +374,32 @@ TEST(Faults, PeerHeardOnlyByItsHelloIsNotLostWhileItsEndpointsAreDiscovered) {
   EXPECT_EQ(short_lease.result.events.front().what, "lost");
 }
 
+// Lock-step: a vehicle is heard (heartbeats) but its answers do not arrive for 20 s, as when the
+// topics of its states and samples are still being matched (secured, at 20 % loss: 15 s for the
+// first command in CI). It has not answered a command yet, so it has the join window, not
+// answer_s: it is not declared lost, and the mission is the clean one.
+TEST(Faults, VehicleHeardButNotYetAnsweringHasTheJoinWindow) {
+  const Outcome clean = clean_run();
+  auto run = [](double from_s) {
+    Harness h;
+    h.faults.delay_s = 0.001;
+    h.protocol.answer_s = 5.0;
+    for (const char* m : {"vehicle_state", "sample"})
+      h.faults.withheld.push_back({{RoleKind::kVehicle, 2}, m, from_s, from_s + 20.0});
+    return h.run();
+  };
+  const Outcome o = run(0.0);
+  ASSERT_TRUE(o.finished) << o.failure;
+  EXPECT_TRUE(o.result.events.empty()) << to_string(o.result.events.front().peer) << " " << o.result.events.front().what;
+  EXPECT_EQ(o.result.mean, clean.result.mean);
+  expect_none_lost(o);
+  // Once it has answered, answer_s holds again: the same 20 s later in the mission, it is lost.
+  const Outcome later = run(clean.stats.end_s / 2);
+  bool lost = false;
+  for (const auto& e : later.result.events) lost |= to_string(e.peer) == "vehicle/2" && e.what == "lost";
+  EXPECT_TRUE(lost);
+}
+
 /// Real-time roles on the in-memory bus (virtual clock, 50x); `node_boot` offsets the nodes' boots.
 MissionRoleHooks realtime(std::uint32_t node_boot = 0) {
   MissionRoleHooks rt;
@@ -428,6 +456,44 @@ TEST(Faults, RealTimeServerRestartResumesFromItsJournalWithNothingLost) {
   EXPECT_EQ(o.stats.crashes, 1);
   expect_none_lost(o);
   EXPECT_EQ(o.result.delivery.accepted + o.result.delivery.rejected, o.taken);
+}
+
+// Real time: the server is killed right after the phase switch and restarted. Its journal held
+// the fleet's states of up to a second before the switch (a states record a second), and the
+// restarted server assigned the zones from those (at time scale 400, 8 cells away): it guided
+// vehicles to other zones than the plan they had (CI: lake MSE 0.0049 against 0.0005-0.0012).
+// The switch record holds the states the plan came from: the restarted server has the fleet's plan.
+TEST(Faults, RealTimeServerRestartAtTheSwitchKeepsThePlanTheFleetHas) {
+  auto run = [](bool restart) {
+    Harness h;
+    h.faults.delay_s = 0.001;
+    h.extra = realtime();
+    h.extra.vehicle_config = [](int, VehicleRoleConfig& c) {
+      c.lockstep = false;
+      c.time_scale = 400.0;
+      c.guidance_timeout_s = 120.0;
+    };
+    if (restart) {
+      FaultPlan::Crash c;
+      c.who = {RoleKind::kServer, 0};
+      c.restart_after_s = 0.5;
+      c.when = [&h]() {
+        auto* s = h.bus ? dynamic_cast<ServerRole*>(h.bus->role({RoleKind::kServer, 0})) : nullptr;
+        return s && s->mission().phase() != Phase::kExploration;
+      };
+      h.faults.crashes.push_back(c);
+    }
+    return h.run();
+  };
+  const Outcome clean = run(false);
+  ASSERT_TRUE(clean.finished) << clean.failure;
+  const Outcome o = run(true);
+  ASSERT_TRUE(o.finished) << o.failure;
+  EXPECT_EQ(o.stats.crashes, 1);
+  EXPECT_EQ(o.plan.assignment, clean.plan.assignment);
+  EXPECT_EQ(o.plan.zones.centre, clean.plan.zones.centre);
+  expect_none_lost(o);
+  EXPECT_LT(o.mse, 1.5 * clean.mse) << "clean " << clean.mse;
 }
 
 // Real time: a zone node dies and the server takes its zone over; then the server is killed and

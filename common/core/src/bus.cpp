@@ -1,6 +1,7 @@
 #include "aquafel/core/bus.hpp"
 
 #include <algorithm>
+#include <cstring>
 
 namespace aquafel {
 
@@ -25,13 +26,19 @@ bool InMemoryBus::partitioned(const Address& a, double t) const {
   return false;
 }
 
+bool InMemoryBus::withheld(const Address& from, const Message& m, double t) const {
+  for (const auto& w : faults_.withheld)
+    if (w.who == from && t >= w.from_s && t < w.to_s && std::strcmp(message_name(m), w.message) == 0) return true;
+  return false;
+}
+
 void InMemoryBus::publish(const Address& from, Outbox& out, double now) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (const MessagePtr& m : out.messages()) {
     ++stats_.published;
     for (auto& [to, slot] : slots_) {
       if (to == from || slot.gone) continue;
-      if (partitioned(from, now) || partitioned(to, now)) {
+      if (partitioned(from, now) || partitioned(to, now) || withheld(from, *m, now)) {
         ++stats_.dropped;
         continue;
       }

@@ -12,7 +12,7 @@ namespace {
 constexpr char kStepRecord = 'S';      // a completed lock-step command and every input it used
 constexpr char kSampleRecord = 'R';    // real time: one learned sample
 constexpr char kStatesRecord = 'T';    // real time: the fleet's latest states
-constexpr char kSwitchRecord = 'P';    // real time: the phase switch happened here
+constexpr char kSwitchRecord = 'P';    // real time: the phase switch happened here, from these states
 constexpr char kBacklogRecord = 'B';   // lock-step: a sample received during FINISH
 constexpr char kEventRecord = 'V';     // a fault the server saw (the report's list)
 constexpr char kFitRecord = 'F';       // real time: a zone node's fits (what it learned)
@@ -107,6 +107,7 @@ void ServerRole::start(double now, Outbox& out) {
     log("resumed from the journal at command " + std::to_string(cmd_));
     record_event({address(), "resumed from the journal", now, now});
     stage_ = Stage::kRunning;
+    running_since_ = now;  // the fleet's answers come over endpoints matched again
     out.send(Heartbeat{address(), config_.boot});
     if (config_.lockstep) issue(step_, now, out);
     next_wake_ = now;
@@ -206,6 +207,7 @@ void ServerRole::welcome(const Address& a, Outbox& out) {
 
 void ServerRole::start_running(double now, Outbox& out) {
   stage_ = Stage::kRunning;
+  running_since_ = now;
   int joined = 0;
   for (auto& [a, p] : peers_) {
     if (p.joined) {
@@ -274,13 +276,26 @@ void ServerRole::handle(const Message& m, double now, Outbox& out) {
       if (pending_.active && st->tick == pending_.cmd.tick &&
           (pending_.cmd.kind == CommandKind::kMove || pending_.cmd.kind == CommandKind::kSwitch)) {
         pending_.states[st->vehicle] = *st;
+        vehicles_answered_.insert(st->vehicle);
         pending_.last = "vehicle state";
         pending_.last_from = a;
       }
     } else if (stage_ == Stage::kRunning) {
       last_states_[st->vehicle] = *st;
       have_state_[st->vehicle] = true;
+      const FleetBest best = server_.fleet_best();
       server_.on_state(*st);
+      // A new fleet best (the exploration's gbest) is journaled at once: the states record, once
+      // a second, may miss the state that carried it, and a restarted server then guided the
+      // swarm to a lesser best (the in-memory bus: lake MSE up to 2.3x a clean run).
+      const FleetBest& now_best = server_.fleet_best();
+      if (journal_ && !replaying_ && (now_best.valid != best.valid || now_best.value != best.value)) {
+        codec::Writer w;
+        w.put(kStatesRecord);
+        w.put<std::uint64_t>(1);
+        w.put(*st);
+        journal_->append(w.str());
+      }
       auto& t = result_.tracks[st->vehicle];
       if (t.empty() || !(t.back() == st->position)) t.push_back(st->position);
       if (st->zone >= 0) plan_acked_.insert(a);
@@ -351,6 +366,7 @@ void ServerRole::accept_sample(const Sample& s, Outbox& out) {
           pending_.cmd.sample_vehicles.end() &&
       !pending_.samples.count(s.vehicle)) {
     pending_.samples[s.vehicle] = s;
+    vehicles_answered_.insert(s.vehicle);
     pending_.last = "vehicle sample";
     pending_.last_from = {RoleKind::kVehicle, s.vehicle};
     return;
@@ -430,10 +446,15 @@ void ServerRole::tick_time(double now, Outbox& out) {
     // A peer that is heard but does not answer for answer_s is lost all the same (bounded
     // repeats: the step goes on without it). A zone node that has not answered yet has the join
     // lease from the plan to join and answer: it starts with the plan (sixteen secured nodes on
-    // two cores took over 15 s), and check_leases ends that wait.
+    // two cores took over 15 s), and check_leases ends that wait. A vehicle that has not answered
+    // a command yet has the join window (join_s) from the start: it is heard, but its answers'
+    // topics may still be matching (secured, at 20 % loss, the first command waited 15 s for
+    // one vehicle's state; lost and back at once, it changed the mission: CI, lockstep_loss).
     if (pending_.active && now - pending_.issued > pc.answer_s) {
       for (const Address& a : missing()) {
-        const bool joining = a.role == RoleKind::kNode && !nodes_answered_.count(a.id) && now - plan_at_ <= pc.join_lease_s;
+        const bool joining =
+            (a.role == RoleKind::kNode && !nodes_answered_.count(a.id) && now - plan_at_ <= pc.join_lease_s) ||
+            (a.role == RoleKind::kVehicle && !vehicles_answered_.count(a.id) && now - running_since_ <= pc.join_s);
         if (!joining) declare_lost(a, peers_.at(a), now);
       }
       if (complete()) finish_step(now, out);
@@ -939,9 +960,13 @@ void ServerRole::realtime_time(double now, Outbox& out) {
     result_.switch_samples = server_.num_switch_samples();
     for (const auto& st : last_states_) result_.switch_distances.push_back(st.distance);
     if (journal_) {
+      // With the states the plan's assignment came from: the last states record may be up to a
+      // second older (at time scale 400, 8 cells), and a restarted server that assigned the
+      // zones from those would guide vehicles to other zones than the plan they have.
       codec::Writer w;
       w.put(kSwitchRecord);
       w.put(plan_tick_);
+      put_known_states(w);
       journal_->append(w.str());
     }
     log("phase switch: " + std::to_string(num_zones()) + " zones from " +
@@ -973,11 +998,7 @@ void ServerRole::realtime_time(double now, Outbox& out) {
   if (journal_ && now >= next_states_journal_) {
     codec::Writer w;
     w.put(kStatesRecord);
-    std::vector<VehicleState> known;
-    for (int v = 0; v < mission_.vehicles; ++v)
-      if (have_state_[v]) known.push_back(last_states_[v]);
-    w.put<std::uint64_t>(known.size());
-    for (const auto& s : known) w.put(s);
+    put_known_states(w);
     journal_->append(w.str());
     next_states_journal_ = now + 1.0;
   }
@@ -1027,6 +1048,27 @@ void ServerRole::journal_step(const Command& c, const std::vector<Sample>& sampl
   journal_->append(w.str());
 }
 
+void ServerRole::put_known_states(codec::Writer& w) const {
+  std::vector<VehicleState> known;
+  for (int v = 0; v < mission_.vehicles; ++v)
+    if (have_state_[v]) known.push_back(last_states_[v]);
+  w.put<std::uint64_t>(known.size());
+  for (const auto& s : known) w.put(s);
+}
+
+void ServerRole::replay_known_states(codec::Reader& r) {
+  const auto n = r.get<std::uint64_t>("states");
+  for (std::uint64_t i = 0; i < n; ++i) {
+    const VehicleState s = r.state();
+    if (s.vehicle < 0 || s.vehicle >= mission_.vehicles)
+      throw std::runtime_error("journal: a state of vehicle " + std::to_string(s.vehicle) + " in a fleet of " +
+                               std::to_string(mission_.vehicles));
+    last_states_[s.vehicle] = s;
+    have_state_[s.vehicle] = true;
+    server_.on_state(s);
+  }
+}
+
 void ServerRole::replay() {
   const std::vector<std::string> records = journal_->records();
   if (records.empty()) return;
@@ -1068,13 +1110,7 @@ void ServerRole::replay() {
     } else if (tag == kFitRecord) {
       realtime_fit_report(r.report());
     } else if (tag == kStatesRecord) {
-      const auto n = r.get<std::uint64_t>("states");
-      for (std::uint64_t i = 0; i < n; ++i) {
-        const VehicleState s = r.state();
-        last_states_[s.vehicle] = s;
-        have_state_[s.vehicle] = true;
-        server_.on_state(s);
-      }
+      replay_known_states(r);
     } else if (tag == kBacklogRecord) {
       const Sample smp = r.sample();
       seen_.insert(std::make_tuple(smp.vehicle, smp.boot, smp.seq));
@@ -1090,6 +1126,7 @@ void ServerRole::replay() {
       result_.events.push_back(e);
     } else if (tag == kSwitchRecord) {
       plan_tick_ = r.get<std::int64_t>("plan tick");
+      replay_known_states(r);  // the plan's assignment comes from them
       server_.begin_exploitation();
     } else if (tag == kHostRecord) {
       host_zone(r.get<std::int32_t>("hosted zone"), 0.0);

@@ -37,6 +37,14 @@ struct FaultPlan {
   };
   std::vector<Partition> partitions;
   std::vector<Crash> crashes;
+  /// One message kind from one role lost in [from_s, to_s) (e.g. a vehicle heard by its
+  /// heartbeats while the topic of its answers is still being matched).
+  struct Withheld {
+    Address who;
+    const char* message = "";  ///< message_name() of the alternative, e.g. "vehicle_state"
+    double from_s = 0.0, to_s = 0.0;
+  };
+  std::vector<Withheld> withheld;
 };
 
 class InMemoryBus {
@@ -84,6 +92,7 @@ class InMemoryBus {
   void publish(const Address& from, Outbox& out, double now);
   void reschedule(const Address& a, double now);
   bool partitioned(const Address& a, double t) const;
+  bool withheld(const Address& from, const Message& m, double t) const;
   void boot(const Address& a, double now);
 
   std::mt19937_64 rng_;

@@ -62,6 +62,8 @@ class MissionServer {
 
   Phase phase() const { return phase_; }
   const ZonePlan& zone_plan() const { return plan_; }
+  /// Exploration: the best reading any vehicle reported and where (the fleet's PSO gbest).
+  const FleetBest& fleet_best() const { return fleet_best_; }
   /// Guidance of the swarms the server leads (fleet, or zones in centralized exploitation).
   const std::vector<Guidance>& guidance() const { return guidance_; }
   /// Guidance a vehicle should follow when the server leads its swarm (nullptr otherwise).

@@ -16,6 +16,11 @@
 #include "aquafel/core/server.hpp"
 #include "aquafel/core/zone_node.hpp"
 
+namespace aquafel::codec {
+class Writer;
+class Reader;
+}  // namespace aquafel::codec
+
 namespace aquafel {
 
 struct ServerRoleConfig {
@@ -146,6 +151,9 @@ class ServerRole : public Role {
                     const std::map<int, FitReport>& reports, const std::vector<VehicleState>& states);
   void journal_event(char tag, const std::vector<int>& ints);
   void replay();
+  /// Journal records: the fleet's latest known states (real time).
+  void put_known_states(codec::Writer& w) const;
+  void replay_known_states(codec::Reader& r);
   void record_event(const PeerEvent& e);
   std::int64_t stamp() { return (std::int64_t(config_.boot) << 24) + ++rt_seq_; }
 
@@ -191,6 +199,8 @@ class ServerRole : public Role {
   double fleet_changed_ = -kNever;  ///< last time a vehicle was declared lost or came back
   int node_fits_ = 0;
   std::set<int> nodes_answered_;  ///< zone nodes that answered a command (joined and ready)
+  std::set<int> vehicles_answered_;  ///< vehicles that answered a command (lock-step)
+  double running_since_ = kNever;   ///< when the mission started (Stage::kRunning)
   std::map<int, long> node_accepted_;  ///< samples each zone node reported learned
 };
 
