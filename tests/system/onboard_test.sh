@@ -49,17 +49,20 @@ case "$case" in
   replay)
     log="$work/sensor.csv"
     { echo "time_s,value"; for t in $(seq 0 20 2000); do echo "$t,0.$((1000 + t))"; done; } > "$log"
-    wport=$((28000 + RANDOM % 900))
-    # An autopilot bridge stand-in on 127.0.0.1 collects the waypoint lines.
+    # An autopilot bridge stand-in on 127.0.0.1 collects the waypoint lines, on a port the system
+    # picks: a fixed range collided with the DDS ports of tests running alongside (7400 + 250 x
+    # domain: domains 82-85 are 27900-28900).
     python3 -c "
-import socket, sys
-s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(('127.0.0.1', $wport)); s.settimeout(30)
+import os, socket, sys
+s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(('127.0.0.1', 0)); s.settimeout(30)
+open('$work/wport.tmp', 'w').write(str(s.getsockname()[1])); os.rename('$work/wport.tmp', '$work/wport')
 with open('$work/waypoints.txt', 'w') as out:
     try:
         while True: out.write(s.recv(512).decode()); out.flush()
     except socket.timeout: pass
 " & pids+=("$!")
-    sleep 0.3
+    for _ in $(seq 50); do [ -s "$work/wport" ] && break; sleep 0.1; done
+    wport=$(cat "$work/wport") || fail "the bridge stand-in did not start"
     run_mission 183 "" "--sensor replay:$log --waypoints udp:127.0.0.1:$wport"
     grep -qE '^\$AQWPT,[0-9]+,-25\.[0-9]+,-57\.[0-9]+,' "$work/waypoints.txt" || fail "no waypoint lines reached the bridge"
     # Every sample's value is the log's latest record at or before the sample's mission time.
@@ -102,7 +105,8 @@ with open(sys.argv[2], "w") as out:
         gga = "GPGGA,%s,%s,%s,%s,%s,1,08,0.9,63.0,M,0.0,M,," % (t, la, lh, lo, oh)
         out.write("$%s*%s\r\n$%s*%s\r\n" % (rmc, cs(rmc), gga, cs(gga)))
 PY
-    port=$((29000 + RANDOM % 900))
+    # A port the system has free now (a fixed range collided with tests' DDS ports).
+    port=$(python3 -c "import socket; s = socket.socket(); s.bind(('127.0.0.1', 0)); print(s.getsockname()[1])")
     gpsfake -q -P "$port" -c 0.1 "$track" > "$work/gpsfake.log" 2>&1 & pids+=("$!")
     sleep 1.5
     run_mission 184 "" "--position gpsd:127.0.0.1:$port"
