@@ -496,6 +496,27 @@ TEST(Faults, RealTimeServerRestartAtTheSwitchKeepsThePlanTheFleetHas) {
   EXPECT_LT(o.mse, 1.5 * clean.mse) << "clean " << clean.mse;
 }
 
+// Real time: one vehicle's samples do not reach the server for a while around the phase switch
+// (at 20 % loss they wait in its outbox for a resend; after a server restart, until the fleet
+// has rejoined). The switch computes the zones from the exploration samples, so it waits until
+// no vehicle holds one (VehicleState::unacked): it has every sample a clean run's switch has.
+// (Switching without them left a true peak without a zone: CI realtime_loss, MSE 0.0072.)
+TEST(Faults, RealTimeSwitchWaitsForTheExplorationSamplesInFlight) {
+  Harness clean;
+  clean.faults.delay_s = 0.001;
+  clean.extra = realtime();
+  const Outcome c = clean.run();
+  ASSERT_TRUE(c.finished) << c.failure;
+  Harness h;
+  h.faults.delay_s = 0.001;
+  h.extra = realtime();
+  h.faults.withheld.push_back({{RoleKind::kVehicle, 1}, "sample", 0.35 * c.stats.end_s, 0.55 * c.stats.end_s});
+  const Outcome o = h.run();
+  ASSERT_TRUE(o.finished) << o.failure;
+  expect_none_lost(o);
+  EXPECT_GE(o.result.switch_samples, c.result.switch_samples);
+}
+
 // Real time: a zone node dies and the server takes its zone over; then the server is killed and
 // restarted. Its journal says the zone is its own, so the zone's samples replay into the hosted
 // model and the mission ends with the map of a take-over without a restart.

@@ -27,7 +27,8 @@ ServerRole::ServerRole(const LakeMap& map, const MissionConfig& mission, ServerR
       journal_(journal),
       server_(map, mission),
       last_states_(mission.vehicles),
-      have_state_(mission.vehicles, false) {
+      have_state_(mission.vehicles, false),
+      state_heard_(mission.vehicles, false) {
   auto problems = config_.protocol.validate();
   if (!problems.empty()) throw std::invalid_argument("protocol: " + join_problems(problems));
   for (int v = 0; v < mission_.vehicles; ++v) peers_[{RoleKind::kVehicle, v}] = Peer{};
@@ -283,6 +284,7 @@ void ServerRole::handle(const Message& m, double now, Outbox& out) {
     } else if (stage_ == Stage::kRunning) {
       last_states_[st->vehicle] = *st;
       have_state_[st->vehicle] = true;
+      state_heard_[st->vehicle] = true;
       const FleetBest best = server_.fleet_best();
       server_.on_state(*st);
       // A new fleet best (the exploration's gbest) is journaled at once: the states record, once
@@ -515,8 +517,14 @@ void ServerRole::host_zone(int zone, double now) {
   node->on_states(fleet_states());
   hosted_[zone] = std::move(node);
   hosted_zones_.insert(zone);
-  // The lost node's model is gone: its samples count again when the vehicles resend them.
-  result_.delivery.accepted -= node_accepted_[zone];
+  // The lost node's model is gone: its samples count again when the vehicles resend them (as
+  // accepted samples and as fits: counted twice, the report had more fits than samples taken).
+  const long counted = node_accepted_[zone];
+  result_.delivery.accepted -= counted;
+  if (!config_.lockstep) {  // real time counts a node's fits from its reports' running total
+    result_.samples -= static_cast<int>(counted);
+    node_fits_ -= static_cast<int>(counted);
+  }
   node_accepted_[zone] = 0;
   lost_nodes_.erase(zone);
   // Real time has no step records: a restarted server must learn the zone again, and the
@@ -942,6 +950,24 @@ void ServerRole::begin_finish(double now, Outbox& out) {
   send_command(now, out);
 }
 
+// The switch computes the zones from the exploration samples, so it waits (at most answer_s)
+// until no live vehicle has one in flight: at 20 % loss, or after a restart, samples wait in the
+// vehicles' outboxes for a resend, and a switch without them left a true peak without a zone
+// (CI, realtime_loss: 3 zones from 70 samples of 88, MSE lake 0.0072; a restarted server that
+// switched before the fleet had resent: 0.0049). The fleet explores on meanwhile.
+bool ServerRole::exploration_drained(double now) {
+  if (switch_due_ == kNever) switch_due_ = now;
+  int waiting = 0;
+  for (const auto& [a, p] : peers_)
+    if (a.role == RoleKind::kVehicle && p.joined && !p.lost && (!state_heard_[a.id] || last_states_[a.id].unacked > 0))
+      ++waiting;
+  if (waiting == 0) return true;
+  if (now - switch_due_ < config_.protocol.answer_s) return false;
+  log("phase switch with " + std::to_string(waiting) + " vehicle(s) still holding exploration samples after " +
+      std::to_string(config_.protocol.answer_s) + " s");
+  return true;
+}
+
 void ServerRole::realtime_time(double now, Outbox& out) {
   const ProtocolConfig& pc = config_.protocol;
   if (pending_.active) {  // FINISH in flight
@@ -953,7 +979,7 @@ void ServerRole::realtime_time(double now, Outbox& out) {
     next_wake_ = std::min(next_wake_, pending_.next_retry);
     return;
   }
-  if (server_.exploration_over()) {
+  if (server_.exploration_over() && exploration_drained(now)) {
     server_.begin_exploitation();
     plan_tick_ = stamp();
     result_.exploration_mean = server_.central().mean_on_lake();

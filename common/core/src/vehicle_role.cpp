@@ -60,6 +60,7 @@ void VehicleRole::send_state(Outbox& out) {
   VehicleState s = agent_->state();
   s.tick = config_.lockstep ? answer_tick_ : tick_;
   s.zone = exploiting_ ? swarm() : -1;
+  s.unacked = static_cast<int>(outbox_.size());
   out.send(s);
 }
 
@@ -213,7 +214,11 @@ void VehicleRole::on_message(const Message& m, double now, Outbox& out) {
     on_guidance(*g, out);
   } else if (const auto* a = std::get_if<SampleAck>(&m)) {
     if (a->vehicle != id_) return;
+    const bool had = !outbox_.empty();
     for (auto seq : a->seqs) outbox_.erase({a->boot, seq});
+    // Real time, exploring: the server makes the switch once no exploration sample is in flight
+    // (VehicleState::unacked), so it hears at once that this outbox emptied.
+    if (!config_.lockstep && had && outbox_.empty() && !exploiting_ && started_) send_state(out);
     answer_finish(out);
     return;
   } else if (const auto* fr = std::get_if<FitReportMsg>(&m)) {

@@ -87,6 +87,7 @@ aquafel_idl::VehicleState to_idl(const VehicleState& s) {
   o.pbest_value(s.pbest_value);
   o.done(s.done);
   o.zone(s.zone);
+  o.unacked(s.unacked);
   return o;
 }
 
@@ -102,6 +103,8 @@ VehicleState from_idl(const aquafel_idl::VehicleState& s) {
   o.pbest_value = s.pbest_value();
   o.done = s.done();
   o.zone = s.zone();
+  if (s.unacked() < 0) bad("vehicle state with a negative unacknowledged count " + std::to_string(s.unacked()));
+  o.unacked = s.unacked();
   return o;
 }
 

@@ -21,6 +21,9 @@ struct VehicleState {
   double pbest_value = 0.0;
   bool done = false;     ///< reached its budget (clip_to_budget) or told to stop
   int zone = -1;         ///< action zone it exploits (-1 before the zone plan)
+  /// Samples in its outbox, not yet acknowledged by their learner (real time: the server makes
+  /// the phase switch from the exploration samples once none is in flight; not journaled).
+  int unacked = 0;
 };
 
 /// One water-quality sample. (vehicle, boot, seq) identifies it across restarts.

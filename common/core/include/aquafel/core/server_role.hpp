@@ -151,6 +151,8 @@ class ServerRole : public Role {
                     const std::map<int, FitReport>& reports, const std::vector<VehicleState>& states);
   void journal_event(char tag, const std::vector<int>& ints);
   void replay();
+  /// Real time: no live vehicle has an exploration sample in flight (or answer_s passed).
+  bool exploration_drained(double now);
   /// Journal records: the fleet's latest known states (real time).
   void put_known_states(codec::Writer& w) const;
   void replay_known_states(codec::Reader& r);
@@ -170,6 +172,8 @@ class ServerRole : public Role {
   double started_ = 0.0;
   std::vector<VehicleState> last_states_;
   std::vector<bool> have_state_;
+  std::vector<bool> state_heard_;  ///< a state from the vehicle itself since this server started
+  double switch_due_ = kNever;     ///< real time: when the exploration distance was reached
   std::set<int> lost_vehicles_;
   std::set<int> lost_nodes_;
   std::map<int, double> node_lost_at_;
