@@ -298,6 +298,9 @@ INSTANTIATE_TEST_SUITE_P(
                       // Restarts in real time: 0.00056 (vehicle) and 0.00073 (server) measured.
                       FaultCase{"realtime-vehicle-restart", 171, false, 0.003, false},
                       FaultCase{"realtime-server-restart", 172, false, 0.003, false},
+                      // At the switch: 2 of about 20 runs gave 0.0049 until the switch waited for
+                      // the samples in flight (c2a0daf); 22 of 22 gave 0.00043-0.00077 since ed075cc.
+                      FaultCase{"realtime-server-restart-at-switch", 173, false, 0.003, false},
                       FaultCase{"realtime-partition-vehicle", 169, true, 0.026, false, 20},
                       FaultCase{"realtime-partition-server", 170, true, 0.026, false, 20}),
     [](const ::testing::TestParamInfo<FaultCase>& i) {
