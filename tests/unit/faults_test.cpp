@@ -416,15 +416,20 @@ MissionRoleHooks realtime(std::uint32_t node_boot = 0) {
   return rt;
 }
 
+/// The fault-free real-time mission the real-time fault runs compare with.
+Outcome realtime_clean_run() {
+  Harness h;
+  h.faults.delay_s = 0.001;
+  h.extra = realtime();
+  return h.run();
+}
+
 // Real time on the in-memory bus (virtual clock). The server takes a lost node's zone over and
 // guides it; the zone's vehicle, holding since its guidance went stale, follows the server's
 // guidance whatever the order of the two learners' boot ids (their guidance stamps start from
 // their boots: a node with the larger boot once made the vehicle ignore the server forever).
 TEST(Faults, RealTimeTakeOverGuidesTheZonesVehicleWhateverTheBootOrder) {
-  Harness clean;
-  clean.faults.delay_s = 0.001;
-  clean.extra = realtime();
-  const Outcome c = clean.run();
+  const Outcome c = realtime_clean_run();
   ASSERT_TRUE(c.finished) << c.failure;
   for (std::uint32_t node_boot : {0u, 1000u}) {
     Harness h;
@@ -502,10 +507,7 @@ TEST(Faults, RealTimeServerRestartAtTheSwitchKeepsThePlanTheFleetHas) {
 // no vehicle holds one (VehicleState::unacked): it has every sample a clean run's switch has.
 // (Switching without them left a true peak without a zone: CI realtime_loss, MSE 0.0072.)
 TEST(Faults, RealTimeSwitchWaitsForTheExplorationSamplesInFlight) {
-  Harness clean;
-  clean.faults.delay_s = 0.001;
-  clean.extra = realtime();
-  const Outcome c = clean.run();
+  const Outcome c = realtime_clean_run();
   ASSERT_TRUE(c.finished) << c.failure;
   Harness h;
   h.faults.delay_s = 0.001;
