@@ -497,6 +497,7 @@ TEST(Faults, RealTimeServerRestartAtTheSwitchKeepsThePlanTheFleetHas) {
   EXPECT_EQ(o.stats.crashes, 1);
   EXPECT_EQ(o.plan.assignment, clean.plan.assignment);
   EXPECT_EQ(o.plan.zones.centre, clean.plan.zones.centre);
+  EXPECT_EQ(o.result.switch_samples, clean.result.switch_samples);  // the replayed switch says so too
   expect_none_lost(o);
   EXPECT_LT(o.mse, 1.5 * clean.mse) << "clean " << clean.mse;
 }

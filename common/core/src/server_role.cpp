@@ -594,10 +594,7 @@ void ServerRole::issue(Step step, double now, Outbox& out) {
       break;
   }
   if (step == Step::kSwitch) {
-    result_.exploration_mean = server_.central().mean_on_lake();
-    result_.switch_samples = server_.num_switch_samples();
-    result_.switch_distances.clear();
-    for (const auto& st : last_states_) result_.switch_distances.push_back(st.distance);
+    record_switch();
     log("phase switch at command " + std::to_string(c.tick) + ": " + std::to_string(num_zones()) + " zones");
   }
   pending_.issued = now;
@@ -982,9 +979,7 @@ void ServerRole::realtime_time(double now, Outbox& out) {
   if (server_.exploration_over() && exploration_drained(now)) {
     server_.begin_exploitation();
     plan_tick_ = stamp();
-    result_.exploration_mean = server_.central().mean_on_lake();
-    result_.switch_samples = server_.num_switch_samples();
-    for (const auto& st : last_states_) result_.switch_distances.push_back(st.distance);
+    record_switch();
     if (journal_) {
       // With the states the plan's assignment came from: the last states record may be up to a
       // second older (at time scale 400, 8 cells), and a restarted server that assigned the
@@ -1074,6 +1069,13 @@ void ServerRole::journal_step(const Command& c, const std::vector<Sample>& sampl
   journal_->append(w.str());
 }
 
+void ServerRole::record_switch() {
+  result_.exploration_mean = server_.central().mean_on_lake();
+  result_.switch_samples = server_.num_switch_samples();
+  result_.switch_distances.clear();
+  for (const auto& st : last_states_) result_.switch_distances.push_back(st.distance);
+}
+
 void ServerRole::put_known_states(codec::Writer& w) const {
   std::vector<VehicleState> known;
   for (int v = 0; v < mission_.vehicles; ++v)
@@ -1154,6 +1156,7 @@ void ServerRole::replay() {
       plan_tick_ = r.get<std::int64_t>("plan tick");
       replay_known_states(r);  // the plan's assignment comes from them
       server_.begin_exploitation();
+      record_switch();  // the result of a restarted server says what the switch had
     } else if (tag == kHostRecord) {
       host_zone(r.get<std::int32_t>("hosted zone"), 0.0);
     }

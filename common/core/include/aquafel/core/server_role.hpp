@@ -151,6 +151,8 @@ class ServerRole : public Role {
                     const std::map<int, FitReport>& reports, const std::vector<VehicleState>& states);
   void journal_event(char tag, const std::vector<int>& ints);
   void replay();
+  /// The switch's facts in the result (exploration model, samples, distances).
+  void record_switch();
   /// Real time: no live vehicle has an exploration sample in flight (or answer_s passed).
   bool exploration_drained(double now);
   /// Journal records: the fleet's latest known states (real time).
