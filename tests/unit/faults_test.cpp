@@ -463,11 +463,10 @@ TEST(Faults, RealTimeServerRestartResumesFromItsJournalWithNothingLost) {
   EXPECT_EQ(o.result.delivery.accepted + o.result.delivery.rejected, o.taken);
 }
 
-// Real time: the server is killed right after the phase switch and restarted. Its journal held
-// the fleet's states of up to a second before the switch (a states record a second), and the
-// restarted server assigned the zones from those (at time scale 400, 8 cells away): it guided
-// vehicles to other zones than the plan they had (CI: lake MSE 0.0049 against 0.0005-0.0012).
-// The switch record holds the states the plan came from: the restarted server has the fleet's plan.
+// Real time: the server is killed right after the phase switch and restarted. Its journal holds
+// the fleet's states only once a second, so the switch record holds the states the plan's
+// assignment came from: the restarted server replays the plan the fleet has, and its result says
+// what the switch had.
 TEST(Faults, RealTimeServerRestartAtTheSwitchKeepsThePlanTheFleetHas) {
   auto run = [](bool restart) {
     Harness h;

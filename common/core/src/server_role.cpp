@@ -277,7 +277,7 @@ void ServerRole::handle(const Message& m, double now, Outbox& out) {
       if (pending_.active && st->tick == pending_.cmd.tick &&
           (pending_.cmd.kind == CommandKind::kMove || pending_.cmd.kind == CommandKind::kSwitch)) {
         pending_.states[st->vehicle] = *st;
-        vehicles_answered_.insert(st->vehicle);
+        answered_.insert(a);
         pending_.last = "vehicle state";
         pending_.last_from = a;
       }
@@ -291,13 +291,7 @@ void ServerRole::handle(const Message& m, double now, Outbox& out) {
       // a second, may miss the state that carried it, and a restarted server then guided the
       // swarm to a lesser best (the in-memory bus: lake MSE up to 2.3x a clean run).
       const FleetBest& now_best = server_.fleet_best();
-      if (journal_ && !replaying_ && (now_best.valid != best.valid || now_best.value != best.value)) {
-        codec::Writer w;
-        w.put(kStatesRecord);
-        w.put<std::uint64_t>(1);
-        w.put(*st);
-        journal_->append(w.str());
-      }
+      if (!replaying_ && (now_best.valid != best.valid || now_best.value != best.value)) journal_states();
       auto& t = result_.tracks[st->vehicle];
       if (t.empty() || !(t.back() == st->position)) t.push_back(st->position);
       if (st->zone >= 0) plan_acked_.insert(a);
@@ -326,7 +320,7 @@ void ServerRole::handle(const Message& m, double now, Outbox& out) {
     if (config_.lockstep) {
       if (pending_.active && fr->tick == pending_.cmd.tick && pending_.cmd.kind != CommandKind::kFinish) {
         pending_.reports[k] = fr->report;
-        nodes_answered_.insert(k);
+        answered_.insert(a);
         pending_.last = "node report";
         pending_.last_from = a;
       }
@@ -368,7 +362,7 @@ void ServerRole::accept_sample(const Sample& s, Outbox& out) {
           pending_.cmd.sample_vehicles.end() &&
       !pending_.samples.count(s.vehicle)) {
     pending_.samples[s.vehicle] = s;
-    vehicles_answered_.insert(s.vehicle);
+    answered_.insert({RoleKind::kVehicle, s.vehicle});
     pending_.last = "vehicle sample";
     pending_.last_from = {RoleKind::kVehicle, s.vehicle};
     return;
@@ -454,9 +448,8 @@ void ServerRole::tick_time(double now, Outbox& out) {
     // one vehicle's state; lost and back at once, it changed the mission: CI, lockstep_loss).
     if (pending_.active && now - pending_.issued > pc.answer_s) {
       for (const Address& a : missing()) {
-        const bool joining =
-            (a.role == RoleKind::kNode && !nodes_answered_.count(a.id) && now - plan_at_ <= pc.join_lease_s) ||
-            (a.role == RoleKind::kVehicle && !vehicles_answered_.count(a.id) && now - running_since_ <= pc.join_s);
+        const bool joining = !answered_.count(a) && (a.role == RoleKind::kNode ? now - plan_at_ <= pc.join_lease_s
+                                                                               : now - running_since_ <= pc.join_s);
         if (!joining) declare_lost(a, peers_.at(a), now);
       }
       if (complete()) finish_step(now, out);
@@ -1017,10 +1010,7 @@ void ServerRole::realtime_time(double now, Outbox& out) {
     guidance_dirty_ = false;
   }
   if (journal_ && now >= next_states_journal_) {
-    codec::Writer w;
-    w.put(kStatesRecord);
-    put_known_states(w);
-    journal_->append(w.str());
+    journal_states();
     next_states_journal_ = now + 1.0;
   }
   // A vehicle lost or back in the last answer_s may be one of several behind a healing
@@ -1082,6 +1072,14 @@ void ServerRole::put_known_states(codec::Writer& w) const {
     if (have_state_[v]) known.push_back(last_states_[v]);
   w.put<std::uint64_t>(known.size());
   for (const auto& s : known) w.put(s);
+}
+
+void ServerRole::journal_states() {
+  if (!journal_) return;
+  codec::Writer w;
+  w.put(kStatesRecord);
+  put_known_states(w);
+  journal_->append(w.str());
 }
 
 void ServerRole::replay_known_states(codec::Reader& r) {

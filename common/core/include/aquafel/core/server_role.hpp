@@ -157,6 +157,7 @@ class ServerRole : public Role {
   bool exploration_drained(double now);
   /// Journal records: the fleet's latest known states (real time).
   void put_known_states(codec::Writer& w) const;
+  void journal_states();  ///< a states record of put_known_states (no journal: nothing)
   void replay_known_states(codec::Reader& r);
   void record_event(const PeerEvent& e);
   std::int64_t stamp() { return (std::int64_t(config_.boot) << 24) + ++rt_seq_; }
@@ -204,8 +205,7 @@ class ServerRole : public Role {
   double all_lost_since_ = kNever;
   double fleet_changed_ = -kNever;  ///< last time a vehicle was declared lost or came back
   int node_fits_ = 0;
-  std::set<int> nodes_answered_;  ///< zone nodes that answered a command (joined and ready)
-  std::set<int> vehicles_answered_;  ///< vehicles that answered a command (lock-step)
+  std::set<Address> answered_;     ///< peers that answered a lock-step command (joined and ready)
   double running_since_ = kNever;   ///< when the mission started (Stage::kRunning)
   std::map<int, long> node_accepted_;  ///< samples each zone node reported learned
 };
