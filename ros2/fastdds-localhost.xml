@@ -1,10 +1,16 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- A ROS 2 node (rmw_fastrtps) on the fleet's host, as the fleet's localhost transport: UDPv4
-     on 127.0.0.1 only, unicast discovery to 127.0.0.1 (participant ids 0-31), no multicast and
-     no shared memory (the fleet's participants have none). Use it with
+<!-- A ROS 2 node (rmw_fastrtps) that watches the fleet from the fleet's host:
+     - the fleet's localhost transport: UDPv4 on 127.0.0.1 only, unicast discovery to 127.0.0.1
+       (participant ids 0-31), no multicast and no shared memory (the fleet's participants have
+       none). For a fleet on other hosts (transport udp) list their addresses as initial peers.
+     - its readers in partition "*": a secured fleet writes each identity's topics in its own
+       partition (server, zone.K, vehicle.N), an unsecured one in the default partition, named
+       "" (which "*" matches too). rmw_fastrtps takes the subscriber's partition from this
+       default profile. The node's readers then no longer match plain ROS 2 nodes that write
+       in the default partition (an empty list), so use it for the node that watches the fleet.
+     Use it with
        export FASTRTPS_DEFAULT_PROFILES_FILE=$PWD/ros2/fastdds-localhost.xml
-     (tests/integration/dds_ros2_test.cpp discovers the fleet with this file). For a fleet on
-     other hosts (transport udp) list their addresses as initial peers instead. -->
+     (tests/integration/dds_ros2_test.cpp reads the fleet with this file). -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>
@@ -36,5 +42,10 @@
         </builtin>
       </rtps>
     </participant>
+    <data_reader profile_name="aquafel_every_partition" is_default_profile="true">
+      <qos>
+        <partition><names><name>*</name></names></partition>
+      </qos>
+    </data_reader>
   </profiles>
 </dds>

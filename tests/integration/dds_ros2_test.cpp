@@ -1,7 +1,9 @@
 // ROS 2 naming on loopback: plain Fast DDS readers made as ROS 2's rmw_fastrtps makes them
-// (ROS 2 topic and type names, key-less, no TypeInformation, ROS 2's default QoS) read a
-// vehicle's samples and NavSatFix fixes from the fleet's real writers (DdsPort), unsecured and
-// secured (the monitor's identity, as a ROS 2 enclave would hold it). Domains 200-202.
+// (ROS 2 topic and type names, no TypeInformation, ROS 2's default QoS, the subscriber's QoS
+// from the node's profile ros2/fastdds-localhost.xml) read a vehicle's samples, NavSatFix fixes
+// and (keyed, as an rmw_fastrtps with keyed topics reads them) states from the fleet's real
+// writers (DdsPort), unsecured and secured (the monitor's identity, as a ROS 2 enclave would
+// hold it). Domains 200-202.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -40,20 +42,26 @@ using namespace std::chrono_literals;
 constexpr auto kDiscovery = 10s;
 constexpr auto kNoMatch = 3s;  // the matching readers of the same test matched well before
 
+/// A ROS 2 message's keys as the reader's type support has them: none (ROS 2 Humble, or a
+/// message without @key), or as the IDL (an rmw_fastrtps with keyed topics and the keyed
+/// messages of ros2/aquafel_msgs).
+enum class Keys { kNone, kAsIdl };
+
 /// A ROS 2 node's reader as rmw_fastrtps (Humble and later) makes it: the generated type under
-/// its ROS 2 name, key-less, announced without TypeInformation (so matched by type name), in
-/// the default partition unless `partition`, with ROS 2's default QoS (reliable, volatile,
-/// keep-last 10). Its entities go with the participant.
+/// its ROS 2 name, announced without TypeInformation (so matched by type name), in the
+/// participant's default subscriber (its partition from the node's XML profile, unless
+/// `default_partition`), with ROS 2's default QoS (reliable, volatile, keep-last 10). Its
+/// entities go with the participant.
 template <class PubSubType, class Msg>
 class Ros2Reader {
  public:
-  Ros2Reader(const Participant& p, const std::string& topic, const std::string& ros_type,
-             const std::string& partition = "") {
+  Ros2Reader(const Participant& p, const std::string& topic, const std::string& ros_type, Keys keys = Keys::kNone,
+             bool default_partition = false) {
     fdds::DomainParticipant* dp = p.native();
     if (!dp->find_type(ros_type).get()) {
       auto* t = new PubSubType();
       t->setName(ros_type.c_str());
-      t->m_isGetKeyDefined = false;
+      if (keys == Keys::kNone) t->m_isGetKeyDefined = false;
       t->auto_fill_type_information(false);
       t->auto_fill_type_object(false);
       EXPECT_EQ(fdds::TypeSupport(t).register_type(dp), ReturnCode_t::RETCODE_OK);
@@ -62,9 +70,9 @@ class Ros2Reader {
     fdds::Topic* t = description ? static_cast<fdds::Topic*>(description)
                                  : dp->create_topic(topic, ros_type, fdds::TOPIC_QOS_DEFAULT);
     EXPECT_NE(t, nullptr);
-    fdds::SubscriberQos sq;
-    if (!partition.empty()) sq.partition().push_back(partition.c_str());
-    fdds::Subscriber* sub = dp->create_subscriber(sq);
+    // rmw_fastrtps: the participant's default subscriber QoS, which the XML profile sets.
+    fdds::Subscriber* sub = dp->create_subscriber(default_partition ? fdds::SubscriberQos()
+                                                                    : dp->get_default_subscriber_qos());
     EXPECT_NE(sub, nullptr);
     fdds::DataReaderQos rq;
     rq.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
@@ -156,11 +164,12 @@ void expect_sample(const aquafel_idl::Sample& s, int id) {
   EXPECT_EQ(s.learner(), -1);
 }
 
-/// Once both readers matched, vehicle 0's port publishes a state and a sample, and they read
-/// its fix and its sample.
-void expect_delivered(DdsPort& port, FixReader& fixes, SampleReader& samples) {
+/// Once the readers matched, vehicle 0's port publishes a state and a sample, and they read
+/// its fix, its sample and (keyed) its state.
+void expect_delivered(DdsPort& port, FixReader& fixes, SampleReader& samples, StateReader& states) {
   ASSERT_TRUE(fixes.matched(kDiscovery));
   ASSERT_TRUE(samples.matched(kDiscovery));
+  ASSERT_TRUE(states.matched(kDiscovery));
   publish_state_and_sample(port, 0);
   sensor_msgs::msg::NavSatFix f;
   ASSERT_TRUE(fixes.take(f, 10s));
@@ -168,6 +177,21 @@ void expect_delivered(DdsPort& port, FixReader& fixes, SampleReader& samples) {
   aquafel_idl::Sample s;
   ASSERT_TRUE(samples.take(s, 10s));
   expect_sample(s, 0);
+  aquafel_idl::VehicleState st;
+  ASSERT_TRUE(states.take(st, 10s));
+  EXPECT_EQ(st.vehicle(), 0);
+  EXPECT_EQ(st.tick(), 4);
+  EXPECT_EQ(st.x(), 5.0);
+}
+
+/// The participant of a ROS 2 node that loaded ros2/fastdds-localhost.xml (only plain Fast DDS
+/// entities on it), with the monitor's identity when `security` is enabled.
+Participant ros2_node(int domain, const std::string& name, const SecurityOptions& security = {}) {
+  TransportOptions profile;
+  profile.profile = "xml";
+  profile.xml_file = std::string(AQUAFEL_SOURCE_DIR) + "/ros2/fastdds-localhost.xml";
+  profile.xml_profile = "aquafel_localhost";
+  return Participant(domain, name, profile, security);
 }
 
 TEST(DdsRos2, DefaultNamingIsUnchanged) {
@@ -181,24 +205,20 @@ TEST(DdsRos2, DefaultNamingIsUnchanged) {
             "aquafel/vehicle_0/fix");
 }
 
-TEST(DdsRos2, ARos2ReaderGetsSamplesAndFixesFromAVehicle) {
+TEST(DdsRos2, ARos2ReaderGetsSamplesFixesAndKeyedStatesFromAVehicle) {
   set_intraprocess_delivery(false);
   const LakeMap map = georeferenced_map();
   Participant vehicle(201, "aquafel-vehicle-0", ros2_naming());
-  // The ROS 2 side's participant with the profile a ROS 2 node would load
-  // (ros2/fastdds-localhost.xml); only plain Fast DDS entities on it.
-  TransportOptions ros2_profile;
-  ros2_profile.profile = "xml";
-  ros2_profile.xml_file = std::string(AQUAFEL_SOURCE_DIR) + "/ros2/fastdds-localhost.xml";
-  ros2_profile.xml_profile = "aquafel_localhost";
-  Participant monitor(201, "ros2-node", ros2_profile);
-  SampleReader samples(monitor, "rt/aquafel/sample", kSampleType);
-  FixReader fixes(monitor, "rt/aquafel/vehicle_0/fix", kFixType);
-  StateReader states(monitor, "rt/aquafel/vehicle_state", kStateType);
+  Participant node = ros2_node(201, "ros2-node");
+  SampleReader samples(node, "rt/aquafel/sample", kSampleType);
+  FixReader fixes(node, "rt/aquafel/vehicle_0/fix", kFixType);
+  StateReader states(node, "rt/aquafel/vehicle_state", kStateType, Keys::kAsIdl);
+  // A ROS 2 without keyed topics: its key-less reader never matches a keyed topic.
+  Participant humble = ros2_node(201, "ros2-node-humble");
+  StateReader keyless_states(humble, "rt/aquafel/vehicle_state", kStateType);
   DdsPort port(vehicle, {RoleKind::kVehicle, 0}, PortOptions{false, &map});
-  expect_delivered(port, fixes, samples);
-  // A keyed topic keeps its key (Exposure::kList): a key-less ROS 2 reader never matches it.
-  EXPECT_FALSE(states.matched(kNoMatch));
+  expect_delivered(port, fixes, samples, states);
+  EXPECT_FALSE(keyless_states.matched(kNoMatch));
 }
 
 int sh(const std::string& cmd) {
@@ -206,7 +226,7 @@ int sh(const std::string& cmd) {
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
-TEST(DdsRos2, SecuredTheMonitorsEnclaveReadsFixesAndOnlyTheOwnerWritesThem) {
+TEST(DdsRos2, SecuredTheMonitorsEnclaveReadsEveryPartitionAndOnlyTheOwnerWritesItsFix) {
   set_intraprocess_delivery(false);
   const fs::path fleet = fs::temp_directory_path() / ("aquafel-ros2-" + std::to_string(getpid()));
   fs::remove_all(fleet);
@@ -219,20 +239,25 @@ TEST(DdsRos2, SecuredTheMonitorsEnclaveReadsFixesAndOnlyTheOwnerWritesThem) {
                         pki_identity(fleet.string(), "vehicle-0"));
     Participant other(202, "aquafel-vehicle-1", ros2_naming(),
                       pki_identity(fleet.string(), "vehicle-1"));
-    Participant monitor(202, "ros2-node", {}, pki_identity(fleet.string(), "monitor"));
+    // The node's profile reads in partition "*": the samples and states in the vehicle's
+    // partition, the fix in the default one.
+    Participant monitor = ros2_node(202, "ros2-node", pki_identity(fleet.string(), "monitor"));
     ASSERT_TRUE(monitor.secured());
     FixReader fixes(monitor, "rt/aquafel/vehicle_0/fix", kFixType);
-    // ROS 2 reads in the default partition; the samples are in the vehicle's (a plain Fast DDS
-    // reader can ask for it, a ROS 2 one cannot).
-    SampleReader ros2_samples(monitor, "rt/aquafel/sample", kSampleType);
-    SampleReader samples(monitor, "rt/aquafel/sample", kSampleType, "vehicle.*");
+    SampleReader samples(monitor, "rt/aquafel/sample", kSampleType);
+    StateReader states(monitor, "rt/aquafel/vehicle_state", kStateType, Keys::kAsIdl);
+    // Without it (a reader in the default partition) a node reads the fixes only.
+    Participant plain(202, "ros2-node-default", {}, pki_identity(fleet.string(), "monitor"));
+    SampleReader default_samples(plain, "rt/aquafel/sample", kSampleType, Keys::kNone, true);
+    FixReader default_fixes(plain, "rt/aquafel/vehicle_0/fix", kFixType, Keys::kNone, true);
     DdsPort port(vehicle, {RoleKind::kVehicle, 0}, PortOptions{false, &map});
     // Access control: vehicle 1 may write its own fix only.
     EXPECT_THROW(Writer<sensor_msgs::msg::NavSatFix>(other, WriterOptions{"aquafel/vehicle_0/fix"}),
                  std::runtime_error);
     Writer<sensor_msgs::msg::NavSatFix> own(other, WriterOptions{"aquafel/vehicle_1/fix"});
-    expect_delivered(port, fixes, samples);
-    EXPECT_FALSE(ros2_samples.matched(kNoMatch));
+    expect_delivered(port, fixes, samples, states);
+    EXPECT_TRUE(default_fixes.matched(kDiscovery));
+    EXPECT_FALSE(default_samples.matched(kNoMatch));
   }
   fs::remove_all(fleet);
 }

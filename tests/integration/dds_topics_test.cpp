@@ -3,6 +3,7 @@
 // the IDL. No sockets (label "unit").
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -69,7 +70,7 @@ TEST(TopicTable, Ros2NamesPrefixEveryTopicWithRt) {
 TEST(TopicTable, Ros2NamesDropTheKeyOnlyWhereRos2Reads) {
   for (const auto& t : all_topics()) {
     EXPECT_EQ(wire_keyed(t, false), t.keyed) << t.name;  // default naming: as today
-    EXPECT_EQ(wire_keyed(t, true), t.keyed && t.ros == Exposure::kList) << t.name;
+    EXPECT_EQ(wire_keyed(t, true), t.keyed && t.ros == Exposure::kKeyed) << t.name;
   }
   // Samples: one instance per writer, keep-all, so key-less changes nothing; ROS 2 echoes them.
   EXPECT_FALSE(wire_keyed(topic_spec(Topic::kSample), true));
@@ -246,7 +247,7 @@ TEST(Ros2Messages, EveryEchoableTopicHasItsMsgFieldForField) {
   const std::map<std::string, std::string> idl_of = {
       {"Sample", "vehicle"}, {"Mission", "mission"}, {"Command", "mission"}, {"ZonePlan", "zones"}};
   for (const auto& t : all_topics()) {
-    if (t.ros == Exposure::kList || t.topic == Topic::kFix) continue;  // NavSatFix is ROS 2's own
+    if (t.ros == Exposure::kKeyed || t.topic == Topic::kFix) continue;  // NavSatFix is ROS 2's own
     const std::string type = std::string(t.type_name).substr(std::string("aquafel_idl::").size());
     ASSERT_TRUE(idl_of.count(type))
         << "an echoable topic without ros2/aquafel_msgs/msg/" << type << ".msg";
@@ -254,6 +255,64 @@ TEST(Ros2Messages, EveryEchoableTopicHasItsMsgFieldForField) {
     EXPECT_FALSE(idl.empty()) << type;
     EXPECT_EQ(msg_fields(src + "/ros2/aquafel_msgs/msg/" + type + ".msg"), idl) << type;
   }
+}
+
+/// The members of struct `name` in an IDL file, in order, as "[@key ]type name": a nested
+/// struct by its own name (aquafel_msgs::msg::Point is Point) and an enum as the 4 bytes it is
+/// on the wire (unsigned long: rosidl has no enums).
+std::vector<std::string> idl_members(const std::string& path, const std::string& name) {
+  static const std::set<std::string> enums = {"Phase", "CommandKind", "RoleKind", "ModelEncoding"};
+  const std::string text = read_text(path);
+  const std::regex head("struct " + name + R"(\s*\{)");
+  std::smatch at;
+  EXPECT_TRUE(std::regex_search(text, at, head)) << name << " in " << path;
+  if (at.empty()) return {};
+  const auto begin = static_cast<std::size_t>(at.position(0) + at.length(0));
+  const std::string body = text.substr(begin, text.find("};", begin) - begin);
+  std::vector<std::string> out;
+  const std::regex member(R"(^\s*(@key\s+)?(sequence<)?([\w: ]+?)(,\s*\d+)?>?\s+(\w+);)");
+  std::istringstream lines(body);
+  for (std::string line; std::getline(lines, line);) {
+    std::smatch m;
+    if (!std::regex_search(line, m, member)) continue;
+    std::string type = m[3];
+    if (type.rfind("aquafel_msgs::msg::", 0) == 0) type = type.substr(std::string("aquafel_msgs::msg::").size());
+    if (enums.count(type)) type = "unsigned long";
+    if (m[2].matched) type = "sequence<" + type + m[4].str() + ">";
+    out.push_back((m[1].matched ? "@key " : "") + type + " " + m[5].str());
+  }
+  return out;
+}
+
+TEST(Ros2Messages, EveryKeyedTopicHasItsKeyedIdlFieldForField) {
+  // The keyed topics' messages (and the structs they nest) in ros2/aquafel_msgs/msg/*.idl: the
+  // same members, types and keys as the fleet's IDL, so a keyed ROS 2 reader matches the
+  // fleet's writers and computes the same instances.
+  const std::string src = AQUAFEL_SOURCE_DIR;
+  const std::map<std::string, std::string> idl_of = {
+      {"VehicleState", "vehicle"}, {"Waypoint", "vehicle"}, {"Guidance", "guidance"}, {"FitReport", "guidance"},
+      {"Point", "guidance"},       {"ModelGrid", "model"},  {"Status", "status"},     {"Counter", "status"},
+      {"Hello", "session"},        {"Welcome", "session"},  {"Heartbeat", "session"}, {"Bye", "session"},
+      {"SampleAck", "session"},    {"ExplorationData", "session"}};
+  std::set<std::string> keyed;
+  for (const auto& t : all_topics()) {
+    if (t.ros != Exposure::kKeyed) continue;
+    const std::string type = std::string(t.type_name).substr(std::string("aquafel_idl::").size());
+    keyed.insert(type);
+    ASSERT_TRUE(idl_of.count(type)) << "a keyed topic without ros2/aquafel_msgs/msg/" << type << ".idl";
+  }
+  for (const auto& [type, file] : idl_of) {
+    const auto fleet = idl_members(src + "/idl/" + file + ".idl", type);
+    const auto ros = idl_members(src + "/ros2/aquafel_msgs/msg/" + type + ".idl", type);
+    EXPECT_FALSE(fleet.empty()) << type;
+    EXPECT_EQ(ros, fleet) << type;
+    if (keyed.count(type))
+      EXPECT_TRUE(std::any_of(ros.begin(), ros.end(), [](const std::string& m) { return m.rfind("@key ", 0) == 0; }))
+          << type << " is keyed on the wire";
+  }
+  // And each is listed in the package's CMakeLists.txt.
+  const std::string cmake = read_text(src + "/ros2/aquafel_msgs/CMakeLists.txt");
+  for (const auto& [type, file] : idl_of) EXPECT_NE(cmake.find("msg/" + type + ".idl"), std::string::npos) << type;
 }
 
 }  // namespace

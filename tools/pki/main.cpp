@@ -268,7 +268,9 @@ std::string permissions_xml(const std::string& tag, const std::string& subject_r
   if (tag == "monitor")  // a ROS 2 node in the monitor's enclave needs ROS 2's own topics
     rule([&] {
       criteria(x, "publish", kRos2NodePublishes, {});
-      criteria(x, "subscribe", kRos2NodeSubscribes, {});
+      // in any partition: its readers read in "*" (ros2/fastdds-localhost.xml), which the
+      // pattern "*" grants, as it does the default partition
+      criteria(x, "subscribe", kRos2NodeSubscribes, {"*"});
     });
   x << R"(      <default>DENY</default>
     </grant>

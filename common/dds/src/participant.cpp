@@ -272,6 +272,17 @@ void apply_security(const SecurityOptions& o, fdds::DomainParticipantQos& qos) {
   set(access + "permissions", "file://" + o.permissions);
   set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
 }
+
+// Writers in the default partition, named: the partition "" (not an empty list). Readers in
+// the default partition match both alike, and so does a reader in partition "*" (DDS matches a
+// named partition by pattern, never an empty list): a ROS 2 node whose profile reads every
+// partition (ros2/fastdds-localhost.xml) reads an unsecured fleet, a secured fleet's
+// partitions and its open topics with one profile.
+fdds::PublisherQos default_partition_writers() {
+  fdds::PublisherQos q;
+  q.partition().push_back("");
+  return q;
+}
 }  // namespace
 
 ParticipantCore::ParticipantCore(int domain_id, const std::string& participant_name,
@@ -295,8 +306,9 @@ ParticipantCore::ParticipantCore(int domain_id, const std::string& participant_n
     for (auto& t : qos.transport().user_transports)
       if (auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t)) {
         udp->maxMessageSize = std::max(udp->maxMessageSize, kSecuredMessageSize);
-        udp->sendBufferSize = std::max(udp->sendBufferSize, 4 * kSecuredMessageSize);
-        udp->receiveBufferSize = std::max(udp->receiveBufferSize, 4 * kSecuredMessageSize);
+        // (and at least one message: an XML profile's transport keeps the 65500-byte default)
+        udp->sendBufferSize = std::max({udp->sendBufferSize, 4 * kSecuredMessageSize, udp->maxMessageSize});
+        udp->receiveBufferSize = std::max({udp->receiveBufferSize, 4 * kSecuredMessageSize, udp->maxMessageSize});
       }
   }
   auto& discovery = qos.wire_protocol().builtin.discovery_config;
@@ -319,11 +331,14 @@ ParticipantCore::ParticipantCore(int domain_id, const std::string& participant_n
                              participant_name + "', profile '" + transport.profile + "'" +
                              (security.enabled ? ", secured" : "") + ") failed");
   }
-  fdds::PublisherQos pq;
+  fdds::PublisherQos pq = default_partition_writers();
   fdds::SubscriberQos sq;
   if (security.enabled) {
     // Each identity writes in its own partition (granted by its permissions); readers read all.
-    if (!security.partition.empty()) pq.partition().push_back(security.partition.c_str());
+    if (!security.partition.empty()) {
+      pq.partition().clear();
+      pq.partition().push_back(security.partition.c_str());
+    }
     for (const char* p : {"server", "zone.*", "vehicle.*"}) sq.partition().push_back(p);
   }
   publisher = participant->create_publisher(pq, nullptr);
@@ -382,7 +397,7 @@ fdds::Publisher* ParticipantCore::publisher_for(Topic t) {
   if (!secured || !open_partition(topic_spec(t))) return publisher;
   std::lock_guard<std::mutex> lock(mutex_);
   if (open_publisher == nullptr) {  // the default partition: a secured ROS 2 reader matches it
-    open_publisher = participant->create_publisher(fdds::PublisherQos(), nullptr);
+    open_publisher = participant->create_publisher(default_partition_writers(), nullptr);
     if (open_publisher == nullptr) throw std::runtime_error("Fast DDS create_publisher (default partition) failed");
   }
   return open_publisher;

@@ -77,7 +77,7 @@ std::string wire_type_name(const TopicSpec& spec, bool ros2_names) {
 }
 
 bool wire_keyed(const TopicSpec& spec, bool ros2_names) {
-  return spec.keyed && !(ros2_names && spec.ros != Exposure::kList);
+  return spec.keyed && !(ros2_names && spec.ros != Exposure::kKeyed);
 }
 
 }  // namespace aquafel::dds

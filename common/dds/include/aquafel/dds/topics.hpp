@@ -24,20 +24,20 @@
   /* enumerator   ns           type             ros_pkg       name                     keyed  ros          rel        dur              his        depth writers */ \
   X(Mission,      aquafel_idl, Mission,         aquafel_msgs, "aquafel/mission",       false, kEcho,       kReliable, kTransientLocal, kKeepLast, 1,    kS)          \
   X(Command,      aquafel_idl, Command,         aquafel_msgs, "aquafel/command",       false, kEcho,       kReliable, kVolatile,       kKeepAll,  1,    kS)          \
-  X(VehicleState, aquafel_idl, VehicleState,    aquafel_msgs, "aquafel/vehicle_state", true,  kList,       kReliable, kVolatile,       kKeepLast, 4,    kV)          \
+  X(VehicleState, aquafel_idl, VehicleState,    aquafel_msgs, "aquafel/vehicle_state", true,  kKeyed,      kReliable, kVolatile,       kKeepLast, 4,    kV)          \
   X(Sample,       aquafel_idl, Sample,          aquafel_msgs, "aquafel/sample",        true,  kEcho,       kReliable, kTransientLocal, kKeepAll,  1,    kV)          \
-  X(Guidance,     aquafel_idl, Guidance,        aquafel_msgs, "aquafel/guidance",      true,  kList,       kReliable, kTransientLocal, kKeepLast, 1,    kS | kN)     \
-  X(FitReport,    aquafel_idl, FitReport,       aquafel_msgs, "aquafel/fit_report",    true,  kList,       kReliable, kVolatile,       kKeepLast, 8,    kS | kN)     \
+  X(Guidance,     aquafel_idl, Guidance,        aquafel_msgs, "aquafel/guidance",      true,  kKeyed,      kReliable, kTransientLocal, kKeepLast, 1,    kS | kN)     \
+  X(FitReport,    aquafel_idl, FitReport,       aquafel_msgs, "aquafel/fit_report",    true,  kKeyed,      kReliable, kVolatile,       kKeepLast, 8,    kS | kN)     \
   X(ZonePlan,     aquafel_idl, ZonePlan,        aquafel_msgs, "aquafel/zone_plan",     false, kEcho,       kReliable, kTransientLocal, kKeepLast, 1,    kS)          \
-  X(Model,        aquafel_idl, ModelGrid,       aquafel_msgs, "aquafel/model",         true,  kList,       kReliable, kTransientLocal, kKeepLast, 1,    kN)          \
-  X(Status,       aquafel_idl, Status,          aquafel_msgs, "aquafel/status",        true,  kList,       kBestEffort, kVolatile,     kKeepLast, 1,    kS | kN | kV) \
-  X(Waypoint,     aquafel_idl, Waypoint,        aquafel_msgs, "aquafel/waypoint",      true,  kList,       kReliable, kVolatile,       kKeepLast, 1,    kV)          \
-  X(Hello,        aquafel_idl, Hello,           aquafel_msgs, "aquafel/hello",         true,  kList,       kReliable, kVolatile,       kKeepLast, 4,    kN | kV)     \
-  X(Welcome,      aquafel_idl, Welcome,         aquafel_msgs, "aquafel/welcome",       true,  kList,       kReliable, kVolatile,       kKeepLast, 4,    kS)          \
-  X(Heartbeat,    aquafel_idl, Heartbeat,       aquafel_msgs, "aquafel/heartbeat",     true,  kList,       kBestEffort, kVolatile,     kKeepLast, 1,    kS | kN | kV) \
-  X(Bye,          aquafel_idl, Bye,             aquafel_msgs, "aquafel/bye",           true,  kList,       kReliable, kVolatile,       kKeepLast, 1,    kS | kN | kV) \
-  X(SampleAck,    aquafel_idl, SampleAck,       aquafel_msgs, "aquafel/sample_ack",    true,  kList,       kReliable, kVolatile,       kKeepLast, 8,    kS | kN)     \
-  X(Exploration,  aquafel_idl, ExplorationData, aquafel_msgs, "aquafel/exploration",   true,  kList,       kReliable, kTransientLocal, kKeepLast, 1,    kS)          \
+  X(Model,        aquafel_idl, ModelGrid,       aquafel_msgs, "aquafel/model",         true,  kKeyed,      kReliable, kTransientLocal, kKeepLast, 1,    kN)          \
+  X(Status,       aquafel_idl, Status,          aquafel_msgs, "aquafel/status",        true,  kKeyed,      kBestEffort, kVolatile,     kKeepLast, 1,    kS | kN | kV) \
+  X(Waypoint,     aquafel_idl, Waypoint,        aquafel_msgs, "aquafel/waypoint",      true,  kKeyed,      kReliable, kVolatile,       kKeepLast, 1,    kV)          \
+  X(Hello,        aquafel_idl, Hello,           aquafel_msgs, "aquafel/hello",         true,  kKeyed,      kReliable, kVolatile,       kKeepLast, 4,    kN | kV)     \
+  X(Welcome,      aquafel_idl, Welcome,         aquafel_msgs, "aquafel/welcome",       true,  kKeyed,      kReliable, kVolatile,       kKeepLast, 4,    kS)          \
+  X(Heartbeat,    aquafel_idl, Heartbeat,       aquafel_msgs, "aquafel/heartbeat",     true,  kKeyed,      kBestEffort, kVolatile,     kKeepLast, 1,    kS | kN | kV) \
+  X(Bye,          aquafel_idl, Bye,             aquafel_msgs, "aquafel/bye",           true,  kKeyed,      kReliable, kVolatile,       kKeepLast, 1,    kS | kN | kV) \
+  X(SampleAck,    aquafel_idl, SampleAck,       aquafel_msgs, "aquafel/sample_ack",    true,  kKeyed,      kReliable, kVolatile,       kKeepLast, 8,    kS | kN)     \
+  X(Exploration,  aquafel_idl, ExplorationData, aquafel_msgs, "aquafel/exploration",   true,  kKeyed,      kReliable, kTransientLocal, kKeepLast, 1,    kS)          \
   X(Fix,          sensor_msgs::msg, NavSatFix,  sensor_msgs,  "aquafel/vehicle_{id}/fix", false, kEchoOpen, kReliable, kVolatile,       kKeepLast, 1,    kV)
 // clang-format on
 
@@ -61,15 +61,18 @@ enum class History { kKeepLast, kKeepAll };
 /// (TransportOptions::ros2_names). ROS 2 readers are key-less, and Fast DDS matches a writer
 /// and a reader only if both are keyed or both key-less.
 enum class Exposure {
-  /// `ros2 topic list` shows it; it keeps its key (its history is per instance: the server's
-  /// guidance per swarm, acks per vehicle, ...), so `ros2 topic echo` does not match it.
-  kList,
+  /// It keeps its key (its history is per instance: the server's guidance per swarm, acks per
+  /// vehicle, ...). A ROS 2 whose rmw_fastrtps supports keyed topics echoes it with the keyed
+  /// message of ros2/aquafel_msgs (msg/<type>.idl, @key as the IDL); an older ROS 2 (key-less
+  /// readers only) lists it and does not match it.
+  kKeyed,
   /// Key-less under ROS 2 names (unkeyed already, or each writer writes one instance and the
   /// history is the same), so `ros2 topic echo` reads it; written in the identity's partition
-  /// when secured (a ROS 2 reader, in the default partition, then does not match).
+  /// when secured (a ROS 2 reader matches it with ros2/fastdds-localhost.xml, whose readers
+  /// read in partition "*").
   kEcho,
   /// As kEcho, and written in the default partition even when secured, so a secured ROS 2
-  /// monitor (an enclave of the fleet's monitor identity) reads it.
+  /// monitor (an enclave of the fleet's monitor identity) reads it with or without a profile.
   kEchoOpen,
 };
 
