@@ -69,43 +69,42 @@ export AQUAFEL_IMAGE=$image
 echo "image $image ready in $(since "$t") s"
 results="${AQUAFEL_DOCKER_ROOT:-/var/lib/aquafel-docker}/volumes/${proj}_results/_data"
 
-# DDS Security is on: a fresh fleet PKI for this run, mounted as the compose secret.
+# DDS Security is on: a fresh fleet PKI for this run; each service mounts its own identity's
+# export as its secret (docker/compose.yaml).
 "$build/tools/aquafel-pki" init "$work/pki" --vehicles 4 --nodes 4 > "$work/pki.log" 2>&1 || fail "aquafel-pki init failed"
+"$build/tools/aquafel-pki" export "$work/pki" all "$work/pki/export" >> "$work/pki.log" 2>&1 || fail "aquafel-pki export all failed"
 export AQUAFEL_PKI_DIR=$work/pki
 
 t=$(now)
 if [ "$case" = mission ]; then
-  timeout 300 "${compose[@]}" up --scale node=4 --scale vehicle=4 --abort-on-container-exit \
+  timeout 300 "${compose[@]}" up --abort-on-container-exit \
     --exit-code-from server > "$work/compose.log" 2>&1 || fail "compose up exited with $?"
 else
-  timeout 60 "${compose[@]}" up -d --scale node=4 --scale vehicle=4 > "$work/compose.log" 2>&1 ||
+  timeout 60 "${compose[@]}" up -d > "$work/compose.log" 2>&1 ||
     fail "compose up -d exited with $?"
-  # The victim is the container that claimed vehicle id 2, as in the scenario's scripted fault
-  # (`{at: 0.4, kill: vehicle/2}`, whose map threshold this case shares): ids come from the
-  # server in claim order, so it is found by the vehicle column of the samples.csv it writes
-  # on the results volume (its folder is vehicle-HOSTNAME, and a container's hostname is its
-  # id). It is killed at 40 % of the mission (the leading vehicle's distance over the budget,
-  # the server's progress.json). The lock-step mission takes about 2 s, so the poll uses shell
-  # builtins only: no process per look on a loaded machine.
+  # The victim is vehicle 2's container (service vehicle-2), as in the scenario's scripted fault
+  # (`{at: 0.4, kill: vehicle/2}`, whose map threshold this case shares), killed at 40 % of the
+  # mission (the leading vehicle's distance over the budget, the server's progress.json). The
+  # lock-step mission takes about 2 s, so the poll uses shell builtins only: no process per
+  # look on a loaded machine.
+  victim=${proj}_vehicle-2_1
+  # Each container holds its own identity only, and no CA key.
+  for svc in server vehicle-1 node-3; do
+    held=$("$docker" exec "${proj}_${svc}_1" sh -c 'ls /run/secrets/aquafel_pki/identities; ls /run/secrets/aquafel_pki/ca' 2>&1 | tr '\n' ' ') ||
+      fail "cannot list the secret of $svc: $held"
+    [ "$held" = "$svc identity_ca.pem permissions_ca.pem " ] || fail "$svc holds: $held"
+  done
+  echo "each container holds its own identity only (checked: server, vehicle-1, node-3)"
   exec {nap}<> <(:)
-  p="$results/roles/server/progress.json" f="" victim="" reached=""
+  p="$results/roles/server/progress.json" f="" reached=""
   for _ in $(seq 1 60000); do
-    if [ -z "$victim" ]; then
-      for csv in "$results"/roles/vehicle-*/samples.csv; do
-        [ -s "$csv" ] || continue
-        row="" && { read -r _ && read -r row; } < "$csv" || true
-        vid=${row#*,} && vid=${vid%%,*}
-        [ -n "$row" ] && [ "$vid" = 2 ] && victim=${csv%/samples.csv} && victim=${victim##*/vehicle-}
-      done
-    fi
-    if [ -n "$victim" ] && [ -s "$p" ] && { read -r -d '' doc < "$p" || true; } && [[ $doc == *'"fraction": '* ]]; then
+    if [ -s "$p" ] && { read -r -d '' doc < "$p" || true; } && [[ $doc == *'"fraction": '* ]]; then
       f=${doc#*\"fraction\": }
       f=${f%%,*}
       [[ $f =~ ^(0\.[4-9]|[1-9]) && $f != *e-* ]] && reached=1 && break
     fi
     read -r -t 0.005 -u "$nap" || true
   done
-  [ -n "$victim" ] || fail "no container took samples as vehicle 2"
   [ -n "$reached" ] || fail "the mission did not reach 40 % (last progress: ${f:-none})"
   killed_at=$(now)
   "$docker" kill "$victim" > /dev/null ||

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <regex>
 #include <string>
 
 namespace {
@@ -158,12 +159,36 @@ TEST(DistributedRun, NodeOnVehicleSharesItsBoatsHostAndGivesTheSameMission) {
   expect_same_mission(d.report, p.report);
 }
 
-TEST(Containers, ComposeFileIsValidAndNamesTheThreeServices) {
-  const Outcome o = run("docker-compose -f " + kSrc + "/docker/compose.yaml config --services");
+TEST(Containers, ComposeFileIsValidAndGivesEachServiceOnlyItsOwnIdentity) {
+  const Outcome o = run("docker-compose -f " + kSrc + "/docker/compose.yaml config");
   if (o.exit_code == 127) GTEST_SKIP() << "docker-compose is not installed";
   ASSERT_EQ(o.exit_code, 0) << o.output;
-  for (const char* service : {"server", "node", "vehicle"})
-    EXPECT_NE(o.output.find(service), std::string::npos) << service << " missing:\n" << o.output;
+  // server, node-0..3, vehicle-0..3: each mounts only its own identity's export as its PKI,
+  // and a node's or vehicle's command gives that id (an id claimed at run time would need
+  // every identity in every container).
+  std::vector<std::pair<std::string, int>> services = {{"server", -1}};
+  for (int k = 0; k < 4; ++k) services.emplace_back("node-" + std::to_string(k), k);
+  for (int k = 0; k < 4; ++k) services.emplace_back("vehicle-" + std::to_string(k), k);
+  for (const auto& [tag, id] : services) {
+    const auto at = o.output.find("\n  " + tag + ":\n");
+    ASSERT_NE(at, std::string::npos) << tag << " missing:\n" << o.output;
+    const std::regex next_service("\n  [a-z]");
+    std::smatch m;
+    const std::string rest = o.output.substr(at + 1);
+    const std::string service = std::regex_search(rest.cbegin() + 1, rest.cend(), m, next_service)
+                                    ? rest.substr(0, static_cast<std::size_t>(m.position(0)) + 1)
+                                    : rest;
+    const std::string secret = "pki_" + std::regex_replace(tag, std::regex("-"), "_");
+    EXPECT_NE(service.find("- source: " + secret + "\n      target: aquafel_pki"), std::string::npos)
+        << tag << ":\n" << service;
+    EXPECT_NE(o.output.find("\n  " + secret + ":\n    file: "), std::string::npos) << secret;
+    if (id >= 0) EXPECT_NE(service.find("- --id\n    - '" + std::to_string(id) + "'"), std::string::npos) << service;
+  }
+  for (const auto& [tag, id] : services) {
+    const std::regex file("\n  pki_[a-z0-9_]+:\n    file: \\S+/export/" + tag + "\n");
+    EXPECT_TRUE(std::regex_search(o.output, file)) << tag << ": its secret is not its own export";
+  }
+  EXPECT_EQ(o.output.find("- auto"), std::string::npos) << "an id claimed at run time";
 }
 
 TEST(Containers, ContainerTopologyRunsInNamespacesWithTheContainerProfile) {

@@ -40,9 +40,10 @@ init    makes a new fleet in DIR: an identity CA and a separate permissions CA (
 issue   adds (or with --force renews) one identity of an existing fleet, e.g. a new boat:
         aquafel-pki issue DIR vehicle/7
 export  copies what one role needs into OUT (the CA certificates, the governance, its own
-        identity; no CA key), e.g. for a boat's /etc/aquafel/pki; with --ros2-enclave as a ROS 2
+        identity; no CA key), e.g. for a boat's /etc/aquafel/pki; IDENTITY all: OUT/<identity>
+        for each (docker/compose.yaml mounts one per container); with --ros2-enclave as a ROS 2
         security enclave (aquafel-pki export DIR monitor KEYSTORE/enclaves/aquafel_monitor
-        --ros2-enclave: ROS 2 tools then read the fleet's fixes, README "From ROS 2")
+        --ros2-enclave: ROS 2 tools then read the fleet's topics, README "From ROS 2")
 check   checks one identity's files as every role does at start (dates, signatures, subject)
 
 Permissions follow the topic table (common/dds/topics.hpp): each identity publishes the topics
@@ -333,6 +334,21 @@ int check(const std::string& dir, const std::string& tag) {
 
 }  // namespace
 
+// What one identity needs, copied into OUT in the fleet's layout (no CA key), then checked.
+int export_identity(const std::string& dir, const std::string& tag, const std::string& out) {
+  fs::create_directories(out + "/ca");
+  fs::create_directories(out + "/identities/" + tag);
+  ::chmod(out.c_str(), 0700);
+  ::chmod((out + "/identities/" + tag).c_str(), 0700);
+  const auto opt = fs::copy_options::overwrite_existing;
+  for (const char* p : {"/ca/identity_ca.pem", "/ca/permissions_ca.pem", "/governance.p7s"})
+    fs::copy_file(dir + p, out + p, opt);
+  for (const char* p : {"/cert.pem", "/key.pem", "/permissions.p7s"})
+    fs::copy_file(dir + "/identities/" + tag + p, out + "/identities/" + tag + p, opt);
+  ::chmod((out + "/identities/" + tag + "/key.pem").c_str(), 0600);
+  return check(out, tag);
+}
+
 int main(int argc, char** argv) {
   int vehicles = -1, nodes = -1, days = 365, ca_days = 3650;
   bool force = false;
@@ -359,7 +375,7 @@ int main(int argc, char** argv) {
   counts(issue_cmd, false);
   CLI::App* export_cmd = app.add_subcommand("export", "copy what one role needs into OUT (no CA key)");
   export_cmd->add_option("DIR", dir_arg, "the fleet's folder")->required();
-  export_cmd->add_option("IDENTITY", identity, "server, node/K, vehicle/N or monitor")->required();
+  export_cmd->add_option("IDENTITY", identity, "server, node/K, vehicle/N, monitor, or all (OUT/<identity> each)")->required();
   export_cmd->add_option("OUT", out_arg, "the folder to fill")->required();
   bool ros2_enclave = false;
   export_cmd->add_flag("--ros2-enclave", ros2_enclave,
@@ -437,18 +453,21 @@ int main(int argc, char** argv) {
       ::chmod((out + "/key.pem").c_str(), 0600);
       std::printf("%s: ROS 2 enclave in %s\n", tag.c_str(), out.c_str());
       return check(dir, tag);
+    } else if (cmd == "export" && pos[2] == "all") {
+      // One export per identity, OUT/<tag>: what each container or boat gets (compose mounts
+      // OUT/<tag> as that service's secret), so none holds another's key or a CA key.
+      const Fleet f = open_fleet(pos[1]);
+      std::vector<std::string> tags;
+      for (const auto& e : fs::directory_iterator(f.dir + "/identities"))
+        if (e.is_directory()) tags.push_back(e.path().filename().string());
+      std::sort(tags.begin(), tags.end());
+      for (const auto& tag : tags) {
+        if (const int rc = export_identity(f.dir, tag, pos[3] + "/" + tag); rc != 0) return rc;
+      }
+      std::printf("%zu identities exported to %s/<identity>\n", tags.size(), pos[3].c_str());
+      return 0;
     } else if (cmd == "export") {
-      const std::string dir = fs::absolute(pos[1]).lexically_normal().string(), tag = tag_of(pos[2]), out = pos[3];
-      fs::create_directories(out + "/ca");
-      fs::create_directories(out + "/identities/" + tag);
-      ::chmod((out + "/identities/" + tag).c_str(), 0700);
-      const auto opt = fs::copy_options::overwrite_existing;
-      for (const char* p : {"/ca/identity_ca.pem", "/ca/permissions_ca.pem", "/governance.p7s"})
-        fs::copy_file(dir + p, out + p, opt);
-      for (const char* p : {"/cert.pem", "/key.pem", "/permissions.p7s"})
-        fs::copy_file(dir + "/identities/" + tag + p, out + "/identities/" + tag + p, opt);
-      ::chmod((out + "/identities/" + tag + "/key.pem").c_str(), 0600);
-      return check(out, tag);
+      return export_identity(open_fleet(pos[1]).dir, tag_of(pos[2]), pos[3]);
     } else if (cmd == "check") {
       return check(pos[1], tag_of(pos[2]));
     }
