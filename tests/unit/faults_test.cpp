@@ -400,6 +400,31 @@ TEST(Faults, VehicleHeardButNotYetAnsweringHasTheJoinWindow) {
   EXPECT_TRUE(lost);
 }
 
+TEST(Faults, ServerComputingLongerThanItsLeasesLosesNoPeer) {
+  // The server computes for 20 s in one call mid-mission (a fit on a large lake), longer than
+  // the lease (4 s) and the answer deadline (15 s): what the fleet sent meanwhile is queued, so
+  // nobody is lost and the mission is the clean one. A vehicle computing as long is silent for
+  // the server, and is lost (the fault bites).
+  const Outcome clean = clean_run();
+  auto run = [&](Address who) {
+    Harness h;
+    h.faults.delay_s = 0.001;
+    h.faults.busy.push_back({who, clean.stats.end_s / 2, 20.0});
+    return h.run();
+  };
+  const Outcome o = run({RoleKind::kServer, 0});
+  ASSERT_TRUE(o.finished) << o.failure;
+  EXPECT_TRUE(o.result.events.empty()) << to_string(o.result.events.front().peer) << " " << o.result.events.front().what;
+  EXPECT_EQ(o.result.mean, clean.result.mean);
+  EXPECT_EQ(o.result.samples, clean.result.samples);
+  expect_none_lost(o);
+  EXPECT_GT(o.stats.end_s, clean.stats.end_s + 19.0);  // the computing took its time
+  const Outcome v = run({RoleKind::kVehicle, 2});
+  bool lost = false;
+  for (const auto& e : v.result.events) lost |= to_string(e.peer) == "vehicle/2" && e.what == "lost";
+  EXPECT_TRUE(lost);
+}
+
 /// Real-time roles on the in-memory bus (virtual clock, 50x); `node_boot` offsets the nodes' boots.
 MissionRoleHooks realtime(std::uint32_t node_boot = 0) {
   MissionRoleHooks rt;

@@ -6,7 +6,8 @@
 namespace aquafel {
 
 InMemoryBus::InMemoryBus(std::uint64_t seed, FaultPlan faults)
-    : rng_(seed ^ 0x5bd1e9955bd1e995ULL), faults_(std::move(faults)), crash_done_(faults_.crashes.size(), false) {}
+    : rng_(seed ^ 0x5bd1e9955bd1e995ULL), faults_(std::move(faults)), crash_done_(faults_.crashes.size(), false),
+      busy_done_(faults_.busy.size(), false) {}
 
 void InMemoryBus::add(const Address& a, Factory factory) { slots_[a].factory = std::move(factory); }
 
@@ -94,6 +95,19 @@ InMemoryBus::Stats InMemoryBus::run(double until_s) {
     }
     now = e.t;
     Slot& s = slots_.at(e.to);
+    if ((e.kind == 0 || e.kind == 1) && now < s.busy_until) {
+      // Computing: a message waits until the role is done; its wake comes from reschedule then.
+      if (e.kind == 0) push({s.busy_until, 0, 0, e.to, e.from, e.msg, -1});
+      continue;
+    }
+    // This call of the role takes for_s (FaultPlan::Busy): its output leaves at the end.
+    double took = 0.0;
+    for (std::size_t i = 0; i < faults_.busy.size(); ++i)
+      if ((e.kind == 0 || e.kind == 1) && !busy_done_[i] && faults_.busy[i].who == e.to && now >= faults_.busy[i].at_s &&
+          s.role && !s.role->finished()) {
+        busy_done_[i] = true;
+        took += faults_.busy[i].for_s;
+      }
     Outbox out;
     switch (e.kind) {
       case 0:
@@ -121,7 +135,13 @@ InMemoryBus::Stats InMemoryBus::run(double until_s) {
         boot(e.to, now);
         break;
     }
-    if (s.role) {
+    if (s.role && took > 0.0) {
+      s.busy_until = now + took;
+      s.role->on_busy(took);
+      s.scheduled_wake = kNever;  // its wake waits too
+      publish(e.to, out, s.busy_until);
+      reschedule(e.to, s.busy_until);
+    } else if (s.role) {
       publish(e.to, out, now);
       reschedule(e.to, now);
     }
@@ -140,6 +160,8 @@ InMemoryBus::Stats InMemoryBus::run(double until_s) {
 
 namespace {
 constexpr double kDrainS = 0.05;  ///< run_role: at most this long on queued messages before the timers
+/// run_role: a call of the role that took longer than this is reported to it (Role::on_busy).
+constexpr double kBusyS = 0.05;
 }  // namespace
 
 std::string run_role(Role& role, Port& port, const std::function<bool()>& stop_requested,
@@ -149,7 +171,14 @@ std::string run_role(Role& role, Port& port, const std::function<bool()>& stop_r
     for (const MessagePtr& m : out.messages()) port.publish(*m);
     out.clear();
   };
-  role.start(port.now(), out);
+  // Times one call of the role; a long one is the role's own computing (Role::on_busy).
+  auto timed = [&](const std::function<void(double)>& call) {
+    const double t0 = port.now();
+    call(t0);
+    const double took = port.now() - t0;
+    if (took > kBusyS) role.on_busy(took);
+  };
+  timed([&](double now) { role.start(now, out); });
   flush();
   Message m;
   Origin origin;
@@ -165,7 +194,7 @@ std::string run_role(Role& role, Port& port, const std::function<bool()>& stop_r
     auto handle = [&]() {
       const std::string refused = check_origin(m, origin);
       if (refused.empty()) {
-        role.on_message(m, port.now(), out);
+        timed([&](double now) { role.on_message(m, now, out); });
         flush();
       } else {
         role.refuse(refused);
@@ -181,7 +210,7 @@ std::string run_role(Role& role, Port& port, const std::function<bool()>& stop_r
     }
     const double now = port.now();
     if (now >= role.wake_at()) {
-      role.on_time(now, out);
+      timed([&](double) { role.on_time(now, out); });
       flush();
     }
   }

@@ -35,6 +35,8 @@ void NodeRole::start(double now, Outbox& out) {
   next_wake_ = now;
 }
 
+void NodeRole::on_busy(double seconds) { link_.on_busy(seconds); }
+
 void NodeRole::stop(double now, Outbox& out) {
   (void)now;
   out.send(Bye{address(), config_.boot});

@@ -848,6 +848,24 @@ void ServerRole::send_plan(Outbox& out, const Address* only, bool with_data) {
   if (any) out.send(ExplorationData{ExplorationData::kEveryZone, tick, server_.central_samples()});
 }
 
+void ServerRole::on_busy(double seconds) {
+  // Every wait for peers moves on by the time this server computed: what they sent meanwhile is
+  // queued, not missing (a 616k-cell lock-step mission: 32 one-sample fits took 18 s in one step
+  // and the answer deadline declared the whole fleet lost). Retries are not waits for peers.
+  auto move = [seconds](double& t) {
+    if (t > -kNever / 2 && t < kNever / 2) t += seconds;
+  };
+  for (auto& [a, p] : peers_) move(p.last_heard);
+  if (pending_.active) move(pending_.issued);
+  move(started_);
+  move(running_since_);
+  if (plan_at_ >= 0) move(plan_at_);
+  for (auto& [zone, at] : node_lost_at_) move(at);
+  move(all_lost_since_);
+  move(fleet_changed_);
+  move(switch_due_);
+}
+
 void ServerRole::stop(double now, Outbox& out) {
   (void)now;
   out.send(Bye{address(), config_.boot});

@@ -50,6 +50,8 @@ void VehicleRole::start(double now, Outbox& out) {
   next_wake_ = link_.next_wake();
 }
 
+void VehicleRole::on_busy(double seconds) { link_.on_busy(seconds); }
+
 void VehicleRole::stop(double now, Outbox& out) {
   (void)now;
   out.send(Bye{address(), config_.boot});

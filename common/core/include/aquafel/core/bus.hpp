@@ -45,6 +45,14 @@ struct FaultPlan {
     double from_s = 0.0, to_s = 0.0;
   };
   std::vector<Withheld> withheld;
+  /// A role computing: its first call at or after at_s takes for_s seconds (a GP fit on a large
+  /// lake). What it sends then leaves at the end, what reaches it meanwhile waits, and the bus
+  /// reports the time to it (Role::on_busy) as run_role does over DDS.
+  struct Busy {
+    Address who;
+    double at_s = 0.0, for_s = 0.0;
+  };
+  std::vector<Busy> busy;
 };
 
 class InMemoryBus {
@@ -77,6 +85,7 @@ class InMemoryBus {
     double scheduled_wake = kNever;
     bool crashed = false;
     bool gone = false;  ///< crashed for good
+    double busy_until = -1.0;  ///< computing until then (FaultPlan::Busy): its events wait
   };
   struct Event {
     double t;
@@ -101,6 +110,7 @@ class InMemoryBus {
   std::priority_queue<Event, std::vector<Event>, std::greater<Event>> queue_;
   std::uint64_t seq_ = 0;
   std::vector<bool> crash_done_;
+  std::vector<bool> busy_done_;
   Stats stats_;
 };
 

@@ -34,6 +34,7 @@ class NodeRole : public Role {
   double wake_at() const override { return finished() ? kNever : next_wake_; }
   bool finished() const override { return finished_; }
   void stop(double now, Outbox& out) override;
+  void on_busy(double seconds) override;
   std::string failure() const override { return failure_; }
   Rejections rejections() const override {
     Rejections r = refused_;

@@ -29,6 +29,11 @@ class Role {
   virtual bool finished() const = 0;
   /// Stop now (SIGTERM): say Bye and finish.
   virtual void stop(double now, Outbox& out) = 0;
+  /// The role computed for `seconds` in one call (its driver measured it: a GP fit on a large
+  /// lake, a zone take-over). Its peers' messages of that time are still queued, so that time
+  /// does not count as their silence: a role moves its waits for peers (leases, answer
+  /// deadlines, join windows) on by it. Default: nothing to move.
+  virtual void on_busy(double seconds) { (void)seconds; }
   /// Why the role ended in failure ("" = it did not).
   virtual std::string failure() const { return {}; }
   /// What this role refused, by reason key: messages whose writer may not speak for them

@@ -21,6 +21,8 @@ class ServerLink {
   }
   /// Anything the server said.
   void heard(double now) { heard_ = now; }
+  /// The role was busy computing (Role::on_busy): the server's silence is counted without it.
+  void on_busy(double seconds) { heard_ += seconds; }
   /// The server's heartbeat; true when it restarted (new boot) and this role joins again.
   bool on_heartbeat(const Heartbeat& hb, double now, Outbox& out) {
     heard_ = now;

@@ -45,6 +45,7 @@ class ServerRole : public Role {
   double wake_at() const override;
   bool finished() const override { return stage_ == Stage::kDone; }
   void stop(double now, Outbox& out) override;
+  void on_busy(double seconds) override;
   std::string failure() const override { return failure_; }
   /// Refused messages, and the samples the server and the zones it hosts refused.
   Rejections rejections() const override;

@@ -59,6 +59,7 @@ class VehicleRole : public Role {
   double wake_at() const override { return finished_ ? kNever : next_wake_; }
   bool finished() const override { return finished_; }
   void stop(double now, Outbox& out) override;
+  void on_busy(double seconds) override;
   std::string failure() const override { return failure_; }
 
   /// Every sample taken, with the mission time and whether the vehicle was holding (the
