@@ -10,7 +10,7 @@ truth:
   generate: {seed: 1000001}
 seed: 1
 clock: {mode: lockstep}
-dds: {domain: 65, transport: localhost}
+dds: {domain: 65, transport: localhost, heartbeat_ms: 10}   # a lossy link: repair at about its round trip
 sensor: {range: [0, 1]}       # the simulated sensor reads the truth, normalised to [0, 1]
 faults:
   - {loss: 0.2}

@@ -259,6 +259,10 @@ TEST(Scenario, RadioBudgetTimersAreReadAndChecked) {
   EXPECT_TRUE(contains(lease, "lease_s must exceed two heartbeat periods")) << lease;
   const std::string ann = error_of([] { parse_scenario(scenario_text() + "dds: {announcement_s: 0}\n", "s.yaml"); });
   EXPECT_TRUE(contains(ann, "dds.announcement_s must be in 0.1..600 s")) << ann;
+  EXPECT_EQ(d.dds.heartbeat_ms, 20);
+  EXPECT_EQ(parse_scenario(scenario_text() + "dds: {heartbeat_ms: 5}\n", "s.yaml").dds.heartbeat_ms, 5);
+  const std::string hb = error_of([] { parse_scenario(scenario_text() + "dds: {heartbeat_ms: 0}\n", "s.yaml"); });
+  EXPECT_TRUE(contains(hb, "dds.heartbeat_ms must be in 1..3000 ms")) << hb;
   const std::string key = error_of([] { parse_scenario(scenario_text() + "protocol: {retry_s: 1}\n", "s.yaml"); });
   EXPECT_TRUE(contains(key, "retry_s")) << key;
 }

@@ -42,16 +42,21 @@ void common_qos(const TopicSpec& s, Qos& q) {
   q.data_sharing().off();
 }
 
-fdds::DataWriterQos writer_qos(const TopicSpec& s) {
+// Repairs answer at once: the reader's acknowledgement of a heartbeat and the writer's resend
+// of what it NACKs (Fast DDS waits 5 ms each by default, which a lock-step command at 20 % loss
+// pays once or twice per lost answer). Only lost data makes these messages.
+fdds::DataWriterQos writer_qos(const TopicSpec& s, std::chrono::milliseconds heartbeat) {
   fdds::DataWriterQos q;  // from scratch, not from (XML) default profiles
   common_qos(s, q);
-  q.reliable_writer_qos().times.heartbeatPeriod = duration(s.heartbeat_period);
+  q.reliable_writer_qos().times.heartbeatPeriod = duration(heartbeat);
+  q.reliable_writer_qos().times.nackResponseDelay = eprosima::fastrtps::Duration_t(0, 0);
   return q;
 }
 
 fdds::DataReaderQos reader_qos(const TopicSpec& s) {
   fdds::DataReaderQos q;
   common_qos(s, q);
+  q.reliable_reader_qos().times.heartbeatResponseDelay = eprosima::fastrtps::Duration_t(0, 0);
   return q;
 }
 
@@ -100,7 +105,7 @@ WriterCore::WriterCore(const Participant& participant, Topic topic, const Writer
   impl_->type = core.type(topic);
   impl_->topic_name = t->get_name();
   impl_->publisher = core.publisher_for(topic);
-  impl_->writer = impl_->publisher->create_datawriter(t, writer_qos(topic_spec(topic)), impl_.get(),
+  impl_->writer = impl_->publisher->create_datawriter(t, writer_qos(topic_spec(topic), core.heartbeat), impl_.get(),
                                                     fdds::StatusMask::publication_matched());
   if (impl_->writer == nullptr) throw std::runtime_error("Fast DDS create_datawriter(" + impl_->topic_name + ") failed");
 }

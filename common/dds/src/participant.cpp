@@ -119,6 +119,8 @@ std::vector<std::string> validate(const TransportOptions& o) {
     p.push_back("unknown transport profile '" + o.profile + "' (known: " + join(names) + ")");
     return p;
   }
+  if (o.heartbeat_ms < 1 || o.heartbeat_ms > 3000)
+    p.push_back("heartbeat_ms must be in 1..3000 ms, got " + std::to_string(o.heartbeat_ms));
   if (o.max_initial_peers_range < 1 || o.max_initial_peers_range > 120) {
     p.push_back("max_initial_peers_range must be in 1..120, got " + std::to_string(o.max_initial_peers_range));
   }
@@ -287,7 +289,11 @@ fdds::PublisherQos default_partition_writers() {
 
 ParticipantCore::ParticipantCore(int domain_id, const std::string& participant_name,
                                  const TransportOptions& transport, const SecurityOptions& security)
-    : domain(domain_id), name(participant_name), ros2_names(transport.ros2_names), secured(security.enabled) {
+    : domain(domain_id),
+      name(participant_name),
+      ros2_names(transport.ros2_names),
+      secured(security.enabled),
+      heartbeat(transport.heartbeat_ms) {
   if (domain_id < 0 || domain_id > 232) {
     throw std::invalid_argument("DDS domain id must be in 0..232, got " + std::to_string(domain_id));
   }

@@ -61,6 +61,7 @@ struct ParticipantCore {
   fdds::Subscriber* open_subscriber = nullptr;
   /// Topic names "rt/aquafel/...", ROS 2 type names (TransportOptions::ros2_names).
   bool ros2_names = false;
+  std::chrono::milliseconds heartbeat{kHeartbeatPeriod};  ///< reliable writers' (TransportOptions::heartbeat_ms)
   TrafficCounters traffic;
 
   // Discovery bookkeeping (participant listener).

@@ -19,8 +19,7 @@ const std::vector<TopicSpec> kTopics = [] {
   TopicSpec{Topic::k##e,   name,           AQUAFEL_DDS_XSTR(ns) "::" #type,                                 \
             #ros_pkg "::msg::dds_::" #type "_", keyed, Exposure::ros, Reliability::rel, Durability::dur, \
             History::his,  depth,          who,                                                             \
-            0,             0,              0,                                                               \
-            kHeartbeatPeriod},
+            0,             0,              0},
       AQUAFEL_DDS_TOPICS(AQUAFEL_DDS_SPEC)
 #undef AQUAFEL_DDS_SPEC
   };

@@ -376,13 +376,16 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   }
   if (root["dds"].IsDefined()) {
     const auto d = root["dds"];
-    check_keys(c, d, "dds", {"domain", "transport", "profiles_file", "security", "announcement_s", "ros2_names", "navsatfix"});
+    check_keys(c, d, "dds", {"domain", "transport", "profiles_file", "security", "announcement_s", "heartbeat_ms", "ros2_names", "navsatfix"});
     get(c, d, "ros2_names", &s.dds.ros2_names, "dds");
     bool navsatfix = false;
     if (get(c, d, "navsatfix", &navsatfix, "dds")) s.dds.navsatfix = navsatfix;
     get(c, d, "announcement_s", &s.dds.announcement_s, "dds");
     if (!(s.dds.announcement_s >= 0.1 && s.dds.announcement_s <= 600))
       c.add(d["announcement_s"], "dds.announcement_s must be in 0.1..600 s");
+    get(c, d, "heartbeat_ms", &s.dds.heartbeat_ms, "dds");
+    if (s.dds.heartbeat_ms < 1 || s.dds.heartbeat_ms > 3000)
+      c.add(d["heartbeat_ms"], "dds.heartbeat_ms must be in 1..3000 ms");
     get(c, d, "domain", &s.dds.domain, "dds");
     std::string security;
     if (get(c, d, "security", &security, "dds")) {

@@ -100,8 +100,6 @@ struct TopicSpec {
   int max_samples;
   int max_instances;
   int max_samples_per_instance;
-  /// Reliable writers' heartbeat period: how fast lost data is noticed and repaired.
-  std::chrono::milliseconds heartbeat_period;
 };
 
 /// Participant liveliness: a participant is dropped (and its endpoints unmatched) after this
@@ -111,13 +109,13 @@ inline constexpr std::chrono::milliseconds kParticipantLease{10000};
 /// The same for secured participants (see ParticipantCore): longer than any scripted partition.
 inline constexpr std::chrono::milliseconds kSecuredParticipantLease{60000};
 inline constexpr int kLeaseAnnouncements = 6;
-/// Heartbeat period of reliable writers while a sample is unacknowledged (Fast DDS default 3 s).
-/// A lost datagram is noticed at the next heartbeat, and a lock-step command waits for the
-/// slowest of its answers: at 20 % loss, 5 ms gave 25-30 ms per command against 66-72 ms with
-/// 20 ms (docs/benchmarks.md). But with DDS Security (every heartbeat signed) 5 ms starved two
-/// cores with 17 processes: the 8-ASV lock-step missions took 8-15 s per command and timed out.
-/// So 20 ms. On a radio link it should be about the round trip: the radio budget work (issue 10)
-/// makes it a per-link setting.
+/// Default heartbeat period of reliable writers while a sample is unacknowledged (Fast DDS
+/// default 3 s; TransportOptions::heartbeat_ms, scenario dds.heartbeat_ms). A lost datagram is
+/// noticed at the next heartbeat, and a lock-step command waits for the slowest of its answers:
+/// at 20 % loss, 5 ms gave 25-30 ms per command against 66-72 ms with 20 ms (docs/benchmarks.md).
+/// But with DDS Security (every heartbeat signed) 5 ms starved two cores with 17 processes: the
+/// 8-ASV lock-step missions took 8-15 s per command and timed out. So 20 ms by default; on a
+/// lossy link it should be about the round trip.
 inline constexpr std::chrono::milliseconds kHeartbeatPeriod{20};
 
 /// The registry entry of a topic. Throws std::out_of_range for a value outside the enum.

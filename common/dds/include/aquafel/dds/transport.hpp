@@ -40,6 +40,11 @@ struct TransportOptions {
   /// "aquafel_msgs::msg::dds_::Sample_", ..., so ROS 2 tools see the fleet (common/dds/topics.hpp,
   /// Exposure). Every participant of a fleet must use the same naming, or they do not match.
   bool ros2_names = false;
+  /// Reliable writers' heartbeat period while data is unacknowledged, in ms (kHeartbeatPeriod
+  /// by default; scenario dds.heartbeat_ms): how soon a lost datagram is noticed and resent.
+  /// About the link's round trip on a lossy link; every heartbeat costs a datagram (signed when
+  /// secured) to every reader with unacknowledged data.
+  int heartbeat_ms = 20;
   std::string xml_file;     ///< xml profile only
   std::string xml_profile;  ///< xml profile only
 };

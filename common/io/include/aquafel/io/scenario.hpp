@@ -34,6 +34,9 @@ struct DdsConfig {
   /// Participant announcements every this many seconds after the start-up burst
   /// (dds::TransportOptions::announcement_s): the idle cost of discovery on a radio link.
   double announcement_s = 1.0;
+  /// Reliable writers' heartbeat period in ms (dds::TransportOptions::heartbeat_ms): about the
+  /// link's round trip on a lossy link.
+  int heartbeat_ms = 20;
   /// ROS 2 naming (dds::TransportOptions::ros2_names): topics "rt/aquafel/...", ROS 2 type
   /// names, so `ros2 topic echo /aquafel/sample` reads a running fleet (README, "From ROS 2").
   bool ros2_names = false;
