@@ -59,6 +59,43 @@ TEST(ZoneNodeRole, RefusesSamplesOfOtherZonesAndBeforeThePlan) {
   EXPECT_EQ(node.num_samples(), 2);
 }
 
+// The reference profile's stuck-leader rule ends a check interval when the leading vehicle did
+// not move and switches (or finishes) when it did not move over the interval. A vehicle the
+// server declared lost stops too; the rule follows the live fleet (set_lost), or a mission
+// switched as soon as a leader far ahead was lost.
+TEST(MissionServerRule, ALostLeaderIsNotAStuckLeader) {
+  const LakeMap map = square_lake();
+  const MissionConfig m = four_vehicles();  // reference: stuck_leader_stop; exploration 20 cells
+  ASSERT_TRUE(m.stuck_leader_stop);
+  auto others_at_switch = [&](bool told) {
+    MissionServer server(map, m);
+    auto states = [](double leader, double rest) {
+      std::vector<VehicleState> s(4);
+      for (int v = 0; v < 4; ++v) {
+        s[v].vehicle = v;
+        s[v].position = {10.5 + v, 10.5};
+        s[v].distance = v == 0 ? leader : rest;
+      }
+      return s;
+    };
+    Step step = server.start(states(0, 0));
+    double rest = 0.0;
+    for (int i = 1; i < 200; ++i) {
+      while (step == Step::kSample) {
+        for (int v : server.sampling_vehicles()) server.on_sample(sample(v, 10.5 + v, 10.5 + (i % 5), 0.5));
+        step = server.after_sampling();
+      }
+      if (step == Step::kSwitch || step == Step::kFinish) return rest;
+      rest = 0.5 * i;  // the others move on; vehicle 0 went 12 cells at once, then was lost
+      step = server.after_move(states(12.0, rest));
+      if (told && i == 1) server.set_lost({0});
+    }
+    return rest;
+  };
+  EXPECT_LT(others_at_switch(false), 3.0);   // without the rule: switched two moves after the loss
+  EXPECT_GE(others_at_switch(true), 20.0);   // the rest of the fleet goes on to the exploration distance
+}
+
 TEST(ServerRole, InvalidMissionIsRefusedNamingEveryProblem) {
   const LakeMap map = square_lake();
   MissionConfig m = four_vehicles();

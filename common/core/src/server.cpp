@@ -65,7 +65,7 @@ Step MissionServer::start(const std::vector<VehicleState>& initial) {
   guidance_[0].gbest = fleet_best_.position;
   to_sample_.resize(v_);
   std::iota(to_sample_.begin(), to_sample_.end(), 0);
-  prev_max_ = max_of(dist_);
+  prev_max_ = live_max();
   begin_check_interval();
   return Step::kSample;
 }
@@ -185,6 +185,21 @@ Step MissionServer::after_sampling() {
   return checks_after_iteration();
 }
 
+double MissionServer::live_max() const {
+  double mx = -1.0;
+  for (std::size_t v = 0; v < dist_.size(); ++v)
+    if (!lost_.count(static_cast<int>(v))) mx = std::max(mx, dist_[v]);
+  return mx < 0.0 ? max_of(dist_) : mx;
+}
+
+double MissionServer::live_mean() const {
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t v = 0; v < dist_.size(); ++v)
+    if (!lost_.count(static_cast<int>(v))) sum += dist_[v], ++n;
+  return n == 0 ? mean_of(dist_) : sum / n;
+}
+
 double MissionServer::min_length_scale() const { return *std::min_element(ls_.begin(), ls_.end()); }
 
 void MissionServer::schedule_sampling() {
@@ -233,8 +248,8 @@ void MissionServer::on_vehicle_states(const std::vector<VehicleState>& states) {
 }
 
 void MissionServer::begin_check_interval() {
-  interval_start_mean_ = mean_of(dist_);
-  interval_start_max_ = max_of(dist_);
+  interval_start_mean_ = live_mean();
+  interval_start_max_ = live_max();
   if (config_.planner == Planner::kEpsilonGreedy) {
     const auto& e = config_.epsilon;
     const double d = max_of(dist_);
@@ -248,18 +263,18 @@ void MissionServer::begin_check_interval() {
 }
 
 Step MissionServer::checks_after_iteration() {
-  const double mx = max_of(dist_);
+  const double mx = live_max();
   const bool leader_stuck = mx == prev_max_;
   prev_max_ = mx;
-  bool interval_over = mean_of(dist_) - interval_start_mean_ >= config_.check_interval;
+  bool interval_over = live_mean() - interval_start_mean_ >= config_.check_interval;
   if (config_.stuck_leader_stop && leader_stuck) interval_over = true;
   if (!interval_over && !all_finished(states_)) return Step::kMove;
   return end_check_interval();
 }
 
 Step MissionServer::end_check_interval() {
-  const double mx = max_of(dist_);
-  const bool stalled = config_.stuck_leader_stop && mx == interval_start_max_;
+  const double mx = max_of(dist_);  // the phase ends at the leading vehicle's distance
+  const bool stalled = config_.stuck_leader_stop && live_max() == interval_start_max_;
   const bool all_done = all_finished(states_);
   const double phase_end = (phase_ == Phase::kExploration && config_.two_phase())
                                ? config_.exploration_distance

@@ -756,6 +756,7 @@ void ServerRole::apply_step(const Command& c, const std::vector<Sample>& samples
     have_state_[s.vehicle] = true;
   }
   const std::vector<VehicleState> states = fleet_states();
+  server_.set_lost(lost_vehicles_);  // as the command had them (replayed from the journal too)
   auto record_tracks = [&]() {
     for (const auto& s : in_states) {
       auto& t = result_.tracks[s.vehicle];

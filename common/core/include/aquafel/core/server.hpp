@@ -11,6 +11,7 @@
 ///   kFinish:       final_map() after the zone models (federated) were given to on_zone_model().
 #include <memory>
 #include <random>
+#include <set>
 #include <vector>
 
 #include "aquafel/core/admission.hpp"
@@ -47,6 +48,10 @@ class MissionServer {
   Step after_move(const std::vector<VehicleState>& states);
   /// Vehicle states outside a move (after the zone plan reset the personal bests).
   void on_vehicle_states(const std::vector<VehicleState>& states);
+  /// The vehicles the server has declared lost (distributed runs; none in process). The check
+  /// interval and the stuck-leader rule follow the rest of the fleet: a lost vehicle stops
+  /// moving, which is neither a stuck leader nor the fleet's progress.
+  void set_lost(const std::set<int>& lost) { lost_ = lost; }
 
   // ---- Real-time (asynchronous) use: no ticks; the edge calls these as messages arrive. ----
   /// One vehicle's latest state: odometry, fleet best (exploration) or zone bests (centralized).
@@ -111,6 +116,10 @@ class MissionServer {
   std::vector<Sample> central_samples_;
   std::vector<VehicleState> states_;
   std::vector<double> dist_;
+  std::set<int> lost_;
+  /// The live vehicles' leading and mean distance (all vehicles if every one is lost).
+  double live_max() const;
+  double live_mean() const;
   std::vector<double> ls_;          ///< latest fitted length-scale per vehicle (post_array)
   std::vector<double> last_sample_dist_;
   std::vector<int> to_sample_;
