@@ -425,6 +425,28 @@ TEST(Faults, ServerComputingLongerThanItsLeasesLosesNoPeer) {
   EXPECT_TRUE(lost);
 }
 
+TEST(Faults, FleetLostForNotAnsweringWaitsForAVehicleInsteadOfEndingTheMission) {
+  // Every vehicle heard (its heartbeats) but not answering for 20 s, longer than answer_s
+  // (15 s): the whole fleet is declared lost at once. The next step must wait for a vehicle to
+  // come back (as when their leases expire), not be computed with every vehicle done, which
+  // ended the mission there.
+  const Outcome clean = clean_run();
+  Harness h;
+  h.faults.delay_s = 0.001;
+  const double from = clean.stats.end_s / 3;
+  for (int v = 0; v < 4; ++v)
+    for (const char* m : {"vehicle_state", "sample"}) h.faults.withheld.push_back({{RoleKind::kVehicle, v}, m, from, from + 20.0});
+  const Outcome o = h.run();
+  ASSERT_TRUE(o.finished) << o.failure;
+  int lost = 0;
+  for (const auto& e : o.result.events) lost += e.what == "lost";
+  EXPECT_GE(lost, 4);  // the fault bites: the fleet was lost
+  const auto& d = o.result.distances;
+  EXPECT_GE(*std::max_element(d.begin(), d.end()), h.config.total_distance - 1.0);  // and it went on to its budget
+  EXPECT_GE(o.result.samples, clean.result.samples * 9 / 10);
+  expect_none_lost(o);
+}
+
 /// Real-time roles on the in-memory bus (virtual clock, 50x); `node_boot` offsets the nodes' boots.
 MissionRoleHooks realtime(std::uint32_t node_boot = 0) {
   MissionRoleHooks rt;

@@ -161,6 +161,7 @@ void ServerRole::revive(const Address& a, double now, Outbox& out) {
   log(to_string(a) + " is back after " + std::to_string(now - p.last_heard) + " s");
   p.lost = false;
   p.last_heard = now;
+  p.back_at = now;
   if (a.role == RoleKind::kVehicle) {
     lost_vehicles_.erase(a.id);
     fleet_changed_ = now;
@@ -448,11 +449,15 @@ void ServerRole::tick_time(double now, Outbox& out) {
     // one vehicle's state; lost and back at once, it changed the mission: CI, lockstep_loss).
     if (pending_.active && now - pending_.issued > pc.answer_s) {
       for (const Address& a : missing()) {
+        if (now - peers_.at(a).back_at <= pc.answer_s) continue;  // came back since: its window
         const bool joining = !answered_.count(a) && (a.role == RoleKind::kNode ? now - plan_at_ <= pc.join_lease_s
                                                                                : now - running_since_ <= pc.join_s);
         if (!joining) declare_lost(a, peers_.at(a), now);
       }
-      if (complete()) finish_step(now, out);
+      // Not with the whole fleet just declared lost: the step would be computed with every
+      // vehicle done (a 616k-cell mission's server, slow to answer, ended at command 3); wait
+      // for one to come back (fleet_gone), as the lease path does.
+      if (!fleet_gone(now) && complete()) finish_step(now, out);
     }
     if (pending_.active && now >= pending_.next_retry) send_command(now, out);
     if (pending_.active) next_wake_ = std::min(next_wake_, pending_.next_retry);
@@ -856,7 +861,10 @@ void ServerRole::on_busy(double seconds) {
   auto move = [seconds](double& t) {
     if (t > -kNever / 2 && t < kNever / 2) t += seconds;
   };
-  for (auto& [a, p] : peers_) move(p.last_heard);
+  for (auto& [a, p] : peers_) {
+    move(p.last_heard);
+    move(p.back_at);
+  }
   if (pending_.active) move(pending_.issued);
   move(started_);
   move(running_since_);

@@ -84,6 +84,9 @@ class ServerRole : public Role {
     /// Known from the journal and not heard since this server's restart: it has the whole join
     /// window (join_s) to rediscover this new participant, as the fleet had at the start.
     bool rejoining = false;
+    /// When it last came back after being lost: a command's answer window starts again then
+    /// (else a fleet heard but slow to answer would be lost again at once, over and over).
+    double back_at = -kNever;
   };
   /// The command in flight and the answers it has so far.
   struct Pending {
