@@ -46,6 +46,8 @@ class DdsSecurity : public ::testing::Test {
     ASSERT_EQ(sh(std::string(AQUAFEL_PKI_EXE) + " init " + g_fleet + " --vehicles 3 --nodes 1 > /dev/null"), 0);
     ASSERT_EQ(sh(std::string(AQUAFEL_PKI_EXE) + " init " + g_other + " --vehicles 3 --nodes 1 > /dev/null"), 0);
   }
+  // The two fleets (CA keys included) go with the suite: nothing of them is left in /tmp.
+  static void TearDownTestSuite() { fs::remove_all(fs::path(g_fleet).parent_path()); }
 };
 
 Sample sample(int vehicle) {

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <regex>
+#include <set>
 #include <string>
 
 namespace {
@@ -27,10 +28,27 @@ struct Outcome {
   nlohmann::json report;
 };
 
+/// This process's run folders (logs, reports, each run's fleet PKI with its CA keys): removed
+/// when every test of the process passed, kept for a look when one failed.
+std::set<std::string>& run_dirs() {
+  static std::set<std::string> dirs;
+  return dirs;
+}
+
+class RemoveRunDirsIfAllPassed : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    if (!::testing::UnitTest::GetInstance()->Passed()) return;
+    for (const auto& d : run_dirs()) fs::remove_all(d);
+  }
+};
+[[maybe_unused]] const auto* const kRunDirCleanup = ::testing::AddGlobalTestEnvironment(new RemoveRunDirsIfAllPassed);
+
 std::string temp_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("aquafel-system-" + name + "-" + std::to_string(getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
+  run_dirs().insert(d.string());
   return d.string();
 }
 
