@@ -5,15 +5,16 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <regex>
 #include <set>
+#include <sstream>
 #include <string>
 
 namespace {
@@ -187,24 +188,25 @@ TEST(Containers, ComposeFileIsValidAndGivesEachServiceOnlyItsOwnIdentity) {
   std::vector<std::pair<std::string, int>> services = {{"server", -1}};
   for (int k = 0; k < 4; ++k) services.emplace_back("node-" + std::to_string(k), k);
   for (int k = 0; k < 4; ++k) services.emplace_back("vehicle-" + std::to_string(k), k);
-  for (const auto& [tag, id] : services) {
-    const auto at = o.output.find("\n  " + tag + ":\n");
-    ASSERT_NE(at, std::string::npos) << tag << " missing:\n" << o.output;
-    const std::regex next_service("\n  [a-z]");
+  // A top-level entry of the config output: from "\n  name:\n" to the next line indented by two.
+  auto block = [&o](const std::string& name) {
+    const auto at = o.output.find("\n  " + name + ":\n");
+    if (at == std::string::npos) return std::string();
+    const std::regex next("\n  [a-z]");
     std::smatch m;
-    const std::string rest = o.output.substr(at + 1);
-    const std::string service = std::regex_search(rest.cbegin() + 1, rest.cend(), m, next_service)
-                                    ? rest.substr(0, static_cast<std::size_t>(m.position(0)) + 1)
-                                    : rest;
-    const std::string secret = "pki_" + std::regex_replace(tag, std::regex("-"), "_");
+    const auto from = o.output.cbegin() + static_cast<std::ptrdiff_t>(at + 1);
+    return std::regex_search(from + 1, o.output.cend(), m, next) ? std::string(from, m[0].first + 1) : std::string(from, o.output.cend());
+  };
+  for (const auto& [tag, id] : services) {
+    const std::string service = block(tag);
+    ASSERT_FALSE(service.empty()) << tag << " missing:\n" << o.output;
+    std::string secret = "pki_" + tag;
+    std::replace(secret.begin(), secret.end(), '-', '_');
     EXPECT_NE(service.find("- source: " + secret + "\n      target: aquafel_pki"), std::string::npos)
         << tag << ":\n" << service;
-    EXPECT_NE(o.output.find("\n  " + secret + ":\n    file: "), std::string::npos) << secret;
+    EXPECT_TRUE(std::regex_search(block(secret), std::regex("\n    file: \\S+/export/" + tag + "\n")))
+        << tag << ": its secret is not its own export";
     if (id >= 0) EXPECT_NE(service.find("- --id\n    - '" + std::to_string(id) + "'"), std::string::npos) << service;
-  }
-  for (const auto& [tag, id] : services) {
-    const std::regex file("\n  pki_[a-z0-9_]+:\n    file: \\S+/export/" + tag + "\n");
-    EXPECT_TRUE(std::regex_search(o.output, file)) << tag << ": its secret is not its own export";
   }
   EXPECT_EQ(o.output.find("- auto"), std::string::npos) << "an id claimed at run time";
 }

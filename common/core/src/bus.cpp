@@ -172,7 +172,7 @@ std::string run_role(Role& role, Port& port, const std::function<bool()>& stop_r
     out.clear();
   };
   // Times one call of the role; a long one is the role's own computing (Role::on_busy).
-  auto timed = [&](const std::function<void(double)>& call) {
+  auto timed = [&](auto&& call) {
     const double t0 = port.now();
     call(t0);
     const double took = port.now() - t0;

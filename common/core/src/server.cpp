@@ -186,10 +186,11 @@ Step MissionServer::after_sampling() {
 }
 
 double MissionServer::live_max() const {
-  double mx = -1.0;
+  bool any = false;
+  double mx = 0.0;
   for (std::size_t v = 0; v < dist_.size(); ++v)
-    if (!lost_.count(static_cast<int>(v))) mx = std::max(mx, dist_[v]);
-  return mx < 0.0 ? max_of(dist_) : mx;
+    if (!lost_.count(static_cast<int>(v))) mx = any ? std::max(mx, dist_[v]) : dist_[v], any = true;
+  return any ? mx : max_of(dist_);
 }
 
 double MissionServer::live_mean() const {

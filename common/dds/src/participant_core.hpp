@@ -61,7 +61,6 @@ struct ParticipantCore {
   fdds::Subscriber* open_subscriber = nullptr;
   /// Topic names "rt/aquafel/...", ROS 2 type names (TransportOptions::ros2_names).
   bool ros2_names = false;
-  std::chrono::milliseconds heartbeat{kHeartbeatPeriod};  ///< reliable writers' (TransportOptions::heartbeat_ms)
   TrafficCounters traffic;
 
   // Discovery bookkeeping (participant listener).
@@ -87,6 +86,7 @@ struct ParticipantCore {
   // only in the partitions its identity's permissions grant, so a writer's partition says whom
   // it may speak for.
   bool secured = false;
+  std::chrono::milliseconds heartbeat{kHeartbeatPeriod};  ///< reliable writers' (TransportOptions::heartbeat_ms)
   std::map<std::string, std::string> writer_partition;  ///< writer GUID -> its (first) partition
   /// The partition of writer `guid`, waiting (bounded) for its discovery; false if unknown.
   bool partition_of(const std::string& guid, std::string& out, std::chrono::milliseconds wait);

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "aquafel/dds/topics.hpp"
+
 namespace eprosima::fastdds::dds {
 class DomainParticipantQos;
 }
@@ -44,7 +46,7 @@ struct TransportOptions {
   /// by default; scenario dds.heartbeat_ms): how soon a lost datagram is noticed and resent.
   /// About the link's round trip on a lossy link; every heartbeat costs a datagram (signed when
   /// secured) to every reader with unacknowledged data.
-  int heartbeat_ms = 20;
+  int heartbeat_ms = static_cast<int>(kHeartbeatPeriod.count());
   std::string xml_file;     ///< xml profile only
   std::string xml_profile;  ///< xml profile only
 };
