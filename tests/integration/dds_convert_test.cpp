@@ -412,6 +412,8 @@ TEST(DdsConvert, CommandRoundTrip) {
     c.lost_vehicles = {2};
     c.lost_nodes = {1};
     c.server_zones = {0, 1};
+    c.awaited_vehicles = {3, 4};
+    c.awaited_nodes = {2};
     const Command r = from_idl(to_idl(c));
     EXPECT_EQ(r.tick, c.tick);
     EXPECT_EQ(r.kind, c.kind);
@@ -420,6 +422,8 @@ TEST(DdsConvert, CommandRoundTrip) {
     EXPECT_EQ(r.lost_vehicles, c.lost_vehicles);
     EXPECT_EQ(r.lost_nodes, c.lost_nodes);
     EXPECT_EQ(r.server_zones, c.server_zones);
+    EXPECT_EQ(r.awaited_vehicles, c.awaited_vehicles);
+    EXPECT_EQ(r.awaited_nodes, c.awaited_nodes);
   }
   aquafel_idl::Command bad;
   bad.kind(static_cast<aquafel_idl::CommandKind>(17));

@@ -306,9 +306,10 @@ TEST(Ros2Messages, EveryKeyedTopicHasItsKeyedIdlFieldForField) {
     const auto ros = idl_members(src + "/ros2/aquafel_msgs/msg/" + type + ".idl", type);
     EXPECT_FALSE(fleet.empty()) << type;
     EXPECT_EQ(ros, fleet) << type;
-    if (keyed.count(type))
+    if (keyed.count(type)) {
       EXPECT_TRUE(std::any_of(ros.begin(), ros.end(), [](const std::string& m) { return m.rfind("@key ", 0) == 0; }))
           << type << " is keyed on the wire";
+    }
   }
   // And each is listed in the package's CMakeLists.txt.
   const std::string cmake = read_text(src + "/ros2/aquafel_msgs/CMakeLists.txt");

@@ -88,6 +88,8 @@ struct Harness {
     std::map<std::pair<int, std::uint32_t>, long> taken;  // per vehicle instance
     hooks.vehicle = [&](VehicleRole& v) {
       const int id = v.address().id;
+      if (std::getenv("AQUAFEL_TEST_LOG"))
+        v.on_log = [id](const std::string& line) { std::fprintf(stderr, "vehicle/%d: %s\n", id, line.c_str()); };
       v.on_sample_taken = [&taken, id, &v](const Sample& s, double, bool) {
         (void)v;
         ++taken[{id, s.boot}];
@@ -99,6 +101,11 @@ struct Harness {
     for (auto& [k, n] : taken) o.taken += n;
     for (int v = 0; v < config.vehicles; ++v)
       if (Role* r = b.role({RoleKind::kVehicle, v})) o.vehicle_failures.push_back(r->failure());
+    if (std::getenv("AQUAFEL_TEST_LOG"))
+      for (int v = 0; v < config.vehicles; ++v)
+        if (auto* r = dynamic_cast<VehicleRole*>(b.role({RoleKind::kVehicle, v})))
+          std::fprintf(stderr, "at the end: vehicle/%d distance %.2f done %d finished %d unacked %zu\n", v, r->agent().state().distance,
+                       int(r->agent().state().done), int(r->finished()), r->unacknowledged());
     auto* s = dynamic_cast<ServerRole*>(b.role({RoleKind::kServer, 0}));
     o.finished = s && s->finished() && s->failure().empty() && !s->result().mean.empty();
     if (s) {
@@ -306,8 +313,9 @@ TEST(Faults, RestartedVehicleResumesItsOdometryAndZone) {
 }
 
 TEST(Faults, RestartedVehicleResendsWhatAnEarlierBootTookFromItsJournal) {
-  // The durable outbox: boot 1 took two samples and crashed before either was acknowledged; boot
-  // 2 reads them back from the journal, sends them to their learner, and drops them once acked.
+  // The durable outbox: boot 1 took three samples, had the first acknowledged and crashed; boot
+  // 2 reads the other two back from the journal, sends them to their learner, and drops them once
+  // their learner (only it) acknowledges them.
   const Lake& l = lake();
   const MissionConfig m = mission();
   WaterKeeper keeper(l.map, m.projection);
@@ -319,16 +327,26 @@ TEST(Faults, RestartedVehicleResendsWhatAnEarlierBootTookFromItsJournal) {
     auto agent = std::make_unique<VehicleAgent>(0, Vec2{20.5, 30.5}, keeper, vehicle_config(m, 0), 1, sensor);
     return std::make_unique<VehicleRole>(0, std::move(agent), 4, true, c, nullptr, &journal);
   };
+  std::uint64_t first_seq = 0;
   {
     auto first = make(1);
     Outbox out;
     first->start(0.0, out);
     first->on_message(Welcome{{RoleKind::kVehicle, 0}, 1, 9, 0, false, false, {}, {}}, 0.0, out);
-    first->on_message(Command{1, CommandKind::kSample, {0}, 0, 0, {}, {}, {}}, 0.0, out);
-    first->on_message(Command{3, CommandKind::kSample, {0}, 0, 0, {}, {}, {}}, 0.0, out);
+    for (std::int64_t tick : {1, 3, 5}) first->on_message(Command{tick, CommandKind::kSample, {0}, 0, 0, {}, {}, {}, {}, {}}, 0.0, out);
+    ASSERT_EQ(first->unacknowledged(), 3u);
+    for (const auto& msg : out.messages())
+      if (const auto* sm = std::get_if<SampleMsg>(msg.get()); sm && sm->sample.tick == 1) first_seq = sm->sample.seq;
+    first->on_message(SampleAck{2, 0, 1, {first_seq}}, 0.0, out);  // not its learner: ignored
+    ASSERT_EQ(first->unacknowledged(), 3u);
+    first->on_message(SampleAck{-1, 0, 1, {first_seq}}, 0.0, out);
     ASSERT_EQ(first->unacknowledged(), 2u);
-  }  // crashed: nothing acknowledged
-  ASSERT_EQ(journal.records().size(), 2u);
+  }  // crashed
+  ASSERT_EQ(journal.records().size(), 4u);  // three taken, one acknowledgement
+  EXPECT_EQ(VehicleRole::held_in(journal).size(), 2u);
+  long every = 0;
+  VehicleRole::held_in(journal, [&every](const Sample&) { ++every; });
+  EXPECT_EQ(every, 3);
   auto second = make(2);
   Outbox out;
   second->start(10.0, out);
@@ -340,9 +358,59 @@ TEST(Faults, RestartedVehicleResendsWhatAnEarlierBootTookFromItsJournal) {
     if (const auto* sm = std::get_if<SampleMsg>(msg.get())) resent.push_back(sm->sample);
   ASSERT_EQ(resent.size(), 2u);
   EXPECT_EQ(resent[0].boot, 1u);
-  EXPECT_EQ(resent[1].tick, 3);
+  EXPECT_EQ(resent[0].tick, 3);
+  EXPECT_EQ(resent[1].tick, 5);
   second->on_message(SampleAck{-1, 0, 1, {resent[0].seq, resent[1].seq}}, 10.0, out);
   EXPECT_EQ(second->unacknowledged(), 0u);
+  EXPECT_TRUE(VehicleRole::held_in(journal).empty());
+}
+
+// A repeated command names whom it still waits for: only they answer again (32 vehicles that
+// all answered every repeat congested the link the one late answer needed).
+TEST(Faults, ARepeatedCommandIsAnsweredAgainOnlyByTheRolesItAwaits) {
+  const Lake& l = lake();
+  const MissionConfig m = mission();
+  WaterKeeper keeper(l.map, m.projection);
+  TruthSensor sensor(l.truth);
+  auto agent = std::make_unique<VehicleAgent>(1, Vec2{40.5, 30.5}, keeper, vehicle_config(m, 1), 1, sensor);
+  VehicleRole v(1, std::move(agent), 4, true, VehicleRoleConfig{});
+  Outbox out;
+  v.start(0.0, out);
+  v.on_message(Welcome{{RoleKind::kVehicle, 1}, 1, 9, 0, false, false, {}, {}}, 0.0, out);
+  auto samples_sent = [&out]() {
+    long n = 0;
+    for (const auto& msg : out.messages()) n += std::holds_alternative<SampleMsg>(*msg);
+    return n;
+  };
+  out.clear();
+  Command c{1, CommandKind::kSample, {0, 1}, 0, 0, {}, {}, {}, {}, {}};
+  v.on_message(c, 0.0, out);
+  ASSERT_EQ(samples_sent(), 1);
+  out.clear();
+  c.attempt = 1;
+  c.awaited_vehicles = {0};  // vehicle 0's sample is missing, not ours
+  v.on_message(c, 0.1, out);
+  EXPECT_EQ(samples_sent(), 0);
+  c.attempt = 2;
+  c.awaited_vehicles = {0, 1};
+  v.on_message(c, 0.2, out);
+  EXPECT_EQ(samples_sent(), 1);
+  EXPECT_TRUE(awaits(Command{}, {RoleKind::kNode, 3}));  // a first attempt asks everyone
+}
+
+// Lock-step: a zone node's answers are lost for a while, so the server repeats its commands
+// naming that node and its zone's vehicles only; the mission is the clean one.
+TEST(Faults, RepeatsThatNameOnlyTheAwaitedRolesGiveTheCleanResult) {
+  const Outcome clean = clean_run();
+  Harness h;
+  h.faults.delay_s = 0.001;
+  h.faults.withheld.push_back({{RoleKind::kNode, 2}, "fit_report", 0.0, 2.0});
+  const Outcome o = h.run();
+  ASSERT_TRUE(o.finished) << o.failure;
+  EXPECT_TRUE(o.result.events.empty()) << "a peer was declared lost";
+  EXPECT_EQ(o.result.mean, clean.result.mean);
+  EXPECT_GT(o.stats.end_s, 2.0);
+  expect_none_lost(o);
 }
 
 TEST(Faults, PartitionedVehicleRejoinsAfterThirtySeconds) {
@@ -564,6 +632,31 @@ TEST(Faults, RealTimeSwitchWaitsForTheExplorationSamplesInFlight) {
   ASSERT_TRUE(o.finished) << o.failure;
   expect_none_lost(o);
   EXPECT_GE(o.result.switch_samples, c.result.switch_samples);
+}
+
+// Real time, lossy: a zone node the vehicles reach but the server never hears (its hello and
+// heartbeats lost: secured discovery under loss matched it one way only) learns and acknowledges
+// its zone's samples, and the server, which never counted them, takes the zone over after the
+// join lease. The zone's vehicles must resend those samples to the server until it acknowledges
+// them: sent once, a fifth were lost on the way (CI, realtime_loss: delivery lost 20 of 161).
+TEST(Faults, RealTimeZoneTakenFromANodeTheServerNeverHeardLosesNoSampleUnderLoss) {
+  for (std::uint64_t seed : {11u, 12u, 13u}) {
+    Harness h;
+    h.seed = seed;
+    h.faults.delay_s = 0.001;
+    h.faults.drop = 0.2;
+    h.protocol.join_lease_s = 6.0;
+    h.protocol.node_takeover_s = 1.0;
+    for (const char* what : {"hello", "heartbeat"}) h.faults.withheld.push_back({{RoleKind::kNode, 0}, what, 0.0, 1e6});
+    h.extra = realtime();
+    const Outcome o = h.run();
+    ASSERT_TRUE(o.finished) << "seed " << seed << ": " << o.failure;
+    bool taken_over = false;
+    for (const auto& e : o.result.events) taken_over |= to_string(e.peer) == "node/0" && e.what == "zone taken over by the server";
+    EXPECT_TRUE(taken_over) << "seed " << seed;
+    EXPECT_EQ(o.result.delivery.accepted + o.result.delivery.rejected, o.taken) << "seed " << seed;
+    expect_none_lost(o);
+  }
 }
 
 // Real time: a zone node dies and the server takes its zone over; then the server is killed and

@@ -10,7 +10,9 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "aquafel/app/journal_file.hpp"
 #include "aquafel/app/results.hpp"
+#include "aquafel/core/vehicle_role.hpp"
 #include "aquafel/io/formats.hpp"
 #include "aquafel/io/scenario.hpp"
 #include "experiment/report.hpp"
@@ -325,17 +327,22 @@ int main(int argc, char** argv) {
           }
       }
       // Delivery: what the vehicles' own stores say they took against what the learners kept.
-      long taken = 0;
+      // A vehicle that did not end its mission (killed, not restarted) keeps its journal: what
+      // no learner acknowledged is held there for its next boot, not lost.
+      long taken = 0, held = 0;
       for (const auto& tag : tags) {
         if (tag.rfind("vehicle-", 0) != 0) continue;
         long lines = 0;
         const auto store = tools::read_sample_store(dir + "/roles/" + tag + "/samples.csv", &lines);
         taken += lines;
         rec.result.taken.insert(rec.result.taken.end(), store.begin(), store.end());
+        const std::string journal = dir + "/roles/" + tag + "/vehicle.journal";
+        if (std::filesystem::exists(journal)) held += static_cast<long>(VehicleRole::held_in(app::FileJournal(journal)).size());
       }
       const auto& d = rec.result.delivery;
-      j["delivery"] = {{"taken", taken}, {"accepted", d.accepted}, {"rejected", d.rejected},
-                       {"duplicates", d.duplicates}, {"lost", taken - d.accepted - d.rejected}};
+      j["delivery"] = {{"taken", taken},           {"accepted", d.accepted}, {"rejected", d.rejected},
+                       {"duplicates", d.duplicates}, {"held", held},
+                       {"lost", std::max(0L, taken - d.accepted - d.rejected - held)}};
       std::vector<tools::FaultScript::FailsafeLog> failsafe;  ///< one per vehicle folder
       for (const auto& tag : tags) {
         if (tag.rfind("vehicle-", 0) != 0) continue;

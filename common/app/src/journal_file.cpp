@@ -64,6 +64,11 @@ FileJournal::~FileJournal() {
 }
 
 void FileJournal::append(const std::string& record) {
+  append_unsynced(record);
+  if (fd_ >= 0 && ::fdatasync(fd_) != 0) fail(path_, "cannot sync the journal");
+}
+
+void FileJournal::append_unsynced(const std::string& record) {
   if (fd_ < 0) return;
   std::string frame(8, '\0');
   const auto len = static_cast<std::uint32_t>(record.size());
@@ -80,7 +85,6 @@ void FileJournal::append(const std::string& record) {
     }
     done += static_cast<std::size_t>(n);
   }
-  if (::fdatasync(fd_) != 0) fail(path_, "cannot sync the journal");
   records_.push_back(record);
 }
 

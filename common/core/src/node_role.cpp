@@ -105,6 +105,13 @@ void NodeRole::learn(const Sample& s, Outbox& out) {
   out.send(SampleAck{zone_, s.vehicle, s.boot, {s.seq}});
 }
 
+// The answer to a FINISH that collects the models (real time's first FINISH only drains the
+// vehicles' outboxes: a model sent then could miss samples still on their way).
+void NodeRole::send_model(const Command& c, Outbox& out) {
+  if (c.count != Command::kCollectModels) return;
+  out.send(ZoneModelMsg{c.tick, node_.model(mission_.zone_models_whole_lake), node_.accepted()});
+}
+
 void NodeRole::answer(std::int64_t tick, const FitReport& r, Outbox& out) {
   FitReport rep = r;
   rep.learner = zone_;
@@ -200,9 +207,9 @@ void NodeRole::try_answer(double now, Outbox& out) {
   if (!cmd_) return;
   const Command& c = *cmd_;
   if (c.tick == answered_) {
-    if (c.attempt > 0 && std::exchange(cmd_->attempt, 0) > 0) {  // a repeat: our answer was lost
+    if (c.attempt > 0 && awaits(c, address()) && std::exchange(cmd_->attempt, 0) > 0) {  // our answer was lost
       if (c.kind == CommandKind::kFinish)
-        out.send(ZoneModelMsg{c.tick, node_.model(mission_.zone_models_whole_lake)});
+        send_model(c, out);
       else
         answer(c.tick, last_report_, out);
     }
@@ -274,7 +281,7 @@ void NodeRole::try_answer(double now, Outbox& out) {
       answer(c.tick, FitReport{}, out);
       break;
     case CommandKind::kFinish:
-      out.send(ZoneModelMsg{c.tick, node_.model(mission_.zone_models_whole_lake)});
+      send_model(c, out);
       answered_ = c.tick;
       break;
     case CommandKind::kShutdown: break;
@@ -299,10 +306,11 @@ void NodeRole::realtime_time(double now, Outbox& out) {
     changed_ = false;
   }
   if (cmd_ && cmd_->kind == CommandKind::kFinish && answered_ != cmd_->tick) {
-    out.send(ZoneModelMsg{cmd_->tick, node_.model(mission_.zone_models_whole_lake)});
+    send_model(*cmd_, out);
     answered_ = cmd_->tick;
-  } else if (cmd_ && cmd_->kind == CommandKind::kFinish && cmd_->attempt > 0 && std::exchange(cmd_->attempt, 0) > 0) {
-    out.send(ZoneModelMsg{cmd_->tick, node_.model(mission_.zone_models_whole_lake)});
+  } else if (cmd_ && cmd_->kind == CommandKind::kFinish && cmd_->attempt > 0 && awaits(*cmd_, address()) &&
+             std::exchange(cmd_->attempt, 0) > 0) {
+    send_model(*cmd_, out);
   }
   if (((learned || node_.guidance().version != published_version_) && now - last_guidance_ >= 0.02) ||
       now - last_guidance_ >= config_.guidance_period_s) {

@@ -1,5 +1,6 @@
 #include "aquafel/core/protocol.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
@@ -43,6 +44,12 @@ const char* to_string(CommandKind kind) {
     case CommandKind::kShutdown: return "SHUTDOWN";
   }
   return "?";
+}
+
+bool awaits(const Command& c, const Address& who) {
+  if (c.attempt <= 0) return true;
+  const auto& ids = who.role == RoleKind::kNode ? c.awaited_nodes : c.awaited_vehicles;
+  return std::find(ids.begin(), ids.end(), who.id) != ids.end();
 }
 
 const char* message_name(const Message& m) {

@@ -337,8 +337,10 @@ void ServerRole::handle(const Message& m, double now, Outbox& out) {
     if (k < 0 || k >= mission_.vehicles || !mission_.federated()) return;
     hear({RoleKind::kNode, k}, now);
     if (pending_.active && pending_.cmd.kind == CommandKind::kFinish && zm->tick == pending_.cmd.tick &&
-        !hosted_zones_.count(k))
+        !hosted_zones_.count(k)) {
       pending_.models[k] = zm->model;
+      pending_.learned[k] = zm->learned;
+    }
     return;
   }
   if (const auto* g = std::get_if<GuidanceMsg>(&m)) {
@@ -588,6 +590,7 @@ void ServerRole::issue(Step step, double now, Outbox& out) {
       break;
     case Step::kFinish:
       c.kind = CommandKind::kFinish;
+      c.count = Command::kCollectModels;  // lock-step: the nodes learned every sample in its step
       take_over_lost_zones(now);
       break;
   }
@@ -612,6 +615,20 @@ void ServerRole::send_command(double now, Outbox& out) {
   c.lost_vehicles.assign(lost_vehicles_.begin(), lost_vehicles_.end());
   c.lost_nodes.assign(lost_nodes_.begin(), lost_nodes_.end());
   c.server_zones.assign(hosted_zones_.begin(), hosted_zones_.end());
+  c.awaited_vehicles.clear();
+  c.awaited_nodes.clear();
+  if (c.attempt > 0) {
+    std::set<int> vehicles;
+    for (const Address& a : missing()) {
+      if (a.role == RoleKind::kVehicle) vehicles.insert(a.id);
+      if (a.role != RoleKind::kNode) continue;
+      c.awaited_nodes.push_back(a.id);
+      const auto& assignment = server_.zone_plan().assignment;  // the node waits for its members
+      for (int v = 0; v < static_cast<int>(assignment.size()); ++v)
+        if (assignment[v] == a.id) vehicles.insert(v);
+    }
+    c.awaited_vehicles.assign(vehicles.begin(), vehicles.end());
+  }
   if (c.tick == 0) {
     // Start: re-welcome the vehicles whose initial state is missing.
     for (const auto& [a, p] : peers_)
@@ -643,6 +660,7 @@ bool ServerRole::complete() const {
   if (c.kind == CommandKind::kSample)
     for (int v : c.sample_vehicles)
       if (alive({RoleKind::kVehicle, v}) && route_of(v) < 0 && !pending_.samples.count(v)) return false;
+  if (c.kind == CommandKind::kFinish && c.count != Command::kCollectModels) return true;  // draining
   for (int k = 0; k < num_zones(); ++k) {
     if (!node_expected(k)) continue;
     if (c.kind == CommandKind::kFinish ? !pending_.models.count(k) : !pending_.reports.count(k)) return false;
@@ -661,6 +679,7 @@ std::vector<Address> ServerRole::missing() const {
     for (int v : c.sample_vehicles)
       if (alive({RoleKind::kVehicle, v}) && route_of(v) < 0 && !pending_.samples.count(v))
         m.push_back({RoleKind::kVehicle, v});
+  if (c.kind == CommandKind::kFinish && c.count != Command::kCollectModels) return m;  // draining
   for (int k = 0; k < num_zones(); ++k)
     if (node_expected(k) && (c.kind == CommandKind::kFinish ? !pending_.models.count(k) : !pending_.reports.count(k)))
       m.push_back({RoleKind::kNode, k});
@@ -686,6 +705,13 @@ std::string ServerRole::waiting_for() const {
 
 void ServerRole::finish_step(double now, Outbox& out) {
   const Command c = pending_.cmd;
+  if (c.kind == CommandKind::kFinish && c.count != Command::kCollectModels) {
+    // Real time: every vehicle's outbox is empty, so every zone node has learned all it will get
+    // (a node acknowledges a sample once it learned it). Only now are the models final: one sent
+    // before the last samples arrived missed them, and the last fit reports may have been lost.
+    begin_finish(now, out, Command::kCollectModels);
+    return;
+  }
   if (config_.lockstep && !replaying_ && c.tick > 0) {
     step_s_.push_back(now - pending_.issued);
     slowest_step_ = std::max(slowest_step_, {now - pending_.issued, c.tick});
@@ -704,6 +730,8 @@ void ServerRole::finish_step(double now, Outbox& out) {
   std::map<int, FitReport> reports = pending_.reports;
   if (c.kind == CommandKind::kFinish) {
     for (auto& [k, m] : pending_.models) server_.on_zone_model(m);
+    if (!config_.lockstep)  // the nodes' own totals settle what lost fit reports left uncounted
+      for (const auto& [k, learned] : pending_.learned) settle_node_count(k, learned);
   }
   journal_step(c, samples, reports, states);
   apply_step(c, samples, reports, states);
@@ -947,23 +975,35 @@ void ServerRole::realtime_fit_report(const FitReport& r) {
   server_.on_fit_report(r);
   // Counted from the node's running total: reports sent while the server was down are lost,
   // the node's count is not.
-  auto& counted = node_accepted_[r.learner];
-  const long fresh = r.total > 0 ? std::max<long>(0, static_cast<long>(r.total) - counted) : r.fits;
+  if (r.total > 0) {
+    settle_node_count(r.learner, r.total);
+  } else {
+    count_node_fits(r.learner, r.fits);
+  }
+}
+
+void ServerRole::settle_node_count(int zone, std::int64_t total) {
+  count_node_fits(zone, std::max<long>(0, static_cast<long>(total) - node_accepted_[zone]));
+}
+
+void ServerRole::count_node_fits(int zone, long fresh) {
   node_fits_ += static_cast<int>(fresh);
   result_.samples += static_cast<int>(fresh);
   result_.delivery.accepted += fresh;
-  counted += fresh;
+  node_accepted_[zone] += fresh;
 }
 
-void ServerRole::begin_finish(double now, Outbox& out) {
+void ServerRole::begin_finish(double now, Outbox& out, std::int64_t what) {
   take_over_lost_zones(now);
   pending_ = Pending{};
   pending_.active = true;
   pending_.cmd.tick = stamp();
   pending_.cmd.kind = CommandKind::kFinish;
+  pending_.cmd.count = what;
   pending_.issued = now;
   pending_.period = config_.protocol.retry_s;
-  log("every vehicle reached its budget (or is lost): collecting the zone models");
+  log(what == Command::kCollectModels ? "every outbox is empty: collecting the zone models"
+                                      : "every vehicle reached its budget (or is lost): waiting for their outboxes to empty");
   send_command(now, out);
 }
 
@@ -1043,7 +1083,7 @@ void ServerRole::realtime_time(double now, Outbox& out) {
   // A vehicle lost or back in the last answer_s may be one of several behind a healing
   // partition: give the others time to be heard before ending without them.
   if (server_.all_done() && !fleet_gone(now) && now - fleet_changed_ >= pc.answer_s) {
-    begin_finish(now, out);
+    begin_finish(now, out, 0);
     return;
   }
   next_wake_ = std::min({next_wake_, last_guidance_ + (guidance_dirty_ ? 0.02 : config_.guidance_period_s),

@@ -2,10 +2,37 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "aquafel/core/codec.hpp"
 
 namespace aquafel {
+
+namespace {
+// The durable outbox's records.
+constexpr char kTakenRecord = 'S';  // [learner i32][sample]: appended (synced) before it is sent
+constexpr char kAckRecord = 'A';    // [boot u32][seqs]: what a learner acknowledged (unsynced)
+}  // namespace
+
+VehicleRole::HeldSamples VehicleRole::held_in(const Journal& journal, const std::function<void(const Sample&)>& every) {
+  HeldSamples held;
+  for (const std::string& rec : journal.records()) {
+    codec::Reader r(rec);
+    const auto kind = r.get<char>("record kind");
+    if (kind == kTakenRecord) {
+      const auto learner = r.get<std::int32_t>("learner");
+      const Sample s = r.sample();
+      held[{s.boot, s.seq}] = Held{s, learner};
+      if (every) every(s);
+    } else if (kind == kAckRecord) {
+      const auto boot = r.get<std::uint32_t>("boot");
+      for (auto seq : r.get_vector<std::uint64_t>("seqs")) held.erase({boot, seq});
+    } else {
+      throw std::runtime_error(std::string("vehicle journal: unknown record kind '") + kind + "'");
+    }
+  }
+  return held;
+}
 
 VehicleRole::VehicleRole(int id, std::unique_ptr<VehicleAgent> agent, int fleet, bool federated,
                          VehicleRoleConfig config, VehicleIo* io, Journal* journal)
@@ -34,16 +61,14 @@ int VehicleRole::learner() const {
 
 void VehicleRole::start(double now, Outbox& out) {
   if (journal_) {
-    // The durable outbox: samples an earlier boot took go out again (learners deduplicate and
-    // acknowledge), so a crash between taking a sample and its acknowledgement loses nothing.
-    for (const std::string& rec : journal_->records()) {
-      codec::Reader r(rec);
-      const auto learner = r.get<std::int32_t>("learner");
-      const Sample s = r.sample();
-      if (s.boot != config_.boot) outbox_[{s.boot, s.seq}] = Pending{s, learner, -kNever};
-      // A crash may fall between the journal's append and the sample store's record.
+    // The durable outbox: samples an earlier boot took and no learner acknowledged go out again
+    // (learners deduplicate), so a crash between taking a sample and its acknowledgement loses
+    // nothing. A crash may fall between the journal's append and the sample store's record.
+    const HeldSamples held = held_in(*journal_, [this](const Sample& s) {
       if (on_sample_recovered) on_sample_recovered(s);
-    }
+    });
+    for (const auto& [key, h] : held)
+      if (key.first != config_.boot) outbox_[key] = Pending{h.sample, h.learner, -kNever};
     if (!outbox_.empty()) log("resending " + std::to_string(outbox_.size()) + " samples of earlier boots");
   }
   link_.start(now, out);
@@ -78,6 +103,7 @@ void VehicleRole::take_and_send(std::int64_t tick, double now, Outbox& out) {
   const int l = learner();
   if (journal_) {
     codec::Writer w;
+    w.put(kTakenRecord);
     w.put<std::int32_t>(l);
     w.put(s);
     journal_->append(w.str());
@@ -98,33 +124,44 @@ void VehicleRole::resend(double now, Outbox& out, bool all) {
     if (budget <= 0) break;
     if (!all && now - p.sent < config_.resend_s) continue;
     // A sample of the zone follows its zone's learner (the server after a take-over).
-    if (p.learner >= 0 && server_zones_.count(p.learner)) p.learner = -1;
+    p.learner = learner_of(p);
     p.sent = now;
     out.send(SampleMsg{p.learner, p.sample});
     --budget;
   }
 }
 
-void VehicleRole::set_server_zones(const std::set<int>& zones, Outbox& out) {
+// The zone's learner is the server now: every sample taken for the zone goes back into the
+// outbox for the server, acknowledged by the node or not, and is resent until the server
+// acknowledges it (sent once, a fifth were lost at 20 % loss: CI, realtime_loss). What the lost
+// node acknowledged stays acknowledged on disk: its journal record is not rewritten.
+void VehicleRole::set_server_zones(const std::set<int>& zones, double now, Outbox& out) {
   const int k = swarm();
   const bool moved = k >= 0 && zones.count(k) && !server_zones_.count(k);
   server_zones_ = zones;
   if (!moved) return;
   log("zone " + std::to_string(k) + " is learned by the server now: resending its samples");
-  for (const Sample& s : zone_samples_) out.send(SampleMsg{-1, s});
+  for (const Sample& s : zone_samples_) {
+    outbox_[{s.boot, s.seq}] = Pending{s, -1, now};
+    out.send(SampleMsg{-1, s});
+  }
+}
+
+int VehicleRole::learner_of(const Pending& p) const {
+  return p.learner >= 0 && server_zones_.count(p.learner) ? -1 : p.learner;
 }
 
 // Only a swarm's current learner guides it. In a federated exploitation the server guides a zone
 // only once it has taken the zone over (its node was lost): its guidance says so, in real time
 // as soon as the first one arrives (lock-step commands say it too). Ticks order the guidance of
 // one learner's boot; a new learner or a new boot replaces what was held.
-void VehicleRole::on_guidance(const GuidanceMsg& g, Outbox& out) {
+void VehicleRole::on_guidance(const GuidanceMsg& g, double now, Outbox& out) {
   if (g.guidance.version == 0) return;  // a learner's placeholder before it has targets
   const int k = g.guidance.swarm;
   if (federated_ && exploiting_ && k >= 0 && g.learner < 0 && !server_zones_.count(k)) {
     std::set<int> zones = server_zones_;
     zones.insert(k);
-    set_server_zones(zones, out);
+    set_server_zones(zones, now, out);
   }
   const int current = federated_ && k >= 0 && !server_zones_.count(k) ? k : -1;
   if (g.learner != current) return;  // a lost node's last words, or a stood-down learner
@@ -213,11 +250,26 @@ void VehicleRole::on_message(const Message& m, double now, Outbox& out) {
       exploiting_ = true;
     }
   } else if (const auto* g = std::get_if<GuidanceMsg>(&m)) {
-    on_guidance(*g, out);
+    on_guidance(*g, now, out);
   } else if (const auto* a = std::get_if<SampleAck>(&m)) {
     if (a->vehicle != id_) return;
     const bool had = !outbox_.empty();
-    for (auto seq : a->seqs) outbox_.erase({a->boot, seq});
+    // Only the sample's learner acknowledges it: a zone node the server took over may still
+    // acknowledge what it receives, and the server never counts it.
+    std::vector<std::uint64_t> done;
+    for (auto seq : a->seqs) {
+      auto it = outbox_.find({a->boot, seq});
+      if (it == outbox_.end() || learner_of(it->second) != a->learner) continue;
+      outbox_.erase(it);
+      done.push_back(seq);
+    }
+    if (journal_ && !done.empty()) {
+      codec::Writer w;
+      w.put(kAckRecord);
+      w.put<std::uint32_t>(a->boot);
+      w.put_vector(done);
+      journal_->append_unsynced(w.str());
+    }
     // Real time, exploring: the server makes the switch once no exploration sample is in flight
     // (VehicleState::unacked), so it hears at once that this outbox emptied.
     if (!config_.lockstep && had && outbox_.empty() && !exploiting_ && started_) send_state(out);
@@ -229,7 +281,7 @@ void VehicleRole::on_message(const Message& m, double now, Outbox& out) {
     return;
   } else if (const auto* c = std::get_if<Command>(&m)) {
     link_.heard(now);
-    set_server_zones(std::set<int>(c->server_zones.begin(), c->server_zones.end()), out);
+    set_server_zones(std::set<int>(c->server_zones.begin(), c->server_zones.end()), now, out);
     lost_nodes_ = std::set<int>(c->lost_nodes.begin(), c->lost_nodes.end());
     if (c->kind == CommandKind::kShutdown) {
       log("mission over: " + std::to_string(agent_->state().distance) + " cells travelled, " +
@@ -242,7 +294,7 @@ void VehicleRole::on_message(const Message& m, double now, Outbox& out) {
     if (c->kind == CommandKind::kFinish) {
       if (finish_tick_ != c->tick) finish_answered_ = false;
       finish_tick_ = c->tick;
-      if (c->attempt > 0) finish_answered_ = false;  // our answer may have been lost
+      if (c->attempt > 0 && awaits(*c, address())) finish_answered_ = false;  // our answer was lost
     }
   } else {
     return;
@@ -265,7 +317,7 @@ void VehicleRole::answer_finish(Outbox& out) {
 void VehicleRole::lockstep_answer(double now, Outbox& out) {
   if (!cmd_ || !link_.welcomed()) return;
   Command& c = *cmd_;
-  const bool repeat = c.attempt > 0;
+  const bool repeat = c.attempt > 0 && awaits(c, address());
   switch (c.kind) {
     case CommandKind::kSample: {
       if (std::find(c.sample_vehicles.begin(), c.sample_vehicles.end(), id_) == c.sample_vehicles.end()) return;
@@ -329,6 +381,7 @@ void VehicleRole::on_time(double now, Outbox& out) {
   if (!config_.lockstep && started_) realtime_time(now, out);
   next_wake_ = link_.next_wake();
   if (!outbox_.empty()) next_wake_ = std::min(next_wake_, now + config_.resend_s);
+  if (!config_.lockstep && reported_done_ && finish_tick_ < 0) next_wake_ = std::min(next_wake_, done_state_at_ + config_.resend_s);
   if (!config_.lockstep && started_ && !agent_->state().done) {
     const double step_wall = t0_ + next_step_ / config_.time_scale;
     next_wake_ = std::min(next_wake_, std::max(step_wall, now + 1e-3));
@@ -383,10 +436,13 @@ void VehicleRole::realtime_time(double now, Outbox& out) {
     return;
   }
   if (agent_->state().done) {
-    if (!reported_done_) {
-      ++tick_;
+    // Repeated until FINISH comes: the server ends the mission on every vehicle's done state,
+    // and one lost state left a real-time mission running forever (the in-memory bus at 20 %).
+    if (!reported_done_ || (finish_tick_ < 0 && now - done_state_at_ >= config_.resend_s)) {
+      if (!reported_done_) ++tick_;
       send_state(out);
       reported_done_ = true;
+      done_state_at_ = now;
     }
     return;
   }

@@ -150,7 +150,7 @@ DdsPort::DdsPort(const Participant& participant, const Address& self, PortOption
   auto report = [](const idl::FitReport& x) { return FitReportMsg{x.tick(), from_idl(x)}; };
   auto plan = [](const idl::ZonePlan& x) { return PlanMsg{x.tick(), from_idl(x)}; };
   auto exploration = [](const idl::ExplorationData& x) { return from_idl(x); };
-  auto model = [](const idl::ModelGrid& x) { return ZoneModelMsg{x.tick(), from_idl(x)}; };
+  auto model = [](const idl::ModelGrid& x) { return ZoneModelMsg{x.tick(), from_idl(x), x.learned()}; };
   const std::string id = std::to_string(self.id);
   switch (self.role) {
     case RoleKind::kServer:
@@ -244,8 +244,11 @@ void DdsPort::publish(const Message& msg) {
           m.plan_seen(x.tick, m.clock());
         }
         else if constexpr (std::is_same_v<T, ExplorationData>) m.write(m.exploration, to_idl(x));
-        else if constexpr (std::is_same_v<T, ZoneModelMsg>)
-          m.write(m.model, to_idl(x.model, x.model.coding, 1, x.tick));  // the coding the zone node applied
+        else if constexpr (std::is_same_v<T, ZoneModelMsg>) {
+          auto grid = to_idl(x.model, x.model.coding, 1, x.tick);  // the coding the zone node applied
+          grid.learned(x.learned);
+          m.write(m.model, grid);
+        }
       },
       msg);
 }

@@ -380,6 +380,7 @@ aquafel_idl::ModelGrid to_idl(const ZoneModel& m, ModelCoding coding, std::uint6
   o.zone(m.zone);
   o.version(version);
   o.tick(tick);
+  o.learned(-1);
   o.cell_count(static_cast<std::int32_t>(m.cells.size()));
   if (!coding.deflate) o.cell_runs(encode_runs(m.cells));
   o.encoding(idl_encoding(e));
@@ -516,6 +517,8 @@ aquafel_idl::Command to_idl(const Command& c) {
   o.lost_vehicles(to_i32(c.lost_vehicles));
   o.lost_nodes(to_i32(c.lost_nodes));
   o.server_zones(to_i32(c.server_zones));
+  o.awaited_vehicles(to_i32(c.awaited_vehicles));
+  o.awaited_nodes(to_i32(c.awaited_nodes));
   return o;
 }
 
@@ -536,6 +539,8 @@ Command from_idl(const aquafel_idl::Command& c) {
   o.lost_vehicles = from_i32(c.lost_vehicles());
   o.lost_nodes = from_i32(c.lost_nodes());
   o.server_zones = from_i32(c.server_zones());
+  o.awaited_vehicles = from_i32(c.awaited_vehicles());
+  o.awaited_nodes = from_i32(c.awaited_nodes());
   return o;
 }
 

@@ -12,3 +12,5 @@ int32 attempt
 int32[] lost_vehicles
 int32[] lost_nodes
 int32[] server_zones
+int32[] awaited_vehicles
+int32[] awaited_nodes

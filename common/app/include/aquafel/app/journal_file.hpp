@@ -21,6 +21,7 @@ class FileJournal : public Journal {
   FileJournal& operator=(const FileJournal&) = delete;
 
   void append(const std::string& record) override;
+  void append_unsynced(const std::string& record) override;
   std::vector<std::string> records() const override { return records_; }
   /// Bytes cut off a torn tail at open (0 for a clean file).
   long torn_bytes() const { return torn_; }

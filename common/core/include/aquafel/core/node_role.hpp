@@ -53,6 +53,7 @@ class NodeRole : public Role {
   void activate(const ZonePlan& plan, const ExplorationData& data, double now);
   void try_answer(double now, Outbox& out);
   void answer(std::int64_t tick, const FitReport& r, Outbox& out);
+  void send_model(const Command& c, Outbox& out);
   void learn(const Sample& s, Outbox& out);
   void realtime_time(double now, Outbox& out);
   void journal(char tag, const Sample* s);

@@ -42,12 +42,23 @@ struct Command {
   std::int64_t tick = 0;
   CommandKind kind = CommandKind::kMove;
   std::vector<int> sample_vehicles;  ///< kSample: who samples
-  std::int64_t count = 0;            ///< kSwitch: exploration samples of the central data set
+  /// kSwitch: exploration samples of the central data set. kFinish: kCollectModels asks the zone
+  /// nodes for their final models; 0 (real time's first FINISH) only drains the vehicles' outboxes.
+  std::int64_t count = 0;
+  static constexpr std::int64_t kCollectModels = 1;
   int attempt = 0;
   std::vector<int> lost_vehicles;    ///< declared lost: nobody waits for them
   std::vector<int> lost_nodes;       ///< zone nodes lost: their vehicles go on with the last guidance
   std::vector<int> server_zones;     ///< zones whose learner is now the server (node lost)
+  /// A repeat (attempt > 0): the only roles that answer again, the ones whose answer is missing
+  /// and the members of an awaited node's zone (it waits for their states or samples). With
+  /// every vehicle answering every repeat, 32 vehicles' answers congested the link they waited on.
+  std::vector<int> awaited_vehicles;
+  std::vector<int> awaited_nodes;
 };
+
+/// Whether `c` asks `who` to answer again: a first attempt asks everyone.
+bool awaits(const Command& c, const Address& who);
 
 /// A role (re)joins: sent at start and repeated until a Welcome for this boot arrives.
 struct Hello {
@@ -121,6 +132,9 @@ struct ExplorationData {
 struct ZoneModelMsg {
   std::int64_t tick = 0;
   ZoneModel model;
+  /// The node's samples learned so far (its fit reports' running total): the FINISH answer
+  /// settles the server's count when the last fit reports were lost. -1: not said.
+  std::int64_t learned = -1;
 };
 
 /// A role leaves (answer to SHUTDOWN, or on SIGTERM).

@@ -53,6 +53,9 @@ class Journal {
   virtual ~Journal() = default;
   /// Appends one record durably (returns when it would survive a crash).
   virtual void append(const std::string& record) = 0;
+  /// Appends one record that must survive a crash of the process but not of the machine (the
+  /// kernel holds it; no sync): acknowledgements, which at worst are redone after a power cut.
+  virtual void append_unsynced(const std::string& record) { append(record); }
   /// Every record appended so far, in order (a torn last record is not returned).
   virtual std::vector<std::string> records() const = 0;
 };

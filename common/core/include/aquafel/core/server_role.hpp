@@ -99,6 +99,7 @@ class ServerRole : public Role {
     std::map<int, FitReport> reports;   ///< zone -> its node's answer
     std::map<int, VehicleState> states; ///< vehicle -> its state of this tick
     std::map<int, ZoneModel> models;    ///< zone -> its model (FINISH)
+    std::map<int, std::int64_t> learned;///< zone -> its node's samples learned (FINISH)
     std::set<Address> byes;
     const char* last = "";              ///< the kind of answer that arrived last
     Address last_from;                  ///< and who sent it
@@ -121,8 +122,11 @@ class ServerRole : public Role {
   // real time
   void realtime_sample(const SampleMsg& m, double now, Outbox& out);
   void realtime_fit_report(const FitReport& r);
+  void settle_node_count(int zone, std::int64_t total);  ///< a node's running total: count what is new
+  void count_node_fits(int zone, long fresh);
   void realtime_time(double now, Outbox& out);
-  void begin_finish(double now, Outbox& out);
+  /// Real time: a FINISH that drains the outboxes (what = 0), then one that collects the models.
+  void begin_finish(double now, Outbox& out, std::int64_t what);
   // both
   void hear(const Address& from, double now);
   void check_leases(double now, Outbox& out);

@@ -48,9 +48,21 @@ struct VehicleRoleConfig {
 class VehicleRole : public Role {
  public:
   /// `journal` (may be null) is the durable outbox: every sample taken is appended before it is
-  /// sent, and a restarted vehicle resends what an earlier boot took (learners deduplicate).
+  /// sent, and every acknowledgement after it arrives; a restarted vehicle resends what an
+  /// earlier boot took and no learner acknowledged (learners deduplicate).
   VehicleRole(int id, std::unique_ptr<VehicleAgent> agent, int fleet, bool federated,
               VehicleRoleConfig config, VehicleIo* io = nullptr, Journal* journal = nullptr);
+
+  /// A sample held in a durable outbox, and the learner it was last sent to.
+  struct Held {
+    Sample sample;
+    int learner = -1;
+  };
+  using HeldSamples = std::map<std::pair<std::uint32_t, std::uint64_t>, Held>;  ///< (boot, seq) ->
+  /// What a vehicle's journal holds unacknowledged: the samples a vehicle that ended without
+  /// delivering them (killed, not restarted) still keeps for its next boot. `every` (optional)
+  /// sees every sample the journal recorded, acknowledged or not.
+  static HeldSamples held_in(const Journal& journal, const std::function<void(const Sample&)>& every = {});
 
   Address address() const override { return {RoleKind::kVehicle, id_}; }
   void start(double now, Outbox& out) override;
@@ -92,10 +104,11 @@ class VehicleRole : public Role {
   void answer_finish(Outbox& out);
   void realtime_time(double now, Outbox& out);
   const Guidance* guidance_at_least(std::int64_t tick) const;
-  void on_guidance(const GuidanceMsg& g, Outbox& out);
+  void on_guidance(const GuidanceMsg& g, double now, Outbox& out);
   /// The server learns these zones now (their nodes were lost): this vehicle's zone's samples
   /// go to the server, which has none of them.
-  void set_server_zones(const std::set<int>& zones, Outbox& out);
+  void set_server_zones(const std::set<int>& zones, double now, Outbox& out);
+  int learner_of(const Pending& p) const;  ///< where a held sample goes now (the server after a take-over)
   void log(const std::string& l) const {
     if (on_log) on_log(l);
   }
@@ -142,6 +155,7 @@ class VehicleRole : public Role {
   std::int64_t seen_tick_ = -1;
   std::uint64_t seen_version_ = 0;
   bool reported_done_ = false;
+  double done_state_at_ = 0.0;  ///< real time: when the done state was last sent
   bool arriving_ = false;  ///< simulated motion: on the way to the step's end point
   std::set<std::pair<int, int>> held_cells_;  ///< cells sampled while holding (one sample per cell)
   bool waiting_fix_ = false;
