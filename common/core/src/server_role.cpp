@@ -635,7 +635,14 @@ void ServerRole::send_command(double now, Outbox& out) {
       if (a.role == RoleKind::kVehicle && p.joined && !p.lost && !pending_.states.count(a.id)) welcome(a, out);
   } else {
     if (c.attempt > 0) {
-      publish_guidance(c.tick - 1, out);
+      // Only the awaited vehicles' swarms' guidance again: 32 swarms' guidance to 32 vehicles at
+      // every repeat was a thousand encrypted deliveries per repeat (33 processes on 2 cores).
+      std::set<int> swarms;
+      const auto& assignment = server_.zone_plan().assignment;
+      const bool zoned = server_.phase() != Phase::kExploration;
+      for (int v : c.awaited_vehicles)
+        swarms.insert(zoned && v < static_cast<int>(assignment.size()) ? assignment[v] : -1);
+      publish_guidance(c.tick - 1, out, &swarms);
       if (c.kind == CommandKind::kSwitch) {
         // The central data set again only while a node has not answered (on DDS a late node
         // also has it from the writer's history: transient-local).
@@ -856,13 +863,15 @@ void ServerRole::apply_step(const Command& c, const std::vector<Sample>& samples
   }
 }
 
-void ServerRole::publish_guidance(std::int64_t stamp, Outbox& out) {
+void ServerRole::publish_guidance(std::int64_t stamp, Outbox& out, const std::set<int>* swarms) {
   for (const Guidance& g : server_.guidance()) {
     if (server_.phase() != Phase::kExploration && g.swarm < 0) continue;
     if (server_.phase() != Phase::kExploration && mission_.federated()) continue;
+    if (swarms && !swarms->count(g.swarm)) continue;
     out.send(GuidanceMsg{stamp, g, -1, config_.boot});
   }
-  for (auto& [k, n] : hosted_) out.send(GuidanceMsg{stamp, n->guidance(), -1, config_.boot});
+  for (auto& [k, n] : hosted_)
+    if (!swarms || swarms->count(k)) out.send(GuidanceMsg{stamp, n->guidance(), -1, config_.boot});
 }
 
 void ServerRole::send_plan(Outbox& out, const Address* only, bool with_data) {

@@ -140,7 +140,8 @@ class ServerRole : public Role {
   bool fleet_gone(double now);
   /// The plan, and (`with_data`) the central data set the zone nodes start from.
   void send_plan(Outbox& out, const Address* only = nullptr, bool with_data = true);
-  void publish_guidance(std::int64_t stamp, Outbox& out);
+  /// Every swarm's guidance, or only `swarms`' (a repeat: the awaited vehicles' swarms).
+  void publish_guidance(std::int64_t stamp, Outbox& out, const std::set<int>* swarms = nullptr);
   void accept_sample(const Sample& s, Outbox& out);
   /// Deduplicates on (vehicle, boot, seq); a duplicate is counted and acknowledged again.
   bool first_time(const Sample& s, Outbox& out);
