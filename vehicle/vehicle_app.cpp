@@ -144,7 +144,7 @@ struct VehicleApp::Impl {
         }
       }
       store = std::make_unique<std::ofstream>(path, std::ios::app);  // a restart appends
-      if (fresh) *store << "mission_s,vehicle,boot,seq,x_cells,y_cells,lat,lon,value,status\n";
+      if (fresh) *store << "mission_s,vehicle,boot,seq,x_cells,y_cells,lat,lon,value,clock,status\n";
     }
   }
 
@@ -155,7 +155,8 @@ struct VehicleApp::Impl {
     map.lonlat_from_cells(smp.position, &lon, &lat);
     *store << mission_s << ',' << smp.vehicle << ',' << smp.boot << ',' << smp.seq << ',' << smp.position.x << ','
            << smp.position.y << ',' << std::setprecision(10) << lat << ',' << lon << ','
-           << std::setprecision(17) << smp.value << std::setprecision(6) << ',' << (holding ? "held" : "sent") << '\n';
+           << std::setprecision(17) << smp.value << ',' << smp.clock << std::setprecision(6) << ','
+           << (holding ? "held" : "sent") << '\n';
     store->flush();
   }
 

@@ -39,10 +39,10 @@ case "$case" in
     held=$(grep -c ",held$" "$work/vehicle/samples.csv" || true)
     [ "$held" -ge 1 ] || fail "no sample taken while holding"
     # A holding vehicle does not flood the model: at most one sample per cell while holding.
-    cells=$(awk -F, '$10=="held" { c[int($5)","int($6)]=1 } END { print length(c) }' "$work/vehicle/samples.csv")
+    cells=$(awk -F, '$11=="held" { c[int($5)","int($6)]=1 } END { print length(c) }' "$work/vehicle/samples.csv")
     [ "$cells" -eq "$held" ] || fail "$held samples held in only $cells cells"
     # Holding means not moving: every held sample at the same cell as the one before it.
-    awk -F, 'NR>1 { if ($10=="held" && prev!="" && $5","$6!=prev) bad=1; prev=$5","$6 } END { exit bad }' \
+    awk -F, 'NR>1 { if ($11=="held" && prev!="" && $5","$6!=prev) bad=1; prev=$5","$6 } END { exit bad }' \
       "$work/vehicle/samples.csv" || fail "the vehicle moved while holding"
     grep -q "every vehicle reached its budget" "$work/server.log" || fail "the mission did not finish"
     ;;

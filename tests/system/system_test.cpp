@@ -131,6 +131,25 @@ TEST(DistributedRun, CentralizedMatchesInProcessRun) {
   EXPECT_FALSE(d.report["traffic"]["topics"].contains("aquafel/model"));
 }
 
+// Moving pollution: the drifting truth, the samples' mission clock and each learner's drift
+// estimate cross DDS (Sample.clock, ModelGrid.drift_x/drift_y/clock): the distributed lock-step
+// mission is the in-process one, bit for bit, drift estimates included.
+TEST(DistributedRun, DriftingTruthMissionMatchesInProcessRunAndEstimatesTheCurrent) {
+  const Outcome d = run_scenario("ypacarai-4asv-drift.yaml", "drift", 174);
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  expect_all_processes_ok(d.report, 1 + 4 + 4);
+  const Outcome p = run_scenario("ypacarai-4asv-drift.yaml", "drift-ip", 174, "--in-process");
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  expect_same_mission(d.report, p.report);
+  ASSERT_TRUE(d.report.contains("drift")) << d.report.dump();
+  EXPECT_EQ(d.report["drift"], p.report["drift"]);
+  EXPECT_DOUBLE_EQ(d.report["drift"]["truth"]["speed_mps"].get<double>(), 0.1);
+  EXPECT_FALSE(d.report["drift"]["zones"].empty());  // one estimate per action zone
+  // The map is scored where the field is at the end: 0.0030 here; the static twin (no
+  // model.drift) scores 0.0374 there (docs/benchmarks.md).
+  EXPECT_LT(d.report["metrics"]["mse_lake"].get<double>(), 0.006);
+}
+
 TEST(DistributedRun, IsolatedHostsReportWireBytesAndNothingLeaves) {
   if (geteuid() != 0) GTEST_SKIP() << "needs root for network namespaces";
   const Outcome d = run_scenario("ypacarai-4asv-federated.yaml", "iso", 153, "--isolate");

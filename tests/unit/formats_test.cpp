@@ -292,6 +292,32 @@ TEST(Scenario, SensorPayloadBytesAreReadAndBounded) {
   EXPECT_TRUE(contains(big, "sensor.payload_bytes must be in 0..4096")) << big;
 }
 
+TEST(Scenario, DriftingTruthIsReadAndBadDriftsNameTheProblem) {
+  const Scenario s = parse_scenario(
+      scenario_text("  peaks", "  generate: {seed: 7, drift: {speed_mps: 0.1, heading_deg: 45}}") +
+          "clock: {mode: lockstep, speed_mps: 2}\n",
+      "s.yaml");
+  EXPECT_DOUBLE_EQ(s.truth_drift.speed_mps, 0.1);
+  EXPECT_DOUBLE_EQ(s.truth_drift.heading_deg, 45.0);
+  EXPECT_NEAR(truth_drift(s).x, 0.05 * std::sin(M_PI / 4), 1e-12);
+  EXPECT_NEAR(truth_drift(s).y, -0.05 * std::cos(M_PI / 4), 1e-12);
+  const Scenario p = parse_scenario(scenario_text("  peaks", "  peaks: [{x: 1, y: 2, c: 3}]\n  drift: {speed_mps: 0.2}"), "s.yaml");
+  EXPECT_DOUBLE_EQ(p.truth_drift.speed_mps, 0.2);
+  EXPECT_DOUBLE_EQ(parse_scenario(scenario_text(), "s.yaml").truth_drift.speed_mps, 0.0);
+  const std::string neg = error_of([] {
+    parse_scenario(scenario_text("  peaks", "  generate: {seed: 7, drift: {speed_mps: -1}}"), "s.yaml");
+  });
+  EXPECT_TRUE(contains(neg, "truth.generate.drift.speed_mps must be a number >= 0")) << neg;
+  const std::string grid = error_of([] {
+    parse_scenario(scenario_text("  peaks", "  grid: t.csv\n  drift: {speed_mps: 0.1}"), "s.yaml");
+  });
+  EXPECT_TRUE(contains(grid, "truth.drift needs a Shekel truth")) << grid;
+  const std::string typo = error_of([] {
+    parse_scenario(scenario_text("  peaks", "  generate: {seed: 7, drift: {speed: 0.1}}"), "s.yaml");
+  });
+  EXPECT_TRUE(contains(typo, "speed")) << typo;
+}
+
 TEST(Scenario, Ros2NamesAndNavSatFixAreRead) {
   const Scenario d = parse_scenario(scenario_text(), "s.yaml");
   EXPECT_FALSE(d.dds.ros2_names);

@@ -10,6 +10,10 @@
 #include <stdexcept>
 #include <vector>
 
+#include "aquafel/core/learner.hpp"
+#include "aquafel/core/truth.hpp"
+#include "test_maps.hpp"
+
 namespace aquafel {
 namespace {
 
@@ -498,6 +502,90 @@ TEST(GaussianProcess, InvalidConfigIsRejected) {
   EXPECT_THROW(GaussianProcess{n}, std::invalid_argument);
   GpConfig ok;
   EXPECT_TRUE(ok.validate().empty());
+}
+
+}  // namespace
+}  // namespace aquafel
+
+namespace aquafel {
+namespace {
+
+// A boat sweeping a 40 x 40 lake in lanes 4 cells apart, sampling every 4 cells, while the field
+// drifts: 200 samples over 800 units of clock.
+std::vector<Sample> sweep(const GroundTruth& truth, int passes) {
+  std::vector<Sample> out;
+  double clock = 0.0;
+  for (int pass = 0; pass < passes; ++pass)
+    for (int lane = 0; lane < 10; ++lane)
+      for (int i = 0; i < 40; i += 4) {
+        const int x = lane % 2 ? 39 - i : i, y = 2 + 4 * lane;
+        Sample s;
+        s.seq = out.size();
+        s.position = {x + 0.5, y + 0.5};
+        s.clock = clock;
+        s.value = truth.sample_at(s.position, clock);
+        out.push_back(s);
+        clock += 4.0;
+      }
+  return out;
+}
+
+GpConfig drift_gp() {
+  GpConfig g;
+  g.length_scale = g.length_scale_max = 8.0;
+  g.length_scale_min = 1.0;
+  g.drift_max = 0.05;
+  g.drift_speeds = 5;
+  g.drift_headings = 16;
+  return g;
+}
+
+TEST(Drift, EstimateRecoversTheDriftOfAMovingFieldAndNoneOfAStillOne) {
+  const LakeMap map = test::rectangle_map(40, 40);
+  const std::vector<ShekelPeak> peaks{{12.0, 14.0, 30.0}, {28.0, 26.0, 40.0}};
+  const Vec2 v{0.02 * std::sin(M_PI / 4), -0.02 * std::cos(M_PI / 4)};  // north-east, 0.02 cells per clock
+  const auto moving = sweep(shekel_truth(map, peaks, v), 2);               // 800 clock units: 16 cells
+  double gain = 0.0;
+  const Vec2 e = estimate_drift(moving, drift_gp(), 6.0, &gain);
+  EXPECT_NEAR(e.x, v.x, 0.006) << e.x << ", " << e.y;
+  EXPECT_NEAR(e.y, v.y, 0.006) << e.x << ", " << e.y;
+  EXPECT_GT(gain, 0.0);
+  const auto still = sweep(shekel_truth(map, peaks), 2);
+  const Vec2 z = estimate_drift(still, drift_gp(), 6.0);
+  EXPECT_LT(z.norm(), 0.006) << z.x << ", " << z.y;
+  EXPECT_EQ(estimate_drift({moving.begin(), moving.begin() + 3}, drift_gp(), 6.0), Vec2{});  // too few
+}
+
+TEST(Drift, ALearnerThatEstimatesTheDriftMapsTheFieldWhereItIsNow) {
+  const LakeMap map = test::rectangle_map(40, 40);
+  const std::vector<ShekelPeak> peaks{{12.0, 14.0, 30.0}, {28.0, 26.0, 40.0}};
+  const Vec2 v{0.02 * std::sin(M_PI / 4), -0.02 * std::cos(M_PI / 4)};
+  const GroundTruth truth = shekel_truth(map, peaks, v);
+  const auto samples = sweep(truth, 2);
+  GpConfig aware = drift_gp();
+  aware.drift_estimate = true;
+  Learner still(map, drift_gp()), moving(map, aware);
+  for (const Sample& s : samples) {
+    still.add_and_fit(s);
+    moving.add_and_fit(s);
+  }
+  EXPECT_DOUBLE_EQ(moving.clock(), samples.back().clock);
+  EXPECT_NEAR(moving.drift().x, v.x, 0.006);
+  EXPECT_NEAR(moving.drift().y, v.y, 0.006);
+  EXPECT_EQ(still.drift(), Vec2{});
+  const auto now = truth.at_clock(samples.back().clock).on_water(map);
+  std::vector<double> ms, ss, mm, sm;
+  still.predict_lake(ms, ss);
+  moving.predict_lake(mm, sm);
+  auto mse = [&](const std::vector<double>& m) {
+    double e = 0.0;
+    for (std::size_t i = 0; i < m.size(); ++i) e += (m[i] - now[i]) * (m[i] - now[i]);
+    return e / static_cast<double>(m.size());
+  };
+  EXPECT_LT(mse(mm), 0.5 * mse(ms)) << "drift-aware " << mse(mm) << ", static " << mse(ms);
+  aware.backend = GpBackend::kGmrf;
+  EXPECT_FALSE(aware.validate().empty());
+  EXPECT_THROW(Learner(map, aware), std::invalid_argument);
 }
 
 }  // namespace

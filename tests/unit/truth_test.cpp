@@ -114,6 +114,31 @@ int inlet_of(const LakeMap& map, const ShekelPeak& p, double radius) {
   return -1;
 }
 
+TEST(DriftingTruth, PeaksMoveWithTheMissionClockAtTheCompassHeading) {
+  const LakeMap map = rectangle_map(40, 40);
+  // 0.1 m/s towards the east for boats at 2 m/s: 0.05 cells of drift per cell travelled.
+  const Vec2 v = drift_velocity(0.1, 90.0, 2.0);
+  EXPECT_NEAR(v.x, 0.05, 1e-12);
+  EXPECT_NEAR(v.y, 0.0, 1e-12);
+  const Vec2 north = drift_velocity(0.1, 0.0, 2.0);  // north is up: y decreases
+  EXPECT_NEAR(north.x, 0.0, 1e-12);
+  EXPECT_NEAR(north.y, -0.05, 1e-12);
+  const GroundTruth still = shekel_truth(map, {{10.0, 20.0, 20.0}});
+  const GroundTruth t = shekel_truth(map, {{10.0, 20.0, 20.0}}, v);
+  EXPECT_FALSE(still.drifting());
+  EXPECT_TRUE(t.drifting());
+  EXPECT_EQ(t.values(), still.values());  // clock 0: the static field, bit for bit
+  // After 200 cells of travel the peak has moved 10 cells east: the field there is the field
+  // that was 10 cells west at the start.
+  const GroundTruth later = t.at_clock(200.0);
+  EXPECT_DOUBLE_EQ(later.at({20, 20}), still.at({10, 20}));
+  EXPECT_DOUBLE_EQ(t.sample_at({20.5, 20.5}, 200.0), later.at({20, 20}));
+  EXPECT_DOUBLE_EQ(t.sample_at({20.5, 20.5}, 0.0), still.at({20, 20}));
+  EXPECT_DOUBLE_EQ(t.sample_at({-1.0, 3.0}, 50.0), 0.0);  // off the rectangle
+  EXPECT_THROW(drift_velocity(-1.0, 0.0, 2.0), std::invalid_argument);
+  EXPECT_THROW(drift_velocity(0.1, 0.0, 0.0), std::invalid_argument);
+}
+
 TEST(TruthGenerator, IsDeterministicForASeedAndDiffersForAnother) {
   const LakeMap map = inlet_lake();
   const auto a = generate_peaks(map, gen(4, 1000001));

@@ -56,7 +56,7 @@ std::vector<RunRecord> run_jobs(const LakeMap& map, const ExperimentSpec& spec,
       const std::size_t i = next++;
       if (i >= jobs.size()) return;
       const Job& j = jobs[i];
-      const GroundTruth truth = shekel_truth(map, j.truth->peaks);
+      const GroundTruth truth = shekel_truth(map, j.truth->peaks, spec.drift);
       const std::uint64_t run_seed = j.truth->seed + 1000003ULL * std::uint64_t(j.repeat);
       const MissionConfig m = mission_for(spec, j.planner, run_seed, j.exploration_km, map);
       const auto t0 = std::chrono::steady_clock::now();

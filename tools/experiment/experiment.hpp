@@ -22,6 +22,8 @@ struct ExperimentSpec {
   std::vector<double> checkpoints_km;   ///< record lake MSE at these distances
   /// Mission parameters set after the profile (--set KEY=VALUE; io/mission_params.hpp), in order.
   std::vector<std::pair<std::string, std::string>> overrides;
+  /// Moving pollution: every truth's drift, cells per unit of mission clock (drift_velocity).
+  Vec2 drift;
 };
 
 struct RunRecord {

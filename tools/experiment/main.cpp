@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
       if (std::filesystem::exists(installed)) map_path = installed.string();
     }
     const LakeMap map = io::load_map(map_path, opt.cell_size_m);
+    spec.drift = drift_velocity(opt.drift_speed_mps, opt.drift_heading_deg, opt.boat_speed_mps);
     if (!truths_path.empty()) {
       spec.truths = io::load_truths_jsonl(truths_path);
     } else {

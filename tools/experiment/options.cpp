@@ -1,5 +1,7 @@
 #include "experiment/options.hpp"
 
+#include <cmath>
+
 #include "aquafel/cli/cli.hpp"
 #include "aquafel/io/mission_params.hpp"
 #include "experiment/experiment.hpp"
@@ -65,6 +67,16 @@ cli::Outcome parse_experiment_options(int argc, const char* const* argv, Experim
                "run the exploration/exploitation sweep of the paper's Table d4v instead: AquaFeL (first "
                "--planner of the two AquaFeL ones, default federated) with exploration 5..30 km by 5, "
                "total 30 km, lake MSE at 5..30 km");
+  std::vector<double> drift;
+  app.add_option("--drift", drift,
+                 "moving pollution: every truth's peaks drift at SPEED m/s towards compass HEADING degrees "
+                 "(0 north, 90 east); score against the field at the mission's end")
+      ->expected(2)
+      ->delimiter(',')
+      ->type_name("SPEED,HEADING");
+  app.add_option("--boat-speed", o.boat_speed_mps, "boats' speed in m/s: the mission clock of a drifting truth (default 2)")
+      ->check(CLI::Range(1e-3, 100.0))
+      ->type_name("MPS");
   app.add_option("--set", sets, set_option_help())
       ->type_name("KEY=VALUE")
       ->take_all()
@@ -95,6 +107,12 @@ cli::Outcome parse_experiment_options(int argc, const char* const* argv, Experim
   }
   if (!*out_option) return cli::usage_error(err_stream, "aquafel-experiment", "--out is required");
   parse_profile(profile, &o.profile);
+  if (!drift.empty()) {
+    if (!(drift[0] >= 0) || !std::isfinite(drift[0]) || !std::isfinite(drift[1]))
+      return cli::usage_error(err_stream, "aquafel-experiment", "--drift: SPEED must be a number >= 0 and HEADING a number");
+    o.drift_speed_mps = drift[0];
+    o.drift_heading_deg = drift[1];
+  }
   if (planner_names.empty()) planner_names.push_back("all");
   for (const auto& n : planner_names) {
     if (n == "all") {

@@ -25,6 +25,9 @@ struct ExperimentOptions {
   std::vector<std::pair<std::string, std::string>> overrides;  ///< --set KEY=VALUE, in order
   int threads = 2, repeats = 1;
   std::string out;
+  /// Moving pollution (--drift SPEED_MPS,HEADING_DEG): every truth's peaks drift; the boats
+  /// travel at boat_speed_mps (the mission clock's speed, scenario clock.speed_mps).
+  double drift_speed_mps = 0.0, drift_heading_deg = 0.0, boat_speed_mps = 2.0;
 };
 
 /// Parses argv into `out` (whose map_path holds the default map). --set keys and values are

@@ -68,6 +68,16 @@ void write_summary_json(const std::string& path, const ExperimentSpec& spec,
     pj["mse_zones"] = stat_json(s.mse_zones);
     pj["mse_zones_paper_index"] = stat_json(s.mse_zones_paper_index);
     pj["wall_s"] = stat_json(s.wall_s);
+    {  // moving pollution: |estimated - true drift| per zone, in cells per unit of mission clock
+      std::vector<double> drift;
+      for (const auto& r : records)
+        if (r.planner == s.planner) drift.insert(drift.end(), r.metrics.drift_error.begin(), r.metrics.drift_error.end());
+      if (!drift.empty()) pj["drift_error"] = stat_json(summarise(drift));
+      std::vector<double> lake;
+      for (const auto& r : records)
+        if (r.planner == s.planner && r.metrics.drift_error_lake >= 0) lake.push_back(r.metrics.drift_error_lake);
+      if (!lake.empty()) pj["drift_error_lake"] = stat_json(summarise(lake));
+    }
     nlohmann::json runs = nlohmann::json::array();
     for (const auto& r : records) {
       if (r.planner != s.planner) continue;
@@ -79,6 +89,11 @@ void write_summary_json(const std::string& path, const ExperimentSpec& spec,
       rj["mse_zones"] = r.metrics.mse_zones;
       rj["mse_zones_paper_index"] = r.metrics.mse_zones_paper_index;
       rj["wall_s"] = r.wall_s;
+      if (!r.metrics.drift_error.empty()) {
+        rj["drift_error"] = r.metrics.drift_error;
+        rj["drift_error_lake"] = r.metrics.drift_error_lake;
+        rj["drift_lake"] = {r.result.drift.x, r.result.drift.y};
+      }
       rj["samples"] = r.result.samples;
       rj["fits"] = r.result.fits;
       rj["iterations"] = r.result.iterations;

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -389,13 +390,30 @@ int main(int argc, char** argv) {
                       {"mse_zones", mean(rec.metrics.mse_zones)},
                       {"peak_error_per_zone", rec.metrics.peak_error},
                       {"mse_zones_per_zone", rec.metrics.mse_zones}};
+      if (sc.truth_drift.speed_mps > 0 || !rec.result.zone_drifts.empty()) {
+        // Drift in cells per unit of mission clock, as m/s and compass heading at the boats' speed.
+        auto as_current = [&](Vec2 v) {
+          double heading = std::atan2(v.x, -v.y) * 180.0 / M_PI;
+          if (heading < 0) heading += 360.0;
+          return nlohmann::json{{"speed_mps", v.norm() * sc.clock.speed_mps}, {"heading_deg", heading}};
+        };
+        nlohmann::json zones = nlohmann::json::array();
+        for (const Vec2& v : rec.result.zone_drifts) zones.push_back(as_current(v));
+        std::vector<double> err_mps;
+        for (double e : rec.metrics.drift_error) err_mps.push_back(e * sc.clock.speed_mps);
+        j["drift"] = {{"truth", as_current(truth.drift())}, {"lake", as_current(rec.result.drift)}, {"zones", zones},
+                      {"error_mps_per_zone", err_mps}, {"error_mps", mean(err_mps)},
+                      {"lake_error_mps", rec.metrics.drift_error_lake * sc.clock.speed_mps},
+                      {"map_clock", rec.result.map_clock}, {"end_clock", end_clock(rec.result)}};
+      }
       j["samples"] = rec.result.samples;
       j["fits"] = rec.result.fits;
       j["model"] = tools::model_report(rec.result.model);
       j["rejected_samples"] = rec.result.rejected_samples;
       if (figures) {
         fs::create_directories(dir + "/figures");
-        tools::write_run_figures(dir + "/figures", "", map, truth, rec, true);
+        // A drifting truth is drawn where it is at the end, the field the map is scored against.
+        tools::write_run_figures(dir + "/figures", "", map, truth.at_clock(end_clock(rec.result)), rec, true);
       }
       tools::write_run_maps(dir + "/maps", map, rec);
     }

@@ -43,6 +43,11 @@ void write_run_result(const std::string& path, const RunResult& r) {
                 {"refreshes", r.model.refreshes},
                 {"refresh_s_median", r.model.refresh_s_median},
                 {"refresh_s_max", r.model.refresh_s_max}};
+  if (!r.zone_drifts.empty() || !(r.drift == Vec2{})) {
+    nlohmann::json zones = nlohmann::json::array();
+    for (const Vec2& v : r.zone_drifts) zones.push_back({v.x, v.y});
+    j["drift"] = {{"lake", {r.drift.x, r.drift.y}}, {"zones", zones}, {"map_clock", r.map_clock}};
+  }
   nlohmann::json events = nlohmann::json::array();
   for (const auto& e : r.events)
     events.push_back({{"peer", to_string(e.peer)}, {"what", e.what}, {"last_heard_s", e.last_heard},
@@ -86,6 +91,12 @@ RunResult read_run_result(const std::string& path) {
       r.model.refreshes = m.at("refreshes").get<int>();
       r.model.refresh_s_median = m.at("refresh_s_median").get<double>();
       r.model.refresh_s_max = m.at("refresh_s_max").get<double>();
+    }
+    if (j.contains("drift")) {
+      const auto& d = j.at("drift");
+      r.drift = {d.at("lake").at(0).get<double>(), d.at("lake").at(1).get<double>()};
+      for (const auto& v : d.at("zones")) r.zone_drifts.push_back({v.at(0).get<double>(), v.at(1).get<double>()});
+      r.map_clock = d.at("map_clock").get<double>();
     }
     if (j.contains("events"))
       for (const auto& e : j.at("events")) {

@@ -10,6 +10,7 @@ void Writer::put(const Sample& s) {
   put(s.position.x);
   put(s.position.y);
   put(s.value);
+  put(s.clock);
 }
 
 void Writer::put(const VehicleState& s) {
@@ -45,6 +46,7 @@ Sample Reader::sample() {
   s.position.x = get<double>("sample.x");
   s.position.y = get<double>("sample.y");
   s.value = get<double>("sample.value");
+  s.clock = get<double>("sample.clock");
   return s;
 }
 

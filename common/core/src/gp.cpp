@@ -61,6 +61,11 @@ std::vector<std::string> GpConfig::validate() const {
   if (gmrf_range_max > 0 && gmrf_range_max < 2.0 * length_scale)
     p.push_back("model.range_max must be >= 2 length_scale (the initial range)");
   if (!(gmrf_refit_growth >= 0)) p.push_back("model.refit_growth must be >= 0");
+  if (drift_estimate && backend != GpBackend::kDense)
+    p.push_back("model.drift: estimate needs model.backend dense (the GMRF would rebuild its lattice at every fit)");
+  if (!(drift_max > 0)) p.push_back("model.drift_max must be > 0");
+  if (drift_speeds < 1 || drift_headings < 1) p.push_back("model: drift_speeds and drift_headings must be >= 1");
+  if (!(drift_refit_growth >= 0)) p.push_back("model: drift_refit_growth must be >= 0");
   return p;
 }
 

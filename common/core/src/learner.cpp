@@ -7,6 +7,9 @@
 
 #include "aquafel/core/gmrf.hpp"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
 namespace aquafel {
 namespace {
 std::vector<Cell> cells_of(const LakeMap& map, const std::vector<int>& idx) {
@@ -215,7 +218,9 @@ class Learner::GmrfBackend final : public Learner::Backend {
 };
 
 Learner::Learner(const LakeMap& map, GpConfig gp, std::vector<int> region)
-    : map_(&map), region_(std::move(region)), backend_kind_(gp.backend) {
+    : map_(&map), region_(std::move(region)), backend_kind_(gp.backend), gp_(gp) {
+  if (gp.drift_estimate && gp.backend != GpBackend::kDense)
+    throw std::invalid_argument("Learner: drift estimation needs the dense backend");
   if (gp.backend == GpBackend::kGmrf)
     model_ = std::make_unique<GmrfBackend>(map, gp, region_);
   else
@@ -251,14 +256,57 @@ void Learner::timed(const std::function<void()>& predict) {
   changed_ = false;
 }
 
+// Drift: the model describes the field at built_clock_, each sample learned where the field has
+// carried it by then (p + v (built - t), on its cell). It is rebuilt when the estimate changes
+// and when the field has moved half a cell since (a rebuild per new clock was O(n^4) a mission).
+void Learner::add_to_model(const Sample& s) {
+  if (!gp_.drift_estimate) return model_->add(s);
+  samples_.push_back(s);
+  clock_ = std::max(clock_, s.clock);
+  if (drift_.norm() * (clock_ - built_clock_) >= 0.5) return rebuild();
+  Sample moved = s;
+  moved.position = s.position + drift_ * (built_clock_ - s.clock);
+  model_->add(moved);
+}
+
+void Learner::rebuild() {
+  built_clock_ = clock_;
+  GpConfig g = gp_;
+  // Advected samples land on cell centres up to a cell from where the field carried them: a
+  // noise floor keeps them from pulling the length-scale to its lower bound.
+  if (!(drift_ == Vec2{})) g.noise = std::max(g.noise, kDriftLearnNoise);
+  auto fresh = std::make_unique<DenseBackend>(*map_, g, region_);
+  for (const Sample& s : samples_) {
+    Sample moved = s;
+    moved.position = s.position + drift_ * (built_clock_ - s.clock);
+    fresh->add(moved);
+  }
+  fresh->fit();
+  model_ = std::move(fresh);
+}
+
+void Learner::advance_to(double clock) {
+  if (!gp_.drift_estimate || !(clock > clock_)) return;
+  clock_ = clock;
+  if (drift_.norm() * (clock_ - built_clock_) >= 0.5) rebuild();
+  changed_ = true;
+}
+
 void Learner::add(const Sample& s) {
-  model_->add(s);
+  add_to_model(s);
   changed_ = true;
 }
 
 double Learner::add_and_fit(const Sample& s) {
-  model_->add(s);
+  add_to_model(s);
   changed_ = true;
+  if (gp_.drift_estimate && samples_.size() >= 8 &&
+      static_cast<double>(samples_.size()) >= static_cast<double>(drift_at_) * (1.0 + gp_.drift_refit_growth)) {
+    const Vec2 before = drift_;
+    drift_ = estimate_drift(samples_, gp_, model_->length_scale());
+    drift_at_ = samples_.size();
+    if (!(drift_ == before)) rebuild();
+  }
   const int evaluations = model_->fit();
   ++fits_;
   evaluations_ += evaluations;
@@ -302,6 +350,89 @@ void Learner::predict_cells(const std::vector<int>& cells, std::vector<double>& 
 }
 
 std::vector<double> Learner::mean_on_lake() const { return model_->mean_on_lake(); }
+
+namespace {
+// Log marginal likelihood of the samples advected by v to clock T, with the dense GP's kernel: a
+// value taken on cell c at clock t is the field at c + v (T - t) at clock T (continuous
+// positions from the cell's coordinates, where the learners put a sample: from the sample's own
+// position, the field's cells looked like a drift of a fraction of a cell).
+double advected_lml(const std::vector<Sample>& samples, Vec2 v, double T, double ls, double s2, double noise) {
+  const int n = static_cast<int>(samples.size());
+  std::vector<Vec2> q(n);
+  for (int i = 0; i < n; ++i) {
+    const Cell c = samples[i].cell();
+    q[i] = Vec2{double(c.x), double(c.y)} + v * (T - samples[i].clock);
+  }
+  Eigen::MatrixXd K(n, n);
+  const double inv = 1.0 / (2.0 * ls * ls);
+  for (int j = 0; j < n; ++j) {
+    K(j, j) = s2 + noise;
+    for (int i = j + 1; i < n; ++i) {
+      const Vec2 d = q[i] - q[j];
+      K(i, j) = s2 * std::exp(-(d.x * d.x + d.y * d.y) * inv);
+    }
+  }
+  Eigen::LLT<Eigen::MatrixXd> llt(K);
+  if (llt.info() != Eigen::Success) return -std::numeric_limits<double>::infinity();
+  Eigen::VectorXd y(n);
+  for (int i = 0; i < n; ++i) y[i] = samples[i].value;
+  const Eigen::VectorXd z = llt.matrixL().solve(y);
+  double logdet = 0.0;
+  for (int i = 0; i < n; ++i) logdet += std::log(llt.matrixL()(i, i));
+  return -0.5 * z.squaredNorm() - logdet - 0.5 * n * std::log(2.0 * M_PI);
+}
+}  // namespace
+
+Vec2 estimate_drift(const std::vector<Sample>& all, const GpConfig& gp, double length_scale, double* lml_gain) {
+  if (lml_gain) *lml_gain = 0.0;
+  // The newest kDriftSamples: O(n^3) per candidate, about 10 ms at n = 400 here.
+  const std::size_t first = all.size() > kDriftSamples ? all.size() - kDriftSamples : 0;
+  const std::vector<Sample> samples(all.begin() + static_cast<std::ptrdiff_t>(first), all.end());
+  if (samples.size() < 4) return {};
+  double t_max = samples.front().clock, t_min = t_max;
+  for (const Sample& s : samples) t_max = std::max(t_max, s.clock), t_min = std::min(t_min, s.clock);
+  if (!(t_max > t_min)) return {};
+  const double noise = std::max(gp.noise, kDriftNoise);
+  auto score = [&](Vec2 v) { return advected_lml(samples, v, t_max, length_scale, gp.signal_variance, noise); };
+  auto velocity = [](double speed, double a) { return Vec2{speed * std::sin(a), -speed * std::cos(a)}; };
+  const double still = score({});
+  double best_score = still, best_speed = 0.0, best_angle = 0.0;
+  double ds = gp.drift_max / gp.drift_speeds, da = 2.0 * M_PI / gp.drift_headings;
+  for (int i = 1; i <= gp.drift_speeds; ++i)
+    for (int h = 0; h < gp.drift_headings; ++h) {
+      const double sc = score(velocity(ds * i, da * h));
+      if (sc > best_score) best_score = sc, best_speed = ds * i, best_angle = da * h;
+    }
+  // Then three rounds of a 3 x 3 search around the best, each at half the last steps.
+  for (int round = 0; round < 3 && best_speed > 0; ++round) {
+    ds *= 0.5;
+    da *= 0.5;
+    const double s0 = best_speed, a0 = best_angle;
+    for (int i = -1; i <= 1; ++i)
+      for (int h = -1; h <= 1; ++h) {
+        const double speed = s0 + i * ds;
+        if ((i == 0 && h == 0) || speed <= 0 || speed > gp.drift_max) continue;
+        const double sc = score(velocity(speed, a0 + h * da));
+        if (sc > best_score) best_score = sc, best_speed = speed, best_angle = a0 + h * da;
+      }
+  }
+  if (lml_gain) *lml_gain = best_score - still;
+  // A drift only where the data need one: a likelihood-ratio test of v = 0 (2 parameters) at 1 %.
+  // On a still field the search found gains up to 3.5 (10 paper truths); a moving one's grow
+  // with the samples.
+  if (best_score - still < kDriftMinGain) return {};
+  return velocity(best_speed, best_angle);
+}
+
+Vec2 zone_drift(const LakeMap& map, const std::vector<Sample>& samples, const std::vector<int>& zone_of, int zone,
+                const GpConfig& gp, double length_scale) {
+  std::vector<Sample> in_zone;
+  for (const Sample& s : samples) {
+    const int w = map.water_index(s.cell());
+    if (w >= 0 && w < static_cast<int>(zone_of.size()) && zone_of[w] == zone) in_zone.push_back(s);
+  }
+  return estimate_drift(in_zone, gp, length_scale);
+}
 
 void exploration_model(const LakeMap& map, const GpConfig& gp, const std::vector<Sample>& samples,
                        std::vector<double>& mean, std::vector<double>& stddev) {

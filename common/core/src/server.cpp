@@ -380,7 +380,27 @@ void MissionServer::on_zone_model(const ZoneModel& in) {
   zone_models_.push_back(std::move(m));
 }
 
+std::vector<Vec2> MissionServer::zone_drifts() {
+  std::vector<Vec2> out;
+  if (!config_.gp.drift_estimate) return out;
+  const ActionZones& zones = zone_plan().zones;
+  for (int k = 0; k < zones.size(); ++k) {
+    const ZoneModel* model = nullptr;
+    for (const ZoneModel& z : zone_models_)
+      if (z.zone == k) model = &z;
+    out.push_back(model ? model->drift
+                        : zone_drift(*map_, central_->taken_samples(), zones.zone_of, k, config_.gp, central_->length_scale()));
+  }
+  return out;
+}
+
 void MissionServer::final_map(std::vector<double>& mean, std::vector<double>& stddev) {
+  if (config_.gp.drift_estimate) {  // the central model where the field is at the end
+    double end = 0.0;
+    for (const auto& st : states_) end = std::max(end, st.distance);
+    for (const ZoneModel& z : zone_models_) end = std::max(end, z.clock);
+    central_->advance_to(end);
+  }
   central_->predict_lake(mean, stddev);
   if (config_.federated() && !zone_models_.empty())
     fuse_models(config_.fusion, zone_models_, mean, stddev, config_.gp.noise * 1e-3);

@@ -856,6 +856,9 @@ void ServerRole::apply_step(const Command& c, const std::vector<Sample>& samples
       result_.rejected_samples = server_.rejected_samples();
       for (auto& [k, n] : hosted_) result_.rejected_samples += n->rejected_samples();
       result_.rejections = rejections();
+      result_.drift = server_.central().drift();
+      result_.zone_drifts = server_.zone_drifts();
+      result_.map_clock = server_.central().clock();
       step_ = Step::kFinish;
       break;
     }

@@ -91,6 +91,13 @@ void add_mission_roles(InMemoryBus& bus, const LakeMap& map, const MissionConfig
   }
 }
 
+double end_clock(const RunResult& run) {
+  double clock = 0.0;
+  for (const Sample& s : run.taken) clock = std::max(clock, s.clock);
+  for (double d : run.distances) clock = std::max(clock, d);
+  return clock;
+}
+
 RunResult simulate(const LakeMap& map, const GroundTruth& truth, const MissionConfig& config) {
   WaterKeeper keeper(map, config.projection);
   TruthSensor sensor(truth);
@@ -115,7 +122,8 @@ RunResult simulate(const LakeMap& map, const GroundTruth& truth, const MissionCo
             auto* n = dynamic_cast<NodeRole*>(bus.role({RoleKind::kNode, k}));
             if (n && n->active()) models.push_back(n->model());
           }
-        recorded.push_back({checkpoints[next_checkpoint], mean_squared_error(truth_water, server->current_mean(models))});
+        const std::vector<double> now_water = truth.drifting() ? truth.at_clock(mx).on_water(map) : truth_water;
+        recorded.push_back({checkpoints[next_checkpoint], mean_squared_error(now_water, server->current_mean(models))});
         ++next_checkpoint;
       }
     };
@@ -143,11 +151,14 @@ RunResult simulate(const LakeMap& map, const GroundTruth& truth, const MissionCo
 
 RunMetrics score(const LakeMap& map, const GroundTruth& truth, const MissionConfig& config,
                  const RunResult& run) {
-  const auto tw = truth.on_water(map);
+  const auto tw = truth.at_clock(end_clock(run)).on_water(map);
   const ActionZones gt = compute_action_zones(map, tw, config.vehicles,
                                               config.zones.radius(config.vehicles),
                                               config.zones.threshold_fraction);
-  return evaluate_run(tw, run.mean, gt);
+  RunMetrics m = evaluate_run(tw, run.mean, gt);
+  for (const Vec2& v : run.zone_drifts) m.drift_error.push_back((v - truth.drift()).norm());
+  if (!run.zone_drifts.empty()) m.drift_error_lake = (run.drift - truth.drift()).norm();
+  return m;
 }
 
 }  // namespace aquafel

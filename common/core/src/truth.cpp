@@ -1,6 +1,7 @@
 #include "aquafel/core/truth.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <stdexcept>
 
@@ -27,24 +28,60 @@ double GroundTruth::water_min(const LakeMap& map) const {
   return m;
 }
 
-GroundTruth shekel_truth(const LakeMap& map, const std::vector<ShekelPeak>& peaks) {
+namespace {
+double shekel(const std::vector<ShekelPeak>& peaks, double x, double y) {
+  double s = 0.0;
+  for (const auto& p : peaks) {
+    const double dx = x - p.x, dy = y - p.y;
+    s += 1.0 / (p.c + dx * dx + dy * dy);
+  }
+  return s;
+}
+}  // namespace
+
+GroundTruth shekel_truth(const LakeMap& map, const std::vector<ShekelPeak>& peaks, Vec2 drift) {
   if (peaks.empty()) throw std::invalid_argument("ground truth: no peak given");
+  if (!std::isfinite(drift.x) || !std::isfinite(drift.y)) throw std::invalid_argument("ground truth: the drift is not finite");
   const int w = map.width(), h = map.height();
   std::vector<double> f(std::size_t(w) * h);
   for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      double s = 0.0;
-      for (const auto& p : peaks) {
-        const double dx = x - p.x, dy = y - p.y;
-        s += 1.0 / (p.c + dx * dx + dy * dy);
-      }
-      f[std::size_t(y) * w + x] = s;
-    }
+    for (int x = 0; x < w; ++x) f[std::size_t(y) * w + x] = shekel(peaks, x, y);
   const auto [lo, hi] = std::minmax_element(f.begin(), f.end());
   const double fmin = *lo, range = *hi - *lo;
   if (!(range > 0)) throw std::invalid_argument("ground truth: the Shekel field is constant");
   for (double& v : f) v = (v - fmin) / range;
-  return GroundTruth(w, h, std::move(f));
+  GroundTruth t(w, h, std::move(f));
+  t.peaks_ = peaks;
+  t.fmin_ = fmin;
+  t.range_ = range;
+  t.drift_ = drift;
+  return t;
+}
+
+Vec2 drift_velocity(double speed_mps, double heading_deg, double boat_speed_mps) {
+  if (!(boat_speed_mps > 0)) throw std::invalid_argument("drift: the boats' speed must be > 0");
+  if (!(speed_mps >= 0) || !std::isfinite(speed_mps)) throw std::invalid_argument("drift: speed_mps must be >= 0");
+  const double a = heading_deg * M_PI / 180.0, r = speed_mps / boat_speed_mps;
+  return {r * std::sin(a), -r * std::cos(a)};
+}
+
+double GroundTruth::shekel_at(Cell c, double clock) const {
+  return (shekel(peaks_, c.x - drift_.x * clock, c.y - drift_.y * clock) - fmin_) / range_;
+}
+
+double GroundTruth::sample_at(Vec2 p, double clock) const {
+  if (!drifting()) return sample(p);
+  const Cell c = cell_of(p);
+  if (c.x < 0 || c.y < 0 || c.x >= width_ || c.y >= height_) return 0.0;
+  return shekel_at(c, clock);
+}
+
+GroundTruth GroundTruth::at_clock(double clock) const {
+  if (!drifting()) return *this;
+  std::vector<double> f(values_.size());
+  for (int y = 0; y < height_; ++y)
+    for (int x = 0; x < width_; ++x) f[std::size_t(y) * width_ + x] = shekel_at({x, y}, clock);
+  return GroundTruth(width_, height_, std::move(f));
 }
 
 std::vector<std::string> TruthGeneratorConfig::validate() const {

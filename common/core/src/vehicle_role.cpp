@@ -396,6 +396,7 @@ void VehicleRole::on_time(double now, Outbox& out) {
 void VehicleRole::realtime_time(double now, Outbox& out) {
   const double mission = (now - t0_) * config_.time_scale;
   const double cell_s = config_.cell_size_m / config_.speed_mps;
+  agent_->set_clock(mission / cell_s);  // a drifting truth moves with mission time, not odometry
   if (io_) io_->mission_time(mission);
   if (waiting_fix_) {
     if (auto p = io_->poll_position()) {

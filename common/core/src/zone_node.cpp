@@ -111,6 +111,12 @@ ZoneModel ZoneNode::model(bool whole_lake) {
     z.cells = cells_;
   }
   learner_->predict_cells(z.cells, z.mean, z.stddev);
+  if (config_.gp.drift_estimate) {
+    std::vector<int> zone_of(map_->num_water(), -1);
+    for (int i : cells_) zone_of[i] = zone_;
+    z.clock = learner_->clock();
+    z.drift = zone_drift(*map_, learner_->taken_samples(), zone_of, zone_, config_.gp, learner_->length_scale());
+  }
   encode(z);
   return z;
 }

@@ -117,6 +117,7 @@ aquafel_idl::Sample to_idl(const Sample& s, int learner) {
   o.x(s.position.x);
   o.y(s.position.y);
   o.value(s.value);
+  o.clock(s.clock);
   o.learner(learner);
   return o;
 }
@@ -129,6 +130,7 @@ Sample from_idl(const aquafel_idl::Sample& s) {
   o.tick = s.tick();
   o.position = {s.x(), s.y()};
   o.value = s.value();
+  o.clock = s.clock();
   return o;
 }
 
@@ -381,6 +383,9 @@ aquafel_idl::ModelGrid to_idl(const ZoneModel& m, ModelCoding coding, std::uint6
   o.version(version);
   o.tick(tick);
   o.learned(-1);
+  o.drift_x(m.drift.x);
+  o.drift_y(m.drift.y);
+  o.clock(m.clock);
   o.cell_count(static_cast<std::int32_t>(m.cells.size()));
   if (!coding.deflate) o.cell_runs(encode_runs(m.cells));
   o.encoding(idl_encoding(e));
@@ -435,6 +440,9 @@ ZoneModel from_idl(const aquafel_idl::ModelGrid& m) {
     bad("ModelGrid: cell_count " + std::to_string(m.cell_count()) + " beyond " + std::to_string(kMaxModelCells));
   ZoneModel o;
   o.zone = m.zone();
+  if (!std::isfinite(m.drift_x()) || !std::isfinite(m.drift_y())) bad("ModelGrid: the drift is not finite");
+  o.drift = {m.drift_x(), m.drift_y()};
+  o.clock = std::isfinite(m.clock()) ? m.clock() : 0.0;
   const ModelEncoding e = encoding_of(m);
   // Deflated: the stream holds the cell runs, then the codes (at most 20 bytes per cell of runs).
   const std::size_t n = static_cast<std::size_t>(m.cell_count());

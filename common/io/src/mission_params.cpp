@@ -130,6 +130,13 @@ const std::vector<MissionParam>& table() {
       {"refit_growth", "model", T::kNumber, "", 0.0, 100.0, {},
        "gmrf: refit the hyper-parameters when the samples grew by this factor (0: every fit)",
        AQ_NUMBER(gp.gmrf_refit_growth)},
+      {"drift", "model", T::kChoice, "", 0, 0, {"none", "estimate"},
+       "moving pollution: the learners estimate the field's drift and learn each sample where it has drifted to (dense only)",
+       [](MissionConfig& m, const ParamValue& v) { m.gp.drift_estimate = v.text == "estimate"; },
+       [](const MissionConfig& m, double) { return std::string(m.gp.drift_estimate ? "estimate" : "none"); }},
+      {"drift_max", "model", T::kNumber, "", 1e-4, 1.0, {},
+       "drift: largest drift searched, in cells per cell a boat travels (current speed / boat speed)",
+       AQ_NUMBER(gp.drift_max)},
       // --- the zone models on the wire (issue 10)
       {"model_encoding", "mission", T::kChoice, "", 0, 0,
        {"f32", "f16", "q8", "q8-delta", "f64", "f32+deflate", "f16+deflate", "q8+deflate", "q8-delta+deflate",

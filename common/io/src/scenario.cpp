@@ -313,7 +313,26 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     c.add(root, "missing 'truth' (peaks, generate or grid)");
   } else {
     const bool is_map =
-        check_keys(c, t, "truth", {"peaks", "generate", "grid", "file", "seed_line"});
+        check_keys(c, t, "truth", {"peaks", "generate", "grid", "file", "seed_line", "drift"});
+    // Moving pollution: the peaks of a Shekel truth drift (truth.drift, or truth.generate.drift).
+    auto read_drift = [&](const YAML::Node& d, const std::string& where) {
+      if (!d.IsDefined()) return;
+      if (!check_keys(c, d, where, {"speed_mps", "heading_deg"})) return;
+      if (!d["speed_mps"].IsDefined()) c.add(d, where + " needs speed_mps");
+      get(c, d, "speed_mps", &s.truth_drift.speed_mps, where);
+      get(c, d, "heading_deg", &s.truth_drift.heading_deg, where);
+      if (!(s.truth_drift.speed_mps >= 0) || !std::isfinite(s.truth_drift.speed_mps))
+        c.add(d["speed_mps"], where + ".speed_mps must be a number >= 0");
+      if (!std::isfinite(s.truth_drift.heading_deg)) c.add(d["heading_deg"], where + ".heading_deg must be a number");
+    };
+    if (is_map) {
+      read_drift(t["drift"], "truth.drift");
+      if (t["generate"].IsDefined() && t["generate"].IsMap()) read_drift(t["generate"]["drift"], "truth.generate.drift");
+      if (t["drift"].IsDefined() && t["generate"].IsDefined() && t["generate"]["drift"].IsDefined())
+        c.add(t, "'truth' has two drifts (truth.drift and truth.generate.drift): give one");
+      if (t["grid"].IsDefined() && t["drift"].IsDefined())
+        c.add(t["drift"], "truth.drift needs a Shekel truth (peaks, generate or file), not a grid");
+    }
     int sources = 0;
     for (const char* k : {"peaks", "generate", "grid", "file"})
       sources += is_map && t[k].IsDefined();
@@ -330,7 +349,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
         else s.peaks.push_back(k);
       }
     } else if (t["generate"].IsDefined()) {
-      check_keys(c, t["generate"], "truth.generate", {"seed", "scale"});
+      check_keys(c, t["generate"], "truth.generate", {"seed", "scale", "drift"});
       std::uint64_t ts = 1;
       get(c, t["generate"], "seed", &ts, "truth.generate");
       s.truth_seed = ts;
@@ -505,6 +524,10 @@ MissionConfig scenario_mission(const Scenario& s, const LakeMap& map) {
   return m;
 }
 
+Vec2 truth_drift(const Scenario& s) {
+  return drift_velocity(s.truth_drift.speed_mps, s.truth_drift.heading_deg, s.clock.speed_mps);
+}
+
 GroundTruth scenario_truth(const Scenario& s, const LakeMap& map) {
   if (!s.truth_grid_path.empty()) return load_truth_grid_csv(s.truth_grid_path, map);
   if (s.truth_seed) {
@@ -515,9 +538,9 @@ GroundTruth scenario_truth(const Scenario& s, const LakeMap& map) {
     g.c_min *= s.truth_scale * s.truth_scale;
     g.c_max *= s.truth_scale * s.truth_scale;
     g.inlet_radius *= s.truth_scale;
-    return shekel_truth(map, generate_peaks(map, g));
+    return shekel_truth(map, generate_peaks(map, g), truth_drift(s));
   }
-  return shekel_truth(map, s.peaks);
+  return shekel_truth(map, s.peaks, truth_drift(s));
 }
 
 }  // namespace aquafel::io

@@ -7,5 +7,6 @@ int64 tick
 float64 x
 float64 y
 float64 value
+float64 clock    # when: the mission clock (cells a boat at the mission's speed travels by then)
 int32 learner    # who fits it: -1 the server, k zone node k
 uint8[<=4096] payload    # further sensor data (scenario sensor.payload_bytes); empty by default

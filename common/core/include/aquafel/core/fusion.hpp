@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "aquafel/core/model_encoding.hpp"
+#include "aquafel/core/types.hpp"
 
 namespace aquafel {
 
@@ -34,6 +35,10 @@ struct ZoneModel {
   /// q8-delta: mean / stddev are differences from the server's exploration model on `cells`;
   /// MissionServer::on_zone_model adds it and clears the flag.
   bool relative = false;
+  /// Moving pollution (model.drift: estimate): the zone's drift estimated by its learner, cells
+  /// per unit of mission clock (zone_drift); zero otherwise.
+  Vec2 drift;
+  double clock = 0.0;  ///< the mission clock the zone's learner describes (its newest sample's)
 };
 
 /// Fuses in place: `mean`/`stddev` hold the exploration model on all water cells on entry and

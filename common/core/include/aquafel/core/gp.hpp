@@ -48,6 +48,14 @@ struct GpConfig {
   /// ML-II refit schedule: refit when the samples grew by this fraction since the last fit
   /// (0 = after every sample, as the dense GP); in between the range and variance stay.
   double gmrf_refit_growth = 0.0;
+  /// Moving pollution (Learner, `model: {drift: estimate}`): the learner estimates the field's
+  /// drift and learns each sample where the field has carried it by the newest sample's clock.
+  /// Dense backend only.
+  bool drift_estimate = false;
+  double drift_max = 0.1;        ///< largest drift searched, cells per unit of mission clock
+  int drift_speeds = 5;          ///< speeds searched in (0, drift_max], with 0
+  int drift_headings = 16;       ///< headings searched per speed
+  double drift_refit_growth = 0.25;  ///< re-estimate when the samples grew by this fraction
   /// Every problem at once; empty when valid.
   std::vector<std::string> validate() const;
 };

@@ -59,7 +59,20 @@ class Learner {
   /// Lattice nodes of the GMRF (0 under the dense GP).
   int model_nodes() const;
 
+  /// Moving pollution (GpConfig::drift_estimate): the drift estimated last (cells per unit of
+  /// mission clock; zero otherwise) and its newest sample's clock; the model describes the field
+  /// within half a cell of where it is then.
+  Vec2 drift() const { return drift_; }
+  double clock() const { return clock_; }
+  /// Drift: the model moves on to `clock` (the mission's end: a server whose samples stopped at
+  /// the phase switch maps the field where it is at the end). No-op otherwise.
+  void advance_to(double clock);
+  /// Drift: every sample as taken (empty otherwise).
+  const std::vector<Sample>& taken_samples() const { return samples_; }
+
  private:
+  void add_to_model(const Sample& s);
+  void rebuild();  ///< drift: every sample again, where the field has carried it by clock_
   void timed(const std::function<void()>& predict);
   class Backend;
   class DenseBackend;
@@ -72,7 +85,34 @@ class Learner {
   std::vector<double> refresh_s_;
   int fits_ = 0;
   int evaluations_ = 0;
+  GpConfig gp_;
+  std::vector<Sample> samples_;  ///< drift: every sample as taken
+  Vec2 drift_;
+  double clock_ = 0.0;
+  double built_clock_ = 0.0;     ///< the clock the model describes (its last rebuild)
+  std::size_t drift_at_ = 0;     ///< samples at the last drift estimate
 };
+
+/// The drift of a frozen field advected at a constant velocity v (the space-time covariance
+/// k((x,t),(x',t')) = k_s(x - v t, x' - v t'), k_s the dense GP's RBF): the v of a grid of
+/// speeds in [0, drift_max] x headings whose samples, each moved by v (T - t) to the newest clock
+/// T (continuous positions), have the largest log marginal likelihood at `length_scale`, with a
+/// noise variance of at least kDriftNoise, refined by three 3 x 3 searches at halved steps around
+/// the best of the grid; zero unless it gains kDriftMinGain. The newest kDriftSamples only. Fewer than 4,
+/// or all at one clock: zero. `lml_gain` (optional): the chosen v's gain over v = 0.
+constexpr std::size_t kDriftSamples = 400;
+constexpr double kDriftNoise = 1e-5;
+/// The least log-likelihood gain over v = 0 for a drift: chi-square(2 d.o.f.) at 1 % over 2.
+constexpr double kDriftMinGain = 4.61;
+/// A drift-aware learner's least noise variance once it has a drift (Learner::rebuild).
+constexpr double kDriftLearnNoise = 1e-3;
+Vec2 estimate_drift(const std::vector<Sample>& samples, const GpConfig& gp, double length_scale,
+                    double* lml_gain = nullptr);
+
+/// One zone's drift: estimate_drift over the samples taken on the zone's cells (`zone_of` per
+/// water index, as ActionZones::zone_of). The zone node and the server (centralized) both use it.
+Vec2 zone_drift(const LakeMap& map, const std::vector<Sample>& samples, const std::vector<int>& zone_of, int zone,
+                const GpConfig& gp, double length_scale);
 
 /// The model of a sample set fitted once, on every water cell: a whole-lake Learner given the
 /// samples in order with one fit after the last. q8-delta's reference (model_encoding.hpp): the

@@ -34,6 +34,7 @@ struct Sample {
   std::int64_t tick = 0;
   Vec2 position;   ///< where it was taken
   double value = 0.0;
+  double clock = 0.0;  ///< when: the mission clock (VehicleAgent::clock)
   Cell cell() const { return cell_of(position); }
 };
 

@@ -14,6 +14,10 @@ struct RunMetrics {
   /// The authors' code's zone MSE with its index shift (REFERENCE §8), for comparison with the
   /// paper's printed column only; not used by any decision.
   std::vector<double> mse_zones_paper_index;
+  /// Moving pollution: |estimated - true drift| of each zone of the run's plan, in cells per
+  /// unit of mission clock (x the boats' speed: m/s); empty unless the learners estimated it.
+  std::vector<double> drift_error;
+  double drift_error_lake = -1.0;  ///< the central learner's |estimated - true drift| (-1: not estimated)
 };
 
 /// `truth` and `estimate` on the water cells (water-index order); `gt_zones` computed on truth.

@@ -56,6 +56,11 @@ struct RunResult {
   Delivery delivery;
   std::vector<PeerEvent> events;  ///< lost / back / restarted peers, zone take-overs
   ModelStats model;
+  /// Moving pollution (model.drift: estimate): the central learner's drift and each zone's
+  /// (MissionServer::zone_drifts), cells per unit of mission clock; the clock the map describes.
+  Vec2 drift;
+  std::vector<Vec2> zone_drifts;
+  double map_clock = 0.0;
 };
 
 

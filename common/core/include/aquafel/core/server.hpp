@@ -74,6 +74,9 @@ class MissionServer {
   /// Guidance a vehicle should follow when the server leads its swarm (nullptr otherwise).
   const Guidance* guidance_for(int vehicle) const;
   /// Exploration samples in arrival order (what zone nodes start from).
+  /// Moving pollution: each zone's drift (cells per unit of mission clock): the zone model's
+  /// (federated), else zone_drift over the central samples. Empty without model.drift.
+  std::vector<Vec2> zone_drifts();
   const std::vector<Sample>& central_samples() const { return central_samples_; }
 
   /// A zone node's model (replaces the zone's previous one). A relative (q8-delta) model gets

@@ -18,6 +18,7 @@ class TruthSensor : public Sensor {
  public:
   explicit TruthSensor(const GroundTruth& truth) : truth_(&truth) {}
   double read(Vec2 p) override { return truth_->sample(p); }
+  double read_at(Vec2 p, double clock) override { return truth_->sample_at(p, clock); }
 
  private:
   const GroundTruth* truth_;
@@ -55,7 +56,11 @@ void add_mission_roles(InMemoryBus& bus, const LakeMap& map, const MissionConfig
 /// Runs one mission to the end over the in-memory bus (no faults). Deterministic for a given config (seed included).
 RunResult simulate(const LakeMap& map, const GroundTruth& truth, const MissionConfig& config);
 
-/// Metrics of a run against the truth (ground-truth zones with the mission's radius).
+/// The mission clock at the end of a run (its last sample's, or the lead vehicle's distance).
+double end_clock(const RunResult& run);
+
+/// Metrics of a run against the truth at the run's end (ground-truth zones with the mission's
+/// radius; a drifting truth where it has moved by then).
 RunMetrics score(const LakeMap& map, const GroundTruth& truth, const MissionConfig& config,
                  const RunResult& run);
 

@@ -18,6 +18,13 @@ struct ShekelPeak {
 
 /// A scalar field on the whole map rectangle. A sample at continuous position p reads the value
 /// of cell_of(p) (noise-free); positions outside the rectangle read 0.
+///
+/// Moving pollution: a Shekel field may drift. Its peaks move at `drift()` cells per unit of the
+/// mission clock, which counts the cells a boat at the mission's speed travels (lock-step: the
+/// sampling vehicle's own distance; real time: elapsed mission seconds x speed / cell size), so
+/// a drift of speed_mps at heading h is (sin h, -cos h) x speed_mps / boat speed (cells grow
+/// east and south). The field keeps the clock-0 min-max normalisation. values() and at() are the
+/// field at clock 0; at_clock() is the field at any clock.
 class GroundTruth {
  public:
   GroundTruth(int width, int height, std::vector<double> values);
@@ -34,13 +41,30 @@ class GroundTruth {
   /// Minimum over the water cells.
   double water_min(const LakeMap& map) const;
 
+  bool drifting() const { return !peaks_.empty() && (drift_.x != 0.0 || drift_.y != 0.0); }
+  Vec2 drift() const { return drift_; }
+  /// The value a sample at p reads at mission clock `clock` (at(cell_of(p)) unless drifting).
+  double sample_at(Vec2 p, double clock) const;
+  /// The field at mission clock `clock` (a copy of this one unless drifting).
+  GroundTruth at_clock(double clock) const;
+
  private:
+  friend GroundTruth shekel_truth(const LakeMap& map, const std::vector<ShekelPeak>& peaks, Vec2 drift);
+  double shekel_at(Cell c, double clock) const;  ///< the normalised drifting field
   int width_, height_;
   std::vector<double> values_;
+  std::vector<ShekelPeak> peaks_;  ///< a Shekel field's peaks at clock 0 (empty: a given grid)
+  double fmin_ = 0.0, range_ = 1.0;  ///< its clock-0 normalisation
+  Vec2 drift_;                     ///< cells per unit of mission clock
 };
 
-/// Shekel field of the peaks over the map rectangle, min-max normalised over the rectangle.
-GroundTruth shekel_truth(const LakeMap& map, const std::vector<ShekelPeak>& peaks);
+/// Shekel field of the peaks over the map rectangle, min-max normalised over the rectangle; its
+/// peaks drift by `drift` cells per unit of mission clock (GroundTruth).
+GroundTruth shekel_truth(const LakeMap& map, const std::vector<ShekelPeak>& peaks, Vec2 drift = {});
+
+/// The drift of a current of `speed_mps` towards compass heading `heading_deg` (0 north, 90
+/// east), in cells per unit of mission clock for boats at `boat_speed_mps`.
+Vec2 drift_velocity(double speed_mps, double heading_deg, double boat_speed_mps);
 
 /// The paper's generator rules, seeded: peaks near the map's named inlets (uniformly within
 /// `inlet_radius` cells of the inlet, on water), number of peaks from the fleet size, c uniform in

@@ -14,6 +14,12 @@ class Sensor {
  public:
   virtual ~Sensor() = default;
   virtual double read(Vec2 position) = 0;
+  /// The reading at mission clock `clock` (GroundTruth: the cells a boat at the mission's speed
+  /// travels by then); a real probe reads now whatever the clock.
+  virtual double read_at(Vec2 position, double clock) {
+    (void)clock;
+    return read(position);
+  }
 };
 
 enum class Motion { kSwarm, kLawnmower };
@@ -59,6 +65,10 @@ class VehicleAgent {
   void observe_position(Vec2 p, bool count = true);
   /// Takes a sample at the current (re-projected) position.
   Sample take_sample(std::int64_t tick);
+  /// The mission clock of readings and samples (GroundTruth): lock-step, the vehicle's own
+  /// distance; real time sets it from the elapsed mission time.
+  double clock() const { return clock_ >= 0 ? clock_ : state_.distance; }
+  void set_clock(double clock) { clock_ = clock; }
   /// Joins the sub-swarm of its action zone. With `zone_memory`, the personal best becomes
   /// zone-restricted: it restarts at the current position if that lies in the zone (else at the
   /// zone centre, with no value) and only readings inside the zone can replace it.
@@ -69,6 +79,7 @@ class VehicleAgent {
   void resume(const VehicleState& s);
 
  private:
+  double clock_ = -1.0;  ///< < 0: the distance travelled
   void move_swarm(const Guidance& g);
   Vec2 swarm_target(const Guidance& g);
   void move_lawnmower();

@@ -77,6 +77,12 @@ struct Scenario {
   /// radius x scale), e.g. 10 on 10 m cells for the paper's 100 m peaks.
   double truth_scale = 1.0;
   std::string truth_grid_path;
+  /// Moving pollution (`truth.drift` or `truth.generate.drift`): the peaks drift at speed_mps
+  /// towards compass heading heading_deg (0 north, 90 east). Zero: a static truth.
+  struct Drift {
+    double speed_mps = 0.0;
+    double heading_deg = 0.0;
+  } truth_drift;
   ClockConfig clock;
   DdsConfig dds;
   /// The protocol's liveliness timers (`protocol: {heartbeat_s, lease_s}`); the rest stays at
@@ -122,5 +128,7 @@ LakeMap scenario_map(const Scenario& s);
 /// dense GP's capacity (dense_gp_capacity_problem).
 MissionConfig scenario_mission(const Scenario& s, const LakeMap& map);
 GroundTruth scenario_truth(const Scenario& s, const LakeMap& map);
+/// The scenario truth's drift in cells per unit of mission clock (zero: static).
+Vec2 truth_drift(const Scenario& s);
 
 }  // namespace aquafel::io
