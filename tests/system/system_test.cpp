@@ -95,13 +95,25 @@ void expect_all_processes_ok(const nlohmann::json& report, int expected) {
   for (const auto& p : report["processes"]) EXPECT_EQ(p["exit_code"].get<int>(), 0) << p.dump();
 }
 
+/// The scenario distributed (every process exiting 0; processes = 0 skips that check) and
+/// in-process: the same mission, bit for bit. The distributed run's outcome, for more checks.
+struct Twins {
+  Outcome distributed, in_process;
+};
+Twins run_twins(const std::string& scenario, const std::string& tag, int domain, int processes) {
+  Twins t;
+  t.distributed = run_scenario(scenario, tag, domain);
+  EXPECT_EQ(t.distributed.exit_code, 0) << t.distributed.output;
+  if (processes > 0) expect_all_processes_ok(t.distributed.report, processes);
+  t.in_process = run_scenario(scenario, tag + "-ip", domain, "--in-process");
+  EXPECT_EQ(t.in_process.exit_code, 0) << t.in_process.output;
+  expect_same_mission(t.distributed.report, t.in_process.report);
+  return t;
+}
+
 TEST(DistributedRun, FederatedMatchesInProcessRun) {
-  const Outcome d = run_scenario("ypacarai-4asv-federated.yaml", "fed", 151);
-  ASSERT_EQ(d.exit_code, 0) << d.output;
-  expect_all_processes_ok(d.report, 1 + 4 + 4);
-  const Outcome p = run_scenario("ypacarai-4asv-federated.yaml", "fed-ip", 151, "--in-process");
-  ASSERT_EQ(p.exit_code, 0) << p.output;
-  expect_same_mission(d.report, p.report);
+  const Outcome d = run_twins("ypacarai-4asv-federated.yaml", "fed", 151, 1 + 4 + 4).distributed;
+  ASSERT_EQ(d.exit_code, 0);
   EXPECT_LT(d.report["wall_s"].get<double>(), 60.0);  // a hang guard; speed is in docs/benchmarks.md
   // Zone models crossed the server's link; every topic counted.
   EXPECT_GT(d.report["traffic"]["topics"]["aquafel/model"]["bytes"].get<long>(), 0);
@@ -111,22 +123,14 @@ TEST(DistributedRun, FederatedMatchesInProcessRun) {
 TEST(DistributedRun, CompactZoneModelsMatchInProcessRun) {
   // A non-default model encoding (q8; the default q8-delta+deflate runs in the test above): the
   // zone nodes quantise in the core, so DDS delivers what the in-memory bus does.
-  const std::string scenario = "../tests/system/data/ypacarai-4asv-federated-q8.yaml";
-  const Outcome d = run_scenario(scenario, "fed-q8", 156);
-  ASSERT_EQ(d.exit_code, 0) << d.output;
-  const Outcome p = run_scenario(scenario, "fed-q8-ip", 156, "--in-process");
-  ASSERT_EQ(p.exit_code, 0) << p.output;
-  expect_same_mission(d.report, p.report);
+  const Outcome d = run_twins("../tests/system/data/ypacarai-4asv-federated-q8.yaml", "fed-q8", 156, 0).distributed;
+  ASSERT_EQ(d.exit_code, 0);
   EXPECT_GT(d.report["traffic"]["topics"]["aquafel/model"]["bytes"].get<long>(), 0);
 }
 
 TEST(DistributedRun, CentralizedMatchesInProcessRun) {
-  const Outcome d = run_scenario("ypacarai-4asv-centralized.yaml", "cen", 152);
-  ASSERT_EQ(d.exit_code, 0) << d.output;
-  expect_all_processes_ok(d.report, 1 + 4);
-  const Outcome p = run_scenario("ypacarai-4asv-centralized.yaml", "cen-ip", 152, "--in-process");
-  ASSERT_EQ(p.exit_code, 0) << p.output;
-  expect_same_mission(d.report, p.report);
+  const Outcome d = run_twins("ypacarai-4asv-centralized.yaml", "cen", 152, 1 + 4).distributed;
+  ASSERT_EQ(d.exit_code, 0);
   EXPECT_LT(d.report["wall_s"].get<double>(), 60.0);  // a hang guard; speed is in docs/benchmarks.md
   EXPECT_FALSE(d.report["traffic"]["topics"].contains("aquafel/model"));
 }
@@ -135,19 +139,15 @@ TEST(DistributedRun, CentralizedMatchesInProcessRun) {
 // estimate cross DDS (Sample.clock, ModelGrid.drift_x/drift_y/clock): the distributed lock-step
 // mission is the in-process one, bit for bit, drift estimates included.
 TEST(DistributedRun, DriftingTruthMissionMatchesInProcessRunAndEstimatesTheCurrent) {
-  const Outcome d = run_scenario("ypacarai-4asv-drift.yaml", "drift", 174);
-  ASSERT_EQ(d.exit_code, 0) << d.output;
-  expect_all_processes_ok(d.report, 1 + 4 + 4);
-  const Outcome p = run_scenario("ypacarai-4asv-drift.yaml", "drift-ip", 174, "--in-process");
-  ASSERT_EQ(p.exit_code, 0) << p.output;
-  expect_same_mission(d.report, p.report);
-  ASSERT_TRUE(d.report.contains("drift")) << d.report.dump();
-  EXPECT_EQ(d.report["drift"], p.report["drift"]);
-  EXPECT_DOUBLE_EQ(d.report["drift"]["truth"]["speed_mps"].get<double>(), 0.1);
-  EXPECT_FALSE(d.report["drift"]["zones"].empty());  // one estimate per action zone
+  const Twins t = run_twins("ypacarai-4asv-drift.yaml", "drift", 174, 1 + 4 + 4);
+  const nlohmann::json& d = t.distributed.report;
+  ASSERT_TRUE(d.contains("drift")) << d.dump();
+  EXPECT_EQ(d["drift"], t.in_process.report["drift"]);
+  EXPECT_DOUBLE_EQ(d["drift"]["truth"]["speed_mps"].get<double>(), 0.1);
+  EXPECT_FALSE(d["drift"]["zones"].empty());  // one estimate per action zone
   // The map is scored where the field is at the end: 0.0030 here; the static twin (no
   // model.drift) scores 0.0374 there (docs/benchmarks.md).
-  EXPECT_LT(d.report["metrics"]["mse_lake"].get<double>(), 0.006);
+  EXPECT_LT(d["metrics"]["mse_lake"].get<double>(), 0.006);
 }
 
 TEST(DistributedRun, IsolatedHostsReportWireBytesAndNothingLeaves) {
