@@ -145,9 +145,21 @@ TEST(DistributedRun, DriftingTruthMissionMatchesInProcessRunAndEstimatesTheCurre
   EXPECT_EQ(d["drift"], t.in_process.report["drift"]);
   EXPECT_DOUBLE_EQ(d["drift"]["truth"]["speed_mps"].get<double>(), 0.1);
   EXPECT_FALSE(d["drift"]["zones"].empty());  // one estimate per action zone
-  // The map is scored where the field is at the end: 0.0030 here; the static twin (no
+  // The map is scored where the field is at the end: 0.0031 here; the static twin (no
   // model.drift) scores 0.0374 there (docs/benchmarks.md).
   EXPECT_LT(d["metrics"]["mse_lake"].get<double>(), 0.006);
+}
+
+// The same in real time: the samples' clock is the mission time, not the odometry; nothing is
+// lost, and the map at the end is far closer to the moved field than a static one (0.042).
+TEST(DistributedRun, DriftingTruthInRealTimeIsMappedWhereItIsAtTheEnd) {
+  const Outcome d = run_scenario("../tests/system/data/ypacarai-4asv-drift-realtime.yaml", "drift-rt", 176, "", 120);
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  ASSERT_TRUE(d.report.contains("drift")) << d.report.dump();
+  EXPECT_EQ(d.report["delivery"]["lost"].get<long>(), 0) << d.report["delivery"].dump();
+  EXPECT_GT(d.report["drift"]["end_clock"].get<double>(), 199.0);  // 20 km at 100 m cells, and the holds
+  EXPECT_LT(d.report["metrics"]["mse_lake"].get<double>(), 0.01);
+  EXPECT_LT(d.report["drift"]["lake_error_mps"].get<double>(), 0.05);  // of a 0.1 m/s current
 }
 
 TEST(DistributedRun, IsolatedHostsReportWireBytesAndNothingLeaves) {

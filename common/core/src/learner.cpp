@@ -285,6 +285,13 @@ void Learner::rebuild() {
   model_ = std::move(fresh);
 }
 
+void Learner::impose_drift(Vec2 drift) {
+  if (!gp_.drift_estimate || drift == drift_) return;
+  drift_ = drift;
+  rebuild();
+  changed_ = true;
+}
+
 void Learner::advance_to(double clock) {
   if (!gp_.drift_estimate || !(clock > clock_)) return;
   clock_ = clock;

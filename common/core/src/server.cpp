@@ -399,6 +399,19 @@ void MissionServer::final_map(std::vector<double>& mean, std::vector<double>& st
     double end = 0.0;
     for (const auto& st : states_) end = std::max(end, st.distance);
     for (const ZoneModel& z : zone_models_) end = std::max(end, z.clock);
+    // Federated, the central learner saw the exploration only (its estimate missed the current
+    // in some real-time runs); the zone nodes' estimates come from the whole mission. The
+    // current is the component-wise median of the central and the zones' estimates.
+    if (config_.federated() && !zone_models_.empty()) {
+      std::vector<double> xs{central_->drift().x}, ys{central_->drift().y};
+      for (const ZoneModel& z : zone_models_) xs.push_back(z.drift.x), ys.push_back(z.drift.y);
+      auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        const std::size_t h = v.size() / 2;
+        return v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
+      };
+      central_->impose_drift({median(xs), median(ys)});
+    }
     central_->advance_to(end);
   }
   central_->predict_lake(mean, stddev);

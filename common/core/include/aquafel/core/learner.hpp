@@ -67,6 +67,8 @@ class Learner {
   /// Drift: the model moves on to `clock` (the mission's end: a server whose samples stopped at
   /// the phase switch maps the field where it is at the end). No-op otherwise.
   void advance_to(double clock);
+  /// Drift: takes `drift` as its estimate (a federated server's from its zones') and rebuilds.
+  void impose_drift(Vec2 drift);
   /// Drift: every sample as taken (empty otherwise).
   const std::vector<Sample>& taken_samples() const { return samples_; }
 
