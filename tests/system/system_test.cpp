@@ -135,6 +135,22 @@ TEST(DistributedRun, CentralizedMatchesInProcessRun) {
   EXPECT_FALSE(d.report["traffic"]["topics"].contains("aquafel/model"));
 }
 
+// A folder used before holds that run's journals and sample stores: a second run into it starts
+// clean (it once appended to the stores, and would have resumed the old journals).
+TEST(DistributedRun, ASecondRunIntoTheSameFolderStartsClean) {
+  const std::string dir = temp_dir("again");
+  const std::string cmd = kBin + "/tools/aquafel-run " + kSrc + "/scenarios/ypacarai-4asv-centralized.yaml --out " + dir +
+                          " --no-figures --timeout 90 --domain 175";
+  const Outcome first = run(cmd, dir);
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  const Outcome second = run(cmd, dir);
+  ASSERT_EQ(second.exit_code, 0) << second.output;
+  for (const char* k : {"taken", "accepted", "lost", "held"})  // duplicates depend on timing
+    EXPECT_EQ(second.report["delivery"][k], first.report["delivery"][k]) << k << ": " << second.report["delivery"].dump();
+  EXPECT_EQ(second.report["delivery"]["lost"].get<long>(), 0);
+  expect_same_mission(first.report, second.report);
+}
+
 // Moving pollution: the drifting truth, the samples' mission clock and each learner's drift
 // estimate cross DDS (Sample.clock, ModelGrid.drift_x/drift_y/clock): the distributed lock-step
 // mission is the in-process one, bit for bit, drift estimates included.

@@ -102,6 +102,11 @@ int main(int argc, char** argv) {
         tags = tools::role_folders(dir);
         ok = tools::collect_containers(dir, tags, j) && ok;
       } else {
+        // A folder used before: its role folders hold that run's journals and sample stores,
+        // which a new run's roles would resume (a vehicle resends an old journal) or append to
+        // (the delivery counted both runs' samples).
+        fs::remove_all(dir + "/roles");
+        fs::remove_all(dir + "/logs");
         fs::create_directories(dir + "/logs");
         // DDS Security: the given fleet PKI, or a fresh one for this run (OUT/pki).
         nlohmann::json security = {{"enabled", sc.dds.security}};
