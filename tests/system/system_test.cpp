@@ -161,7 +161,7 @@ TEST(DistributedRun, DriftingTruthMissionMatchesInProcessRunAndEstimatesTheCurre
   EXPECT_EQ(d["drift"], t.in_process.report["drift"]);
   EXPECT_DOUBLE_EQ(d["drift"]["truth"]["speed_mps"].get<double>(), 0.1);
   EXPECT_FALSE(d["drift"]["zones"].empty());  // one estimate per action zone
-  // The map is scored where the field is at the end: 0.0031 here; the static twin (no
+  // The map is scored where the field is at the end: 0.0033 here; the static twin (no
   // model.drift) scores 0.0374 there (docs/benchmarks.md).
   EXPECT_LT(d["metrics"]["mse_lake"].get<double>(), 0.006);
 }

@@ -285,9 +285,10 @@ void Learner::rebuild() {
   model_ = std::move(fresh);
 }
 
-void Learner::impose_drift(Vec2 drift) {
+void Learner::impose_drift(Vec2 drift, double gain) {
   if (!gp_.drift_estimate || drift == drift_) return;
   drift_ = drift;
+  drift_gain_ = gain;
   rebuild();
   changed_ = true;
 }
@@ -310,7 +311,7 @@ double Learner::add_and_fit(const Sample& s) {
   if (gp_.drift_estimate && samples_.size() >= 8 &&
       static_cast<double>(samples_.size()) >= static_cast<double>(drift_at_) * (1.0 + gp_.drift_refit_growth)) {
     const Vec2 before = drift_;
-    drift_ = estimate_drift(samples_, gp_, model_->length_scale());
+    drift_ = estimate_drift(samples_, gp_, model_->length_scale(), &drift_gain_);
     drift_at_ = samples_.size();
     if (!(drift_ == before)) rebuild();
   }
@@ -432,13 +433,13 @@ Vec2 estimate_drift(const std::vector<Sample>& all, const GpConfig& gp, double l
 }
 
 Vec2 zone_drift(const LakeMap& map, const std::vector<Sample>& samples, const std::vector<int>& zone_of, int zone,
-                const GpConfig& gp, double length_scale) {
+                const GpConfig& gp, double length_scale, double* lml_gain) {
   std::vector<Sample> in_zone;
   for (const Sample& s : samples) {
     const int w = map.water_index(s.cell());
     if (w >= 0 && w < static_cast<int>(zone_of.size()) && zone_of[w] == zone) in_zone.push_back(s);
   }
-  return estimate_drift(in_zone, gp, length_scale);
+  return estimate_drift(in_zone, gp, length_scale, lml_gain);
 }
 
 void exploration_model(const LakeMap& map, const GpConfig& gp, const std::vector<Sample>& samples,

@@ -400,17 +400,24 @@ void MissionServer::final_map(std::vector<double>& mean, std::vector<double>& st
     for (const auto& st : states_) end = std::max(end, st.distance);
     for (const ZoneModel& z : zone_models_) end = std::max(end, z.clock);
     // Federated, the central learner saw the exploration only (its estimate missed the current
-    // in some real-time runs); the zone nodes' estimates come from the whole mission. The
-    // current is the component-wise median of the central and the zones' estimates.
+    // in some real-time runs); the zone nodes' estimates come from the whole mission. The current
+    // is the one most of these learners agree on (within a quarter of its speed, or 0.005),
+    // ties to the larger log-likelihood gain. A component-wise median was dragged off by two
+    // poor zones of four (a loaded CI run); the largest gain alone took a spurious zone estimate
+    // on a static truth.
     if (config_.federated() && !zone_models_.empty()) {
-      std::vector<double> xs{central_->drift().x}, ys{central_->drift().y};
-      for (const ZoneModel& z : zone_models_) xs.push_back(z.drift.x), ys.push_back(z.drift.y);
-      auto median = [](std::vector<double> v) {
-        std::sort(v.begin(), v.end());
-        const std::size_t h = v.size() / 2;
-        return v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
-      };
-      central_->impose_drift({median(xs), median(ys)});
+      std::vector<std::pair<Vec2, double>> c{{central_->drift(), central_->drift_gain()}};
+      for (const ZoneModel& z : zone_models_) c.push_back({z.drift, z.drift_gain});
+      auto agree = [](Vec2 a, Vec2 b) { return (a - b).norm() <= 0.25 * std::max(a.norm(), b.norm()) + 0.005; };
+      std::size_t best = 0;
+      int best_support = -1;
+      for (std::size_t i = 0; i < c.size(); ++i) {
+        int support = 0;
+        for (std::size_t j = 0; j < c.size(); ++j) support += agree(c[i].first, c[j].first);
+        if (support > best_support || (support == best_support && c[i].second > c[best].second))
+          best = i, best_support = support;
+      }
+      central_->impose_drift(c[best].first, c[best].second);
     }
     central_->advance_to(end);
   }

@@ -115,7 +115,8 @@ ZoneModel ZoneNode::model(bool whole_lake) {
     std::vector<int> zone_of(map_->num_water(), -1);
     for (int i : cells_) zone_of[i] = zone_;
     z.clock = learner_->clock();
-    z.drift = zone_drift(*map_, learner_->taken_samples(), zone_of, zone_, config_.gp, learner_->length_scale());
+    z.drift = zone_drift(*map_, learner_->taken_samples(), zone_of, zone_, config_.gp, learner_->length_scale(),
+                         &z.drift_gain);
   }
   encode(z);
   return z;

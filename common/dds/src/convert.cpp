@@ -386,6 +386,7 @@ aquafel_idl::ModelGrid to_idl(const ZoneModel& m, ModelCoding coding, std::uint6
   o.drift_x(m.drift.x);
   o.drift_y(m.drift.y);
   o.clock(m.clock);
+  o.drift_gain(m.drift_gain);
   o.cell_count(static_cast<std::int32_t>(m.cells.size()));
   if (!coding.deflate) o.cell_runs(encode_runs(m.cells));
   o.encoding(idl_encoding(e));
@@ -443,6 +444,7 @@ ZoneModel from_idl(const aquafel_idl::ModelGrid& m) {
   if (!std::isfinite(m.drift_x()) || !std::isfinite(m.drift_y())) bad("ModelGrid: the drift is not finite");
   o.drift = {m.drift_x(), m.drift_y()};
   o.clock = std::isfinite(m.clock()) ? m.clock() : 0.0;
+  o.drift_gain = std::isfinite(m.drift_gain()) ? m.drift_gain() : 0.0;
   const ModelEncoding e = encoding_of(m);
   // Deflated: the stream holds the cell runs, then the codes (at most 20 bytes per cell of runs).
   const std::size_t n = static_cast<std::size_t>(m.cell_count());

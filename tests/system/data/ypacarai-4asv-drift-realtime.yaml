@@ -1,7 +1,7 @@
 # Moving pollution in real time (system test): scenarios/ypacarai-4asv-realtime.yaml with the
 # drifting truth of scenarios/ypacarai-4asv-drift.yaml (0.1 m/s to the north-east) and the
 # drift-aware learners; the mission clock is the wall clock here (x 400). Measured: lake MSE
-# 0.00079 against 0.0424 for its static twin (docs/benchmarks.md).
+# 0.0008-0.0014 against 0.0424 for its static twin (docs/benchmarks.md).
 name: ypacarai-4asv-drift-realtime
 map: ../../../scenarios/maps/ypacarai.geojson
 cell_size_m: 100

@@ -38,6 +38,7 @@ struct ZoneModel {
   /// Moving pollution (model.drift: estimate): the zone's drift estimated by its learner, cells
   /// per unit of mission clock (zone_drift); zero otherwise.
   Vec2 drift;
+  double drift_gain = 0.0;  ///< the estimate's log-likelihood gain over no drift (its evidence)
   double clock = 0.0;  ///< the mission clock the zone's learner describes (its newest sample's)
 };
 

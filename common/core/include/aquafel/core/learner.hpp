@@ -63,12 +63,14 @@ class Learner {
   /// mission clock; zero otherwise) and its newest sample's clock; the model describes the field
   /// within half a cell of where it is then.
   Vec2 drift() const { return drift_; }
+  double drift_gain() const { return drift_gain_; }  ///< its log-likelihood gain over no drift
   double clock() const { return clock_; }
   /// Drift: the model moves on to `clock` (the mission's end: a server whose samples stopped at
   /// the phase switch maps the field where it is at the end). No-op otherwise.
   void advance_to(double clock);
-  /// Drift: takes `drift` as its estimate (a federated server's from its zones') and rebuilds.
-  void impose_drift(Vec2 drift);
+  /// Drift: takes `drift` (with its gain) as its estimate (a federated server's from a zone's)
+  /// and rebuilds.
+  void impose_drift(Vec2 drift, double gain);
   /// Drift: every sample as taken (empty otherwise).
   const std::vector<Sample>& taken_samples() const { return samples_; }
 
@@ -90,6 +92,7 @@ class Learner {
   GpConfig gp_;
   std::vector<Sample> samples_;  ///< drift: every sample as taken
   Vec2 drift_;
+  double drift_gain_ = 0.0;
   double clock_ = 0.0;
   double built_clock_ = 0.0;     ///< the clock the model describes (its last rebuild)
   std::size_t drift_at_ = 0;     ///< samples at the last drift estimate
@@ -114,7 +117,7 @@ Vec2 estimate_drift(const std::vector<Sample>& samples, const GpConfig& gp, doub
 /// One zone's drift: estimate_drift over the samples taken on the zone's cells (`zone_of` per
 /// water index, as ActionZones::zone_of). The zone node and the server (centralized) both use it.
 Vec2 zone_drift(const LakeMap& map, const std::vector<Sample>& samples, const std::vector<int>& zone_of, int zone,
-                const GpConfig& gp, double length_scale);
+                const GpConfig& gp, double length_scale, double* lml_gain = nullptr);
 
 /// The model of a sample set fitted once, on every water cell: a whole-lake Learner given the
 /// samples in order with one fit after the last. q8-delta's reference (model_encoding.hpp): the
