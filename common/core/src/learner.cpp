@@ -259,30 +259,35 @@ void Learner::timed(const std::function<void()>& predict) {
 // Drift: the model describes the field at built_clock_, each sample learned where the field has
 // carried it by then (p + v (built - t), on its cell). It is rebuilt when the estimate changes
 // and when the field has moved half a cell since (a rebuild per new clock was O(n^4) a mission).
-void Learner::add_to_model(const Sample& s) {
-  if (!gp_.drift_estimate) return model_->add(s);
+Sample Learner::advected(const Sample& s) const {
+  Sample moved = s;
+  moved.position = s.position + drift_ * (built_clock_ - s.clock);
+  return moved;
+}
+
+int Learner::add_to_model(const Sample& s) {
+  if (!gp_.drift_estimate) {
+    model_->add(s);
+    return -1;
+  }
   samples_.push_back(s);
   clock_ = std::max(clock_, s.clock);
   if (drift_.norm() * (clock_ - built_clock_) >= 0.5) return rebuild();
-  Sample moved = s;
-  moved.position = s.position + drift_ * (built_clock_ - s.clock);
-  model_->add(moved);
+  model_->add(advected(s));
+  return -1;
 }
 
-void Learner::rebuild() {
+int Learner::rebuild() {
   built_clock_ = clock_;
   GpConfig g = gp_;
   // Advected samples land on cell centres up to a cell from where the field carried them: a
   // noise floor keeps them from pulling the length-scale to its lower bound.
   if (!(drift_ == Vec2{})) g.noise = std::max(g.noise, kDriftLearnNoise);
   auto fresh = std::make_unique<DenseBackend>(*map_, g, region_);
-  for (const Sample& s : samples_) {
-    Sample moved = s;
-    moved.position = s.position + drift_ * (built_clock_ - s.clock);
-    fresh->add(moved);
-  }
-  fresh->fit();
+  for (const Sample& s : samples_) fresh->add(advected(s));
+  const int evaluations = fresh->fit();
   model_ = std::move(fresh);
+  return evaluations;
 }
 
 void Learner::impose_drift(Vec2 drift, double gain) {
@@ -306,16 +311,18 @@ void Learner::add(const Sample& s) {
 }
 
 double Learner::add_and_fit(const Sample& s) {
-  add_to_model(s);
+  int fitted = add_to_model(s);  // >= 0: a rebuild fitted the model already (its evaluations)
   changed_ = true;
   if (gp_.drift_estimate && samples_.size() >= 8 &&
       static_cast<double>(samples_.size()) >= static_cast<double>(drift_at_) * (1.0 + gp_.drift_refit_growth)) {
     const Vec2 before = drift_;
     drift_ = estimate_drift(samples_, gp_, model_->length_scale(), &drift_gain_);
     drift_at_ = samples_.size();
-    if (!(drift_ == before)) rebuild();
+    if (!(drift_ == before)) fitted = rebuild();
   }
-  const int evaluations = model_->fit();
+  // A rebuild's fit is the one this call would make: ML-II from the initial length-scale on the
+  // same samples.
+  const int evaluations = fitted >= 0 ? fitted : model_->fit();
   ++fits_;
   evaluations_ += evaluations;
   return model_->length_scale();

@@ -75,8 +75,12 @@ class Learner {
   const std::vector<Sample>& taken_samples() const { return samples_; }
 
  private:
-  void add_to_model(const Sample& s);
-  void rebuild();  ///< drift: every sample again, where the field has carried it by clock_
+  /// Adds to the model; drift: -1, or the fit's evaluations when the sample made it rebuild.
+  int add_to_model(const Sample& s);
+  /// Drift: every sample again, where the field has carried it by clock_, and one fit (returns
+  /// its evaluations).
+  int rebuild();
+  Sample advected(const Sample& s) const;  ///< where the field has carried s by built_clock_
   void timed(const std::function<void()>& predict);
   class Backend;
   class DenseBackend;
