@@ -15,6 +15,7 @@ add_executable(aquafel_core_tests
   unit/capacity_test.cpp
   unit/admission_test.cpp
   unit/model_encoding_test.cpp
+  unit/parameters_test.cpp
 )
 target_link_libraries(aquafel_core_tests PRIVATE aquafel::core GTest::gtest_main aquafel::warnings)
 gtest_discover_tests(aquafel_core_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)

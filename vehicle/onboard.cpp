@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -34,6 +35,58 @@ double last_number(const std::string& line) {
   const double v = std::strtod(f.back().c_str(), &end);
   return (end && end != f.back().c_str()) ? v : NAN;
 }
+
+}  // namespace
+
+std::map<std::string, double> named_values(const std::string& line) {
+  std::map<std::string, double> out;
+  for (const std::string& field : split(line, ',')) {
+    const auto sep = field.find_first_of("=:");
+    if (sep == std::string::npos) continue;
+    std::string name = field.substr(0, sep);
+    name.erase(0, name.find_first_not_of(" \t$"));
+    name.erase(name.find_last_not_of(" \t") + 1);
+    if (name.empty()) continue;
+    for (char& ch : name) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    const std::string rest = field.substr(sep + 1);
+    char* end = nullptr;
+    const double v = std::strtod(rest.c_str(), &end);
+    if (end != rest.c_str() && std::isfinite(v)) out[name] = v;  // units after the number are ignored
+  }
+  return out;
+}
+
+namespace {
+
+/// The values of `fields` (lower case) in a line: from its named fields, or with a single field
+/// and no names, the line's last number.
+bool values_of(const std::string& line, const std::vector<std::string>& fields, std::vector<double>& out) {
+  out.assign(fields.empty() ? 1 : fields.size(), NAN);
+  if (fields.empty()) {
+    out[0] = last_number(line);
+    return std::isfinite(out[0]);
+  }
+  const auto named = named_values(line);
+  bool any = false;
+  for (std::size_t k = 0; k < fields.size(); ++k) {
+    const auto it = named.find(fields[k]);
+    if (it != named.end()) out[k] = it->second, any = true;
+  }
+  return any;
+}
+
+/// A sensor of K parameters: read_at gives the first, read_more the others (from values()).
+class MultiValueSensor : public Sensor {
+ public:
+  double read(Vec2) override { return values().at(0); }
+  std::vector<double> read_more(Vec2, double) override {
+    const auto& v = values();
+    return std::vector<double>(v.begin() + 1, v.end());
+  }
+
+ protected:
+  virtual const std::vector<double>& values() = 0;
+};
 
 class GpsdPosition : public PositionSource {
  public:
@@ -73,9 +126,10 @@ class GpsdPosition : public PositionSource {
   bool open_ = false;
 };
 
-class ReplaySensor : public Sensor {
+class ReplaySensor : public MultiValueSensor {
  public:
-  ReplaySensor(const std::string& path, const MissionClock& clock) : clock_(&clock) {
+  ReplaySensor(const std::string& path, const MissionClock& clock, std::vector<std::string> fields)
+      : clock_(&clock), fields_(std::move(fields)) {
     std::ifstream f(path);
     if (!f) throw std::runtime_error(path + ": cannot open the sensor log");
     std::string line;
@@ -83,19 +137,30 @@ class ReplaySensor : public Sensor {
     while (std::getline(f, line)) {
       ++n;
       if (line.empty() || line[0] == '#' || std::isalpha(static_cast<unsigned char>(line[0]))) continue;
-      const auto fields = split(line, ',');
+      const auto parts = split(line, ',');
       char* end = nullptr;
-      const double t = fields.empty() ? NAN : std::strtod(fields[0].c_str(), &end);
-      const double v = last_number(line);
-      if (fields.size() < 2 || !std::isfinite(t) || !std::isfinite(v))
-        throw std::runtime_error(path + ":" + std::to_string(n) + ": expected 'time_s,value'");
+      const double t = parts.empty() ? NAN : std::strtod(parts[0].c_str(), &end);
+      std::vector<double> v;
+      values_of(line.substr(line.find(',') == std::string::npos ? line.size() : line.find(',') + 1), fields_, v);
+      bool complete = parts.size() >= 2 && std::isfinite(t);
+      for (double x : v) complete = complete && std::isfinite(x);
+      if (!complete) {
+        std::string want = "time_s,value";
+        if (!fields_.empty()) {
+          want = "time_s";
+          for (const auto& name : fields_) want += "," + name + "=VALUE";
+        }
+        throw std::runtime_error(path + ":" + std::to_string(n) + ": expected '" + want + "'");
+      }
       if (!log_.empty() && t < log_.back().first)
         throw std::runtime_error(path + ":" + std::to_string(n) + ": times must not decrease");
       log_.push_back({t, v});
     }
     if (log_.empty()) throw std::runtime_error(path + ": no record");
   }
-  double read(Vec2) override {
+
+ protected:
+  const std::vector<double>& values() override {
     // The latest record at or before the mission time (the first before the log starts).
     std::size_t i = 0;
     while (i + 1 < log_.size() && log_[i + 1].first <= clock_->now) ++i;
@@ -104,23 +169,30 @@ class ReplaySensor : public Sensor {
 
  private:
   const MissionClock* clock_;
-  std::vector<std::pair<double, double>> log_;
+  std::vector<std::string> fields_;
+  std::vector<std::pair<double, std::vector<double>>> log_;
 };
 
-/// Latest value from lines arriving on a UDP port (127.0.0.1 by default) or a serial device.
-class LineSensor : public Sensor {
+/// Latest values from lines arriving on a UDP port (127.0.0.1 by default) or a serial device:
+/// one number per line ("0.42", "...,0.42"), or named fields ("pH=7.81,Turb=3.2 NTU").
+class LineSensor : public MultiValueSensor {
  public:
-  explicit LineSensor(app::UniqueFd fd) : fd_(std::move(fd)) {}
-  double read(Vec2) override {
+  LineSensor(app::UniqueFd fd, std::vector<std::string> fields)
+      : fd_(std::move(fd)), fields_(std::move(fields)), latest_(fields_.empty() ? 1 : fields_.size(), NAN) {}
+
+ protected:
+  const std::vector<double>& values() override {
     char buf[512];
     for (;;) {
       const ssize_t n = ::read(fd_.get(), buf, sizeof buf - 1);
       if (n <= 0) break;
       pending_.append(buf, static_cast<std::size_t>(n));
       std::size_t nl;
+      std::vector<double> v;
       while ((nl = pending_.find('\n')) != std::string::npos) {
-        const double v = last_number(pending_.substr(0, nl));
-        if (std::isfinite(v)) latest_ = v;
+        if (values_of(pending_.substr(0, nl), fields_, v))
+          for (std::size_t k = 0; k < v.size(); ++k)
+            if (std::isfinite(v[k])) latest_[k] = v[k];  // a field a frame lacks keeps its last value
         pending_.erase(0, nl + 1);
       }
       if (pending_.size() > 4096) pending_.clear();
@@ -130,8 +202,9 @@ class LineSensor : public Sensor {
 
  private:
   app::UniqueFd fd_;
+  std::vector<std::string> fields_;
   std::string pending_;
-  double latest_ = NAN;
+  std::vector<double> latest_;
 };
 
 class LineWaypoints : public WaypointOutput {
@@ -166,20 +239,23 @@ std::unique_ptr<PositionSource> make_position_source(const std::string& spec, co
   throw std::invalid_argument("unknown --position '" + spec + "' (simulated, gpsd[:HOST[:PORT]])");
 }
 
-std::unique_ptr<Sensor> make_sensor(const std::string& spec, const GroundTruth& truth, const MissionClock& clock) {
-  if (spec.empty() || spec == "simulated") return std::make_unique<TruthSensor>(truth);
+std::unique_ptr<Sensor> make_sensor(const std::string& spec, const std::vector<const GroundTruth*>& truths,
+                                    const MissionClock& clock, std::vector<std::string> fields) {
+  if (spec.empty() || spec == "simulated") return std::make_unique<TruthsSensor>(truths);
+  for (auto& f : fields)
+    for (char& ch : f) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
   const auto c = spec.find(':');
   const std::string kind = spec.substr(0, c), arg = c == std::string::npos ? "" : spec.substr(c + 1);
-  if (kind == "replay" && !arg.empty()) return std::make_unique<ReplaySensor>(arg, clock);
+  if (kind == "replay" && !arg.empty()) return std::make_unique<ReplaySensor>(arg, clock, fields);
   if (kind == "udp" && !arg.empty()) {
     const auto f = split(arg, ':');
     return std::make_unique<LineSensor>(
-        app::open_udp(f.size() > 1 ? f[0] : "127.0.0.1", std::stoi(f.back()), true));
+        app::open_udp(f.size() > 1 ? f[0] : "127.0.0.1", std::stoi(f.back()), true), fields);
   }
   if (kind == "serial" && !arg.empty()) {
     app::UniqueFd fd(::open(arg.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY));
     if (!fd) throw std::runtime_error("cannot open " + arg + ": " + std::strerror(errno));
-    return std::make_unique<LineSensor>(std::move(fd));
+    return std::make_unique<LineSensor>(std::move(fd), fields);
   }
   throw std::invalid_argument("unknown --sensor '" + spec + "' (simulated, replay:FILE, udp:[ADDR:]PORT, serial:DEVICE)");
 }

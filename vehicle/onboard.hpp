@@ -5,9 +5,11 @@
 ///   --position simulated | gpsd[:HOST[:PORT]]
 ///   --sensor   simulated | replay:FILE.csv | udp:PORT | serial:DEVICE
 ///   --waypoints none | dds | udp:HOST:PORT | serial:DEVICE   (dds: topic "aquafel/waypoint")
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "aquafel/core/map.hpp"
 #include "aquafel/core/truth.hpp"
@@ -38,10 +40,16 @@ class WaypointOutput {
 
 /// nullptr for "simulated" (the agent's own kinematics).
 std::unique_ptr<PositionSource> make_position_source(const std::string& spec, const LakeMap& map);
-/// Simulated reads the scenario's ground truth; replay reads a recorded log "time_s,value" by
-/// mission time; udp / serial read the latest "value" (or "...,value") line of an instrument.
-std::unique_ptr<Sensor> make_sensor(const std::string& spec, const GroundTruth& truth,
-                                    const MissionClock& clock);
+/// Simulated reads the scenario's ground truths (one per water parameter); replay reads a
+/// recorded log "time_s,value" by mission time; udp / serial read the latest "value" (or
+/// "...,value") line of an instrument. With several parameters, `fields` names each one's field
+/// (case-insensitive) in multi-value lines of named values, as a multiparameter probe sends them
+/// (AML style: "time_s,Cond=0.512,Temp=23.4,pH=7.81"; replay: time first, then the fields).
+std::unique_ptr<Sensor> make_sensor(const std::string& spec, const std::vector<const GroundTruth*>& truths,
+                                    const MissionClock& clock, std::vector<std::string> fields = {});
+/// The named numeric fields of a line ("name=value" or "name: value", comma-separated; names in
+/// lower case, units after a number ignored).
+std::map<std::string, double> named_values(const std::string& line);
 /// nullptr for "none".
 std::unique_ptr<WaypointOutput> make_waypoint_output(const std::string& spec, const LakeMap& map);
 

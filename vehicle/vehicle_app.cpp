@@ -88,7 +88,7 @@ struct VehicleApp::Impl {
   io::Scenario scenario;
   LakeMap map;
   MissionConfig mission;
-  GroundTruth truth;
+  std::vector<GroundTruth> truths;  ///< one per water parameter
   std::shared_ptr<spdlog::logger> log;
   WaterKeeper keeper;
   MissionClock clock;
@@ -107,10 +107,10 @@ struct VehicleApp::Impl {
         scenario(s),
         map(io::scenario_map(s)),
         mission(realtime_mission(io::scenario_mission(s, map), s)),
-        truth(io::scenario_truth(s, map)),
+        truths(io::scenario_truths(s, map)),
         log(app::make_logger("vehicle-" + std::to_string(o.id), o.log_level)),
         keeper(map, mission.projection),
-        sensor(make_sensor(o.sensor, truth, clock)),
+        sensor(make_sensor(o.sensor, truth_pointers(truths), clock, s.sensor_fields)),
         position(make_position_source(o.position, map)),
         waypoints(o.waypoints == "dds" ? nullptr : make_waypoint_output(o.waypoints, map)),
         participant(app::role_domain(o, s), "aquafel-vehicle-" + std::to_string(o.id), app::role_transport(o, s),
@@ -144,7 +144,12 @@ struct VehicleApp::Impl {
         }
       }
       store = std::make_unique<std::ofstream>(path, std::ios::app);  // a restart appends
-      if (fresh) *store << "mission_s,vehicle,boot,seq,x_cells,y_cells,lat,lon,value,clock,status\n";
+      if (fresh) {
+        // Several water parameters: value is the first one's, the others' follow the clock.
+        *store << "mission_s,vehicle,boot,seq,x_cells,y_cells,lat,lon,value,clock,";
+        for (std::size_t k = 1; k < mission.gp.parameters.size(); ++k) *store << mission.gp.parameters[k].name << ',';
+        *store << "status\n";
+      }
     }
   }
 
@@ -155,8 +160,9 @@ struct VehicleApp::Impl {
     map.lonlat_from_cells(smp.position, &lon, &lat);
     *store << mission_s << ',' << smp.vehicle << ',' << smp.boot << ',' << smp.seq << ',' << smp.position.x << ','
            << smp.position.y << ',' << std::setprecision(10) << lat << ',' << lon << ','
-           << std::setprecision(17) << smp.value << ',' << smp.clock << std::setprecision(6) << ','
-           << (holding ? "held" : "sent") << '\n';
+           << std::setprecision(17) << smp.value << ',' << smp.clock << ',';
+    for (double v : smp.extra) *store << v << ',';
+    *store << std::setprecision(6) << (holding ? "held" : "sent") << '\n';
     store->flush();
   }
 

@@ -21,6 +21,7 @@ add_library(aquafel_core
   src/random.cpp
   src/vehicle_agent.cpp
   src/learner.cpp
+  src/parameters.cpp
   src/swarm_guide.cpp
   src/admission.cpp
   src/zone_node.cpp

@@ -13,6 +13,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   msg/Command.msg
   msg/ZonePlan.msg
   msg/Point.idl
+  msg/ModelLayerGrid.idl
   msg/Counter.idl
   msg/VehicleState.idl
   msg/Guidance.idl

@@ -58,7 +58,10 @@ TEST(DdsConvert, SampleRoundTripCarriesLearner) {
   EXPECT_EQ(r.tick, s.tick);
   EXPECT_EQ(r.position, s.position);
   EXPECT_EQ(r.value, s.value);
+  EXPECT_TRUE(r.extra.empty());
   EXPECT_EQ(to_idl(s, -1).learner(), -1);
+  s.extra = {7.81, 3.25};  // several water parameters
+  EXPECT_EQ(from_idl(to_idl(s, -1)).extra, s.extra);
 }
 
 TEST(DdsConvert, GuidanceRoundTrip) {
@@ -314,6 +317,52 @@ TEST(DdsConvert, CompactModelsDeliverTheNodesValuesExactly) {
   ZoneModel nan = raw;
   nan.mean[7] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(to_idl(nan, ModelCoding{ModelEncoding::kQ8, true}), std::invalid_argument);
+}
+
+// Several water parameters: every further parameter's grid travels in the model's encoding and
+// arrives as the node holds it; a grid that does not match the cells is refused.
+TEST(DdsConvert, AModelCarriesOneGridPerParameterInEveryEncoding) {
+  const ZoneModel first = make_model(800);
+  for (const char* spelling : {"f64", "f32", "f16", "q8", "q8-delta", "f32+deflate", "q8-delta+deflate"}) {
+    ModelCoding c;
+    ASSERT_TRUE(parse_model_coding(spelling, &c));
+    ZoneModel m = node_encoded(first, c);
+    for (int k = 1; k <= 2; ++k) {
+      ZoneModel other = first;
+      for (double& v : other.mean) v = 0.3 * k - 0.5 * v;
+      for (double& v : other.stddev) v *= 0.5 * k;
+      if (c.encoding != ModelEncoding::kFloat64 && c.encoding != ModelEncoding::kFloat32) other = node_encoded(other, c);
+      m.extra.push_back({other.mean, other.stddev, other.mean_code, other.std_code});
+    }
+    const ZoneModel r = from_idl(to_idl(m, c, 1, 1));
+    ASSERT_EQ(r.extra.size(), 2u) << spelling;
+    EXPECT_EQ(r.mean, m.mean) << spelling;
+    for (std::size_t k = 0; k < 2; ++k) {
+      if (c.encoding == ModelEncoding::kFloat32) {
+        for (std::size_t j = 0; j < m.cells.size(); ++j)
+          EXPECT_EQ(r.extra[k].mean[j], static_cast<double>(static_cast<float>(m.extra[k].mean[j])));
+      } else {
+        EXPECT_EQ(r.extra[k].mean, m.extra[k].mean) << spelling << " parameter " << k + 1;
+        EXPECT_EQ(r.extra[k].stddev, m.extra[k].stddev) << spelling << " parameter " << k + 1;
+      }
+    }
+  }
+  ZoneModel bad = first;
+  bad.extra.push_back({std::vector<double>(3, 0.0), std::vector<double>(3, 0.0), {}, {}});
+  EXPECT_THROW(to_idl(bad, ModelEncoding::kFloat64), std::invalid_argument);
+  // A received layer whose payload is short names the parameter.
+  ModelCoding q;
+  ASSERT_TRUE(parse_model_coding("q8", &q));
+  ZoneModel m = node_encoded(first, q);
+  m.extra.push_back({m.mean, m.stddev, m.mean_code, m.std_code});
+  aquafel_idl::ModelGrid w = to_idl(m, q, 1, 1);
+  w.extra()[0].payload().pop_back();
+  try {
+    from_idl(w);
+    ADD_FAILURE() << "a short layer was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("ModelGrid parameter 1"), std::string::npos) << e.what();
+  }
 }
 
 TEST(DdsConvert, CompactModelEmptyAndConstantGrids) {

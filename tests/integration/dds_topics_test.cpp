@@ -291,7 +291,7 @@ TEST(Ros2Messages, EveryKeyedTopicHasItsKeyedIdlFieldForField) {
   const std::string src = AQUAFEL_SOURCE_DIR;
   const std::map<std::string, std::string> idl_of = {
       {"VehicleState", "vehicle"}, {"Waypoint", "vehicle"}, {"Guidance", "guidance"}, {"FitReport", "guidance"},
-      {"Point", "guidance"},       {"ModelGrid", "model"},  {"Status", "status"},     {"Counter", "status"},
+      {"Point", "guidance"},       {"ModelGrid", "model"},  {"ModelLayerGrid", "model"},  {"Status", "status"},     {"Counter", "status"},
       {"Hello", "session"},        {"Welcome", "session"},  {"Heartbeat", "session"}, {"Bye", "session"},
       {"SampleAck", "session"},    {"ExplorationData", "session"}};
   std::set<std::string> keyed;

@@ -16,7 +16,7 @@ add_test(NAME VehiclePackageInstallsAndItsUnitVerifies
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(VehiclePackageInstallsAndItsUnitVerifies PROPERTIES LABELS system TIMEOUT 300)
 
-foreach(case failsafe replay gpsd autoid sigterm server-gone)
+foreach(case failsafe replay multireplay gpsd autoid sigterm server-gone)
   add_test(NAME Onboard.${case} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/onboard_test.sh ${PROJECT_BINARY_DIR}
                                         ${PROJECT_SOURCE_DIR} ${case})
   set_tests_properties(Onboard.${case} PROPERTIES LABELS system TIMEOUT 120)

@@ -78,6 +78,31 @@ assert n >= 3, n
 print("replayed", n, "samples")
 PY
     ;;
+  multireplay)
+    # A multiparameter probe: pH and turbidity read by name from AML-style lines, other fields
+    # and units ignored; each sample stores both values.
+    scenario="$src/tests/system/data/onboard-1asv-multiparam.yaml"
+    log="$src/vehicle/examples/aml-replay.csv"
+    run_mission 188 "" "--sensor replay:$log"
+    python3 - "$log" "$work/vehicle/samples.csv" <<'PY' || fail "replayed values do not match the log"
+import csv, re, sys
+rows = []
+for line in open(sys.argv[1]):
+    if not line[0].isdigit(): continue
+    f = line.strip().split(",")
+    named = dict(re.match(r"\s*(\w+)=([-0-9.]+)", x).groups() for x in f[1:])
+    rows.append((float(f[0]), float(named["pH"]), float(named["Turb"])))
+n = 0
+for s in csv.DictReader(open(sys.argv[2])):
+    t = float(s["mission_s"]); want = [r for r in rows if r[0] <= t][-1]
+    assert abs(float(s["value"]) - want[1]) < 1e-9, (t, s["value"], want)
+    assert abs(float(s["turbidity"]) - want[2]) < 1e-9, (t, s["turbidity"], want)
+    n += 1
+assert n >= 3, n
+print("replayed", n, "two-parameter samples")
+PY
+    grep -q "every vehicle reached its budget" "$work/server.log" || fail "the mission did not finish"
+    ;;
   gpsd)
     command -v gpsfake >/dev/null || { echo "SKIP: gpsfake not installed"; exit 0; }
     track="$work/track.nmea"

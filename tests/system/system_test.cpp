@@ -178,6 +178,36 @@ TEST(DistributedRun, DriftingTruthInRealTimeIsMappedWhereItIsAtTheEnd) {
   EXPECT_LT(d.report["drift"]["lake_error_mps"].get<double>(), 0.05);  // of a 0.1 m/s current
 }
 
+// Several water parameters: every sample's K values and every zone model's K grids cross DDS
+// (Sample.more, ModelGrid.extra); the distributed lock-step mission is the in-process one, bit
+// for bit, in every parameter, and each parameter is mapped (0.00005-0.00014 measured).
+TEST(DistributedRun, SeveralWaterParametersMatchInProcessRunAndEachIsMapped) {
+  const Twins t = run_twins("ypacarai-4asv-multiparam.yaml", "multi", 178, 1 + 4 + 4);
+  const nlohmann::json& d = t.distributed.report;
+  ASSERT_TRUE(d.contains("per_parameter")) << d.dump();
+  EXPECT_EQ(d["per_parameter"], t.in_process.report["per_parameter"]);
+  ASSERT_EQ(d["per_parameter"].size(), 3u);
+  for (const auto& p : d["per_parameter"]) {
+    EXPECT_LT(p["mse_lake"].get<double>(), 0.001) << p.dump();
+    EXPECT_LT(p["peak_error"].get<double>(), 0.01) << p.dump();
+  }
+  EXPECT_EQ(d["metrics"]["mse_lake"], d["per_parameter"][0]["mse_lake"]);  // the first parameter's
+  EXPECT_EQ(d["delivery"]["lost"].get<long>(), 0);
+}
+
+// The same in real time with a zone node SIGKILLed at 60 %: nothing lost, the server maps the
+// node's zone in every parameter from the resent samples.
+TEST(DistributedRun, SeveralWaterParametersInRealTimeSurviveALostZoneNode) {
+  const Outcome d = run_scenario("../tests/system/data/ypacarai-4asv-multiparam-realtime.yaml", "multi-rt", 179, "", 150);
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  EXPECT_EQ(d.report["delivery"]["lost"].get<long>(), 0) << d.report["delivery"].dump();
+  bool taken_over = false;
+  for (const auto& e : d.report["events"]) taken_over |= e["what"] == "zone taken over by the server";
+  EXPECT_TRUE(taken_over) << d.report["events"].dump();
+  ASSERT_EQ(d.report["per_parameter"].size(), 3u) << d.report.dump();
+  for (const auto& p : d.report["per_parameter"]) EXPECT_LT(p["mse_lake"].get<double>(), 0.005) << p.dump();
+}
+
 TEST(DistributedRun, IsolatedHostsReportWireBytesAndNothingLeaves) {
   if (geteuid() != 0) GTEST_SKIP() << "needs root for network namespaces";
   const Outcome d = run_scenario("ypacarai-4asv-federated.yaml", "iso", 153, "--isolate");

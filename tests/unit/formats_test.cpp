@@ -292,6 +292,51 @@ TEST(Scenario, SensorPayloadBytesAreReadAndBounded) {
   EXPECT_TRUE(contains(big, "sensor.payload_bytes must be in 0..4096")) << big;
 }
 
+TEST(Scenario, SeveralWaterParametersEachWithItsTruth) {
+  const std::string list =
+      "parameters:\n"
+      "  - {name: ph, field: pH, range: [6, 9], weight: 2, truth: {generate: {seed: 7}}}\n"
+      "  - {name: oxygen, worse: low, range: [0, 12], truth: {peaks: [{x: 4, y: 5, c: 6}]}}\n";
+  auto with_parameters = [](const std::string& params) {
+    std::string t = scenario_text();
+    t.replace(t.find("truth:"), std::string("truth:\n  peaks: [{x: 1, y: 2, c: 3}]\n").size(), params);
+    return t;
+  };
+  const Scenario s = parse_scenario(with_parameters(list), "s.yaml");
+  ASSERT_EQ(s.mission.gp.parameters.size(), 2u);
+  EXPECT_EQ(s.mission.gp.parameters[0].name, "ph");
+  EXPECT_DOUBLE_EQ(s.mission.gp.parameters[0].lo, 6.0);
+  EXPECT_DOUBLE_EQ(s.mission.gp.parameters[0].hi, 9.0);
+  EXPECT_DOUBLE_EQ(s.mission.gp.parameters[0].weight, 2.0);
+  EXPECT_FALSE(s.mission.gp.parameters[0].low_is_worse);
+  EXPECT_TRUE(s.mission.gp.parameters[1].low_is_worse);
+  EXPECT_EQ(s.sensor_fields, (std::vector<std::string>{"pH", "oxygen"}));
+  EXPECT_EQ(s.truth_seed.value_or(0), 7u);  // the first parameter's truth is the scenario's
+  ASSERT_EQ(s.more_truths.size(), 1u);
+  ASSERT_EQ(s.more_truths[0].peaks.size(), 1u);
+  EXPECT_EQ(s.more_truths[0].peaks[0].c, 6.0);
+  auto problems = [&](const std::string& params) {
+    return error_of([&] { parse_scenario(with_parameters(params), "s.yaml"); });
+  };
+  const std::string both = error_of([&] { parse_scenario(scenario_text() + list, "s.yaml"); });
+  EXPECT_TRUE(contains(both, "give the truth of each of 'parameters', not a top-level 'truth'")) << both;
+  const std::string bad = problems(
+      "parameters:\n"
+      "  - {name: ph, range: [9, 6], truth: {generate: {seed: 7}}}\n"
+      "  - {name: ph, worse: sideways, truth: {generate: {seed: 8}}}\n"
+      "  - {field: x, truth: {generate: {seed: 9}}}\n"
+      "  - {name: t, colour: red, truth: {generate: {seed: 9}}}\n"
+      "  - {name: u}\n");
+  EXPECT_TRUE(contains(bad, "parameters[0].range must be [lo, hi] with lo < hi")) << bad;
+  EXPECT_TRUE(contains(bad, "parameters[1].worse must be high or low, not 'sideways'")) << bad;
+  EXPECT_TRUE(contains(bad, "parameters[1]: name 'ph' is used twice")) << bad;
+  EXPECT_TRUE(contains(bad, "parameters[2] needs a name")) << bad;
+  EXPECT_TRUE(contains(bad, "colour")) << bad;
+  EXPECT_TRUE(contains(bad, "parameters[4] needs a truth")) << bad;
+  const std::string truth = problems("parameters:\n  - {name: ph, truth: {peaks: []}}\n");
+  EXPECT_TRUE(contains(truth, "'parameters[0].truth.peaks' must be a non-empty list")) << truth;
+}
+
 TEST(Scenario, DriftingTruthIsReadAndBadDriftsNameTheProblem) {
   const Scenario s = parse_scenario(
       scenario_text("  peaks", "  generate: {seed: 7, drift: {speed_mps: 0.1, heading_deg: 45}}") +

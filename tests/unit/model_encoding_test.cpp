@@ -141,8 +141,10 @@ TEST(ModelEncoding, Q8DeltaAddsBackTheSameExplorationModel) {
   ASSERT_EQ(server.central_samples().size(), exploration.size());
 
   // The reference both sides compute equals the server's own exploration model to rounding.
-  std::vector<double> ref_mean, ref_sd;
-  exploration_model(map, m.gp, server.central_samples(), ref_mean, ref_sd);
+  std::vector<std::vector<double>> ref_means, ref_sds;
+  exploration_model(map, m.gp, server.central_samples(), ref_means, ref_sds);
+  ASSERT_EQ(ref_means.size(), 1u);
+  std::vector<double> ref_mean = ref_means[0], ref_sd = ref_sds[0];
   const std::vector<double> central_mean = server.current_mean({});
   ASSERT_EQ(ref_mean.size(), central_mean.size());
   for (std::size_t i = 0; i < ref_mean.size(); ++i) EXPECT_NEAR(ref_mean[i], central_mean[i], 1e-9);

@@ -65,7 +65,8 @@ std::vector<Sample> read_sample_store(const std::string& path, long* lines) {
       s.seq = std::stoull(f[3]);
       s.position = {std::stod(f[4]), std::stod(f[5])};
       s.value = std::stod(f[8]);
-      if (f.size() >= 11) s.clock = std::stod(f[9]);  // ...,value,clock,status
+      if (f.size() >= 11) s.clock = std::stod(f[9]);  // ...,value,clock[,further parameters],status
+      for (std::size_t k = 10; k + 1 < f.size(); ++k) s.extra.push_back(std::stod(f[k]));
       out.push_back(s);
     } catch (const std::exception&) {
       // counted in *lines, not placed on the map

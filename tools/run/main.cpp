@@ -52,7 +52,8 @@ int main(int argc, char** argv) {
     const io::Scenario sc = io::load_scenario(scenario_path);
     for (const auto& w : sc.warnings) std::fprintf(stderr, "aquafel-run: warning: %s\n", w.c_str());
     const LakeMap map = io::scenario_map(sc);
-    const GroundTruth truth = io::scenario_truth(sc, map);
+    const std::vector<GroundTruth> truths = io::scenario_truths(sc, map);
+    const GroundTruth& truth = truths[0];
     const MissionConfig mission = io::scenario_mission(sc, map);
     std::vector<io::FaultSpec> faults = no_faults ? std::vector<io::FaultSpec>{} : sc.faults;
     for (const auto& t : fault_texts) faults.push_back(io::parse_fault(t, mission.vehicles, mission.federated()));
@@ -76,7 +77,7 @@ int main(int argc, char** argv) {
     if (in_process) {
       if (sc.clock.mode == io::ClockMode::kRealTime)
         std::fprintf(stderr, "aquafel-run: note: --in-process runs the lock-step clock; the real-time clock needs the processes\n");
-      rec.result = simulate(map, truth, mission);
+      rec.result = simulate(map, truth_pointers(truths), mission);
     } else {
       const std::string scen = fs::absolute(scenario_path).string();
       std::vector<tools::ProcessSpec> specs;
@@ -395,6 +396,19 @@ int main(int argc, char** argv) {
                       {"mse_zones", mean(rec.metrics.mse_zones)},
                       {"peak_error_per_zone", rec.metrics.peak_error},
                       {"mse_zones_per_zone", rec.metrics.mse_zones}};
+      // Several water parameters: each one's map against its truth (metrics above: the first's).
+      std::vector<RunMetrics> per_parameter;
+      if (!mission.gp.parameters.empty()) {
+        nlohmann::json pp = nlohmann::json::array();
+        for (int k = 0; k < mission.gp.num_parameters(); ++k) {
+          per_parameter.push_back(score_parameter(map, truths[k], mission, rec.result, k));
+          const RunMetrics& m = per_parameter.back();
+          pp.push_back({{"name", mission.gp.parameters[k].name}, {"mse_lake", m.mse_lake},
+                        {"peak_error", mean(m.peak_error)}, {"mse_zones", mean(m.mse_zones)},
+                        {"peak_error_per_zone", m.peak_error}, {"mse_zones_per_zone", m.mse_zones}});
+        }
+        j["per_parameter"] = pp;
+      }
       if (sc.truth_drift.speed_mps > 0 || !rec.result.zone_drifts.empty()) {
         // Drift in cells per unit of mission clock, as m/s and compass heading at the boats' speed.
         auto as_current = [&](Vec2 v) {
@@ -421,6 +435,16 @@ int main(int argc, char** argv) {
         tools::write_run_figures(dir + "/figures", "", map, truth.at_clock(end_clock(rec.result)), rec, true);
       }
       tools::write_run_maps(dir + "/maps", map, rec);
+      for (int k = 0; k < static_cast<int>(mission.gp.parameters.size()); ++k) {
+        // Each parameter's figures (figures/NAME_*.png) and GeoTIFFs (maps/NAME/).
+        tools::RunRecord one = rec;
+        one.result.mean = parameter_mean(rec.result, k);
+        one.result.stddev = parameter_stddev(rec.result, k);
+        const std::string name = mission.gp.parameters[k].name;
+        if (figures)
+          tools::write_run_figures(dir + "/figures", name + "_", map, truths[k].at_clock(end_clock(rec.result)), one, true);
+        tools::write_run_maps(dir + "/maps/" + name, map, one);
+      }
     }
     j["peak_rss"] = tools::peak_rss_report();
     tools::write_text(dir + "/report.json", j.dump(2) + "\n");
@@ -432,6 +456,12 @@ int main(int argc, char** argv) {
                   "| MSE action zones (mean) | %.6f |\n| samples | %d |\n| wall time [s] | %.3f |\n",
                   rec.metrics.mse_lake, mean(rec.metrics.peak_error), mean(rec.metrics.mse_zones),
                   rec.result.samples, rec.wall_s);
+    if (j.contains("per_parameter")) {
+      std::printf("\n| parameter | MSE lake | peak error | MSE action zones |\n|---|---|---|---|\n");
+      for (const auto& p : j["per_parameter"])
+        std::printf("| %s | %.6f | %.6f | %.6f |\n", p["name"].get<std::string>().c_str(), p["mse_lake"].get<double>(),
+                    p["peak_error"].get<double>(), p["mse_zones"].get<double>());
+    }
     if (j["traffic"].contains("topics")) {
       std::printf("\n| topic | messages | payload bytes written | payload bytes delivered |\n|---|---|---|---|\n");
       std::uint64_t tm = 0, tb = 0;

@@ -21,6 +21,10 @@ void write_run_result(const std::string& path, const RunResult& r) {
   nlohmann::json j;
   j["mean"] = r.mean;
   j["stddev"] = r.stddev;
+  if (!r.extra_mean.empty()) {  // several water parameters: parameters 1..K-1
+    j["extra_mean"] = r.extra_mean;
+    j["extra_stddev"] = r.extra_stddev;
+  }
   j["distances"] = r.distances;
   nlohmann::json tracks = nlohmann::json::array();
   for (const auto& t : r.tracks) {
@@ -65,6 +69,14 @@ RunResult read_run_result(const std::string& path) {
     const auto j = nlohmann::json::parse(io::read_file(path));
     r.mean = j.at("mean").get<std::vector<double>>();
     r.stddev = j.at("stddev").get<std::vector<double>>();
+    if (j.contains("extra_mean")) {
+      r.extra_mean = j.at("extra_mean").get<std::vector<std::vector<double>>>();
+      r.extra_stddev = j.at("extra_stddev").get<std::vector<std::vector<double>>>();
+      if (r.extra_stddev.size() != r.extra_mean.size()) throw std::runtime_error("extra_mean and extra_stddev differ in count");
+      for (std::size_t k = 0; k < r.extra_mean.size(); ++k)
+        if (r.extra_mean[k].size() != r.mean.size() || r.extra_stddev[k].size() != r.mean.size())
+          throw std::runtime_error("parameter " + std::to_string(k + 1) + "'s map is not one value per water cell");
+    }
     r.distances = j.at("distances").get<std::vector<double>>();
     for (const auto& t : j.at("tracks")) {
       std::vector<Vec2> track;

@@ -11,6 +11,7 @@ void Writer::put(const Sample& s) {
   put(s.position.y);
   put(s.value);
   put(s.clock);
+  put_vector(s.extra);
 }
 
 void Writer::put(const VehicleState& s) {
@@ -47,6 +48,7 @@ Sample Reader::sample() {
   s.position.y = get<double>("sample.y");
   s.value = get<double>("sample.value");
   s.clock = get<double>("sample.clock");
+  s.extra = get_vector<double>("sample.extra");
   return s;
 }
 

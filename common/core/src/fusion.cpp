@@ -6,6 +6,20 @@
 
 namespace aquafel {
 
+ZoneModel parameter_model(const ZoneModel& z, int k) {
+  ZoneModel out = z;
+  out.extra.clear();
+  if (k == 0) return out;
+  if (k < 1 || static_cast<std::size_t>(k) > z.extra.size())
+    throw std::invalid_argument("zone " + std::to_string(z.zone) + " has no model of parameter " + std::to_string(k));
+  const ModelLayer& l = z.extra[static_cast<std::size_t>(k - 1)];
+  out.mean = l.mean;
+  out.stddev = l.stddev;
+  out.mean_code = l.mean_code;
+  out.std_code = l.std_code;
+  return out;
+}
+
 void fuse_models(FusionMode mode, const std::vector<ZoneModel>& zones, std::vector<double>& mean,
                  std::vector<double>& stddev, double floor) {
   const std::size_t n = mean.size();

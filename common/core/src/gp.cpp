@@ -66,6 +66,10 @@ std::vector<std::string> GpConfig::validate() const {
   if (!(drift_max > 0)) p.push_back("model.drift_max must be > 0");
   if (drift_speeds < 1 || drift_headings < 1) p.push_back("model: drift_speeds and drift_headings must be >= 1");
   if (!(drift_refit_growth >= 0)) p.push_back("model: drift_refit_growth must be >= 0");
+  for (const std::string& q : validate_parameters(parameters)) p.push_back(q);
+  if (drift_estimate && parameters.size() > 1)
+    p.push_back("model.drift: estimate takes one water parameter (the mission lists " +
+                std::to_string(parameters.size()) + ")");
   return p;
 }
 

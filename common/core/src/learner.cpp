@@ -30,7 +30,7 @@ int argmax(const std::vector<double>& v) {
 class Learner::Backend {
  public:
   virtual ~Backend() = default;
-  virtual void add(const Sample& s) = 0;
+  virtual void add(const Sample& s, double value) = 0;
   virtual int fit() = 0;  ///< returns the likelihood evaluations
   virtual int size() const = 0;
   virtual double length_scale() const = 0;
@@ -52,7 +52,7 @@ class Learner::DenseBackend final : public Learner::Backend {
         whole_lake_(region.empty()),
         region_query_(cells_of(map, region)),
         lake_query_(map.water_cells()) {}
-  void add(const Sample& s) override { gp_.add(s.cell(), s.value); }
+  void add(const Sample& s, double value) override { gp_.add(s.cell(), value); }
   int fit() override { return gp_.fit().evaluations; }
   int size() const override { return gp_.size(); }
   double length_scale() const override { return gp_.length_scale(); }
@@ -100,8 +100,8 @@ class Learner::GmrfBackend final : public Learner::Backend {
         ls_min_(gp.length_scale_min),
         ls_max_(gp.length_scale_max),
         gmrf_(map, gmrf_config(gp), cover(map, gp, region)) {}
-  void add(const Sample& s) override {
-    gmrf_.add(water_index(s.cell()), s.value);
+  void add(const Sample& s, double value) override {
+    gmrf_.add(water_index(s.cell()), value);
     sd_valid_ = false;
   }
   int fit() override {
@@ -221,26 +221,37 @@ Learner::Learner(const LakeMap& map, GpConfig gp, std::vector<int> region)
     : map_(&map), region_(std::move(region)), backend_kind_(gp.backend), gp_(gp) {
   if (gp.drift_estimate && gp.backend != GpBackend::kDense)
     throw std::invalid_argument("Learner: drift estimation needs the dense backend");
-  if (gp.backend == GpBackend::kGmrf)
-    model_ = std::make_unique<GmrfBackend>(map, gp, region_);
-  else
-    model_ = std::make_unique<DenseBackend>(map, gp, region_);
+  if (gp.drift_estimate && gp.num_parameters() > 1)
+    throw std::invalid_argument("Learner: drift estimation takes one water parameter");
+  for (int k = 0; k < gp.num_parameters(); ++k) {
+    if (gp.backend == GpBackend::kGmrf)
+      models_.push_back(std::make_unique<GmrfBackend>(map, gp, region_));
+    else
+      models_.push_back(std::make_unique<DenseBackend>(map, gp, region_));
+  }
 }
 
 Learner::~Learner() = default;
 Learner::Learner(Learner&&) noexcept = default;
 Learner& Learner::operator=(Learner&&) noexcept = default;
 
-int Learner::num_samples() const { return model_->size(); }
-double Learner::length_scale() const { return model_->length_scale(); }
+int Learner::num_samples() const { return models_[0]->size(); }
+int Learner::num_parameters() const { return static_cast<int>(models_.size()); }
+double Learner::length_scale() const {
+  // The shortest: the sampling rule (Eq. s) spaces samples for the parameter that varies fastest.
+  double l = models_[0]->length_scale();
+  for (std::size_t k = 1; k < models_.size(); ++k) l = std::min(l, models_[k]->length_scale());
+  return l;
+}
+double Learner::length_scale(int k) const { return models_.at(static_cast<std::size_t>(k))->length_scale(); }
 
 const GaussianProcess& Learner::gp() const {
-  const GaussianProcess* g = model_->dense();
+  const GaussianProcess* g = models_[0]->dense();
   if (!g) throw std::logic_error("Learner::gp(): the GMRF backend has no dense GaussianProcess");
   return *g;
 }
 
-int Learner::model_nodes() const { return model_->nodes(); }
+int Learner::model_nodes() const { return models_[0]->nodes(); }
 
 namespace {
 double (*g_clock)() = nullptr;  // the core has no clock: an edge lends one (set_learner_clock)
@@ -267,13 +278,14 @@ Sample Learner::advected(const Sample& s) const {
 
 int Learner::add_to_model(const Sample& s) {
   if (!gp_.drift_estimate) {
-    model_->add(s);
+    for (std::size_t k = 0; k < models_.size(); ++k) models_[k]->add(s, s.value_of(static_cast<int>(k)));
     return -1;
   }
   samples_.push_back(s);
   clock_ = std::max(clock_, s.clock);
   if (drift_.norm() * (clock_ - built_clock_) >= 0.5) return rebuild();
-  model_->add(advected(s));
+  const Sample moved = advected(s);
+  models_[0]->add(moved, moved.value);
   return -1;
 }
 
@@ -284,9 +296,12 @@ int Learner::rebuild() {
   // noise floor keeps them from pulling the length-scale to its lower bound.
   if (!(drift_ == Vec2{})) g.noise = std::max(g.noise, kDriftLearnNoise);
   auto fresh = std::make_unique<DenseBackend>(*map_, g, region_);
-  for (const Sample& s : samples_) fresh->add(advected(s));
+  for (const Sample& s : samples_) {
+    const Sample moved = advected(s);
+    fresh->add(moved, moved.value);
+  }
   const int evaluations = fresh->fit();
-  model_ = std::move(fresh);
+  models_[0] = std::move(fresh);
   return evaluations;
 }
 
@@ -316,21 +331,39 @@ double Learner::add_and_fit(const Sample& s) {
   if (gp_.drift_estimate && samples_.size() >= 8 &&
       static_cast<double>(samples_.size()) >= static_cast<double>(drift_at_) * (1.0 + gp_.drift_refit_growth)) {
     const Vec2 before = drift_;
-    drift_ = estimate_drift(samples_, gp_, model_->length_scale(), &drift_gain_);
+    drift_ = estimate_drift(samples_, gp_, models_[0]->length_scale(), &drift_gain_);
     drift_at_ = samples_.size();
     if (!(drift_ == before)) fitted = rebuild();
   }
   // A rebuild's fit is the one this call would make: ML-II from the initial length-scale on the
   // same samples.
-  const int evaluations = fitted >= 0 ? fitted : model_->fit();
+  int evaluations = fitted;
+  if (fitted < 0) {
+    evaluations = 0;
+    for (auto& m : models_) evaluations += m->fit();
+  }
   ++fits_;
   evaluations_ += evaluations;
-  return model_->length_scale();
+  return length_scale();
+}
+
+void Learner::predict_region_index(std::vector<double>& mean, std::vector<double>& sd) {
+  if (models_.size() == 1 && gp_.parameters.empty()) return models_[0]->predict_region(mean, sd);
+  std::vector<std::vector<double>> m(models_.size()), s(models_.size());
+  for (std::size_t k = 0; k < models_.size(); ++k) models_[k]->predict_region(m[k], s[k]);
+  index_maps(gp_.parameters, m, s, mean, sd);
+}
+
+void Learner::predict_lake_index(std::vector<double>& mean, std::vector<double>& sd) {
+  if (models_.size() == 1 && gp_.parameters.empty()) return models_[0]->predict_lake(mean, sd);
+  std::vector<std::vector<double>> m(models_.size()), s(models_.size());
+  for (std::size_t k = 0; k < models_.size(); ++k) models_[k]->predict_lake(m[k], s[k]);
+  index_maps(gp_.parameters, m, s, mean, sd);
 }
 
 Learner::Maxima Learner::update_maxima() {
   std::vector<double> mean, sd;
-  timed([&] { model_->predict_region(mean, sd); });
+  timed([&] { predict_region_index(mean, sd); });
   Maxima m;
   const int a = argmax(mean), b = argmax(sd);
   m.max_mean = region_.empty() ? a : region_[a];
@@ -355,16 +388,32 @@ std::vector<Learner::Maxima> Learner::maxima_per_region(
 }
 
 void Learner::predict_lake(std::vector<double>& mean, std::vector<double>& stddev) {
-  timed([&] { model_->predict_lake(mean, stddev); });
+  timed([&] { predict_lake_index(mean, stddev); });
 }
 
-void Learner::predict_cells(const std::vector<int>& cells, std::vector<double>& mean,
+void Learner::predict_lake(int k, std::vector<double>& mean, std::vector<double>& stddev) {
+  timed([&] { models_.at(static_cast<std::size_t>(k))->predict_lake(mean, stddev); });
+}
+
+void Learner::predict_cells(int k, const std::vector<int>& cells, std::vector<double>& mean,
                             std::vector<double>& stddev) {
-  if (cells.size() == map_->water_cells().size()) return predict_lake(mean, stddev);
-  timed([&] { model_->predict_cells(cells, mean, stddev); });
+  if (cells.size() == map_->water_cells().size()) return predict_lake(k, mean, stddev);
+  timed([&] { models_.at(static_cast<std::size_t>(k))->predict_cells(cells, mean, stddev); });
 }
 
-std::vector<double> Learner::mean_on_lake() const { return model_->mean_on_lake(); }
+std::vector<double> Learner::mean_on_lake(int k) const { return models_.at(static_cast<std::size_t>(k))->mean_on_lake(); }
+
+std::vector<double> Learner::mean_on_lake() const {
+  if (models_.size() == 1 && gp_.parameters.empty()) return models_[0]->mean_on_lake();
+  std::vector<std::vector<double>> m(models_.size()), s(models_.size());
+  for (std::size_t k = 0; k < models_.size(); ++k) {
+    m[k] = models_[k]->mean_on_lake();
+    s[k].assign(m[k].size(), 0.0);
+  }
+  std::vector<double> mean, sd;
+  index_maps(gp_.parameters, m, s, mean, sd);
+  return mean;
+}
 
 namespace {
 // Log marginal likelihood of the samples advected by v to clock T, with the dense GP's kernel: a
@@ -450,11 +499,13 @@ Vec2 zone_drift(const LakeMap& map, const std::vector<Sample>& samples, const st
 }
 
 void exploration_model(const LakeMap& map, const GpConfig& gp, const std::vector<Sample>& samples,
-                       std::vector<double>& mean, std::vector<double>& stddev) {
+                       std::vector<std::vector<double>>& mean, std::vector<std::vector<double>>& stddev) {
   Learner l(map, gp);
   for (std::size_t i = 0; i + 1 < samples.size(); ++i) l.add(samples[i]);
   if (!samples.empty()) l.add_and_fit(samples.back());
-  l.predict_lake(mean, stddev);
+  mean.assign(l.num_parameters(), {});
+  stddev.assign(l.num_parameters(), {});
+  for (int k = 0; k < l.num_parameters(); ++k) l.predict_lake(k, mean[k], stddev[k]);
 }
 
 ModelStats model_stats(const LakeMap& map, const std::vector<const Learner*>& learners) {

@@ -70,11 +70,18 @@ Step MissionServer::start(const std::vector<VehicleState>& initial) {
   return Step::kSample;
 }
 
-std::pair<std::string, std::string> classify_sample(const LakeMap& map, int vehicles, const Sample& s) {
+std::pair<std::string, std::string> classify_sample(const LakeMap& map, int vehicles, const Sample& s,
+                                                    int parameters) {
   if (s.vehicle < 0 || s.vehicle >= vehicles)
     return {reason::kUnknownVehicle, "sample from unknown vehicle " + std::to_string(s.vehicle) + " (fleet of " +
                                          std::to_string(vehicles) + ")"};
-  if (!std::isfinite(s.value) || !std::isfinite(s.position.x) || !std::isfinite(s.position.y))
+  if (static_cast<int>(s.extra.size()) != parameters - 1)
+    return {reason::kWrongValues, "sample from vehicle " + std::to_string(s.vehicle) + " carries " +
+                                  std::to_string(s.extra.size() + 1) + " values; the mission measures " +
+                                  std::to_string(parameters) + " parameters"};
+  bool finite = std::isfinite(s.value);
+  for (double v : s.extra) finite = finite && std::isfinite(v);
+  if (!finite || !std::isfinite(s.position.x) || !std::isfinite(s.position.y))
     return {reason::kNonFinite, "non-finite sample from vehicle " + std::to_string(s.vehicle)};
   if (!map.is_water(s.cell()))
     return {reason::kOffLake, "sample off the lake at (" + std::to_string(s.position.x) + ", " +
@@ -82,12 +89,12 @@ std::pair<std::string, std::string> classify_sample(const LakeMap& map, int vehi
   return {"", ""};
 }
 
-std::string check_sample(const LakeMap& map, int vehicles, const Sample& s) {
-  return classify_sample(map, vehicles, s).second;
+std::string check_sample(const LakeMap& map, int vehicles, const Sample& s, int parameters) {
+  return classify_sample(map, vehicles, s, parameters).second;
 }
 
 bool MissionServer::on_sample(const Sample& s) {
-  auto verdict = classify_sample(*map_, v_, s);
+  auto verdict = classify_sample(*map_, v_, s, config_.gp.num_parameters());
   if (verdict.first.empty()) verdict = screen_.check(s);
   if (!verdict.first.empty()) {
     ++rejected_;
@@ -362,10 +369,17 @@ ZoneModel MissionServer::resolved(const ZoneModel& m) {
     has_reference_ = true;
   }
   ZoneModel z = m;
-  for (std::size_t j = 0; j < z.cells.size(); ++j) {
-    z.mean.at(j) = reference_mean_.at(z.cells[j]) + m.mean.at(j);
-    z.stddev.at(j) = std::max(0.0, reference_sd_.at(z.cells[j]) + m.stddev.at(j));
-  }
+  auto absolute = [&](std::vector<double>& mean, std::vector<double>& sd, std::size_t k) {
+    if (k >= reference_mean_.size() || mean.size() != z.cells.size() || sd.size() != z.cells.size())
+      throw std::invalid_argument("zone " + std::to_string(m.zone) + ": model of parameter " + std::to_string(k) +
+                                  " does not match the mission's parameters or the zone's cells");
+    for (std::size_t j = 0; j < z.cells.size(); ++j) {
+      mean[j] += reference_mean_[k].at(z.cells[j]);
+      sd[j] = std::max(0.0, reference_sd_[k].at(z.cells[j]) + sd[j]);
+    }
+  };
+  absolute(z.mean, z.stddev, 0);
+  for (std::size_t k = 0; k < z.extra.size(); ++k) absolute(z.extra[k].mean, z.extra[k].stddev, k + 1);
   z.relative = false;
   return z;
 }
@@ -421,17 +435,31 @@ void MissionServer::final_map(std::vector<double>& mean, std::vector<double>& st
     }
     central_->advance_to(end);
   }
-  central_->predict_lake(mean, stddev);
+  central_->predict_lake(0, mean, stddev);
   if (config_.federated() && !zone_models_.empty())
     fuse_models(config_.fusion, zone_models_, mean, stddev, config_.gp.noise * 1e-3);
 }
 
+void MissionServer::final_maps(std::vector<std::vector<double>>& mean, std::vector<std::vector<double>>& stddev) {
+  const int K = central_->num_parameters();
+  mean.assign(static_cast<std::size_t>(K), {});
+  stddev.assign(static_cast<std::size_t>(K), {});
+  final_map(mean[0], stddev[0]);
+  for (int k = 1; k < K; ++k) {
+    central_->predict_lake(k, mean[k], stddev[k]);
+    if (!config_.federated() || zone_models_.empty()) continue;
+    std::vector<ZoneModel> layer;
+    for (const ZoneModel& z : zone_models_) layer.push_back(parameter_model(z, k));
+    fuse_models(config_.fusion, layer, mean[k], stddev[k], config_.gp.noise * 1e-3);
+  }
+}
+
 std::vector<double> MissionServer::current_mean(const std::vector<ZoneModel>& zone_models) {
-  if (zone_models.empty()) return central_->mean_on_lake();
+  if (zone_models.empty()) return central_->mean_on_lake(0);
   std::vector<ZoneModel> absolute;
   for (const ZoneModel& z : zone_models) absolute.push_back(resolved(z));
   std::vector<double> mean, sd;
-  central_->predict_lake(mean, sd);
+  central_->predict_lake(0, mean, sd);
   fuse_models(config_.fusion, absolute, mean, sd, config_.gp.noise * 1e-3);
   return mean;
 }

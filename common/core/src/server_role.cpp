@@ -843,7 +843,14 @@ void ServerRole::apply_step(const Command& c, const std::vector<Sample>& samples
       break;
     case CommandKind::kFinish: {
       for (auto& [k, n] : hosted_) server_.on_zone_model(n->model(mission_.zone_models_whole_lake));
-      server_.final_map(result_.mean, result_.stddev);
+      {
+        std::vector<std::vector<double>> mean, sd;
+        server_.final_maps(mean, sd);
+        result_.mean = std::move(mean[0]);
+        result_.stddev = std::move(sd[0]);
+        result_.extra_mean.assign(std::make_move_iterator(mean.begin() + 1), std::make_move_iterator(mean.end()));
+        result_.extra_stddev.assign(std::make_move_iterator(sd.begin() + 1), std::make_move_iterator(sd.end()));
+      }
       result_.plan = server_.zone_plan();
       result_.distances = server_.distances();
       result_.fits = server_.central().num_fits() + node_fits_;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <stdexcept>
 
 #include "aquafel/core/bus.hpp"
 #include "aquafel/core/node_role.hpp"
@@ -9,6 +10,12 @@
 #include "aquafel/core/vehicle_role.hpp"
 
 namespace aquafel {
+
+std::vector<const GroundTruth*> truth_pointers(const std::vector<GroundTruth>& truths) {
+  std::vector<const GroundTruth*> out;
+  for (const GroundTruth& t : truths) out.push_back(&t);
+  return out;
+}
 
 std::vector<Vec2> mission_starts(const MissionConfig& config, const WaterKeeper& keeper) {
   std::vector<Vec2> s = config.starts.empty() ? default_starts(config.vehicles) : config.starts;
@@ -29,6 +36,7 @@ VehicleConfig vehicle_config(const MissionConfig& config, int vehicle) {
   vc.lawnmower_axis = vehicle % 2;
   vc.lawnmower_first_sample_shifted = config.lawnmower_first_sample_shifted;
   vc.stream = {config.fleet_stream, config.vehicles};
+  vc.parameters = config.gp.parameters;
   return vc;
 }
 
@@ -91,6 +99,20 @@ void add_mission_roles(InMemoryBus& bus, const LakeMap& map, const MissionConfig
   }
 }
 
+const std::vector<double>& parameter_mean(const RunResult& r, int k) {
+  if (k == 0) return r.mean;
+  if (k < 0 || static_cast<std::size_t>(k) > r.extra_mean.size())
+    throw std::out_of_range("the run has no map of parameter " + std::to_string(k));
+  return r.extra_mean[static_cast<std::size_t>(k - 1)];
+}
+
+const std::vector<double>& parameter_stddev(const RunResult& r, int k) {
+  if (k == 0) return r.stddev;
+  if (k < 0 || static_cast<std::size_t>(k) > r.extra_stddev.size())
+    throw std::out_of_range("the run has no map of parameter " + std::to_string(k));
+  return r.extra_stddev[static_cast<std::size_t>(k - 1)];
+}
+
 double end_clock(const RunResult& run) {
   double clock = 0.0;
   for (const Sample& s : run.taken) clock = std::max(clock, s.clock);
@@ -99,8 +121,16 @@ double end_clock(const RunResult& run) {
 }
 
 RunResult simulate(const LakeMap& map, const GroundTruth& truth, const MissionConfig& config) {
+  return simulate(map, std::vector<const GroundTruth*>{&truth}, config);
+}
+
+RunResult simulate(const LakeMap& map, const std::vector<const GroundTruth*>& truths, const MissionConfig& config) {
+  if (static_cast<int>(truths.size()) != config.gp.num_parameters())
+    throw std::invalid_argument("simulate: " + std::to_string(truths.size()) + " ground truths for " +
+                                std::to_string(config.gp.num_parameters()) + " water parameters");
+  const GroundTruth& truth = *truths[0];
   WaterKeeper keeper(map, config.projection);
-  TruthSensor sensor(truth);
+  TruthsSensor sensor(truths);
   InMemoryBus bus(config.seed);
   const std::vector<double> truth_water = truth.on_water(map);
   std::vector<double> checkpoints = config.checkpoints;
@@ -151,11 +181,16 @@ RunResult simulate(const LakeMap& map, const GroundTruth& truth, const MissionCo
 
 RunMetrics score(const LakeMap& map, const GroundTruth& truth, const MissionConfig& config,
                  const RunResult& run) {
+  return score_parameter(map, truth, config, run, 0);
+}
+
+RunMetrics score_parameter(const LakeMap& map, const GroundTruth& truth, const MissionConfig& config,
+                           const RunResult& run, int k) {
   const auto tw = truth.at_clock(end_clock(run)).on_water(map);
   const ActionZones gt = compute_action_zones(map, tw, config.vehicles,
                                               config.zones.radius(config.vehicles),
                                               config.zones.threshold_fraction);
-  RunMetrics m = evaluate_run(tw, run.mean, gt);
+  RunMetrics m = evaluate_run(tw, parameter_mean(run, k), gt);
   for (const Vec2& v : run.zone_drifts) m.drift_error.push_back((v - truth.drift()).norm());
   if (!run.zone_drifts.empty()) m.drift_error_lake = (run.drift - truth.drift()).norm();
   return m;

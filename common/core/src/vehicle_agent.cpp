@@ -13,7 +13,7 @@ VehicleAgent::VehicleAgent(int id, Vec2 start, const WaterKeeper& keeper, Vehicl
   state_.position = keeper.is_safe(start) ? start : keeper.project(start).position;
   // Initial velocity: uniform in [0, vmax) per axis, as in the authors' code.
   state_.velocity = {uniform(config_.vmax), uniform(config_.vmax)};
-  state_.reading = sensor.read_at(state_.position, clock());
+  state_.reading = fitness_at(state_.position);
   state_.pbest = state_.position;
   state_.pbest_value = state_.reading;
   track_.push_back(state_.position);
@@ -128,7 +128,7 @@ const VehicleState& VehicleAgent::step(const Guidance& g, std::int64_t tick) {
     move_swarm(g);
   else
     move_lawnmower();
-  state_.reading = sensor_->read_at(state_.position, clock());
+  state_.reading = fitness_at(state_.position);
   if (state_.reading > state_.pbest_value && (!zone_memory_ || in_own_zone(state_.position))) {
     state_.pbest = state_.position;
     state_.pbest_value = state_.reading;
@@ -141,7 +141,7 @@ void VehicleAgent::observe_position(Vec2 p, bool count) {
   if (!std::isfinite(p.x) || !std::isfinite(p.y)) return;
   if (count) state_.distance += distance(state_.position, p);
   state_.position = p;
-  state_.reading = sensor_->read_at(p, clock());
+  state_.reading = fitness_at(p);
   if (config_.clip_to_budget && state_.distance >= config_.budget) state_.done = true;
   track_.push_back(p);
 }
@@ -180,6 +180,17 @@ void VehicleAgent::on_zone_plan(const ZonePlan& plan, bool zone_memory) {
   }
 }
 
+double VehicleAgent::fitness_at(Vec2 p) {
+  const double first = sensor_->read_at(p, clock());
+  if (config_.parameters.empty()) return first;
+  std::vector<double> v{first};
+  const std::vector<double> more = sensor_->read_more(p, clock());
+  v.insert(v.end(), more.begin(), more.end());
+  // A sensor short of values (a probe's missing field) reads NaN: never a personal best.
+  if (v.size() != config_.parameters.size()) return std::numeric_limits<double>::quiet_NaN();
+  return contamination_index(config_.parameters, v.data());
+}
+
 Sample VehicleAgent::take_sample(std::int64_t tick) {
   if (!keeper_->is_safe(state_.position)) state_.position = keeper_->project(state_.position).position;
   Sample s;
@@ -189,6 +200,7 @@ Sample VehicleAgent::take_sample(std::int64_t tick) {
   s.position = state_.position;
   s.clock = clock();
   s.value = sensor_->read_at(s.position, s.clock);
+  if (!config_.parameters.empty()) s.extra = sensor_->read_more(s.position, s.clock);
   if (s.seq == 0 && config_.motion == Motion::kLawnmower && config_.lawnmower_first_sample_shifted) {
     const Vec2 next = state_.position + lane_dir_ * config_.lawnmower_step;
     if (keeper_->map().is_water(next)) s.position = next;  // value of the start, cell of the first step

@@ -25,7 +25,7 @@ bool ZoneNode::refuse(const std::string& code, const std::string& why) {
 bool ZoneNode::on_exploration_sample(const Sample& s) {
   // The server accepted these already; the range is checked again, the speed is not (the
   // exploration data set is in the server's arrival order, not per vehicle).
-  auto verdict = classify_sample(*map_, config_.vehicles, s);
+  auto verdict = classify_sample(*map_, config_.vehicles, s, config_.gp.num_parameters());
   if (verdict.first.empty()) verdict = SampleScreen(PlausibilityConfig{config_.sensor_range_set, config_.sensor_range_lo,
                                                                        config_.sensor_range_hi, 0.0, 0.0})
                                            .check(s);
@@ -65,7 +65,7 @@ bool ZoneNode::on_sample(const Sample& s) {
   if (!is_member(s.vehicle))
     return refuse(reason::kNotMember, "sample from vehicle " + std::to_string(s.vehicle) + " which is not in zone " +
                                           std::to_string(zone_));
-  auto verdict = classify_sample(*map_, config_.vehicles, s);
+  auto verdict = classify_sample(*map_, config_.vehicles, s, config_.gp.num_parameters());
   if (verdict.first.empty()) verdict = screen_.check(s);
   if (!verdict.first.empty()) return refuse(verdict.first, verdict.second);
   screen_.accept(s);
@@ -110,7 +110,10 @@ ZoneModel ZoneNode::model(bool whole_lake) {
   } else {
     z.cells = cells_;
   }
-  learner_->predict_cells(z.cells, z.mean, z.stddev);
+  learner_->predict_cells(0, z.cells, z.mean, z.stddev);
+  z.extra.resize(static_cast<std::size_t>(learner_->num_parameters() - 1));
+  for (std::size_t k = 0; k < z.extra.size(); ++k)
+    learner_->predict_cells(static_cast<int>(k + 1), z.cells, z.extra[k].mean, z.extra[k].stddev);
   if (config_.gp.drift_estimate) {
     std::vector<int> zone_of(map_->num_water(), -1);
     for (int i : cells_) zone_of[i] = zone_;
@@ -134,16 +137,24 @@ void ZoneNode::encode(ZoneModel& z) {
       reference_of_ = prior_.size();
       has_reference_ = true;
     }
-    for (std::size_t j = 0; j < z.cells.size(); ++j) {
-      z.mean[j] -= reference_mean_.at(z.cells[j]);
-      z.stddev[j] -= reference_sd_.at(z.cells[j]);
-    }
+    auto relative = [&](std::vector<double>& mean, std::vector<double>& sd, std::size_t k) {
+      for (std::size_t j = 0; j < z.cells.size(); ++j) {
+        mean[j] -= reference_mean_.at(k).at(z.cells[j]);
+        sd[j] -= reference_sd_.at(k).at(z.cells[j]);
+      }
+    };
+    relative(z.mean, z.stddev, 0);
+    for (std::size_t k = 0; k < z.extra.size(); ++k) relative(z.extra[k].mean, z.extra[k].stddev, k + 1);
     z.relative = true;
   }
-  z.mean_code = encode_grid(z.mean, c.encoding);
-  z.std_code = encode_grid(z.stddev, c.encoding);
-  z.mean = decode_grid(z.mean_code);
-  z.stddev = decode_grid(z.std_code);
+  auto code = [&](std::vector<double>& mean, std::vector<double>& sd, EncodedGrid& mc, EncodedGrid& sc) {
+    mc = encode_grid(mean, c.encoding);
+    sc = encode_grid(sd, c.encoding);
+    mean = decode_grid(mc);
+    sd = decode_grid(sc);
+  };
+  code(z.mean, z.stddev, z.mean_code, z.std_code);
+  for (ModelLayer& l : z.extra) code(l.mean, l.stddev, l.mean_code, l.std_code);
 }
 
 }  // namespace aquafel

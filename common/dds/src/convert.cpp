@@ -14,6 +14,7 @@ namespace {
 /// A model grid describes at most this many cells (1M cells of 100 m: 10,000 km^2); from_idl
 /// refuses more before allocating for them.
 constexpr std::int32_t kMaxModelCells = 1 << 20;
+constexpr std::size_t kMaxModelLayers = 7;  // further water parameters (IDL bound)
 
 [[noreturn]] void bad(const std::string& what) {
   throw std::invalid_argument("malformed message: " + what);
@@ -119,6 +120,7 @@ aquafel_idl::Sample to_idl(const Sample& s, int learner) {
   o.value(s.value);
   o.clock(s.clock);
   o.learner(learner);
+  o.more(s.extra);
   return o;
 }
 
@@ -131,6 +133,7 @@ Sample from_idl(const aquafel_idl::Sample& s) {
   o.position = {s.x(), s.y()};
   o.value = s.value();
   o.clock = s.clock();
+  o.extra = s.more();
   return o;
 }
 
@@ -370,10 +373,108 @@ aquafel_idl::ModelGrid to_idl(const ZoneModel& m, ModelEncoding encoding, std::u
   return to_idl(m, ModelCoding{encoding, false}, version, tick);
 }
 
+namespace {
+/// A grid's values, as ModelGrid (parameter 0, `cells` given: a deflated stream starts with the
+/// cell runs) or ModelLayerGrid (a further parameter) carries them.
+template <class G>
+void put_values(G& o, const std::vector<double>& mean, const std::vector<double>& sd, const EncodedGrid& mean_code,
+                const EncodedGrid& std_code, ModelCoding coding, const std::vector<int>* cells) {
+  const ModelEncoding e = coding.encoding;
+  if (!coding.deflate && e == ModelEncoding::kFloat32) {
+    o.mean32().reserve(mean.size());
+    o.std32().reserve(sd.size());
+    for (double v : mean) o.mean32().push_back(narrow(v));
+    for (double v : sd) o.std32().push_back(narrow(v));
+    return;
+  }
+  if (!coding.deflate && e == ModelEncoding::kFloat64) {
+    o.mean64(mean);
+    o.std64(sd);
+    return;
+  }
+  const EncodedGrid mc = codes_of(mean_code, mean, e), sc = codes_of(std_code, sd, e);
+  std::vector<std::uint8_t> payload = mc.bytes;
+  payload.insert(payload.end(), sc.bytes.begin(), sc.bytes.end());
+  if (coding.deflate && quantized(e)) {
+    difference_filter(payload.data(), mc.bytes.size());
+    difference_filter(payload.data() + mc.bytes.size(), sc.bytes.size());
+  }
+  o.mean_offset(mc.offset);
+  o.mean_scale(mc.scale);
+  o.std_offset(sc.offset);
+  o.std_scale(sc.scale);
+  if (coding.deflate) {
+    std::vector<std::uint8_t> stream = cells ? packed_runs(encode_runs(*cells)) : std::vector<std::uint8_t>{};
+    stream.insert(stream.end(), payload.begin(), payload.end());
+    o.payload(deflate_bytes(stream));
+  } else {
+    o.payload(std::move(payload));
+  }
+}
+
+/// The values of a grid of n cells (`stream`: its inflated payload, the codes from `at`).
+template <class G>
+void get_values(const G& m, std::size_t n, ModelCoding coding, const std::vector<std::uint8_t>& stream, std::size_t at,
+                std::vector<double>& mean, std::vector<double>& sd, EncodedGrid& mean_code, EncodedGrid& std_code,
+                const std::string& what) {
+  const ModelEncoding e = coding.encoding;
+  const bool typed = !coding.deflate && (e == ModelEncoding::kFloat32 || e == ModelEncoding::kFloat64);
+  if (typed && !m.payload().empty()) bad(what + ": " + to_string(e) + " without deflate needs an empty payload");
+  if (e == ModelEncoding::kFloat32 && typed) {
+    if (m.mean32().size() != n || m.std32().size() != n || !m.mean64().empty() || !m.std64().empty()) {
+      bad(what + ": FLOAT32_MEAN_STD needs mean32/std32 of " + std::to_string(n) + " values and empty mean64/std64");
+    }
+    mean.assign(m.mean32().begin(), m.mean32().end());
+    sd.assign(m.std32().begin(), m.std32().end());
+    return;
+  }
+  if (e == ModelEncoding::kFloat64 && typed) {
+    if (m.mean64().size() != n || m.std64().size() != n || !m.mean32().empty() || !m.std32().empty()) {
+      bad(what + ": FLOAT64_MEAN_STD needs mean64/std64 of " + std::to_string(n) + " values and empty mean32/std32");
+    }
+    mean = m.mean64();
+    sd = m.std64();
+    return;
+  }
+  if (!m.mean32().empty() || !m.std32().empty() || !m.mean64().empty() || !m.std64().empty())
+    bad(what + ": " + to_string(coding) + " carries its values in payload: mean32/std32/mean64/std64 must be empty");
+  const std::size_t w = bytes_per_value(e), expected = 2 * n * w;
+  std::vector<std::uint8_t> bytes =
+      coding.deflate ? std::vector<std::uint8_t>(stream.begin() + static_cast<std::ptrdiff_t>(at), stream.end()) : m.payload();
+  if (bytes.size() != expected)
+    bad(what + ": " + to_string(e) + " payload of " + std::to_string(bytes.size()) + " bytes, " + std::to_string(n) +
+        " cells need " + std::to_string(expected));
+  if (coding.deflate && quantized(e)) {
+    undo_difference_filter(bytes.data(), n);
+    undo_difference_filter(bytes.data() + n, n);
+  }
+  mean_code.encoding = std_code.encoding = e;
+  mean_code.bytes.assign(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(n * w));
+  std_code.bytes.assign(bytes.begin() + static_cast<std::ptrdiff_t>(n * w), bytes.end());
+  if (quantized(e)) {
+    mean_code.offset = m.mean_offset();
+    mean_code.scale = m.mean_scale();
+    std_code.offset = m.std_offset();
+    std_code.scale = m.std_scale();
+  }
+  try {
+    mean = decode_grid(mean_code);
+    sd = decode_grid(std_code);
+  } catch (const std::invalid_argument& x) {
+    bad(what + ": " + x.what());
+  }
+}
+}  // namespace
+
 aquafel_idl::ModelGrid to_idl(const ZoneModel& m, ModelCoding coding, std::uint64_t version, std::int64_t tick) {
   if (m.mean.size() != m.cells.size() || m.stddev.size() != m.cells.size()) {
     throw std::invalid_argument("to_idl(ZoneModel): cells, mean and stddev sizes differ");
   }
+  for (const ModelLayer& l : m.extra)
+    if (l.mean.size() != m.cells.size() || l.stddev.size() != m.cells.size())
+      throw std::invalid_argument("to_idl(ZoneModel): a further parameter's grid does not match the cells");
+  if (m.extra.size() > kMaxModelLayers)
+    throw std::invalid_argument("to_idl(ZoneModel): more than " + std::to_string(kMaxModelLayers) + " further parameters");
   const ModelEncoding e = coding.encoding;
   if (m.relative != (e == ModelEncoding::kQ8Delta))
     throw std::invalid_argument(m.relative ? std::string("to_idl(ZoneModel): a relative (q8-delta) model cannot travel as ") + to_string(e)
@@ -390,36 +491,12 @@ aquafel_idl::ModelGrid to_idl(const ZoneModel& m, ModelCoding coding, std::uint6
   o.cell_count(static_cast<std::int32_t>(m.cells.size()));
   if (!coding.deflate) o.cell_runs(encode_runs(m.cells));
   o.encoding(idl_encoding(e));
-  if (!coding.deflate && e == ModelEncoding::kFloat32) {
-    o.mean32().reserve(m.mean.size());
-    o.std32().reserve(m.stddev.size());
-    for (double v : m.mean) o.mean32().push_back(narrow(v));
-    for (double v : m.stddev) o.std32().push_back(narrow(v));
-    return o;
-  }
-  if (!coding.deflate && e == ModelEncoding::kFloat64) {
-    o.mean64(m.mean);
-    o.std64(m.stddev);
-    return o;
-  }
-  const EncodedGrid mc = codes_of(m.mean_code, m.mean, e), sc = codes_of(m.std_code, m.stddev, e);
-  std::vector<std::uint8_t> payload = mc.bytes;
-  payload.insert(payload.end(), sc.bytes.begin(), sc.bytes.end());
-  if (coding.deflate && quantized(e)) {
-    difference_filter(payload.data(), mc.bytes.size());
-    difference_filter(payload.data() + mc.bytes.size(), sc.bytes.size());
-  }
-  o.mean_offset(mc.offset);
-  o.mean_scale(mc.scale);
-  o.std_offset(sc.offset);
-  o.std_scale(sc.scale);
   o.deflated(coding.deflate);
-  if (coding.deflate) {
-    std::vector<std::uint8_t> stream = packed_runs(encode_runs(m.cells));
-    stream.insert(stream.end(), payload.begin(), payload.end());
-    o.payload(deflate_bytes(stream));
-  } else {
-    o.payload(std::move(payload));
+  put_values(o, m.mean, m.stddev, m.mean_code, m.std_code, coding, &m.cells);
+  for (const ModelLayer& l : m.extra) {
+    aquafel_idl::ModelLayerGrid g;
+    put_values(g, l.mean, l.stddev, l.mean_code, l.std_code, coding, nullptr);
+    o.extra().push_back(std::move(g));
   }
   return o;
 }
@@ -439,6 +516,8 @@ ZoneModel from_idl(const aquafel_idl::ModelGrid& m) {
   if (m.cell_count() < 0) bad("ModelGrid: negative cell_count");
   if (m.cell_count() > kMaxModelCells)
     bad("ModelGrid: cell_count " + std::to_string(m.cell_count()) + " beyond " + std::to_string(kMaxModelCells));
+  if (m.extra().size() > kMaxModelLayers)
+    bad("ModelGrid: " + std::to_string(m.extra().size()) + " further parameters, at most " + std::to_string(kMaxModelLayers));
   ZoneModel o;
   o.zone = m.zone();
   if (!std::isfinite(m.drift_x()) || !std::isfinite(m.drift_y())) bad("ModelGrid: the drift is not finite");
@@ -448,63 +527,26 @@ ZoneModel from_idl(const aquafel_idl::ModelGrid& m) {
   const ModelEncoding e = encoding_of(m);
   // Deflated: the stream holds the cell runs, then the codes (at most 20 bytes per cell of runs).
   const std::size_t n = static_cast<std::size_t>(m.cell_count());
+  const std::size_t codes = 2 * n * bytes_per_value(e);
   std::vector<std::uint8_t> stream;
   std::size_t at = 0;
   if (m.deflated()) {
     if (!m.cell_runs().empty()) bad("ModelGrid: a deflated grid carries its cell runs in the payload: cell_runs must be empty");
-    stream = inflate_bytes(m.payload(), 10 + 20 * n + 2 * n * bytes_per_value(e));
+    stream = inflate_bytes(m.payload(), 10 + 20 * n + codes);
     o.cells = decode_runs(unpacked_runs(stream, at, n), m.cell_count());
   } else {
     o.cells = decode_runs(m.cell_runs(), m.cell_count());
   }
   o.coding = ModelCoding{e, m.deflated()};
   o.relative = e == ModelEncoding::kQ8Delta;
-  const bool typed = !m.deflated() && (e == ModelEncoding::kFloat32 || e == ModelEncoding::kFloat64);
-  if (typed && !m.payload().empty()) bad(std::string("ModelGrid: ") + to_string(e) + " without deflate needs an empty payload");
-  if (e == ModelEncoding::kFloat32 && typed) {
-    if (m.mean32().size() != n || m.std32().size() != n || !m.mean64().empty() || !m.std64().empty()) {
-      bad("ModelGrid: FLOAT32_MEAN_STD needs mean32/std32 of " + std::to_string(n) +
-          " values and empty mean64/std64");
-    }
-    o.mean.assign(m.mean32().begin(), m.mean32().end());
-    o.stddev.assign(m.std32().begin(), m.std32().end());
-    return o;
-  }
-  if (e == ModelEncoding::kFloat64 && typed) {
-    if (m.mean64().size() != n || m.std64().size() != n || !m.mean32().empty() || !m.std32().empty()) {
-      bad("ModelGrid: FLOAT64_MEAN_STD needs mean64/std64 of " + std::to_string(n) +
-          " values and empty mean32/std32");
-    }
-    o.mean = m.mean64();
-    o.stddev = m.std64();
-    return o;
-  }
-  if (!m.mean32().empty() || !m.std32().empty() || !m.mean64().empty() || !m.std64().empty())
-    bad(std::string("ModelGrid: ") + to_string(o.coding) + " carries its values in payload: mean32/std32/mean64/std64 must be empty");
-  const std::size_t w = bytes_per_value(e), expected = 2 * n * w;
-  std::vector<std::uint8_t> bytes =
-      m.deflated() ? std::vector<std::uint8_t>(stream.begin() + static_cast<std::ptrdiff_t>(at), stream.end()) : m.payload();
-  if (bytes.size() != expected)
-    bad(std::string("ModelGrid: ") + to_string(e) + " payload of " + std::to_string(bytes.size()) + " bytes, " +
-        std::to_string(n) + " cells need " + std::to_string(expected));
-  if (m.deflated() && quantized(e)) {
-    undo_difference_filter(bytes.data(), n);
-    undo_difference_filter(bytes.data() + n, n);
-  }
-  o.mean_code.encoding = o.std_code.encoding = e;
-  o.mean_code.bytes.assign(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(n * w));
-  o.std_code.bytes.assign(bytes.begin() + static_cast<std::ptrdiff_t>(n * w), bytes.end());
-  if (quantized(e)) {
-    o.mean_code.offset = m.mean_offset();
-    o.mean_code.scale = m.mean_scale();
-    o.std_code.offset = m.std_offset();
-    o.std_code.scale = m.std_scale();
-  }
-  try {
-    o.mean = decode_grid(o.mean_code);
-    o.stddev = decode_grid(o.std_code);
-  } catch (const std::invalid_argument& x) {
-    bad(std::string("ModelGrid: ") + x.what());
+  get_values(m, n, o.coding, stream, at, o.mean, o.stddev, o.mean_code, o.std_code, "ModelGrid");
+  for (std::size_t k = 0; k < m.extra().size(); ++k) {
+    const aquafel_idl::ModelLayerGrid& g = m.extra()[k];
+    ModelLayer l;
+    const std::vector<std::uint8_t> layer = m.deflated() ? inflate_bytes(g.payload(), codes) : std::vector<std::uint8_t>{};
+    get_values(g, n, o.coding, layer, 0, l.mean, l.stddev, l.mean_code, l.std_code,
+               "ModelGrid parameter " + std::to_string(k + 1));
+    o.extra.push_back(std::move(l));
   }
   return o;
 }

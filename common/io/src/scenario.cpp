@@ -222,6 +222,85 @@ FaultSpec parse_fault(const std::string& text, int vehicles, bool federated) {
   return f;
 }
 
+/// One ground truth (`truth:`, or a parameter's) at `t`, reported as `w`.
+void parse_truth(Ctx& c, const YAML::Node& t, const std::string& w, const std::filesystem::path& base, int vehicles,
+                 TruthSpec& ts) {
+  const bool is_map =
+      check_keys(c, t, w, {"peaks", "generate", "grid", "file", "seed_line", "drift"});
+  // Moving pollution: the peaks of a Shekel truth drift (truth.drift, or truth.generate.drift).
+  auto read_drift = [&](const YAML::Node& d, const std::string& where) {
+    if (!d.IsDefined()) return;
+    if (!check_keys(c, d, where, {"speed_mps", "heading_deg"})) return;
+    if (!d["speed_mps"].IsDefined()) c.add(d, where + " needs speed_mps");
+    get(c, d, "speed_mps", &ts.drift.speed_mps, where);
+    get(c, d, "heading_deg", &ts.drift.heading_deg, where);
+    if (!(ts.drift.speed_mps >= 0) || !std::isfinite(ts.drift.speed_mps))
+      c.add(d["speed_mps"], where + ".speed_mps must be a number >= 0");
+    if (!std::isfinite(ts.drift.heading_deg)) c.add(d["heading_deg"], where + ".heading_deg must be a number");
+  };
+  if (is_map) {
+    read_drift(t["drift"], w + ".drift");
+    if (t["generate"].IsDefined() && t["generate"].IsMap()) read_drift(t["generate"]["drift"], w + ".generate.drift");
+    if (t["drift"].IsDefined() && t["generate"].IsDefined() && t["generate"]["drift"].IsDefined())
+      c.add(t, "'" + w + "' has two drifts (" + w + ".drift and " + w + ".generate.drift): give one");
+    if (t["grid"].IsDefined() && t["drift"].IsDefined())
+      c.add(t["drift"], w + ".drift needs a Shekel truth (peaks, generate or file), not a grid");
+  }
+  int sources = 0;
+  for (const char* k : {"peaks", "generate", "grid", "file"})
+    sources += is_map && t[k].IsDefined();
+  if (sources > 1) c.add(t, "'" + w + "' needs exactly one of peaks, generate, grid, file");
+  if (!is_map) {
+    // reported by check_keys
+  } else if (t["peaks"].IsDefined()) {
+    if (!t["peaks"].IsSequence() || t["peaks"].size() == 0)
+      c.add(t["peaks"], "'" + w + ".peaks' must be a non-empty list of {x, y, c}");
+    for (const auto& p : t["peaks"]) {
+      ShekelPeak k;
+      if (!get(c, p, "x", &k.x) || !get(c, p, "y", &k.y) || !get(c, p, "c", &k.c) || !(k.c > 0))
+        c.add(p, "each peak needs numeric x, y (cells) and c > 0");
+      else ts.peaks.push_back(k);
+    }
+  } else if (t["generate"].IsDefined()) {
+    check_keys(c, t["generate"], w + ".generate", {"seed", "scale", "drift"});
+    std::uint64_t seed = 1;
+    get(c, t["generate"], "seed", &seed, w + ".generate");
+    ts.seed = seed;
+    if (get(c, t["generate"], "scale", &ts.scale, w + ".generate") && !(ts.scale > 0))
+      c.add(t["generate"]["scale"], w + ".generate.scale must be > 0");
+  } else if (t["grid"].IsDefined()) {
+    std::string g;
+    get(c, t, "grid", &g, w);
+    ts.grid_path = std::filesystem::path(g).is_absolute() ? g : (base / g).string();
+  } else if (t["file"].IsDefined()) {
+    std::string f;
+    get(c, t, "file", &f, w);
+    std::uint64_t want = 0;
+    get(c, t, "seed_line", &want, w);
+    const std::string path = std::filesystem::path(f).is_absolute() ? f : (base / f).string();
+    try {
+      for (const auto& r : load_truths_jsonl(path))
+        if (r.vehicles == vehicles && (want == 0 || r.seed == want)) {
+          ts.peaks = r.peaks;
+          break;
+        }
+      if (ts.peaks.empty()) c.add(t, "no ground truth for " + std::to_string(vehicles) + " vehicles in " + path);
+    } catch (const std::exception& e) {
+      c.add(t, e.what());
+    }
+  } else {
+    c.add(t, "'" + w + "' needs one of peaks, generate, grid, file");
+  }
+}
+
+void set_first_truth(Scenario& s, const TruthSpec& t) {
+  s.peaks = t.peaks;
+  s.truth_seed = t.seed;
+  s.truth_scale = t.scale;
+  s.truth_grid_path = t.grid_path;
+  s.truth_drift = t.drift;
+}
+
 Scenario parse_scenario(const std::string& text, const std::string& source) {
   YAML::Node root;
   try {
@@ -237,7 +316,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   if (!c.problems.empty()) throw std::runtime_error(join_lines(c.problems));
   check_keys(c, root, "the scenario",
              {"name", "description", "map", "cell_size_m", "vehicles", "planner", "profile",
-              "distances_km", "truth", "seed", "starts", "clock", "dds", "protocol", "topology", "mission", "model", "faults",
+              "distances_km", "truth", "parameters", "seed", "starts", "clock", "dds", "protocol", "topology", "mission", "model", "faults",
               "sensor"});
   get(c, root, "name", &s.name);
   if (s.name.empty()) s.name = std::filesystem::path(source).stem().string();
@@ -308,76 +387,45 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
         }
       }
   }
-  const auto t = root["truth"];
-  if (!t.IsDefined()) {
+  if (root["parameters"].IsDefined()) {
+    // Several water parameters, each with its own truth: the first is the scenario's truth.
+    const auto ps = root["parameters"];
+    if (root["truth"].IsDefined()) c.add(root["truth"], "give the truth of each of 'parameters', not a top-level 'truth'");
+    if (!ps.IsSequence() || ps.size() == 0 || ps.size() > 8) c.add(ps, "'parameters' must be a list of 1..8 {name, truth, range, weight, worse, field}");
+    else
+      for (std::size_t k = 0; k < ps.size(); ++k) {
+        const auto p = ps[k];
+        const std::string w = "parameters[" + std::to_string(k) + "]";
+        if (!check_keys(c, p, w, {"name", "truth", "range", "weight", "worse", "field"})) continue;
+        WaterParameter wp;
+        if (!get(c, p, "name", &wp.name, w)) c.add(p, w + " needs a name");
+        get(c, p, "weight", &wp.weight, w);
+        std::vector<double> r;
+        if (get(c, p, "range", &r, w)) {
+          if (r.size() != 2 || !(r[0] < r[1])) c.add(p["range"], w + ".range must be [lo, hi] with lo < hi");
+          else wp.lo = r[0], wp.hi = r[1];
+        }
+        std::string worse = "high";
+        get(c, p, "worse", &worse, w);
+        if (worse != "high" && worse != "low") c.add(p["worse"], w + ".worse must be high or low, not '" + worse + "'");
+        wp.low_is_worse = worse == "low";
+        s.mission.gp.parameters.push_back(wp);
+        std::string field = wp.name;
+        get(c, p, "field", &field, w);
+        s.sensor_fields.push_back(field);
+        TruthSpec ts;
+        if (!p["truth"].IsDefined()) c.add(p, w + " needs a truth (peaks, generate, grid or file)");
+        else parse_truth(c, p["truth"], w + ".truth", base, vehicles, ts);
+        if (k == 0) set_first_truth(s, ts);
+        else s.more_truths.push_back(ts);
+      }
+    for (const std::string& q : validate_parameters(s.mission.gp.parameters)) c.add(ps, q);
+  } else if (!root["truth"].IsDefined()) {
     c.add(root, "missing 'truth' (peaks, generate or grid)");
   } else {
-    const bool is_map =
-        check_keys(c, t, "truth", {"peaks", "generate", "grid", "file", "seed_line", "drift"});
-    // Moving pollution: the peaks of a Shekel truth drift (truth.drift, or truth.generate.drift).
-    auto read_drift = [&](const YAML::Node& d, const std::string& where) {
-      if (!d.IsDefined()) return;
-      if (!check_keys(c, d, where, {"speed_mps", "heading_deg"})) return;
-      if (!d["speed_mps"].IsDefined()) c.add(d, where + " needs speed_mps");
-      get(c, d, "speed_mps", &s.truth_drift.speed_mps, where);
-      get(c, d, "heading_deg", &s.truth_drift.heading_deg, where);
-      if (!(s.truth_drift.speed_mps >= 0) || !std::isfinite(s.truth_drift.speed_mps))
-        c.add(d["speed_mps"], where + ".speed_mps must be a number >= 0");
-      if (!std::isfinite(s.truth_drift.heading_deg)) c.add(d["heading_deg"], where + ".heading_deg must be a number");
-    };
-    if (is_map) {
-      read_drift(t["drift"], "truth.drift");
-      if (t["generate"].IsDefined() && t["generate"].IsMap()) read_drift(t["generate"]["drift"], "truth.generate.drift");
-      if (t["drift"].IsDefined() && t["generate"].IsDefined() && t["generate"]["drift"].IsDefined())
-        c.add(t, "'truth' has two drifts (truth.drift and truth.generate.drift): give one");
-      if (t["grid"].IsDefined() && t["drift"].IsDefined())
-        c.add(t["drift"], "truth.drift needs a Shekel truth (peaks, generate or file), not a grid");
-    }
-    int sources = 0;
-    for (const char* k : {"peaks", "generate", "grid", "file"})
-      sources += is_map && t[k].IsDefined();
-    if (sources > 1) c.add(t, "'truth' needs exactly one of peaks, generate, grid, file");
-    if (!is_map) {
-      // reported by check_keys
-    } else if (t["peaks"].IsDefined()) {
-      if (!t["peaks"].IsSequence() || t["peaks"].size() == 0)
-        c.add(t["peaks"], "'truth.peaks' must be a non-empty list of {x, y, c}");
-      for (const auto& p : t["peaks"]) {
-        ShekelPeak k;
-        if (!get(c, p, "x", &k.x) || !get(c, p, "y", &k.y) || !get(c, p, "c", &k.c) || !(k.c > 0))
-          c.add(p, "each peak needs numeric x, y (cells) and c > 0");
-        else s.peaks.push_back(k);
-      }
-    } else if (t["generate"].IsDefined()) {
-      check_keys(c, t["generate"], "truth.generate", {"seed", "scale", "drift"});
-      std::uint64_t ts = 1;
-      get(c, t["generate"], "seed", &ts, "truth.generate");
-      s.truth_seed = ts;
-      if (get(c, t["generate"], "scale", &s.truth_scale, "truth.generate") && !(s.truth_scale > 0))
-        c.add(t["generate"]["scale"], "truth.generate.scale must be > 0");
-    } else if (t["grid"].IsDefined()) {
-      std::string g;
-      get(c, t, "grid", &g, "truth");
-      s.truth_grid_path = std::filesystem::path(g).is_absolute() ? g : (base / g).string();
-    } else if (t["file"].IsDefined()) {
-      std::string f;
-      get(c, t, "file", &f, "truth");
-      std::uint64_t want = 0;
-      get(c, t, "seed_line", &want, "truth");
-      const std::string path = std::filesystem::path(f).is_absolute() ? f : (base / f).string();
-      try {
-        for (const auto& r : load_truths_jsonl(path))
-          if (r.vehicles == vehicles && (want == 0 || r.seed == want)) {
-            s.peaks = r.peaks;
-            break;
-          }
-        if (s.peaks.empty()) c.add(t, "no ground truth for " + std::to_string(vehicles) + " vehicles in " + path);
-      } catch (const std::exception& e) {
-        c.add(t, e.what());
-      }
-    } else {
-      c.add(t, "'truth' needs one of peaks, generate, grid, file");
-    }
+    TruthSpec ts;
+    parse_truth(c, root["truth"], "truth", base, vehicles, ts);
+    set_first_truth(s, ts);
   }
   if (root["clock"].IsDefined()) {
     const auto k = root["clock"];
@@ -528,19 +576,38 @@ Vec2 truth_drift(const Scenario& s) {
   return drift_velocity(s.truth_drift.speed_mps, s.truth_drift.heading_deg, s.clock.speed_mps);
 }
 
-GroundTruth scenario_truth(const Scenario& s, const LakeMap& map) {
-  if (!s.truth_grid_path.empty()) return load_truth_grid_csv(s.truth_grid_path, map);
-  if (s.truth_seed) {
+namespace {
+GroundTruth truth_of(const Scenario& s, const TruthSpec& t, const LakeMap& map) {
+  const Vec2 drift = drift_velocity(t.drift.speed_mps, t.drift.heading_deg, s.clock.speed_mps);
+  if (!t.grid_path.empty()) return load_truth_grid_csv(t.grid_path, map);
+  if (t.seed) {
     TruthGeneratorConfig g;
     g.vehicles = s.mission.vehicles;
-    g.seed = *s.truth_seed;
+    g.seed = *t.seed;
     g.peaks_up_to_fleet_size = s.mission.profile == Profile::kPaper;
-    g.c_min *= s.truth_scale * s.truth_scale;
-    g.c_max *= s.truth_scale * s.truth_scale;
-    g.inlet_radius *= s.truth_scale;
-    return shekel_truth(map, generate_peaks(map, g), truth_drift(s));
+    g.c_min *= t.scale * t.scale;
+    g.c_max *= t.scale * t.scale;
+    g.inlet_radius *= t.scale;
+    return shekel_truth(map, generate_peaks(map, g), drift);
   }
-  return shekel_truth(map, s.peaks, truth_drift(s));
+  return shekel_truth(map, t.peaks, drift);
+}
+}  // namespace
+
+GroundTruth scenario_truth(const Scenario& s, const LakeMap& map) {
+  TruthSpec first;
+  first.peaks = s.peaks;
+  first.seed = s.truth_seed;
+  first.scale = s.truth_scale;
+  first.grid_path = s.truth_grid_path;
+  first.drift = s.truth_drift;
+  return truth_of(s, first, map);
+}
+
+std::vector<GroundTruth> scenario_truths(const Scenario& s, const LakeMap& map) {
+  std::vector<GroundTruth> out{scenario_truth(s, map)};
+  for (const TruthSpec& t : s.more_truths) out.push_back(truth_of(s, t, map));
+  return out;
 }
 
 }  // namespace aquafel::io

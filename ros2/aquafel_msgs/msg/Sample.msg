@@ -10,3 +10,4 @@ float64 value
 float64 clock    # when: the mission clock (cells a boat at the mission's speed travels by then)
 int32 learner    # who fits it: -1 the server, k zone node k
 uint8[<=4096] payload    # further sensor data (scenario sensor.payload_bytes); empty by default
+float64[<=7] more    # several water parameters: the values of parameters 1..K-1

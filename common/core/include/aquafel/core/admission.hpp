@@ -29,6 +29,7 @@ inline constexpr const char* kIdentityMismatch = "identity_mismatch";  ///< writ
 inline constexpr const char* kUnknownWriter = "unknown_writer";        ///< no identity for the writer
 inline constexpr const char* kUnknownVehicle = "unknown_vehicle";
 inline constexpr const char* kNonFinite = "non_finite";
+inline constexpr const char* kWrongValues = "wrong_value_count";       ///< not one value per water parameter
 inline constexpr const char* kOffLake = "off_lake";
 inline constexpr const char* kOutOfRange = "out_of_range";             ///< outside scenario sensor.range
 inline constexpr const char* kTooFast = "too_fast";                    ///< position jump beyond the vehicle's speed

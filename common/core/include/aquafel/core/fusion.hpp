@@ -22,6 +22,12 @@ enum class FusionMode {
   kRobustBcm,
 };
 
+/// One further water parameter's grids of a zone model (ZoneModel::extra).
+struct ModelLayer {
+  std::vector<double> mean, stddev;
+  EncodedGrid mean_code, std_code;
+};
+
 /// One zone node's model: values on a subset of water cells.
 struct ZoneModel {
   int zone = -1;
@@ -40,7 +46,14 @@ struct ZoneModel {
   Vec2 drift;
   double drift_gain = 0.0;  ///< the estimate's log-likelihood gain over no drift (its evidence)
   double clock = 0.0;  ///< the mission clock the zone's learner describes (its newest sample's)
+  /// Several water parameters: parameters 1..K-1 on the same cells, encoded the same way
+  /// (mean / stddev above are parameter 0's).
+  std::vector<ModelLayer> extra;
 };
+
+/// Parameter k's model of a zone: the zone model with parameter k's grids as its mean / stddev
+/// (and no extra layers).
+ZoneModel parameter_model(const ZoneModel& z, int k);
 
 /// Fuses in place: `mean`/`stddev` hold the exploration model on all water cells on entry and
 /// the final map on return. `variance_floor` guards divisions (the GP's noise term).

@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "aquafel/core/parameters.hpp"
+
 #include "aquafel/core/types.hpp"
 
 namespace aquafel {
@@ -56,6 +58,10 @@ struct GpConfig {
   int drift_speeds = 5;          ///< speeds searched in (0, drift_max], with 0
   int drift_headings = 16;       ///< headings searched per speed
   double drift_refit_growth = 0.25;  ///< re-estimate when the samples grew by this fraction
+  /// The water-quality parameters each sample carries (parameters.hpp; empty = one unnamed
+  /// parameter): a learner keeps one model per parameter and steers by their contamination index.
+  std::vector<WaterParameter> parameters;
+  int num_parameters() const { return parameter_count(parameters); }
   /// Every problem at once; empty when valid.
   std::vector<std::string> validate() const;
 };

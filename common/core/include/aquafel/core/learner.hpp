@@ -3,7 +3,10 @@
 /// the samples it was given (one value per cell), refits after every sample as the authors' code
 /// does, and gives the argmax of mean and std over a region of interest. The model behind it is
 /// GpConfig::backend: the dense GaussianProcess (default) or the sparse Gmrf on the water cells;
-/// the API is the same for both. Under the GMRF, length_scale() is range / 2, the RBF
+/// the API is the same for both. With several water parameters (GpConfig::parameters) it keeps
+/// one model per parameter, each fitted by ML-II on its own values; maxima, predict_lake(mean,
+/// std) and mean_on_lake() are then of the contamination index (parameters.hpp) and the
+/// parameter-k overloads give each model. Under the GMRF, length_scale() is range / 2, the RBF
 /// length-scale with the same correlation (~0.14) at the Matérn practical range, so the sampling
 /// rule (Eq. s) keeps its meaning; the length-scale bounds map to range bounds the same way.
 #include <functional>
@@ -30,9 +33,12 @@ class Learner {
   /// Adds without refitting (e.g. exploration data a zone node starts from).
   void add(const Sample& s);
   int num_samples() const;
+  int num_parameters() const;
   int num_fits() const { return fits_; }
   int num_evaluations() const { return evaluations_; }
+  /// The shortest of the parameters' fitted length-scales (the one of a single parameter).
   double length_scale() const;
+  double length_scale(int k) const;  ///< parameter k's
   GpBackend backend() const { return backend_kind_; }
   /// The dense model; throws std::logic_error under the GMRF backend.
   const GaussianProcess& gp() const;
@@ -45,12 +51,15 @@ class Learner {
   Maxima update_maxima();
   /// Argmax per sub-region (e.g. per zone) from one prediction over the whole lake.
   std::vector<Maxima> maxima_per_region(const std::vector<std::vector<int>>& regions);
-  /// Mean and std on every water cell.
+  /// Mean and std of the contamination index on every water cell (one parameter: its own).
   void predict_lake(std::vector<double>& mean, std::vector<double>& stddev);
-  /// Mean and std on given water indices.
-  void predict_cells(const std::vector<int>& cells, std::vector<double>& mean,
+  /// Parameter k's mean and std on every water cell, and on given water indices.
+  void predict_lake(int k, std::vector<double>& mean, std::vector<double>& stddev);
+  void predict_cells(int k, const std::vector<int>& cells, std::vector<double>& mean,
                      std::vector<double>& stddev);
+  /// The contamination index's mean on every water cell, and parameter k's.
   std::vector<double> mean_on_lake() const;
+  std::vector<double> mean_on_lake(int k) const;
 
   /// Wall seconds of each model refresh: the first prediction (maxima, lake or cells) after new
   /// samples or a fit, i.e. bringing mean and std up to date (GMRF: refactorisation, solve,
@@ -82,13 +91,15 @@ class Learner {
   int rebuild();
   Sample advected(const Sample& s) const;  ///< where the field has carried s by built_clock_
   void timed(const std::function<void()>& predict);
+  void predict_region_index(std::vector<double>& mean, std::vector<double>& sd);
+  void predict_lake_index(std::vector<double>& mean, std::vector<double>& sd);
   class Backend;
   class DenseBackend;
   class GmrfBackend;
   const LakeMap* map_;
   std::vector<int> region_;
   GpBackend backend_kind_;
-  std::unique_ptr<Backend> model_;
+  std::vector<std::unique_ptr<Backend>> models_;  ///< one per water parameter
   bool changed_ = true;  ///< samples or a fit since the last prediction
   std::vector<double> refresh_s_;
   int fits_ = 0;
@@ -126,9 +137,10 @@ Vec2 zone_drift(const LakeMap& map, const std::vector<Sample>& samples, const st
 /// The model of a sample set fitted once, on every water cell: a whole-lake Learner given the
 /// samples in order with one fit after the last. q8-delta's reference (model_encoding.hpp): the
 /// server (its exploration samples) and each zone node (the same samples, its exploration data)
-/// compute it with this one function, so both sides hold the same values bit for bit.
+/// compute it with this one function, so both sides hold the same values bit for bit. One map
+/// per water parameter.
 void exploration_model(const LakeMap& map, const GpConfig& gp, const std::vector<Sample>& samples,
-                       std::vector<double>& mean, std::vector<double>& stddev);
+                       std::vector<std::vector<double>>& mean, std::vector<std::vector<double>>& stddev);
 
 /// The monotonic clock (seconds) learners time their refreshes with (refresh_seconds). The core
 /// reads no clock of its own: the edges set it (common/io does at start-up); unset, refreshes

@@ -33,8 +33,11 @@ struct Sample {
   std::uint64_t seq = 0;
   std::int64_t tick = 0;
   Vec2 position;   ///< where it was taken
-  double value = 0.0;
+  double value = 0.0;  ///< the first (or only) parameter's reading
   double clock = 0.0;  ///< when: the mission clock (VehicleAgent::clock)
+  /// Several parameters (GpConfig::parameters): the readings of parameters 1..K-1.
+  std::vector<double> extra;
+  double value_of(int k) const { return k == 0 ? value : extra.at(static_cast<std::size_t>(k - 1)); }
   Cell cell() const { return cell_of(position); }
 };
 

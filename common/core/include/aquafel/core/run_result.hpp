@@ -38,7 +38,9 @@ struct ModelStats {
 
 struct RunResult {
   Status status;
-  std::vector<double> mean, stddev;       ///< final map on the water cells
+  std::vector<double> mean, stddev;       ///< final map on the water cells (the first parameter's)
+  /// Several water parameters: the final maps of parameters 1..K-1.
+  std::vector<std::vector<double>> extra_mean, extra_stddev;
   std::vector<double> exploration_mean;   ///< central model at the phase switch (AquaFeL)
   std::vector<std::vector<Vec2>> tracks;  ///< per vehicle
   std::vector<Sample> taken;              ///< every sample the vehicles took (position, value), in order
@@ -63,5 +65,8 @@ struct RunResult {
   double map_clock = 0.0;
 };
 
+/// Parameter k's final map of a run (k = 0: mean / stddev).
+const std::vector<double>& parameter_mean(const RunResult& r, int k);
+const std::vector<double>& parameter_stddev(const RunResult& r, int k);
 
 }  // namespace aquafel

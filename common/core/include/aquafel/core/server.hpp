@@ -25,10 +25,12 @@ namespace aquafel {
 enum class Step { kMove, kSample, kSwitch, kFinish };
 
 /// Why a sample cannot be learned from ("" = valid): unknown vehicle, non-finite value or
-/// position, or a position off the lake. Shared by the server and the zone nodes.
-std::string check_sample(const LakeMap& map, int vehicles, const Sample& s);
+/// position, a position off the lake, or not one value per water parameter (`parameters`).
+/// Shared by the server and the zone nodes.
+std::string check_sample(const LakeMap& map, int vehicles, const Sample& s, int parameters = 1);
 /// As check_sample, with the reason key (aquafel/core/admission.hpp): {"", ""} when valid.
-std::pair<std::string, std::string> classify_sample(const LakeMap& map, int vehicles, const Sample& s);
+std::pair<std::string, std::string> classify_sample(const LakeMap& map, int vehicles, const Sample& s,
+                                                    int parameters = 1);
 enum class Phase { kExploration, kExploitation, kDone };
 
 class MissionServer {
@@ -82,8 +84,10 @@ class MissionServer {
   /// A zone node's model (replaces the zone's previous one). A relative (q8-delta) model gets
   /// the exploration model, computed as the zone nodes do (exploration_model), added back.
   void on_zone_model(const ZoneModel& m);
-  /// The final water-quality map (mean, std on every water cell).
+  /// The final water-quality map (mean, std on every water cell) of the first water parameter,
+  /// and with several parameters each one's (final_maps: index k = parameter k).
   void final_map(std::vector<double>& mean, std::vector<double>& stddev);
+  void final_maps(std::vector<std::vector<double>>& mean, std::vector<std::vector<double>>& stddev);
   /// The current estimate's mean on the lake (for checkpoints), fusing the zone models given.
   std::vector<double> current_mean(const std::vector<ZoneModel>& zone_models);
 
@@ -131,7 +135,7 @@ class MissionServer {
   ZonePlan plan_;
   std::vector<ZoneModel> zone_models_;
   /// q8-delta's reference: exploration_model(central_samples_), for reference_of_ samples.
-  std::vector<double> reference_mean_, reference_sd_;
+  std::vector<std::vector<double>> reference_mean_, reference_sd_;  ///< per water parameter
   std::size_t reference_of_ = 0;
   bool has_reference_ = false;
   /// A q8-delta model with the exploration model added back (others unchanged).

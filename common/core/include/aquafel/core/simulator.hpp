@@ -24,6 +24,25 @@ class TruthSensor : public Sensor {
   const GroundTruth* truth_;
 };
 
+/// Sensor of several water parameters: truths[k] is parameter k's ground truth.
+class TruthsSensor : public Sensor {
+ public:
+  explicit TruthsSensor(std::vector<const GroundTruth*> truths) : truths_(std::move(truths)) {}
+  double read(Vec2 p) override { return truths_.at(0)->sample(p); }
+  double read_at(Vec2 p, double clock) override { return truths_.at(0)->sample_at(p, clock); }
+  std::vector<double> read_more(Vec2 p, double clock) override {
+    std::vector<double> v;
+    for (std::size_t k = 1; k < truths_.size(); ++k) v.push_back(truths_[k]->sample_at(p, clock));
+    return v;
+  }
+
+ private:
+  std::vector<const GroundTruth*> truths_;
+};
+
+/// Pointers to each of `truths` (for TruthsSensor and simulate).
+std::vector<const GroundTruth*> truth_pointers(const std::vector<GroundTruth>& truths);
+
 /// Derived vehicle start positions (default table, projected into the safe area).
 std::vector<Vec2> mission_starts(const MissionConfig& config, const WaterKeeper& keeper);
 VehicleConfig vehicle_config(const MissionConfig& config, int vehicle);
@@ -55,6 +74,9 @@ void add_mission_roles(InMemoryBus& bus, const LakeMap& map, const MissionConfig
 
 /// Runs one mission to the end over the in-memory bus (no faults). Deterministic for a given config (seed included).
 RunResult simulate(const LakeMap& map, const GroundTruth& truth, const MissionConfig& config);
+/// Several water parameters (config.gp.parameters): truths[k] is parameter k's field; the
+/// checkpoints score the first parameter.
+RunResult simulate(const LakeMap& map, const std::vector<const GroundTruth*>& truths, const MissionConfig& config);
 
 /// The mission clock at the end of a run (its last sample's, or the lead vehicle's distance).
 double end_clock(const RunResult& run);
@@ -63,5 +85,8 @@ double end_clock(const RunResult& run);
 /// radius; a drifting truth where it has moved by then).
 RunMetrics score(const LakeMap& map, const GroundTruth& truth, const MissionConfig& config,
                  const RunResult& run);
+/// Parameter k's metrics: its map against its truth (ground-truth zones of that field).
+RunMetrics score_parameter(const LakeMap& map, const GroundTruth& truth, const MissionConfig& config,
+                           const RunResult& run, int k);
 
 }  // namespace aquafel

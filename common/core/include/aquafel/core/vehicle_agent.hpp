@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "aquafel/core/messages.hpp"
+#include "aquafel/core/parameters.hpp"
 #include "aquafel/core/random.hpp"
 #include "aquafel/core/water_keeper.hpp"
 
@@ -19,6 +20,13 @@ class Sensor {
   virtual double read_at(Vec2 position, double clock) {
     (void)clock;
     return read(position);
+  }
+  /// Several water parameters (GpConfig::parameters): the readings of parameters 1..K-1 at the
+  /// same place and clock as read_at's (parameter 0). None by default (one parameter).
+  virtual std::vector<double> read_more(Vec2 position, double clock) {
+    (void)position;
+    (void)clock;
+    return {};
   }
 };
 
@@ -40,6 +48,8 @@ struct VehicleConfig {
   /// at the coordinates of the first lane step instead of the start cell.
   bool lawnmower_first_sample_shifted = false;
   StreamConfig stream;
+  /// The water parameters: the PSO fitness (VehicleState::reading) is their contamination index.
+  std::vector<WaterParameter> parameters;
 };
 
 class VehicleAgent {
@@ -87,6 +97,8 @@ class VehicleAgent {
   /// `to`, or where the vehicle gets without crossing land (config_.keep_off_land).
   Vec2 off_land(Vec2 from, Vec2 to) const;
   double uniform(double hi) { return rng_.uniform(hi); }
+  /// The PSO fitness at p: the reading (one parameter) or the readings' contamination index.
+  double fitness_at(Vec2 p);
 
   int id_;
   const WaterKeeper* keeper_;

@@ -54,7 +54,7 @@ class ZoneNode {
   std::int64_t accepted_ = 0;
   std::vector<Sample> prior_;
   /// q8-delta's reference: exploration_model(prior_) on every water cell, for reference_of_ samples.
-  std::vector<double> reference_mean_, reference_sd_;
+  std::vector<std::vector<double>> reference_mean_, reference_sd_;  ///< per water parameter
   std::size_t reference_of_ = 0;
   bool has_reference_ = false;
   void encode(ZoneModel& z);

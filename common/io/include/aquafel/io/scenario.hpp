@@ -64,6 +64,18 @@ struct FaultSpec {
   bool needs_isolation() const { return kind != Kind::kKill; }
 };
 
+/// One ground truth as a scenario gives it (`truth:` or a parameter's `truth:`).
+struct TruthSpec {
+  std::vector<ShekelPeak> peaks;
+  std::optional<std::uint64_t> seed;
+  double scale = 1.0;
+  std::string grid_path;
+  struct Drift {
+    double speed_mps = 0.0;
+    double heading_deg = 0.0;
+  } drift;
+};
+
 struct Scenario {
   std::string name;
   std::string path;      ///< the file it was read from
@@ -79,10 +91,12 @@ struct Scenario {
   std::string truth_grid_path;
   /// Moving pollution (`truth.drift` or `truth.generate.drift`): the peaks drift at speed_mps
   /// towards compass heading heading_deg (0 north, 90 east). Zero: a static truth.
-  struct Drift {
-    double speed_mps = 0.0;
-    double heading_deg = 0.0;
-  } truth_drift;
+  TruthSpec::Drift truth_drift;
+  /// Several water parameters (`parameters: [{name, truth, range, weight, worse}]`, listed in
+  /// mission.gp.parameters): the truth fields above are the first one's, these the others'.
+  std::vector<TruthSpec> more_truths;
+  /// Each parameter's field in a multi-value sensor line (`field:`, default its name).
+  std::vector<std::string> sensor_fields;
   ClockConfig clock;
   DdsConfig dds;
   /// The protocol's liveliness timers (`protocol: {heartbeat_s, lease_s}`); the rest stays at
@@ -128,6 +142,8 @@ LakeMap scenario_map(const Scenario& s);
 /// dense GP's capacity (dense_gp_capacity_problem).
 MissionConfig scenario_mission(const Scenario& s, const LakeMap& map);
 GroundTruth scenario_truth(const Scenario& s, const LakeMap& map);
+/// Every water parameter's truth (one unless the scenario lists `parameters`).
+std::vector<GroundTruth> scenario_truths(const Scenario& s, const LakeMap& map);
 /// The scenario truth's drift in cells per unit of mission clock (zero: static).
 Vec2 truth_drift(const Scenario& s);
 
