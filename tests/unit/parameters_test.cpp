@@ -33,6 +33,7 @@ TEST(Parameters, TheIndexOfOneUnitParameterIsItsValueBitForBit) {
     p.name = "x";
     EXPECT_EQ(contamination_index({p}, &v), v);
     EXPECT_EQ(index_stddev({p}, &v), v);
+    EXPECT_EQ(contamination_index({p}, &v, IndexRule::kWeightedMean), v);
   }
 }
 
@@ -48,9 +49,12 @@ TEST(Parameters, TheIndexWeighsEachParameterNormalisedByItsRangeWithTheWorseEndA
   oxygen.low_is_worse = true;
   const std::vector<WaterParameter> p{ph, oxygen};
   const double v[] = {7.5, 2.0};  // ph halfway (0.5), oxygen low: (10 - 2) / 10 = 0.8
-  EXPECT_NEAR(contamination_index(p, v), (3.0 * 0.5 + 1.0 * 0.8) / 4.0, 1e-15);
   const double s[] = {0.3, 1.0};  // normalised 0.1 and 0.1, weighted 0.3 and 0.1
-  EXPECT_NEAR(index_stddev(p, s), std::sqrt(0.09 + 0.01) / 4.0, 1e-15);
+  EXPECT_NEAR(index_stddev(p, s, IndexRule::kWeightedMean), std::sqrt(0.09 + 0.01) / 4.0, 1e-15);
+  EXPECT_NEAR(contamination_index(p, v, IndexRule::kWeightedMean), (3.0 * 0.5 + 1.0 * 0.8) / 4.0, 1e-15);
+  // The worst (weighted Tchebycheff): max(3 x 0.5, 1 x 0.8), and the std of the largest weighted term.
+  EXPECT_NEAR(contamination_index(p, v, IndexRule::kWorst), 1.5, 1e-15);
+  EXPECT_NEAR(index_stddev(p, s, IndexRule::kWorst), 0.3, 1e-15);
 }
 
 TEST(Parameters, InvalidListsAreRefusedNamingEachProblem) {
@@ -97,7 +101,10 @@ TEST(Parameters, EachParameterIsLearnedAsIfAlone) {
   const LakeMap map = test::ellipse_map(30, 40);
   GpConfig multi;
   multi.parameters = two_parameters();
-  Learner both(map, multi), first(map, GpConfig{}), second(map, GpConfig{});
+  multi.index_rule = IndexRule::kWeightedMean;
+  GpConfig worst_rule = multi;
+  worst_rule.index_rule = IndexRule::kWorst;
+  Learner both(map, multi), worst(map, worst_rule), first(map, GpConfig{}), second(map, GpConfig{});
   for (int i = 0; i < 12; ++i) {
     const double x = 8.5 + i, y = 10.5 + (i * 7) % 20;
     const Sample s = sample_at(0, x, y, std::sin(0.3 * x), std::cos(0.2 * y) * 0.5 + 0.5, i);
@@ -105,6 +112,7 @@ TEST(Parameters, EachParameterIsLearnedAsIfAlone) {
     only_second.value = s.extra[0];
     only_second.extra.clear();
     both.add_and_fit(s);
+    worst.add_and_fit(s);
     Sample only_first = s;
     only_first.extra.clear();
     first.add_and_fit(only_first);
@@ -130,6 +138,13 @@ TEST(Parameters, EachParameterIsLearnedAsIfAlone) {
   const Learner::Maxima mx = both.update_maxima();
   EXPECT_EQ(mx.max_mean, static_cast<int>(std::max_element(im.begin(), im.end()) - im.begin()));
   EXPECT_EQ(mx.max_uncertainty, static_cast<int>(std::max_element(is.begin(), is.end()) - is.begin()));
+  // Under the worst rule, the larger of the two, and the larger std.
+  std::vector<double> wm, ws;
+  worst.predict_lake(wm, ws);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(wm[i], std::max(a[i], b[i]));
+    EXPECT_EQ(ws[i], std::max(as[i], bs[i]));
+  }
 }
 
 TEST(Parameters, ASampleWithoutOneValuePerParameterIsRefused) {
@@ -160,6 +175,9 @@ MissionConfig multi_mission(Planner planner = Planner::kAquafelFederated) {
   c.starts = {{20.5, 30.5}, {40.5, 30.5}, {20.5, 60.5}, {40.5, 60.5}};
   c.seed = 7;
   c.gp.parameters = two_parameters();
+  // The weighted mean: on this small lake the worst rule (the default, better on the paper's
+  // lake, docs/benchmarks.md) leaves the first parameter's second peak unvisited.
+  c.gp.index_rule = IndexRule::kWeightedMean;
   return c;
 }
 

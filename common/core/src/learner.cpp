@@ -351,14 +351,14 @@ void Learner::predict_region_index(std::vector<double>& mean, std::vector<double
   if (models_.size() == 1 && gp_.parameters.empty()) return models_[0]->predict_region(mean, sd);
   std::vector<std::vector<double>> m(models_.size()), s(models_.size());
   for (std::size_t k = 0; k < models_.size(); ++k) models_[k]->predict_region(m[k], s[k]);
-  index_maps(gp_.parameters, m, s, mean, sd);
+  index_maps(gp_.parameters, m, s, mean, sd, gp_.index_rule);
 }
 
 void Learner::predict_lake_index(std::vector<double>& mean, std::vector<double>& sd) {
   if (models_.size() == 1 && gp_.parameters.empty()) return models_[0]->predict_lake(mean, sd);
   std::vector<std::vector<double>> m(models_.size()), s(models_.size());
   for (std::size_t k = 0; k < models_.size(); ++k) models_[k]->predict_lake(m[k], s[k]);
-  index_maps(gp_.parameters, m, s, mean, sd);
+  index_maps(gp_.parameters, m, s, mean, sd, gp_.index_rule);
 }
 
 Learner::Maxima Learner::update_maxima() {
@@ -411,7 +411,7 @@ std::vector<double> Learner::mean_on_lake() const {
     s[k].assign(m[k].size(), 0.0);
   }
   std::vector<double> mean, sd;
-  index_maps(gp_.parameters, m, s, mean, sd);
+  index_maps(gp_.parameters, m, s, mean, sd, gp_.index_rule);
   return mean;
 }
 

@@ -37,6 +37,7 @@ VehicleConfig vehicle_config(const MissionConfig& config, int vehicle) {
   vc.lawnmower_first_sample_shifted = config.lawnmower_first_sample_shifted;
   vc.stream = {config.fleet_stream, config.vehicles};
   vc.parameters = config.gp.parameters;
+  vc.index_rule = config.gp.index_rule;
   return vc;
 }
 

@@ -188,7 +188,7 @@ double VehicleAgent::fitness_at(Vec2 p) {
   v.insert(v.end(), more.begin(), more.end());
   // A sensor short of values (a probe's missing field) reads NaN: never a personal best.
   if (v.size() != config_.parameters.size()) return std::numeric_limits<double>::quiet_NaN();
-  return contamination_index(config_.parameters, v.data());
+  return contamination_index(config_.parameters, v.data(), config_.index_rule);
 }
 
 Sample VehicleAgent::take_sample(std::int64_t tick) {

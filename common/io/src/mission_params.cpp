@@ -134,6 +134,12 @@ const std::vector<MissionParam>& table() {
        "moving pollution: the learners estimate the field's drift and learn each sample where it has drifted to (dense only)",
        [](MissionConfig& m, const ParamValue& v) { m.gp.drift_estimate = v.text == "estimate"; },
        [](const MissionConfig& m, double) { return std::string(m.gp.drift_estimate ? "estimate" : "none"); }},
+      {"index", "model", T::kChoice, "", 0, 0, {"mean", "worst"},
+       "several water parameters: the swarm steers by their weighted mean (mean) or by the worst of them (worst)",
+       [](MissionConfig& m, const ParamValue& v) {
+         m.gp.index_rule = v.text == "worst" ? IndexRule::kWorst : IndexRule::kWeightedMean;
+       },
+       [](const MissionConfig& m, double) { return std::string(to_string(m.gp.index_rule)); }},
       {"drift_max", "model", T::kNumber, "", 1e-4, 1.0, {},
        "drift: largest drift searched, in cells per cell a boat travels (current speed / boat speed)",
        AQ_NUMBER(gp.drift_max)},

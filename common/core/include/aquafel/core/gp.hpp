@@ -62,6 +62,10 @@ struct GpConfig {
   /// parameter): a learner keeps one model per parameter and steers by their contamination index.
   std::vector<WaterParameter> parameters;
   int num_parameters() const { return parameter_count(parameters); }
+  /// How the parameters combine (parameters.hpp). Worst: on the paper's truths (3 parameters, 4
+  /// ASVs) its lake MSE was 0.50x (improved) and 0.80x (reference) the weighted mean's
+  /// (docs/benchmarks.md).
+  IndexRule index_rule = IndexRule::kWorst;
   /// Every problem at once; empty when valid.
   std::vector<std::string> validate() const;
 };

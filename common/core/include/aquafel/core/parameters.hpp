@@ -27,19 +27,27 @@ struct WaterParameter {
   bool low_is_worse = false;    ///< e.g. dissolved oxygen: low values are the contamination
 };
 
+/// How the normalised parameters combine into the index: their weighted mean (above), or the
+/// worst of them, max_k w_k u_k (a weighted Tchebycheff scalarisation: a peak of any one parameter
+/// keeps its full height in the index; its std is then max_k w_k s_k / (hi_k - lo_k)).
+enum class IndexRule { kWeightedMean, kWorst };
+const char* to_string(IndexRule r);
+
 /// K of a parameter list (empty = one unnamed parameter, the paper's mission).
 inline int parameter_count(const std::vector<WaterParameter>& p) {
   return p.empty() ? 1 : static_cast<int>(p.size());
 }
 
 /// The contamination index of K values (values[k] of parameter k).
-double contamination_index(const std::vector<WaterParameter>& p, const double* values);
+double contamination_index(const std::vector<WaterParameter>& p, const double* values,
+                           IndexRule rule = IndexRule::kWeightedMean);
 /// The index's std from the K parameters' stds (independent models).
-double index_stddev(const std::vector<WaterParameter>& p, const double* stddevs);
+double index_stddev(const std::vector<WaterParameter>& p, const double* stddevs,
+                    IndexRule rule = IndexRule::kWeightedMean);
 /// Per cell: index of K maps (maps[k][i] of parameter k at cell i) into `out`.
 void index_maps(const std::vector<WaterParameter>& p, const std::vector<std::vector<double>>& means,
                 const std::vector<std::vector<double>>& stddevs, std::vector<double>& mean,
-                std::vector<double>& stddev);
+                std::vector<double>& stddev, IndexRule rule = IndexRule::kWeightedMean);
 
 /// Every problem at once (names unique and non-empty, weights > 0, hi > lo); empty when valid.
 std::vector<std::string> validate_parameters(const std::vector<WaterParameter>& p);

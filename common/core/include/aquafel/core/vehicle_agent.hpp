@@ -50,6 +50,7 @@ struct VehicleConfig {
   StreamConfig stream;
   /// The water parameters: the PSO fitness (VehicleState::reading) is their contamination index.
   std::vector<WaterParameter> parameters;
+  IndexRule index_rule = IndexRule::kWorst;
 };
 
 class VehicleAgent {
