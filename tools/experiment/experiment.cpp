@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cstdlib>
+#include <exception>
 #include <chrono>
 #include <mutex>
 #include <thread>
@@ -36,6 +37,33 @@ MissionConfig mission_for(const ExperimentSpec& spec, Planner planner, std::uint
   return m;
 }
 
+std::vector<GroundTruth> parameter_truths(const LakeMap& map, const ExperimentSpec& spec, const io::TruthRecord& record) {
+  std::vector<const io::TruthRecord*> usable;
+  std::size_t at = 0;
+  for (const auto& t : spec.truths)
+    if (t.vehicles == spec.vehicles) {
+      if (&t == &record) at = usable.size();
+      usable.push_back(&t);
+    }
+  if (static_cast<int>(usable.size()) < spec.parameters)
+    throw std::invalid_argument("--parameters " + std::to_string(spec.parameters) + " needs as many ground truths for " +
+                                std::to_string(spec.vehicles) + " vehicles; there are " + std::to_string(usable.size()));
+  std::vector<GroundTruth> out;
+  for (int k = 0; k < spec.parameters; ++k)
+    out.push_back(shekel_truth(map, usable[(at + static_cast<std::size_t>(k)) % usable.size()]->peaks, spec.drift));
+  return out;
+}
+
+std::vector<WaterParameter> unit_parameters(int k) {
+  std::vector<WaterParameter> out;
+  for (int i = 0; k > 1 && i < k; ++i) {
+    WaterParameter p;
+    p.name = "p" + std::to_string(i);
+    out.push_back(p);
+  }
+  return out;
+}
+
 namespace {
 struct Job {
   Planner planner;
@@ -51,16 +79,21 @@ std::vector<RunRecord> run_jobs(const LakeMap& map, const ExperimentSpec& spec,
   std::atomic<std::size_t> next{0};
   std::mutex mu;
   int done = 0;
+  std::exception_ptr failed;  // the first run that threw, rethrown here once the workers stop
   auto worker = [&]() {
     for (;;) {
       const std::size_t i = next++;
       if (i >= jobs.size()) return;
+      try {
       const Job& j = jobs[i];
-      const GroundTruth truth = shekel_truth(map, j.truth->peaks, spec.drift);
+      const std::vector<GroundTruth> truths = parameter_truths(map, spec, *j.truth);
+      const bool several = spec.parameters > 1 && spec.single_parameter < 0;
+      const GroundTruth& truth = truths.at(spec.single_parameter < 0 ? 0 : static_cast<std::size_t>(spec.single_parameter));
       const std::uint64_t run_seed = j.truth->seed + 1000003ULL * std::uint64_t(j.repeat);
-      const MissionConfig m = mission_for(spec, j.planner, run_seed, j.exploration_km, map);
+      MissionConfig m = mission_for(spec, j.planner, run_seed, j.exploration_km, map);
+      if (several) m.gp.parameters = unit_parameters(spec.parameters);
       const auto t0 = std::chrono::steady_clock::now();
-      RunResult r = simulate(map, truth, m);
+      RunResult r = several ? simulate(map, truth_pointers(truths), m) : simulate(map, truth, m);
       const auto t1 = std::chrono::steady_clock::now();
       RunRecord& rec = out[i];
       rec.planner = j.planner;
@@ -68,6 +101,8 @@ std::vector<RunRecord> run_jobs(const LakeMap& map, const ExperimentSpec& spec,
       rec.run_seed = run_seed;
       rec.exploration_km = j.exploration_km;
       rec.metrics = score(map, truth, m, r);
+      if (several)
+        for (int k = 0; k < spec.parameters; ++k) rec.per_parameter.push_back(score_parameter(map, truths[k], m, r, k));
       rec.wall_s = std::chrono::duration<double>(t1 - t0).count();
       rec.result = std::move(r);
       std::lock_guard<std::mutex> lock(mu);
@@ -75,6 +110,12 @@ std::vector<RunRecord> run_jobs(const LakeMap& map, const ExperimentSpec& spec,
       if (progress)
         progress(done, int(jobs.size()),
                  std::string(to_string(j.planner)) + " seed " + std::to_string(j.truth->seed));
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mu);
+        if (!failed) failed = std::current_exception();
+        next = jobs.size();
+        return;
+      }
     }
   };
   const int n = std::max(1, std::min<int>(spec.threads, int(jobs.size())));
@@ -82,6 +123,7 @@ std::vector<RunRecord> run_jobs(const LakeMap& map, const ExperimentSpec& spec,
   for (int t = 1; t < n; ++t) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
+  if (failed) std::rethrow_exception(failed);
   return out;
 }
 }  // namespace

@@ -24,14 +24,25 @@ struct ExperimentSpec {
   std::vector<std::pair<std::string, std::string>> overrides;
   /// Moving pollution: every truth's drift, cells per unit of mission clock (drift_velocity).
   Vec2 drift;
+  /// Several water parameters (--parameters, --single-parameter; ExperimentOptions).
+  int parameters = 1, single_parameter = -1;
 };
+
+/// Every parameter's truth of a run, drifting by spec.drift: parameter k's is the truth k records
+/// after `record` among spec.truths for the fleet (cyclic), so on the paper's set of 10 each run's
+/// parameters are 10 distinct paper truths. Throws std::invalid_argument when there are fewer
+/// truths than parameters.
+std::vector<GroundTruth> parameter_truths(const LakeMap& map, const ExperimentSpec& spec, const io::TruthRecord& record);
+/// The parameter list of --parameters K: p0 .. p{K-1}, each of range [0, 1] (empty for K = 1).
+std::vector<WaterParameter> unit_parameters(int k);
 
 struct RunRecord {
   Planner planner;
   std::uint64_t seed = 0;       ///< ground-truth seed
   std::uint64_t run_seed = 0;   ///< mission (vehicle randomness) seed
   double exploration_km = 0.0;
-  RunMetrics metrics;
+  RunMetrics metrics;  ///< several parameters: the first's (as per_parameter[0])
+  std::vector<RunMetrics> per_parameter;  ///< --parameters K > 1 in one mission: each one's
   RunResult result;  ///< kept for figures (tracks, maps)
   double wall_s = 0.0;
 };

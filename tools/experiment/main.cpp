@@ -63,6 +63,8 @@ int main(int argc, char** argv) {
     }
     const LakeMap map = io::load_map(map_path, opt.cell_size_m);
     spec.drift = drift_velocity(opt.drift_speed_mps, opt.drift_heading_deg, opt.boat_speed_mps);
+    spec.parameters = opt.parameters;
+    spec.single_parameter = opt.single_parameter;
     if (!truths_path.empty()) {
       spec.truths = io::load_truths_jsonl(truths_path);
     } else {
@@ -83,6 +85,9 @@ int main(int argc, char** argv) {
     if (usable == 0)
       throw std::runtime_error("no ground truth for " + std::to_string(spec.vehicles) +
                                " vehicles in " + truths_path);
+    if (usable < spec.parameters)
+      throw std::runtime_error("--parameters " + std::to_string(spec.parameters) + " needs as many ground truths for " +
+                               std::to_string(spec.vehicles) + " vehicles; there are " + std::to_string(usable));
     std::filesystem::create_directories(out);
     tools::Progress bar(stderr, !quiet);  // a terminal only: CI logs and pipes stay clean
     std::function<void(int, int, const std::string&)> progress;
@@ -120,7 +125,8 @@ int main(int argc, char** argv) {
           if (r.seed != recs.front().seed) continue;
           for (const auto& t : spec.truths)
             if (t.seed == r.seed && t.vehicles == spec.vehicles) {
-              tools::write_run_figures(out + "/figures", "", map, shekel_truth(map, t.peaks), r, first);
+              tools::write_run_figures(out + "/figures", "", map,
+                                       tools::parameter_truths(map, spec, t).at(std::max(0, spec.single_parameter)), r, first);
               first = false;
               break;
             }

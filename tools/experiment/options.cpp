@@ -77,6 +77,17 @@ cli::Outcome parse_experiment_options(int argc, const char* const* argv, Experim
   app.add_option("--boat-speed", o.boat_speed_mps, "boats' speed in m/s: the mission clock of a drifting truth (default 2)")
       ->check(CLI::Range(1e-3, 100.0))
       ->type_name("MPS");
+  app.add_option("--parameters", o.parameters,
+                 "water parameters per sample (default 1): parameter 0's truth is the run's, parameter k's the "
+                 "truth k records after it (cyclic); every learner keeps one model per parameter and the swarm "
+                 "steers by their contamination index; summary.json has per_parameter")
+      ->check(CLI::Range(1, 8))
+      ->type_name("K");
+  app.add_option("--single-parameter", o.single_parameter,
+                 "with --parameters K: one-parameter missions on parameter k's truth instead (the K single "
+                 "missions a K-parameter mission replaces)")
+      ->check(CLI::Range(0, 7))
+      ->type_name("k");
   app.add_option("--set", sets, set_option_help())
       ->type_name("KEY=VALUE")
       ->take_all()
@@ -107,6 +118,10 @@ cli::Outcome parse_experiment_options(int argc, const char* const* argv, Experim
   }
   if (!*out_option) return cli::usage_error(err_stream, "aquafel-experiment", "--out is required");
   parse_profile(profile, &o.profile);
+  if (o.single_parameter >= o.parameters)
+    return cli::usage_error(err_stream, "aquafel-experiment",
+                            "--single-parameter " + std::to_string(o.single_parameter) + " needs --parameters > " +
+                                std::to_string(o.single_parameter));
   if (!drift.empty()) {
     if (!(drift[0] >= 0) || !std::isfinite(drift[0]) || !std::isfinite(drift[1]))
       return cli::usage_error(err_stream, "aquafel-experiment", "--drift: SPEED must be a number >= 0 and HEADING a number");

@@ -28,6 +28,10 @@ struct ExperimentOptions {
   /// Moving pollution (--drift SPEED_MPS,HEADING_DEG): every truth's peaks drift; the boats
   /// travel at boat_speed_mps (the mission clock's speed, scenario clock.speed_mps).
   double drift_speed_mps = 0.0, drift_heading_deg = 0.0, boat_speed_mps = 2.0;
+  /// Several water parameters (--parameters K): parameter 0's truth is the run's, parameter k's
+  /// the truth k records after it (parameter_truths). --single-parameter k: one-parameter missions on
+  /// parameter k's truth instead (-1: every parameter in one mission).
+  int parameters = 1, single_parameter = -1;
 };
 
 /// Parses argv into `out` (whose map_path holds the default map). --set keys and values are

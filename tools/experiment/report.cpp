@@ -58,6 +58,8 @@ void write_summary_json(const std::string& path, const ExperimentSpec& spec,
   j["vehicles"] = spec.vehicles;
   j["exploration_km"] = spec.exploration_km;
   j["total_km"] = spec.total_km;
+  j["parameters"] = spec.parameters;
+  if (spec.single_parameter >= 0) j["single_parameter"] = spec.single_parameter;
   j["statistics"] =
       "pm = 1.96 * sample sd of individual values (paper convention); ci95 = Student-t 95% "
       "interval of the mean; peak_error and mse_zones pooled over ground-truth zones and runs";
@@ -78,6 +80,22 @@ void write_summary_json(const std::string& path, const ExperimentSpec& spec,
         if (r.planner == s.planner && r.metrics.drift_error_lake >= 0) lake.push_back(r.metrics.drift_error_lake);
       if (!lake.empty()) pj["drift_error_lake"] = stat_json(summarise(lake));
     }
+    if (spec.parameters > 1 && spec.single_parameter < 0) {  // each parameter's map against its truth
+      nlohmann::json per = nlohmann::json::array();
+      for (int k = 0; k < spec.parameters; ++k) {
+        std::vector<double> lake, peak, zones;
+        for (const auto& r : records) {
+          if (r.planner != s.planner || static_cast<int>(r.per_parameter.size()) <= k) continue;
+          const RunMetrics& m = r.per_parameter[static_cast<std::size_t>(k)];
+          lake.push_back(m.mse_lake);
+          peak.insert(peak.end(), m.peak_error.begin(), m.peak_error.end());
+          zones.insert(zones.end(), m.mse_zones.begin(), m.mse_zones.end());
+        }
+        per.push_back({{"name", "p" + std::to_string(k)}, {"mse_lake", stat_json(summarise(lake))},
+                       {"peak_error", stat_json(summarise(peak))}, {"mse_zones", stat_json(summarise(zones))}});
+      }
+      pj["per_parameter"] = per;
+    }
     nlohmann::json runs = nlohmann::json::array();
     for (const auto& r : records) {
       if (r.planner != s.planner) continue;
@@ -89,6 +107,11 @@ void write_summary_json(const std::string& path, const ExperimentSpec& spec,
       rj["mse_zones"] = r.metrics.mse_zones;
       rj["mse_zones_paper_index"] = r.metrics.mse_zones_paper_index;
       rj["wall_s"] = r.wall_s;
+      if (!r.per_parameter.empty()) {
+        rj["per_parameter"] = nlohmann::json::array();
+        for (const RunMetrics& m : r.per_parameter)
+          rj["per_parameter"].push_back({{"mse_lake", m.mse_lake}, {"peak_error", m.peak_error}, {"mse_zones", m.mse_zones}});
+      }
       if (!r.metrics.drift_error.empty()) {
         rj["drift_error"] = r.metrics.drift_error;
         rj["drift_error_lake"] = r.metrics.drift_error_lake;
@@ -192,13 +215,14 @@ void check(const Status& s) {
 }  // namespace
 
 void write_run_figures(const std::string& dir, const std::string& stem, const LakeMap& map,
-                       const GroundTruth& truth, const RunRecord& rec, bool with_truth) {
+                       const GroundTruth& truth, const RunRecord& rec, bool with_truth, const std::string& parameter) {
+  const std::string of = parameter.empty() ? "" : " of " + parameter;
   std::vector<render::Track> tracks;
   for (const auto& t : rec.result.tracks) tracks.push_back({t});
   const std::string name = to_string(rec.planner);
   if (with_truth) {
     render::FieldFigure f;
-    f.title = "Ground truth (seed " + std::to_string(rec.seed) + ")";
+    f.title = parameter.empty() ? "Ground truth (seed " + std::to_string(rec.seed) + ")" : "Ground truth of " + parameter;
     f.colorbar_label = "normalised concentration";
     f.raster = to_raster(map, truth.on_water(map));
     f.vmin = 0.0;
@@ -208,7 +232,7 @@ void write_run_figures(const std::string& dir, const std::string& stem, const La
     check(render::write_field_png(dir + "/" + stem + "truth.png", f));
   }
   render::FieldFigure m;
-  m.title = name + ": estimated mean";
+  m.title = name + ": estimated mean" + of;
   m.colorbar_label = "normalised concentration";
   m.raster = to_raster(map, rec.result.mean);
   m.vmin = 0.0;
@@ -216,7 +240,7 @@ void write_run_figures(const std::string& dir, const std::string& stem, const La
   m.cell_size_m = map.cell_size_m();
   check(render::write_field_png(dir + "/" + stem + name + "_mean.png", m));
   render::FieldFigure s;
-  s.title = name + ": uncertainty and trajectories";
+  s.title = name + ": uncertainty" + of + " and trajectories";
   s.colorbar_label = "posterior std";
   s.colormap = render::Colormap::kMagma;
   s.raster = to_raster(map, rec.result.stddev);

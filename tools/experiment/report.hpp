@@ -29,8 +29,10 @@ std::string sweep_table(const ExperimentSpec& spec, const std::vector<double>& e
                         const std::vector<RunRecord>& records);
 
 /// truth.png, <planner>_mean.png, <planner>_std.png (with trajectories), <planner>_zones.png.
+/// `parameter`: the water parameter the maps are of (several parameters; in the titles).
 void write_run_figures(const std::string& dir, const std::string& stem, const LakeMap& map,
-                       const GroundTruth& truth, const RunRecord& rec, bool with_truth);
+                       const GroundTruth& truth, const RunRecord& rec, bool with_truth,
+                       const std::string& parameter = "");
 
 /// GIS files of a run in `dir` (created): mean.tif and std.tif (float32 GeoTIFF, nodata outside
 /// the water, the map's georeference), zones.geojson (AquaFeL: the action zones with their

@@ -432,7 +432,8 @@ int main(int argc, char** argv) {
       if (figures) {
         fs::create_directories(dir + "/figures");
         // A drifting truth is drawn where it is at the end, the field the map is scored against.
-        tools::write_run_figures(dir + "/figures", "", map, truth.at_clock(end_clock(rec.result)), rec, true);
+        if (mission.gp.parameters.empty())  // several parameters: one set per parameter below
+          tools::write_run_figures(dir + "/figures", "", map, truth.at_clock(end_clock(rec.result)), rec, true);
       }
       tools::write_run_maps(dir + "/maps", map, rec);
       for (int k = 0; k < static_cast<int>(mission.gp.parameters.size()); ++k) {
@@ -442,7 +443,8 @@ int main(int argc, char** argv) {
         one.result.stddev = parameter_stddev(rec.result, k);
         const std::string name = mission.gp.parameters[k].name;
         if (figures)
-          tools::write_run_figures(dir + "/figures", name + "_", map, truths[k].at_clock(end_clock(rec.result)), one, true);
+          tools::write_run_figures(dir + "/figures", name + "_", map, truths[k].at_clock(end_clock(rec.result)), one, true,
+                                   name);
         tools::write_run_maps(dir + "/maps/" + name, map, one);
       }
     }
