@@ -180,7 +180,7 @@ TEST(DistributedRun, DriftingTruthInRealTimeIsMappedWhereItIsAtTheEnd) {
 
 // Several water parameters: every sample's K values and every zone model's K grids cross DDS
 // (Sample.more, ModelGrid.extra); the distributed lock-step mission is the in-process one, bit
-// for bit, in every parameter, and each parameter is mapped (0.00005-0.00014 measured).
+// for bit, in every parameter, and each parameter is mapped (lake MSE 0.00013-0.00041 measured).
 TEST(DistributedRun, SeveralWaterParametersMatchInProcessRunAndEachIsMapped) {
   const Twins t = run_twins("ypacarai-4asv-multiparam.yaml", "multi", 178, 1 + 4 + 4);
   const nlohmann::json& d = t.distributed.report;
