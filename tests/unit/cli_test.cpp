@@ -195,6 +195,10 @@ TEST(ExperimentOptions, ParsesAndChecks) {
   EXPECT_EQ(o.profile, Profile::kImproved);
   ASSERT_EQ(o.overrides.size(), 2u);
   EXPECT_EQ(o.overrides[1].first, "fusion");
+  tools::ExperimentOptions m;
+  ASSERT_TRUE(parse({"--out", "d", "--parameters", "3", "--single-parameter", "2"}, &m, &err).proceed) << err;
+  EXPECT_EQ(m.parameters, 3);
+  EXPECT_EQ(m.single_parameter, 2);
   for (const auto& [args, option] : std::vector<std::pair<std::vector<std::string>, std::string>>{
            {{"--out", "d", "--repeats", "0"}, "--repeats"},
            {{"--out", "d", "--vehicles", "four"}, "--vehicles"},
@@ -205,6 +209,9 @@ TEST(ExperimentOptions, ParsesAndChecks) {
            {{"--out", "d", "--set", "lambda"}, "--set"},
            {{"--out", "d", "--set", "lambda=abc"}, "--set"},
            {{"--out", "d", "--set", "no_such_key=1"}, "--set"},
+           {{"--out", "d", "--parameters", "9"}, "--parameters"},
+           {{"--out", "d", "--parameters", "2", "--single-parameter", "2"}, "--single-parameter"},
+           {{"--out", "d", "--set", "index=best"}, "--set"},
            {{"--planner", "all"}, "--out"}}) {
     tools::ExperimentOptions x;
     const auto r = parse(args, &x, &err);
