@@ -86,6 +86,14 @@ TEST(Admission, ScreenRefusesOutOfRangeAndTooFast) {
   EXPECT_EQ(screen.check(sample(0, 50, 10, 0.5, 4)).first, reason::kTooFast);  // a jump in no time
   EXPECT_EQ(screen.check(sample(0, 50, 10, 0.5, 4, 2)).first, "");  // a new boot has no reference
   EXPECT_EQ(screen.check(sample(1, 50, 10, 0.5, 4)).first, "");     // another vehicle neither
+  // Real time: a vehicle starved of CPU travels several steps between two ticks; the mission
+  // clock (the cells a boat travels) bounds the jump instead. first.clock is 0.
+  Sample starved = sample(0, 18, 10, 0.5, 5);
+  EXPECT_EQ(screen.check(starved).first, reason::kTooFast);  // 8 cells in 1 tick
+  starved.clock = 8.5;
+  EXPECT_EQ(screen.check(starved).first, "");  // 8 cells in 8.5 cells travelled
+  starved.position = {30, 10};                 // 20 cells in 8.5 travelled: a position fault
+  EXPECT_EQ(screen.check(starved).first, reason::kTooFast);
 }
 
 TEST(Admission, ServerAndZoneNodeCountRefusalsByReason) {

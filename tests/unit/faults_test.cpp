@@ -516,7 +516,29 @@ TEST(Faults, FleetLostForNotAnsweringWaitsForAVehicleInsteadOfEndingTheMission) 
 }
 
 /// Real-time roles on the in-memory bus (virtual clock, 50x); `node_boot` offsets the nodes' boots.
-MissionRoleHooks realtime(std::uint32_t node_boot = 0) {
+MissionRoleHooks realtime(std::uint32_t node_boot = 0);
+
+// A sample a zone node refuses (here: above the sensor's range, near the peaks) is acknowledged
+// and counted as delivered and rejected: the server counts it from the node's running total of
+// refusals. It was counted as neither, so the run reported it lost.
+TEST(Faults, ZoneSamplesANodeRefusesCountAsRejectedNotLost) {
+  for (bool real_time : {false, true}) {
+    Harness h;
+    h.faults.delay_s = 0.001;
+    h.config.sensor_range_set = true;
+    h.config.sensor_range_lo = 0.0;
+    h.config.sensor_range_hi = 0.6;
+    if (real_time) h.extra = realtime();
+    const Outcome o = h.run();
+    ASSERT_TRUE(o.finished) << o.failure;
+    // All of them by the zone nodes (without the node's count the run lost 6 of 60 here).
+    ASSERT_GT(o.result.delivery.rejected, 0) << "the range refuses nothing: no test";
+    EXPECT_EQ(o.result.delivery.accepted + o.result.delivery.rejected, o.taken) << (real_time ? "real time" : "lock-step");
+    EXPECT_EQ(o.result.delivery.rejected, o.result.rejected_samples);
+  }
+}
+
+MissionRoleHooks realtime(std::uint32_t node_boot) {
   MissionRoleHooks rt;
   rt.server_config = [](ServerRoleConfig& c) { c.lockstep = false; };
   rt.node_config = [node_boot](int, NodeRoleConfig& c) {

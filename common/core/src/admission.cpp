@@ -65,7 +65,11 @@ std::pair<std::string, std::string> SampleScreen::check(const Sample& s) const {
     if (it != last_.end()) {
       const Sample& p = it->second;
       const double ticks = std::fabs(double(s.tick - p.tick));
-      const double allowed = c_.max_step_cells * ticks + c_.slack_cells;
+      // Or the cells a boat travels between the two samples' mission clocks: in real time a
+      // vehicle starved of CPU moves several steps' worth between two ticks (a restarted boat's
+      // sample was refused so, and counted as lost).
+      const double travelled = std::fabs(s.clock - p.clock);
+      const double allowed = std::max(c_.max_step_cells * ticks, travelled) + c_.slack_cells;
       const double moved = distance(s.position, p.position);
       if (moved > allowed)
         return {reason::kTooFast, "position jump of " + std::to_string(moved) + " cells in " +

@@ -36,6 +36,7 @@ void Writer::put(const FitReport& r) {
   put_vector(r.length_scales);
   put<std::int32_t>(r.fits);
   put<std::int64_t>(r.total);
+  put<std::int64_t>(r.refused);
 }
 
 Sample Reader::sample() {
@@ -77,6 +78,7 @@ FitReport Reader::report() {
   r.length_scales = get_vector<double>("report.length_scales");
   r.fits = get<std::int32_t>("report.fits");
   r.total = get<std::int64_t>("report.total");
+  r.refused = get<std::int64_t>("report.refused");
   return r;
 }
 

@@ -10,6 +10,7 @@ namespace {
 constexpr char kSampleRecord = 'Z';  // a zone sample, learned
 constexpr char kEventRecord = 'E';   // end of a sampling event: tick, report
 constexpr char kStatesRecord = 'M';  // the fleet's states a move or switch was answered with
+constexpr char kRefusedRecord = 'X'; // a zone sample, refused (counted, acknowledged)
 }  // namespace
 
 NodeRole::NodeRole(const LakeMap& map, const MissionConfig& mission, int zone, NodeRoleConfig config,
@@ -73,6 +74,12 @@ void NodeRole::activate(const ZonePlan& plan, const ExplorationData& data, doubl
       seen_.insert(std::make_tuple(s.vehicle, s.boot, s.seq));
       replayed.insert(std::make_tuple(s.vehicle, s.boot, s.seq));
       learned_.insert({s.vehicle, s.tick});
+    } else if (tag == kRefusedRecord) {
+      const Sample s = r.sample();
+      seen_.insert(std::make_tuple(s.vehicle, s.boot, s.seq));
+      replayed.insert(std::make_tuple(s.vehicle, s.boot, s.seq));
+      learned_.insert({s.vehicle, s.tick});
+      ++refused_samples_;
     } else if (tag == kStatesRecord) {
       std::vector<VehicleState> st(r.get<std::uint64_t>("states"));
       for (auto& x : st) x = r.state();
@@ -99,6 +106,8 @@ void NodeRole::learn(const Sample& s, Outbox& out) {
   if (node_.on_sample(s)) {
     journal(kSampleRecord, &s);
   } else {
+    journal(kRefusedRecord, &s);
+    ++refused_samples_;
     log("sample rejected: " + node_.last_rejection());
   }
   learned_.insert({s.vehicle, s.tick});
@@ -109,12 +118,13 @@ void NodeRole::learn(const Sample& s, Outbox& out) {
 // vehicles' outboxes: a model sent then could miss samples still on their way).
 void NodeRole::send_model(const Command& c, Outbox& out) {
   if (c.count != Command::kCollectModels) return;
-  out.send(ZoneModelMsg{c.tick, node_.model(mission_.zone_models_whole_lake), node_.accepted()});
+  out.send(ZoneModelMsg{c.tick, node_.model(mission_.zone_models_whole_lake), node_.accepted(), refused_samples_});
 }
 
 void NodeRole::answer(std::int64_t tick, const FitReport& r, Outbox& out) {
   FitReport rep = r;
   rep.learner = zone_;
+  rep.refused = refused_samples_;
   out.send(GuidanceMsg{tick, node_.guidance(), zone_, config_.boot});
   out.send(FitReportMsg{tick, rep});
   last_report_ = rep;
@@ -297,6 +307,7 @@ void NodeRole::realtime_time(double now, Outbox& out) {
     FitReport r = node_.end_sampling_event();
     r.learner = zone_;
     r.total = node_.accepted();
+    r.refused = refused_samples_;
     out.send(FitReportMsg{stamp(), r});
     learned = true;
   }

@@ -340,6 +340,7 @@ void ServerRole::handle(const Message& m, double now, Outbox& out) {
         !hosted_zones_.count(k)) {
       pending_.models[k] = zm->model;
       pending_.learned[k] = zm->learned;
+      pending_.refused[k] = zm->refused;
     }
     return;
   }
@@ -521,6 +522,9 @@ void ServerRole::host_zone(int zone, double now) {
   // accepted samples and as fits: counted twice, the report had more fits than samples taken).
   const long counted = node_accepted_[zone];
   result_.delivery.accepted -= counted;
+  // Its refusals too: the resent samples are screened again here.
+  result_.delivery.rejected -= node_refused_[zone];
+  node_refused_[zone] = 0;
   if (!config_.lockstep) {  // real time counts a node's fits from its reports' running total
     result_.samples -= static_cast<int>(counted);
     node_fits_ -= static_cast<int>(counted);
@@ -739,6 +743,7 @@ void ServerRole::finish_step(double now, Outbox& out) {
     for (auto& [k, m] : pending_.models) server_.on_zone_model(m);
     if (!config_.lockstep)  // the nodes' own totals settle what lost fit reports left uncounted
       for (const auto& [k, learned] : pending_.learned) settle_node_count(k, learned);
+      for (const auto& [k, refused] : pending_.refused) settle_node_refused(k, refused);
   }
   journal_step(c, samples, reports, states);
   apply_step(c, samples, reports, states);
@@ -821,6 +826,7 @@ void ServerRole::apply_step(const Command& c, const std::vector<Sample>& samples
           r = it->second;
           result_.delivery.accepted += r.fits;  // learned by the zone node
           node_accepted_[k] += r.fits;
+          settle_node_refused(k, r.refused);
         }
         node_fits_ += r.fits;
         server_.on_fit_report(r);
@@ -862,6 +868,7 @@ void ServerRole::apply_step(const Command& c, const std::vector<Sample>& samples
       }
       result_.rejected_samples = server_.rejected_samples();
       for (auto& [k, n] : hosted_) result_.rejected_samples += n->rejected_samples();
+      for (const auto& [k, n] : node_refused_) result_.rejected_samples += static_cast<int>(n);
       result_.rejections = rejections();
       result_.drift = server_.central().drift();
       result_.zone_drifts = server_.zone_drifts();
@@ -999,6 +1006,14 @@ void ServerRole::realtime_fit_report(const FitReport& r) {
   } else {
     count_node_fits(r.learner, r.fits);
   }
+  settle_node_refused(r.learner, r.refused);
+}
+
+void ServerRole::settle_node_refused(int zone, std::int64_t refused) {
+  if (zone < 0 || hosted_zones_.count(zone)) return;
+  const long fresh = std::max<long>(0, static_cast<long>(refused) - node_refused_[zone]);
+  result_.delivery.rejected += fresh;
+  node_refused_[zone] += fresh;
 }
 
 void ServerRole::settle_node_count(int zone, std::int64_t total) {

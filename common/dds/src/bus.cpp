@@ -150,7 +150,7 @@ DdsPort::DdsPort(const Participant& participant, const Address& self, PortOption
   auto report = [](const idl::FitReport& x) { return FitReportMsg{x.tick(), from_idl(x)}; };
   auto plan = [](const idl::ZonePlan& x) { return PlanMsg{x.tick(), from_idl(x)}; };
   auto exploration = [](const idl::ExplorationData& x) { return from_idl(x); };
-  auto model = [](const idl::ModelGrid& x) { return ZoneModelMsg{x.tick(), from_idl(x), x.learned()}; };
+  auto model = [](const idl::ModelGrid& x) { return ZoneModelMsg{x.tick(), from_idl(x), x.learned(), x.refused()}; };
   const std::string id = std::to_string(self.id);
   switch (self.role) {
     case RoleKind::kServer:
@@ -247,6 +247,7 @@ void DdsPort::publish(const Message& msg) {
         else if constexpr (std::is_same_v<T, ZoneModelMsg>) {
           auto grid = to_idl(x.model, x.model.coding, 1, x.tick);  // the coding the zone node applied
           grid.learned(x.learned);
+          grid.refused(x.refused);
           m.write(m.model, grid);
         }
       },

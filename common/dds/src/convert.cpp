@@ -179,6 +179,7 @@ aquafel_idl::FitReport to_idl(const FitReport& r, std::int64_t tick) {
   o.length_scales(r.length_scales);
   o.fits(r.fits);
   o.total(r.total);
+  o.refused(r.refused);
   return o;
 }
 
@@ -193,6 +194,8 @@ FitReport from_idl(const aquafel_idl::FitReport& r) {
   o.length_scales = r.length_scales();
   o.fits = r.fits();
   o.total = r.total();
+  if (r.refused() < 0) bad("FitReport: a negative refused count " + std::to_string(r.refused()));
+  o.refused = r.refused();
   return o;
 }
 
@@ -484,6 +487,7 @@ aquafel_idl::ModelGrid to_idl(const ZoneModel& m, ModelCoding coding, std::uint6
   o.version(version);
   o.tick(tick);
   o.learned(-1);
+  o.refused(-1);
   o.drift_x(m.drift.x);
   o.drift_y(m.drift.y);
   o.clock(m.clock);

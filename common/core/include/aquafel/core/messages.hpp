@@ -64,6 +64,9 @@ struct FitReport {
   /// Real time: every sample this learner has learned so far (its fits since the start, a
   /// journal rebuild included), so a restarted server counts what it missed while down.
   std::int64_t total = 0;
+  /// A zone node: every zone sample it refused so far (check_sample, the speed screen; journaled,
+  /// so a restart keeps the count): the server counts them as delivered, and rejected.
+  std::int64_t refused = 0;
 };
 
 /// The server's decision at the phase switch (sent once).

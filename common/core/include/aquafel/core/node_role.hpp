@@ -83,6 +83,7 @@ class NodeRole : public Role {
   std::vector<Sample> mine_;                ///< zone samples not learned yet
   std::set<std::tuple<int, std::uint32_t, std::uint64_t>> seen_;
   long duplicates_ = 0;
+  std::int64_t refused_samples_ = 0;  ///< zone samples refused (FitReport::refused), journal included
   std::vector<std::string> replay_;         ///< journal records, applied at activation
   std::set<std::pair<int, std::int64_t>> learned_;  ///< (vehicle, tick) learned
   std::map<std::int64_t, FitReport> reports_;       ///< lock-step: the report of each sampling tick

@@ -135,6 +135,7 @@ struct ZoneModelMsg {
   /// The node's samples learned so far (its fit reports' running total): the FINISH answer
   /// settles the server's count when the last fit reports were lost. -1: not said.
   std::int64_t learned = -1;
+  std::int64_t refused = -1;  ///< and the zone samples it refused (FitReport::refused); -1: not said
 };
 
 /// A role leaves (answer to SHUTDOWN, or on SIGTERM).

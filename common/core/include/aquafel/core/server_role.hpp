@@ -100,6 +100,7 @@ class ServerRole : public Role {
     std::map<int, VehicleState> states; ///< vehicle -> its state of this tick
     std::map<int, ZoneModel> models;    ///< zone -> its model (FINISH)
     std::map<int, std::int64_t> learned;///< zone -> its node's samples learned (FINISH)
+    std::map<int, std::int64_t> refused;///< zone -> its node's samples refused (FINISH)
     std::set<Address> byes;
     const char* last = "";              ///< the kind of answer that arrived last
     Address last_from;                  ///< and who sent it
@@ -217,6 +218,9 @@ class ServerRole : public Role {
   std::set<Address> answered_;     ///< peers that answered a lock-step command (joined and ready)
   double running_since_ = kNever;   ///< when the mission started (Stage::kRunning)
   std::map<int, long> node_accepted_;  ///< samples each zone node reported learned
+  std::map<int, long> node_refused_;   ///< zone samples each zone node reported refused
+  /// Counts a node's refused samples from its running total (FitReport::refused).
+  void settle_node_refused(int zone, std::int64_t refused);
 };
 
 }  // namespace aquafel
