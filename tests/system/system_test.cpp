@@ -603,11 +603,24 @@ TEST(Security, NoCertificatesOrAnotherFleetsPkiNeverMatch) {
 
 TEST(Security, AVehicleIdentityCannotSpeakForAnotherVehicle) {
   // (c) a valid vehicle-2 identity of the fleet (a boat not in this 2-vehicle mission) publishes
-  // plausible samples, states and hellos as vehicle 0.
+  // plausible samples, states and hellos as vehicle 0. The mission is three times the 2-ASV
+  // default (60 km, about 4 s): the 1.4 s one once ended, under a loaded ctest -j2, before the
+  // liar's secured handshake with the server completed.
   const std::string fleet = sec::make_pki("c-fleet", 3, 2);
+  std::string scenario = sec::scenario_copy("ypacarai-2asv-federated.yaml", "", "sec-c-scenario");
+  {
+    std::ifstream in(scenario);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string t = text.str();
+    const auto at = t.find("distances_km:");
+    ASSERT_NE(at, std::string::npos);
+    t.replace(at, t.find('\n', at) - at, "distances_km: {exploration: 30, total: 60}");
+    std::ofstream(scenario) << t;
+  }
   const std::string dir = temp_dir("sec-c");
   sec::Intruder liar("liar", 88, dir + "/report.json", "--pki " + fleet + " --identity vehicle/2", 0, 0.5);
-  const Outcome d = run(kBin + "/tools/aquafel-run " + kSrc + "/scenarios/ypacarai-2asv-federated.yaml --out " + dir +
+  const Outcome d = run(kBin + "/tools/aquafel-run " + scenario + " --out " + dir +
                             " --no-figures --timeout 90 --domain 88 --pki " + fleet,
                         dir);
   ASSERT_EQ(d.exit_code, 0) << d.output;
@@ -618,7 +631,7 @@ TEST(Security, AVehicleIdentityCannotSpeakForAnotherVehicle) {
   sec::expect_fleet_samples_only(d.report);
   ASSERT_TRUE(d.report["rejections"].contains("identity_mismatch")) << d.report.dump();
   EXPECT_GT(d.report["rejections"]["identity_mismatch"].get<long>(), 10);
-  const Outcome p = run_scenario("ypacarai-2asv-federated.yaml", "sec-c-ip", 88, "--in-process");
+  const Outcome p = sec::run_file(scenario, "sec-c-ip", 88, "--in-process");
   expect_same_mission(d.report, p.report);
 }
 
