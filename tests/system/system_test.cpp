@@ -193,6 +193,29 @@ TEST(DistributedRun, SeveralWaterParametersMatchInProcessRunAndEachIsMapped) {
   }
   EXPECT_EQ(d["metrics"]["mse_lake"], d["per_parameter"][0]["mse_lake"]);  // the first parameter's
   EXPECT_EQ(d["delivery"]["lost"].get<long>(), 0);
+  // One GeoTIFF pair per parameter (maps/NAME/), each on the grid and georeference of maps/.
+  const fs::path dir = fs::temp_directory_path() / ("aquafel-system-multi-" + std::to_string(getpid()));
+  auto info = [](const fs::path& tif) {
+    std::string text;
+    if (FILE* p = popen(("gdalinfo -json " + tif.string() + " 2>/dev/null").c_str(), "r")) {
+      char buf[4096];
+      for (std::size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) text.append(buf, n);
+      pclose(p);
+    }
+    return nlohmann::json::parse(text, nullptr, false);
+  };
+  const nlohmann::json first = info(dir / "maps" / "mean.tif");
+  ASSERT_TRUE(first.is_object() && first.contains("size")) << "gdalinfo could not read " << (dir / "maps" / "mean.tif");
+  for (const auto& p : d["per_parameter"])
+    for (const char* layer : {"mean.tif", "std.tif"}) {
+      const nlohmann::json j = info(dir / "maps" / p["name"].get<std::string>() / layer);
+      ASSERT_TRUE(j.is_object() && j.contains("size")) << p["name"] << " " << layer;
+      EXPECT_EQ(j["size"], first["size"]);
+      EXPECT_EQ(j["geoTransform"], first["geoTransform"]);
+      EXPECT_EQ(j["coordinateSystem"]["wkt"], first["coordinateSystem"]["wkt"]);
+      EXPECT_EQ(j["bands"][0]["type"], "Float32");
+      EXPECT_TRUE(j["bands"][0].contains("noDataValue")) << layer;
+    }
 }
 
 // The same in real time with a zone node SIGKILLed at 60 %: nothing lost, the server maps the
