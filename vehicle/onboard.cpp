@@ -75,14 +75,11 @@ bool values_of(const std::string& line, const std::vector<std::string>& fields, 
   return any;
 }
 
-/// A sensor of K parameters: read_at gives the first, read_more the others (from values()).
+/// A sensor of K parameters: one frame's values (values()), the first one alone for read().
 class MultiValueSensor : public Sensor {
  public:
   double read(Vec2) override { return values().at(0); }
-  std::vector<double> read_more(Vec2, double) override {
-    const auto& v = values();
-    return std::vector<double>(v.begin() + 1, v.end());
-  }
+  std::vector<double> read_all(Vec2, double) override { return values(); }
 
  protected:
   virtual const std::vector<double>& values() = 0;

@@ -245,7 +245,9 @@ TEST(Parameters, AZoneNodeSendsOneGridPerParameterThroughEveryEncoding) {
     const ZoneModel z = node.model(false);
     ASSERT_EQ(z.extra.size(), 1u) << coding;
     EXPECT_EQ(z.extra[0].mean.size(), z.cells.size());
-    if (!z.relative) EXPECT_NE(z.extra[0].mean, z.mean) << coding;  // q8-delta: both 0 (no own samples)
+    if (!z.relative) {  // q8-delta: both 0 (no own samples)
+      EXPECT_NE(z.extra[0].mean, z.mean) << coding;
+    }
     server.on_zone_model(z);
     std::vector<std::vector<double>> mean, sd;
     server.final_maps(mean, sd);

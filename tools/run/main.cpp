@@ -397,12 +397,10 @@ int main(int argc, char** argv) {
                       {"peak_error_per_zone", rec.metrics.peak_error},
                       {"mse_zones_per_zone", rec.metrics.mse_zones}};
       // Several water parameters: each one's map against its truth (metrics above: the first's).
-      std::vector<RunMetrics> per_parameter;
       if (!mission.gp.parameters.empty()) {
         nlohmann::json pp = nlohmann::json::array();
         for (int k = 0; k < mission.gp.num_parameters(); ++k) {
-          per_parameter.push_back(score_parameter(map, truths[k], mission, rec.result, k));
-          const RunMetrics& m = per_parameter.back();
+          const RunMetrics m = score_parameter(map, truths[k], mission, rec.result, k);
           pp.push_back({{"name", mission.gp.parameters[k].name}, {"mse_lake", m.mse_lake},
                         {"peak_error", mean(m.peak_error)}, {"mse_zones", mean(m.mse_zones)},
                         {"peak_error_per_zone", m.peak_error}, {"mse_zones_per_zone", m.mse_zones}});

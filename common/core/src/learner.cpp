@@ -347,23 +347,17 @@ double Learner::add_and_fit(const Sample& s) {
   return length_scale();
 }
 
-void Learner::predict_region_index(std::vector<double>& mean, std::vector<double>& sd) {
-  if (models_.size() == 1 && gp_.parameters.empty()) return models_[0]->predict_region(mean, sd);
+void Learner::predict_index(void (Backend::*predict)(std::vector<double>&, std::vector<double>&),
+                            std::vector<double>& mean, std::vector<double>& sd) {
+  if (models_.size() == 1 && gp_.parameters.empty()) return (models_[0].get()->*predict)(mean, sd);
   std::vector<std::vector<double>> m(models_.size()), s(models_.size());
-  for (std::size_t k = 0; k < models_.size(); ++k) models_[k]->predict_region(m[k], s[k]);
-  index_maps(gp_.parameters, m, s, mean, sd, gp_.index_rule);
-}
-
-void Learner::predict_lake_index(std::vector<double>& mean, std::vector<double>& sd) {
-  if (models_.size() == 1 && gp_.parameters.empty()) return models_[0]->predict_lake(mean, sd);
-  std::vector<std::vector<double>> m(models_.size()), s(models_.size());
-  for (std::size_t k = 0; k < models_.size(); ++k) models_[k]->predict_lake(m[k], s[k]);
+  for (std::size_t k = 0; k < models_.size(); ++k) (models_[k].get()->*predict)(m[k], s[k]);
   index_maps(gp_.parameters, m, s, mean, sd, gp_.index_rule);
 }
 
 Learner::Maxima Learner::update_maxima() {
   std::vector<double> mean, sd;
-  timed([&] { predict_region_index(mean, sd); });
+  timed([&] { predict_index(&Backend::predict_region, mean, sd); });
   Maxima m;
   const int a = argmax(mean), b = argmax(sd);
   m.max_mean = region_.empty() ? a : region_[a];
@@ -388,7 +382,7 @@ std::vector<Learner::Maxima> Learner::maxima_per_region(
 }
 
 void Learner::predict_lake(std::vector<double>& mean, std::vector<double>& stddev) {
-  timed([&] { predict_lake_index(mean, stddev); });
+  timed([&] { predict_index(&Backend::predict_lake, mean, stddev); });
 }
 
 void Learner::predict_lake(int k, std::vector<double>& mean, std::vector<double>& stddev) {

@@ -741,9 +741,12 @@ void ServerRole::finish_step(double now, Outbox& out) {
   std::map<int, FitReport> reports = pending_.reports;
   if (c.kind == CommandKind::kFinish) {
     for (auto& [k, m] : pending_.models) server_.on_zone_model(m);
-    if (!config_.lockstep)  // the nodes' own totals settle what lost fit reports left uncounted
+    // The nodes' own totals settle what lost fit reports left uncounted (the learned count in
+    // real time only: lock-step counts each step's fits; the refused count is a running total
+    // in both, so settling it again changes nothing).
+    if (!config_.lockstep)
       for (const auto& [k, learned] : pending_.learned) settle_node_count(k, learned);
-      for (const auto& [k, refused] : pending_.refused) settle_node_refused(k, refused);
+    for (const auto& [k, refused] : pending_.refused) settle_node_refused(k, refused);
   }
   journal_step(c, samples, reports, states);
   apply_step(c, samples, reports, states);

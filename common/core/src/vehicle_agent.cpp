@@ -181,11 +181,8 @@ void VehicleAgent::on_zone_plan(const ZonePlan& plan, bool zone_memory) {
 }
 
 double VehicleAgent::fitness_at(Vec2 p) {
-  const double first = sensor_->read_at(p, clock());
-  if (config_.parameters.empty()) return first;
-  std::vector<double> v{first};
-  const std::vector<double> more = sensor_->read_more(p, clock());
-  v.insert(v.end(), more.begin(), more.end());
+  if (config_.parameters.empty()) return sensor_->read_at(p, clock());
+  const std::vector<double> v = sensor_->read_all(p, clock());
   // A sensor short of values (a probe's missing field) reads NaN: never a personal best.
   if (v.size() != config_.parameters.size()) return std::numeric_limits<double>::quiet_NaN();
   return contamination_index(config_.parameters, v.data(), config_.index_rule);
@@ -199,8 +196,13 @@ Sample VehicleAgent::take_sample(std::int64_t tick) {
   s.tick = tick;
   s.position = state_.position;
   s.clock = clock();
-  s.value = sensor_->read_at(s.position, s.clock);
-  if (!config_.parameters.empty()) s.extra = sensor_->read_more(s.position, s.clock);
+  if (config_.parameters.empty()) {
+    s.value = sensor_->read_at(s.position, s.clock);
+  } else {
+    const std::vector<double> v = sensor_->read_all(s.position, s.clock);
+    s.value = v.empty() ? std::numeric_limits<double>::quiet_NaN() : v[0];
+    if (!v.empty()) s.extra.assign(v.begin() + 1, v.end());  // a short frame is refused (wrong_value_count)
+  }
   if (s.seq == 0 && config_.motion == Motion::kLawnmower && config_.lawnmower_first_sample_shifted) {
     const Vec2 next = state_.position + lane_dir_ * config_.lawnmower_step;
     if (keeper_->map().is_water(next)) s.position = next;  // value of the start, cell of the first step

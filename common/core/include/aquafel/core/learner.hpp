@@ -91,9 +91,11 @@ class Learner {
   int rebuild();
   Sample advected(const Sample& s) const;  ///< where the field has carried s by built_clock_
   void timed(const std::function<void()>& predict);
-  void predict_region_index(std::vector<double>& mean, std::vector<double>& sd);
-  void predict_lake_index(std::vector<double>& mean, std::vector<double>& sd);
   class Backend;
+  /// One backend's prediction (predict_region or predict_lake), or with several parameters the
+  /// contamination index of every backend's.
+  void predict_index(void (Backend::*predict)(std::vector<double>&, std::vector<double>&), std::vector<double>& mean,
+                     std::vector<double>& sd);
   class DenseBackend;
   class GmrfBackend;
   const LakeMap* map_;

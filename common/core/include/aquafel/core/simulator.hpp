@@ -30,9 +30,9 @@ class TruthsSensor : public Sensor {
   explicit TruthsSensor(std::vector<const GroundTruth*> truths) : truths_(std::move(truths)) {}
   double read(Vec2 p) override { return truths_.at(0)->sample(p); }
   double read_at(Vec2 p, double clock) override { return truths_.at(0)->sample_at(p, clock); }
-  std::vector<double> read_more(Vec2 p, double clock) override {
+  std::vector<double> read_all(Vec2 p, double clock) override {
     std::vector<double> v;
-    for (std::size_t k = 1; k < truths_.size(); ++k) v.push_back(truths_[k]->sample_at(p, clock));
+    for (const GroundTruth* t : truths_) v.push_back(t->sample_at(p, clock));
     return v;
   }
 

@@ -21,13 +21,9 @@ class Sensor {
     (void)clock;
     return read(position);
   }
-  /// Several water parameters (GpConfig::parameters): the readings of parameters 1..K-1 at the
-  /// same place and clock as read_at's (parameter 0). None by default (one parameter).
-  virtual std::vector<double> read_more(Vec2 position, double clock) {
-    (void)position;
-    (void)clock;
-    return {};
-  }
+  /// Several water parameters (GpConfig::parameters): every parameter's reading at once (one
+  /// probe frame), parameter 0 first. One parameter by default: read_at's.
+  virtual std::vector<double> read_all(Vec2 position, double clock) { return {read_at(position, clock)}; }
 };
 
 enum class Motion { kSwarm, kLawnmower };
