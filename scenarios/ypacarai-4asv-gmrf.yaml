@@ -1,7 +1,7 @@
 # The sparse GP backend (issue 11) on the project's Ypacarai outline at 100 m: AquaFeL federated,
-# 4 ASVs, 5 km exploration + 5 km exploitation; the GMRF's defaults (alpha 3, ranges up to
-# 4 length_scale_max, the cell lattice itself at this size) with an ML-II refit after every 10 %
-# more samples. CI's small GMRF scenario (tests/system: GmrfScenario).
+# 4 ASVs, 5 km exploration + 5 km exploitation; the GMRF's defaults (alpha 4, ranges up to
+# 4 length_scale_max, the cell lattice itself at this size, 10 cells of lattice beyond the shore)
+# with an ML-II refit after every 10 % more samples. CI's small GMRF scenario (tests/system: GmrfScenario).
 name: ypacarai-4asv-gmrf
 map: maps/ypacarai.geojson
 cell_size_m: 100

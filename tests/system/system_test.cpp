@@ -340,7 +340,9 @@ TEST(GmrfScenario, InProcessRunReportsTheModel) {
   const auto& m = p.report["model"];
   EXPECT_EQ(m["backend"], "gmrf");
   EXPECT_GT(m["cells"].get<int>(), 5000);
-  EXPECT_EQ(m["nodes"].get<int>(), m["cells"].get<int>());  // the cell lattice at 100 m
+  // The cell lattice at 100 m and the default 10-cell lattice extension beyond the shore.
+  EXPECT_GT(m["nodes"].get<int>(), m["cells"].get<int>());
+  EXPECT_LT(m["nodes"].get<int>(), 3 * m["cells"].get<int>());
   EXPECT_GT(m["samples"].get<int>(), 20);
   EXPECT_GT(m["refreshes"].get<int>(), 10);
   EXPECT_GT(m["refresh_s_max"].get<double>(), 0.0);

@@ -99,6 +99,27 @@ TEST(Gmrf, ShoreVarianceIsInflatedByTheNeumannBoundary) {
   EXPECT_GT(corner, edge);
 }
 
+TEST(Gmrf, ALatticeBeyondTheShoreRemovesTheInflation) {
+  const LakeMap map = test::rectangle_map(61, 61);
+  GmrfConfig c = fixed_gmrf(6.0);
+  c.extension = 12;  // twice the range
+  Gmrf g(map, c);
+  EXPECT_EQ(g.num_nodes(), (61 + 2 * 12) * (61 + 2 * 12));
+  std::vector<double> sd(map.num_water());
+  g.stddev(sd.data());
+  auto var = [&](Cell at) { return sd[map.water_index(at)] * sd[map.water_index(at)]; };
+  EXPECT_NEAR(var({30, 30}), 1.0, 0.02);
+  EXPECT_NEAR(var({30, 0}), 1.0, 0.05);
+  EXPECT_NEAR(var({0, 0}), 1.0, 0.1);
+  // Samples and the mean stay on the water cells; extension nodes carry none.
+  g.add(map.water_index({0, 0}), 0.5);
+  std::vector<double> mean(map.num_water());
+  g.mean(mean.data());
+  EXPECT_NEAR(mean[map.water_index({0, 0})], 0.5, 1e-4);
+  c.extension = -1;
+  EXPECT_FALSE(c.validate().empty());
+}
+
 TEST(Gmrf, RefactorAndUpdownGiveTheSameResult) {
   const LakeMap map = test::ellipse_map(30, 24);
   Gmrf a(map, fixed_gmrf(5.0, GmrfUpdate::kRefactor));
@@ -244,7 +265,7 @@ TEST(Gmrf, TakahashiMatchesDenseInverseForHigherAlphaAndACoarseMesh) {
 
 TEST(Gmrf, HigherAlphaInteriorPriorVarianceIsTheConfiguredVariance) {
   const LakeMap map = test::rectangle_map(61, 61);
-  for (int alpha : {3, 4}) {
+  for (int alpha : {3, 4, 5, 6}) {
     GmrfConfig c = fixed_gmrf(8.0);
     c.alpha = alpha;
     Gmrf g(map, c);

@@ -68,12 +68,14 @@ void corners(Cell c, int h, F&& f) {
   if (u > 0 && v > 0) f(i + 1, j + 1, u * v);
 }
 
-/// Nodes of spacing h for the covered water cells (all when `covered` is empty).
-NodeGrid node_grid(const LakeMap& map, const std::vector<char>& covered, int h) {
+/// Nodes of spacing h for the covered water cells (all when `covered` is empty), and every
+/// lattice node within `extension` nodes of them (Chebyshev distance): the domain extension
+/// beyond the shore.
+NodeGrid node_grid(const LakeMap& map, const std::vector<char>& covered, int h, int extension) {
   NodeGrid g;
   g.h = h;
-  g.ox = map.min_water_x() / h, g.oy = map.min_water_y() / h;
-  g.nx = map.max_water_x() / h + 2 - g.ox, g.ny = map.max_water_y() / h + 2 - g.oy;
+  g.ox = map.min_water_x() / h - extension, g.oy = map.min_water_y() / h - extension;
+  g.nx = map.max_water_x() / h + 2 + extension - g.ox, g.ny = map.max_water_y() / h + 2 + extension - g.oy;
   std::vector<char> used(std::size_t(g.nx) * g.ny, 0);
   const auto& cells = map.water_cells();
   for (std::size_t k = 0; k < cells.size(); ++k) {
@@ -81,6 +83,23 @@ NodeGrid node_grid(const LakeMap& map, const std::vector<char>& covered, int h) 
     corners(cells[k], h, [&](int i, int j, double) {
       used[std::size_t(j - g.oy) * g.nx + (i - g.ox)] = 1;
     });
+  }
+  if (extension > 0) {  // dilate by a (2 extension + 1)^2 square: rows, then columns (running counts)
+    auto dilate = [&](int len, int lines, std::size_t step, std::size_t line_step) {
+      std::vector<char> line(len);
+      for (int l = 0; l < lines; ++l) {
+        for (int t = 0; t < len; ++t) line[t] = used[l * line_step + t * step];
+        int count = 0;  // used entries within [t - extension, t + extension]
+        for (int t = 0; t < std::min(len, extension); ++t) count += line[t];
+        for (int t = 0; t < len; ++t) {
+          if (t + extension < len) count += line[t + extension];
+          if (t - extension - 1 >= 0) count -= line[t - extension - 1];
+          used[l * line_step + t * step] = count > 0;
+        }
+      }
+    };
+    dilate(g.nx, g.ny, 1, std::size_t(g.nx));
+    dilate(g.ny, g.nx, std::size_t(g.nx), 1);
   }
   g.index.assign(used.size(), -1);
   for (std::size_t f = 0; f < used.size(); ++f)
@@ -140,7 +159,7 @@ Pattern lattice_pattern(const NodeGrid& g, int alpha) {
 }
 
 /// Marginal variance of the infinite-lattice field with Q = (kappa^2 I + L)^alpha (tau = 1),
-/// alpha = 2, 3, 4: (2 pi)^-2 int int (kappa^2 + 4 sin^2(w1/2) + 4 sin^2(w2/2))^-alpha dw, the
+/// alpha = 2 to 6: (2 pi)^-2 int int (kappa^2 + 4 sin^2(w1/2) + 4 sin^2(w2/2))^-alpha dw, the
 /// inner integral in closed form (alpha = 2: int_0^pi (p - 2 cos w)^-2 dw = pi p / (p^2 - 4)^1.5),
 /// the outer by Simpson in u with w = kappa sinh(u), which resolves the peak of width kappa at 0.
 double lattice_variance(double kappa, int alpha) {
@@ -155,9 +174,15 @@ double lattice_variance(double kappa, int alpha) {
     // int_0^pi (p - 2 cos w)^-alpha dw / pi, p = a + 2, p^2 - 4 = a (a + 4): from
     // pi (p^2 - 4)^-1/2 (alpha = 1) by I_(alpha+1) = -I_alpha' / alpha.
     const double p = a + 2.0, d = a * (a + 4.0);
-    const double inner = alpha == 2   ? p / std::pow(d, 1.5)
-                         : alpha == 3 ? (p * p + 2.0) / std::pow(d, 2.5)
-                                      : p * (p * p + 6.0) / std::pow(d, 3.5);
+    double inner;  // I_alpha(p) d^(alpha - 1/2)
+    switch (alpha) {
+      case 2: inner = p; break;
+      case 3: inner = p * p + 2.0; break;
+      case 4: inner = p * (p * p + 6.0); break;
+      case 5: inner = p * p * (p * p + 12.0) + 6.0; break;
+      default: inner = p * (p * p * (p * p + 20.0) + 30.0); break;  // 6
+    }
+    inner /= std::pow(d, alpha - 0.5);
     const double g = inner * kappa * std::cosh(u);
     sum += g * (s == 0 || s == steps ? 1.0 : (s % 2 ? 4.0 : 2.0));
   }
@@ -200,7 +225,8 @@ std::vector<std::string> GmrfConfig::validate() const {
   if (max_evaluations < 1) p.push_back("gmrf.max_evaluations must be >= 1");
   if (mesh_spacing < 0) p.push_back("gmrf.mesh_spacing must be >= 0 (0 = from max_nodes)");
   if (max_nodes < 1) p.push_back("gmrf.max_nodes must be >= 1");
-  if (alpha < 2 || alpha > 4) p.push_back("gmrf.alpha must be 2, 3 or 4");
+  if (alpha < 2 || alpha > 6) p.push_back("gmrf.alpha must be 2, 3, 4, 5 or 6");
+  if (extension < 0) p.push_back("gmrf.extension must be >= 0");
   return p;
 }
 
@@ -227,12 +253,13 @@ struct Gmrf::Impl {
       for (int w : cells) covered.at(w) = 1;
     }
     int h = config.mesh_spacing;
+    const auto extension = [&](int spacing) { return (config.extension + spacing - 1) / spacing; };
     if (h == 0) {  // the finest lattice within max_nodes
       const double n = cells.empty() ? map.num_water() : double(cells.size());
       h = std::max(1, int(std::floor(std::sqrt(n / config.max_nodes))));
-      while ((grid = node_grid(map, covered, h)).nodes.size() > std::size_t(config.max_nodes)) ++h;
+      while ((grid = node_grid(map, covered, h, extension(h))).nodes.size() > std::size_t(config.max_nodes)) ++h;
     } else {
-      grid = node_grid(map, covered, h);
+      grid = node_grid(map, covered, h, extension(h));
     }
     q = lattice_pattern(grid, config.alpha);
     m = lattice_pattern(grid, 1);

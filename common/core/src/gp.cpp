@@ -54,9 +54,10 @@ std::vector<std::string> GpConfig::validate() const {
   if (!(noise > 0)) p.push_back("gp.noise must be > 0 (it is the Cholesky jitter)");
   if (!(gradient_tolerance > 0)) p.push_back("gp.gradient_tolerance must be > 0");
   if (max_evaluations < 1) p.push_back("gp.max_evaluations must be >= 1");
-  if (gmrf_alpha < 2 || gmrf_alpha > 4) p.push_back("model.alpha must be 2, 3 or 4");
+  if (gmrf_alpha < 2 || gmrf_alpha > 6) p.push_back("model.alpha must be 2, 3, 4, 5 or 6");
   if (gmrf_mesh_spacing < 0) p.push_back("model.mesh_spacing must be >= 0 (0 = from max_nodes)");
   if (gmrf_max_nodes < 1) p.push_back("model.max_nodes must be >= 1");
+  if (gmrf_extension < 0) p.push_back("model.extension must be >= 0");
   if (!(gmrf_range_max >= 0)) p.push_back("model.range_max must be >= 0 (0 = 4 length_scale_max)");
   if (gmrf_range_max > 0 && gmrf_range_max < 2.0 * length_scale)
     p.push_back("model.range_max must be >= 2 length_scale (the initial range)");

@@ -161,6 +161,7 @@ class Learner::GmrfBackend final : public Learner::Backend {
     c.alpha = gp.gmrf_alpha;
     c.mesh_spacing = gp.gmrf_mesh_spacing;
     c.max_nodes = gp.gmrf_max_nodes;
+    c.extension = gp.gmrf_extension;
     return c;
   }
   /// The cells a zone's field covers: on a lake larger than the node budget, the region and

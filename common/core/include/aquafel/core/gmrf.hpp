@@ -1,6 +1,6 @@
 #pragma once
 /// Gaussian Markov random field on the water cells: the SPDE/Matérn model of Lindgren, Rue &
-/// Lindström (2011) in 2-D, alpha = 2, 3 or 4 (nu = alpha - 1), discretised on a lattice:
+/// Lindström (2011) in 2-D, alpha = 2 to 6 (nu = alpha - 1), discretised on a lattice:
 ///
 ///   Q = tau (kappa^2 I + L)^alpha,   kappa = sqrt(8 nu) / range,               (LRL11 Eq. 10)
 ///
@@ -9,7 +9,12 @@
 /// neighbours are simply absent (degree = number of water neighbours), a Neumann (zero-flux)
 /// boundary. It inflates the marginal variance near the shore: about 2x on a straight shore,
 /// about 4x in a convex corner, more at the tip of a one-cell inlet (test
-/// `ShoreVarianceIsInflatedByTheNeumannBoundary`). tau is set so that the marginal variance of the
+/// `ShoreVarianceIsInflatedByTheNeumannBoundary`), and it flattens the posterior mean toward the
+/// shore, where the paper's peaks sit (at the inlets). `extension` extends the lattice beyond the
+/// shore by that many cells, land included, with no data there (the domain extension LRL11
+/// recommend): the boundary moves out of the lake and the shore cells become interior nodes
+/// (`ALatticeBeyondTheShoreRemovesTheInflation`); land narrower than twice the extension then no
+/// longer separates the water on its sides, as for the dense GP. tau is set so that the marginal variance of the
 /// infinite lattice equals `variance` (exact lattice integral, tends to 1/(4 pi kappa^2 tau) for
 /// long ranges), so `variance` is the interior marginal variance.
 ///
@@ -71,10 +76,14 @@ struct GmrfConfig {
   /// the full grid search when the optimum is at that bracket's edge.
   bool warm_start = true;
   GmrfUpdate update = GmrfUpdate::kRefactor;
-  /// SPDE exponent: Q = tau (kappa^2 I + L)^alpha, Matern smoothness nu = alpha - 1 (2, 3, 4).
+  /// SPDE exponent: Q = tau (kappa^2 I + L)^alpha, Matern smoothness nu = alpha - 1 (2 to 6).
   int alpha = 2;
   int mesh_spacing = 0;     ///< lattice spacing h in cells; 0 = the smallest h with <= max_nodes
   int max_nodes = 1 << 30;  ///< node budget of the automatic spacing (default: h = 1)
+  /// Domain extension, cells: the lattice also has every node within this distance (Chebyshev,
+  /// rounded up to whole nodes) of the covered water's nodes, land included, with no
+  /// observations; the Neumann boundary moves out to its edge. 0: the shore is the boundary.
+  int extension = 0;
   /// Every problem at once; empty when valid.
   std::vector<std::string> validate() const;
 };

@@ -39,11 +39,15 @@ struct GpConfig {
   double gradient_tolerance = 1e-5;  ///< |dLML/dlog l| accepted as stationary
   int max_evaluations = 40;
   // The GMRF backend's own settings (gmrf.hpp; the dense GP ignores them).
-  /// SPDE exponent, Matern nu = alpha - 1. 3: on the paper grid the lake MSE of alpha 2 was
-  /// 2.5x the dense GP's on the same samples, alpha 3's 0.4x (docs/benchmarks.md).
-  int gmrf_alpha = 3;
+  /// SPDE exponent, Matern nu = alpha - 1. 4 with the extension below: on the paper grid, in the
+  /// missions, lake MSE 0.1x the dense GP's and the peak error 5.5x, against 1.2x and 10x with
+  /// alpha 3 and no extension (docs/benchmarks.md, "the shore").
+  int gmrf_alpha = 4;
   int gmrf_mesh_spacing = 0;     ///< lattice spacing in cells; 0 = the finest within max_nodes
   int gmrf_max_nodes = 25000;    ///< node budget of the automatic spacing
+  /// Domain extension beyond the shore, cells (GmrfConfig::extension); 0 = the shore is the
+  /// field's (Neumann) boundary, which flattens the mean at the shore's peaks.
+  int gmrf_extension = 10;
   /// ML-II upper bound of the Matern range, cells; 0 = 4 length_scale_max, twice the RBF
   /// mapping range = 2 l: the rougher Matern's likelihood stays at 2 l_max (measured).
   double gmrf_range_max = 0.0;
