@@ -1,12 +1,12 @@
 # Issue 11: a synthetic lake of about 1.29 million water cells (maps/lago-grande.geojson, made by
-# tools/make_large_lake.py) at 10 m cells, 32 ASVs, AquaFeL centralized, 70 + 70 km per vehicle,
+# tools/make_large_lake.py) at 10 m cells, 32 ASVs, AquaFeL centralized, 72 + 72 km per vehicle,
 # the GMRF backend.
 #   aquafel-run scenarios/large/lago-grande-10m-32asv.yaml --in-process --out DIR --timeout 7200
 name: lago-grande-10m-32asv
 map: ../maps/lago-grande.geojson
 cell_size_m: 10
 planner: aquafel_centralized
-distances_km: {exploration: 70, total: 140}
+distances_km: {exploration: 72, total: 144}
 vehicles: 32
 profile: improved
 truth:
