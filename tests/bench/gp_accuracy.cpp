@@ -60,16 +60,18 @@ int main(int argc, char** argv) {
     std::mt19937_64 rng(seed + t.seed);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     std::vector<Sample> samples;
-    for (const Cell c : map.water_cells()) {  // --lattice D: every D-th cell off the shore band
-      if (lattice <= 0 || c.x % lattice || c.y % lattice) continue;
-      bool off_shore = true;
-      for (int dy = -2; dy <= 2; ++dy)
-        for (int dx = -2; dx <= 2; ++dx) off_shore = off_shore && map.is_water(Cell{c.x + dx, c.y + dy});
-      if (!off_shore) continue;
-      Sample s;
-      s.position = centre_of(c);
-      s.value = truth.sample(s.position);
-      samples.push_back(s);
+    if (lattice > 0) {  // every D-th cell off the shore band
+      for (const Cell c : map.water_cells()) {
+        if (c.x % lattice || c.y % lattice) continue;
+        bool off_shore = true;
+        for (int dy = -2; dy <= 2; ++dy)
+          for (int dx = -2; dx <= 2; ++dx) off_shore = off_shore && map.is_water(Cell{c.x + dx, c.y + dy});
+        if (!off_shore) continue;
+        Sample s;
+        s.position = centre_of(c);
+        s.value = truth.sample(s.position);
+        samples.push_back(s);
+      }
     }
     for (int v = 0; v < vehicles && lattice <= 0; ++v) {
       Vec2 p = centre_of(map.water_cells()[std::size_t(u(rng) * n) % n]);
@@ -98,6 +100,15 @@ int main(int argc, char** argv) {
       for (const Sample& q : samples)
         dnear[i] = std::min(dnear[i], distance(centre_of(map.water_cells()[i]), q.position));
     const double edges[] = {0.75, 3, 6, 12, 1e9};
+    // The truth's highest water within 10 cells of each of its peaks: the peak error is the mean
+    // |error| there (the planners' "Error (Peaks)" is that at the truth's action-zone centres).
+    std::vector<int> peak_cells;
+    for (const ShekelPeak& pk : t.peaks) {
+      int w = -1;
+      for (int i = 0; i < n; ++i)
+        if (distance(centre_of(map.water_cells()[i]), Vec2{pk.x, pk.y}) <= 10 && (w < 0 || tw[i] > tw[w])) w = i;
+      if (w >= 0) peak_cells.push_back(w);
+    }
     double mse[2], peak[2], peak_err[2];
     GpConfig dense;
     for (int b = 0; b < 2; ++b) {
@@ -119,17 +130,9 @@ int main(int argc, char** argv) {
       std::printf("   mse by distance to the nearest sample (<0.75, <3, <6, <12, more):");
       for (int k = 0; k < 5; ++k) std::printf(" %.6f (%d)", cnt[k] ? bin[k] / cnt[k] : 0.0, cnt[k]);
       std::printf("\n");
-      // |error| at the truth's highest water near each of its peaks, averaged (the planners' "Error (Peaks)"
-      // is this at the truth's action-zone centres).
       double pe = 0;
-      int np = 0;
-      for (const ShekelPeak& pk : t.peaks) {  // the truth's highest water within 10 cells
-        int w = -1;
-        for (int i = 0; i < n; ++i)
-          if (distance(centre_of(map.water_cells()[i]), Vec2{pk.x, pk.y}) <= 10 && (w < 0 || tw[i] > tw[w])) w = i;
-        if (w >= 0) pe += std::abs(mean[w] - tw[w]), ++np;
-      }
-      peak_err[b] = np ? pe / np : 0.0;
+      for (int w : peak_cells) pe += std::abs(mean[w] - tw[w]);
+      peak_err[b] = peak_cells.empty() ? 0.0 : pe / double(peak_cells.size());
       mse[b] = s / n, peak[b] = m;
       std::printf("%s seed %llu | ls %.2f | mse %.6f | max err %.4f | peak err %.5f\n",
                   b ? "gmrf " : "dense", (unsigned long long)t.seed, l.length_scale(), mse[b],
