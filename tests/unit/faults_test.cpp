@@ -398,6 +398,51 @@ TEST(Faults, ARepeatedCommandIsAnsweredAgainOnlyByTheRolesItAwaits) {
   EXPECT_TRUE(awaits(Command{}, {RoleKind::kNode, 3}));  // a first attempt asks everyone
 }
 
+// Real time: a vehicle whose every attractor is where it is (its best, the swarm's best and the
+// zone's maximum, as for a boat at a shore peak) never moves again and never spends its budget;
+// the mission waited for it forever (CI, the drift real-time mission, 120 s timeout). After
+// stall_steps steps with fresh guidance and less than stall_cells travelled it is done there.
+TEST(Faults, RealTimeVehicleHeldStillByItsSwarmIsDoneWhereItIs) {
+  const Lake& l = lake();
+  const MissionConfig m = mission();
+  WaterKeeper keeper(l.map, m.projection);
+  TruthSensor sensor(l.truth);
+  auto run = [&](int stall_steps, double* distance) {
+    VehicleRoleConfig c;
+    c.lockstep = false;
+    c.time_scale = 50.0;
+    c.guidance_timeout_s = 30.0;
+    c.stall_steps = stall_steps;
+    const Vec2 at{20.5, 30.5};
+    auto agent = std::make_unique<VehicleAgent>(0, at, keeper, vehicle_config(m, 0), 1, sensor);
+    VehicleRole v(0, std::move(agent), 4, true, c);
+    Outbox out;
+    v.start(0.0, out);
+    v.on_message(Welcome{{RoleKind::kVehicle, 0}, 1, 9, 0, false, false, {}, {}}, 0.0, out);
+    Guidance g;
+    g.swarm = -1;
+    g.coeff = m.explore;
+    g.inertia = 0.0;
+    g.gbest = g.max_mean = g.max_uncertainty = v.agent().state().position;
+    bool done = false;
+    for (int i = 0; i < 20000 && !done; ++i) {  // 200 s of wall time: 10,000 mission s
+      const double now = 0.01 * i;
+      ++g.version;
+      v.on_message(GuidanceMsg{i, g, -1, 9}, now, out);
+      v.on_time(now, out);
+      done = v.agent().state().done;
+      out.clear();
+    }
+    *distance = v.agent().state().distance;
+    return done;
+  };
+  double moved = 0.0;
+  EXPECT_TRUE(run(40, &moved));
+  EXPECT_LT(moved, 1.0);
+  EXPECT_FALSE(run(0, &moved)) << "without the rule the vehicle is never done";
+  EXPECT_LT(moved, 1.0);
+}
+
 // Lock-step: a zone node's answers are lost for a while, so the server repeats its commands
 // naming that node and its zone's vehicles only; the mission is the clean one.
 TEST(Faults, RepeatsThatNameOnlyTheAwaitedRolesGiveTheCleanResult) {

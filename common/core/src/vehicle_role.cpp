@@ -470,6 +470,16 @@ void VehicleRole::realtime_time(double now, Outbox& out) {
   }
   if (state != GuidanceWatchdog::State::kNormal || mission < next_step_ || it == guidance_.end()) return;
   const double before = agent_->state().distance;
+  if (before - stall_from_ >= config_.stall_cells) {
+    stall_from_ = before;
+    stall_steps_ = 0;
+  } else if (config_.stall_steps > 0 && ++stall_steps_ > config_.stall_steps) {
+    log("its swarm holds it still (less than " + std::to_string(config_.stall_cells) + " cells in " +
+        std::to_string(config_.stall_steps) + " steps, at " + std::to_string(before * config_.cell_size_m / 1000.0) +
+        " km): done where it is");
+    agent_->stop();
+    return;
+  }
   if (io_ && io_->has_position_source()) {
     const Vec2 wp = agent_->plan_step(it->second.second);
     io_->waypoint(wp, false);

@@ -63,6 +63,8 @@ class VehicleAgent {
 
   /// One swarm iteration with the guidance of the vehicle's swarm.
   const VehicleState& step(const Guidance& g, std::int64_t tick);
+  /// Ends the vehicle's mission where it is (real time: its swarm holds it still; VehicleRole).
+  void stop() { state_.done = true; }
   /// The swarm update without moving (a real vehicle): updates the velocity and returns the next
   /// waypoint (in the safe area); the position then comes from observe_position().
   Vec2 plan_step(const Guidance& g);

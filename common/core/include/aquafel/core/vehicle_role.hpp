@@ -42,6 +42,13 @@ struct VehicleRoleConfig {
   double length_scale = 1.0;       ///< real time: the sampling rule's length-scale before a fit
   double lambda = 0.375;
   bool zone_memory = true;
+  /// Real time: a vehicle whose swarm steps, with fresh guidance, moved it less than stall_cells in
+  /// stall_steps steps is done where it is. All its attractors (its own best, the zone's best,
+  /// the zone's maximum) are where it is, often pinned against the shore by a peak there, and it
+  /// would never spend its budget: the mission waited for it forever. Lock-step ends on the
+  /// leader's distance and never waits for it. 0 steps: never.
+  int stall_steps = 40;
+  double stall_cells = 1.0;
   std::uint32_t boot = 1;
 };
 
@@ -157,6 +164,8 @@ class VehicleRole : public Role {
   bool reported_done_ = false;
   double done_state_at_ = 0.0;  ///< real time: when the done state was last sent
   bool arriving_ = false;  ///< simulated motion: on the way to the step's end point
+  double stall_from_ = 0.0;  ///< real time: the distance when the current stall window began
+  int stall_steps_ = 0;      ///< real time: swarm steps in that window
   std::set<std::pair<int, int>> held_cells_;  ///< cells sampled while holding (one sample per cell)
   bool waiting_fix_ = false;
 };
