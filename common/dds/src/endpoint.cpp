@@ -53,9 +53,21 @@ fdds::DataWriterQos writer_qos(const TopicSpec& s, std::chrono::milliseconds hea
   return q;
 }
 
+// Keyed topics whose samples are larger than a message (a zone node's exploration data, a zone
+// model: tens of KB in fragments of max_message_size). Fast DDS 2.9.1's keep-last reader history
+// puts a keyed sample in its instance at the first fragment, and under loss a newer sample can
+// evict the incomplete one that a repair then re-creates: its instance lost track of it, and
+// DataReaderHistory::update_instance_nts asserts (a zone node aborted, SIGABRT, at 20 % loss in
+// CI; eProsima fixed keyed fragments in #4261, after 2.9). A keep-all reader never evicts; the
+// roles take every sample at once and keep the newest, so nothing else changes.
+bool keyed_and_fragmented(const TopicSpec& s) {
+  return s.keyed && s.history == History::kKeepLast && (s.topic == Topic::kExploration || s.topic == Topic::kModel);
+}
+
 fdds::DataReaderQos reader_qos(const TopicSpec& s) {
   fdds::DataReaderQos q;
   common_qos(s, q);
+  if (keyed_and_fragmented(s)) q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
   q.reliable_reader_qos().times.heartbeatResponseDelay = eprosima::fastrtps::Duration_t(0, 0);
   return q;
 }
