@@ -225,6 +225,34 @@ TEST(DdsConvert, ModelFloat64IsExact) {
   EXPECT_EQ(r.stddev, m.stddev);
 }
 
+// Moving pollution: the zone's drift and the node's evidence for the lake's current cross exactly
+// (lock-step distributed == in-process); a profile beyond the IDL bound or holding NaN is refused.
+TEST(DdsConvert, ModelCarriesTheDriftAndTheCurrentsEvidence) {
+  ZoneModel m = make_model(50);
+  m.drift = {0.01, -0.02};
+  m.drift_gain = 12.5;
+  m.clock = 207.25;
+  m.current = {0.035, -0.035};
+  m.current_gain = 7426.0;
+  m.current_profile = {-3.5f, 0.0f, 18.25f, -1e30f};
+  const aquafel_idl::ModelGrid w = to_idl(m, ModelEncoding::kFloat32);
+  const ZoneModel r = from_idl(w);
+  EXPECT_EQ(r.drift, m.drift);
+  EXPECT_EQ(r.drift_gain, m.drift_gain);
+  EXPECT_EQ(r.clock, m.clock);
+  EXPECT_EQ(r.current, m.current);
+  EXPECT_EQ(r.current_gain, m.current_gain);
+  EXPECT_EQ(r.current_profile, m.current_profile);
+  auto bad = w;
+  bad.current_profile()[1] = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THROW(from_idl(bad), std::invalid_argument);
+  bad = w;
+  bad.current_x(std::numeric_limits<double>::infinity());
+  EXPECT_THROW(from_idl(bad), std::invalid_argument);
+  m.current_profile.assign(4097, 0.0f);
+  EXPECT_THROW(to_idl(m), std::invalid_argument);
+}
+
 TEST(DdsConvert, ModelFloat32SpecialValues) {
   ZoneModel m;
   m.zone = -1;

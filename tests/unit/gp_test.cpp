@@ -556,6 +556,84 @@ TEST(Drift, EstimateRecoversTheDriftOfAMovingFieldAndNoneOfAStillOne) {
   EXPECT_EQ(estimate_drift({moving.begin(), moving.begin() + 3}, drift_gp(), 6.0), Vec2{});  // too few
 }
 
+// The profile is the gain at every grid point, in drift_grid_velocity's order: its best point is
+// where the refinement started, and one learner's evidence fuses to its own estimate.
+TEST(Drift, TheProfileHoldsEveryGridPointsGainAndOneLearnerFusesToItsEstimate) {
+  const LakeMap map = test::rectangle_map(40, 40);
+  const std::vector<ShekelPeak> peaks{{12.0, 14.0, 30.0}, {28.0, 26.0, 40.0}};
+  const Vec2 v{0.02 * std::sin(M_PI / 4), -0.02 * std::cos(M_PI / 4)};
+  const auto moving = sweep(shekel_truth(map, peaks, v), 2);
+  const GpConfig gp = drift_gp();
+  double gain = 0.0;
+  std::vector<float> profile;
+  const Vec2 e = estimate_drift(moving, gp, 6.0, &gain, &profile);
+  ASSERT_EQ(profile.size(), drift_grid_size(gp));
+  ASSERT_EQ(profile.size(), 80u);
+  const std::size_t best = static_cast<std::size_t>(std::max_element(profile.begin(), profile.end()) - profile.begin());
+  EXPECT_LT((drift_grid_velocity(gp, best) - v).norm(), 1e-9) << "the true current lies on this grid";
+  EXPECT_LE(profile[best], gain * (1 + 1e-6));  // the refinement only gains
+  double fused_gain = 0.0;
+  const Vec2 f = fuse_drift(gp, {{e, gain, &profile}}, &fused_gain);
+  EXPECT_LT((f - e).norm(), 1e-15);
+  EXPECT_NEAR(fused_gain, profile[best], 1e-9);
+  estimate_drift({moving.begin(), moving.begin() + 3}, gp, 6.0, nullptr, &profile);
+  EXPECT_TRUE(profile.empty());  // too few samples: no evidence
+}
+
+// Federated learners see disjoint samples: the sum of their profiles (a composite likelihood)
+// decides, so a strong spurious learner loses to two that agree, and evidence too weak in every
+// learner alone counts once summed.
+TEST(Drift, FusedProfilesOutvoteAStrongSpuriousLearner) {
+  const GpConfig gp = drift_gp();
+  const std::size_t n = drift_grid_size(gp), spurious = 7, truth = 42;
+  std::vector<float> a(n, -10.0f), b(n, -10.0f), c(n, -10.0f);
+  a[spurious] = 40.0f, a[truth] = 5.0f;
+  b[truth] = 25.0f, c[truth] = 20.0f;
+  const Vec2 g = drift_grid_velocity(gp, truth), off{0.001, 0.0};
+  double gain = 0.0;
+  const Vec2 v = fuse_drift(gp, {{drift_grid_velocity(gp, spurious), 40.0, &a}, {g + off, 25.0, &b}, {g - off, 20.0, &c}}, &gain);
+  // The gain-weighted mean of the refined estimates near the summed best (not the spurious one).
+  EXPECT_NEAR(v.x, g.x + off.x * 5.0 / 45.0, 1e-12);
+  EXPECT_NEAR(v.y, g.y, 1e-12);
+  EXPECT_DOUBLE_EQ(gain, 50.0);
+  // Each alone below the threshold, together above it: the grid point itself.
+  std::vector<float> w1(n, -1.0f), w2(n, -1.0f);
+  w1[truth] = 3.0f, w2[truth] = 3.0f;
+  EXPECT_EQ(fuse_drift(gp, {{Vec2{}, 0.0, &w1}}), Vec2{});
+  EXPECT_EQ(fuse_drift(gp, {{Vec2{}, 0.0, &w1}, {Vec2{}, 0.0, &w2}}), g);
+  // Nothing reaches the threshold, or no usable profile: no current.
+  const std::vector<float> flat(n, 1.0f), wrong_size(n + 1, 100.0f);
+  EXPECT_EQ(fuse_drift(gp, {{g, 1.0, &flat}, {g, 1.0, &flat}}), Vec2{});
+  EXPECT_EQ(fuse_drift(gp, {{g, 100.0, &wrong_size}, {g, 0.0, nullptr}}), Vec2{});
+}
+
+// Federated, the server saw the exploration (here the first pass over the whole lake) and each
+// zone node the exploration and its zone's samples (the second pass's west or east half). Each
+// half alone cannot tell the current from the field's shape; the nodes' learners, and their fused
+// profiles, give the current of all samples.
+TEST(Drift, ZoneNodesLearnersFuseToTheCurrentOfAllTheSamples) {
+  const LakeMap map = test::rectangle_map(40, 40);
+  const std::vector<ShekelPeak> peaks{{12.0, 14.0, 30.0}, {28.0, 26.0, 40.0}};
+  const Vec2 v{0.02 * std::sin(M_PI / 4), -0.02 * std::cos(M_PI / 4)};
+  const auto all = sweep(shekel_truth(map, peaks, v), 2);
+  std::vector<Sample> west(all.begin(), all.begin() + 100), east = west;
+  for (auto it = all.begin() + 100; it != all.end(); ++it) (it->position.x < 20 ? west : east).push_back(*it);
+  const GpConfig gp = drift_gp();
+  std::vector<std::vector<float>> profiles(2);
+  std::vector<DriftEvidence> ev;
+  for (std::size_t i = 0; i < 2; ++i) {
+    double gain = 0.0;
+    const Vec2 e = estimate_drift(i == 0 ? west : east, gp, 6.0, &gain, &profiles[i]);
+    ev.push_back({e, gain, &profiles[i]});
+  }
+  const Vec2 f = fuse_drift(gp, ev);
+  EXPECT_NEAR(f.x, v.x, 0.006) << f.x << ", " << f.y;
+  EXPECT_NEAR(f.y, v.y, 0.006) << f.x << ", " << f.y;
+  // The zones' own samples alone (each location seen once) do not pin it.
+  std::vector<Sample> half(west.begin() + 100, west.end());
+  EXPECT_GT((estimate_drift(half, gp, 6.0) - v).norm(), 0.006);
+}
+
 TEST(Drift, ALearnerThatEstimatesTheDriftMapsTheFieldWhereItIsNow) {
   const LakeMap map = test::rectangle_map(40, 40);
   const std::vector<ShekelPeak> peaks{{12.0, 14.0, 30.0}, {28.0, 26.0, 40.0}};

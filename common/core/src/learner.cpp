@@ -326,13 +326,36 @@ void Learner::add(const Sample& s) {
   changed_ = true;
 }
 
+bool Learner::refresh_drift(DriftEstimate* fresh) {
+  if (fresh) *fresh = DriftEstimate{drift_, drift_gain_, drift_profile_};
+  if (!gp_.drift_estimate || samples_.size() < 8 || samples_.size() == drift_at_) return false;
+  const double ls = models_[0]->length_scale();
+  DriftEstimate e;
+  e.drift = estimate_drift(samples_, gp_, ls, &e.gain, &e.profile);
+  if (fresh) *fresh = e;
+  // The held drift on the same samples: replaced only where the new one is clearly better (the
+  // likelihood-ratio test of the estimate itself), since a rebuild also moves the fit.
+  const double held = drift_gain_on(samples_, gp_, ls, drift_);
+  drift_at_ = samples_.size();
+  drift_profile_ = e.profile;
+  if (e.drift == drift_ || e.gain - held < kDriftMinGain) {
+    drift_gain_ = held;
+    return false;
+  }
+  drift_ = e.drift;
+  drift_gain_ = e.gain;
+  evaluations_ += std::max(0, rebuild());
+  changed_ = true;
+  return true;
+}
+
 double Learner::add_and_fit(const Sample& s) {
   int fitted = add_to_model(s);  // >= 0: a rebuild fitted the model already (its evaluations)
   changed_ = true;
   if (gp_.drift_estimate && samples_.size() >= 8 &&
       static_cast<double>(samples_.size()) >= static_cast<double>(drift_at_) * (1.0 + gp_.drift_refit_growth)) {
     const Vec2 before = drift_;
-    drift_ = estimate_drift(samples_, gp_, models_[0]->length_scale(), &drift_gain_);
+    drift_ = estimate_drift(samples_, gp_, models_[0]->length_scale(), &drift_gain_, &drift_profile_);
     drift_at_ = samples_.size();
     if (!(drift_ == before)) fitted = rebuild();
   }
@@ -442,8 +465,24 @@ double advected_lml(const std::vector<Sample>& samples, Vec2 v, double T, double
 }
 }  // namespace
 
-Vec2 estimate_drift(const std::vector<Sample>& all, const GpConfig& gp, double length_scale, double* lml_gain) {
+std::size_t drift_grid_size(const GpConfig& gp) {
+  return static_cast<std::size_t>(std::max(0, gp.drift_speeds)) * static_cast<std::size_t>(std::max(0, gp.drift_headings));
+}
+
+namespace {
+Vec2 drift_velocity(double speed, double angle) { return Vec2{speed * std::sin(angle), -speed * std::cos(angle)}; }
+}  // namespace
+
+Vec2 drift_grid_velocity(const GpConfig& gp, std::size_t i) {
+  const std::size_t h = static_cast<std::size_t>(gp.drift_headings);
+  return drift_velocity(gp.drift_max / gp.drift_speeds * static_cast<double>(i / h + 1),
+                        2.0 * M_PI / gp.drift_headings * static_cast<double>(i % h));
+}
+
+Vec2 estimate_drift(const std::vector<Sample>& all, const GpConfig& gp, double length_scale, double* lml_gain,
+                    std::vector<float>* profile) {
   if (lml_gain) *lml_gain = 0.0;
+  if (profile) profile->clear();
   // The newest kDriftSamples: O(n^3) per candidate, about 10 ms at n = 400 here.
   const std::size_t first = all.size() > kDriftSamples ? all.size() - kDriftSamples : 0;
   const std::vector<Sample> samples(all.begin() + static_cast<std::ptrdiff_t>(first), all.end());
@@ -453,13 +492,15 @@ Vec2 estimate_drift(const std::vector<Sample>& all, const GpConfig& gp, double l
   if (!(t_max > t_min)) return {};
   const double noise = std::max(gp.noise, kDriftNoise);
   auto score = [&](Vec2 v) { return advected_lml(samples, v, t_max, length_scale, gp.signal_variance, noise); };
-  auto velocity = [](double speed, double a) { return Vec2{speed * std::sin(a), -speed * std::cos(a)}; };
+  auto velocity = drift_velocity;
   const double still = score({});
   double best_score = still, best_speed = 0.0, best_angle = 0.0;
   double ds = gp.drift_max / gp.drift_speeds, da = 2.0 * M_PI / gp.drift_headings;
+  if (profile) profile->reserve(drift_grid_size(gp));
   for (int i = 1; i <= gp.drift_speeds; ++i)
     for (int h = 0; h < gp.drift_headings; ++h) {
       const double sc = score(velocity(ds * i, da * h));
+      if (profile) profile->push_back(static_cast<float>(std::max(sc - still, -1e30)));
       if (sc > best_score) best_score = sc, best_speed = ds * i, best_angle = da * h;
     }
   // Then three rounds of a 3 x 3 search around the best, each at half the last steps.
@@ -483,6 +524,17 @@ Vec2 estimate_drift(const std::vector<Sample>& all, const GpConfig& gp, double l
   return velocity(best_speed, best_angle);
 }
 
+double drift_gain_on(const std::vector<Sample>& all, const GpConfig& gp, double length_scale, Vec2 v) {
+  const std::size_t first = all.size() > kDriftSamples ? all.size() - kDriftSamples : 0;
+  const std::vector<Sample> samples(all.begin() + static_cast<std::ptrdiff_t>(first), all.end());
+  if (samples.size() < 4 || v == Vec2{}) return 0.0;
+  double t_max = samples.front().clock;
+  for (const Sample& s : samples) t_max = std::max(t_max, s.clock);
+  const double noise = std::max(gp.noise, kDriftNoise);
+  return advected_lml(samples, v, t_max, length_scale, gp.signal_variance, noise) -
+         advected_lml(samples, {}, t_max, length_scale, gp.signal_variance, noise);
+}
+
 Vec2 zone_drift(const LakeMap& map, const std::vector<Sample>& samples, const std::vector<int>& zone_of, int zone,
                 const GpConfig& gp, double length_scale, double* lml_gain) {
   std::vector<Sample> in_zone;
@@ -491,6 +543,41 @@ Vec2 zone_drift(const LakeMap& map, const std::vector<Sample>& samples, const st
     if (w >= 0 && w < static_cast<int>(zone_of.size()) && zone_of[w] == zone) in_zone.push_back(s);
   }
   return estimate_drift(in_zone, gp, length_scale, lml_gain);
+}
+
+Vec2 fuse_drift(const GpConfig& gp, const std::vector<DriftEvidence>& evidence, double* gain) {
+  if (gain) *gain = 0.0;
+  const std::size_t n = drift_grid_size(gp);
+  std::vector<double> sum(n, 0.0);
+  bool any = false;
+  for (const DriftEvidence& e : evidence) {
+    if (!e.profile || e.profile->size() != n) continue;
+    any = true;
+    for (std::size_t i = 0; i < n; ++i) sum[i] += (*e.profile)[i];
+  }
+  if (!any || n == 0) return {};
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < n; ++i)
+    if (sum[i] > sum[best]) best = i;
+  if (!(sum[best] >= kDriftMinGain)) return {};
+  if (gain) *gain = sum[best];
+  // Within one grid step of the chosen point: speed within ds, heading within da (the refined
+  // estimates move at most half a step from their own grid point).
+  const Vec2 g = drift_grid_velocity(gp, best);
+  const double ds = gp.drift_max / gp.drift_speeds, da = 2.0 * M_PI / gp.drift_headings;
+  // Their gain-weighted mean: each learner's likelihood about its own optimum, with the gain
+  // standing in for its curvature (both grow with the learner's samples).
+  Vec2 sum_v;
+  double weight = 0.0;
+  for (const DriftEvidence& e : evidence) {
+    if (e.drift.norm() <= 0.0 || !(e.gain > 0.0)) continue;
+    double dh = std::fabs(std::atan2(e.drift.x, -e.drift.y) - std::atan2(g.x, -g.y));
+    dh = std::min(dh, 2.0 * M_PI - dh);
+    if (std::fabs(e.drift.norm() - g.norm()) > ds || dh > da) continue;
+    sum_v = sum_v + e.drift * e.gain;
+    weight += e.gain;
+  }
+  return weight > 0.0 ? sum_v * (1.0 / weight) : g;
 }
 
 void exploration_model(const LakeMap& map, const GpConfig& gp, const std::vector<Sample>& samples,

@@ -410,28 +410,24 @@ std::vector<Vec2> MissionServer::zone_drifts() {
 
 void MissionServer::final_map(std::vector<double>& mean, std::vector<double>& stddev) {
   if (config_.gp.drift_estimate) {  // the central model where the field is at the end
+    central_->refresh_drift();
     double end = 0.0;
     for (const auto& st : states_) end = std::max(end, st.distance);
     for (const ZoneModel& z : zone_models_) end = std::max(end, z.clock);
     // Federated, the central learner saw the exploration only (its estimate missed the current
-    // in some real-time runs); the zone nodes' estimates come from the whole mission. The current
-    // is the one most of these learners agree on (within a quarter of its speed, or 0.005),
-    // ties to the larger log-likelihood gain. A component-wise median was dragged off by two
-    // poor zones of four (a loaded CI run); the largest gain alone took a spurious zone estimate
-    // on a static truth.
+    // in some real-time runs), each zone node the exploration and its zone. The current is the
+    // one of the nodes' summed likelihood profiles (fuse_drift). Tried before: the estimate most
+    // learners agreed on, ties to the larger gain (two loaded CI runs: 0.145 m/s at 93 degrees,
+    // and 0, for 0.1 m/s at 45, where all the mission's samples gave the current exactly); the
+    // component-wise median (dragged off by two poor zones of four); the largest gain alone (a
+    // spurious zone estimate won on a static truth).
     if (config_.federated() && !zone_models_.empty()) {
-      std::vector<std::pair<Vec2, double>> c{{central_->drift(), central_->drift_gain()}};
-      for (const ZoneModel& z : zone_models_) c.push_back({z.drift, z.drift_gain});
-      auto agree = [](Vec2 a, Vec2 b) { return (a - b).norm() <= 0.25 * std::max(a.norm(), b.norm()) + 0.005; };
-      std::size_t best = 0;
-      int best_support = -1;
-      for (std::size_t i = 0; i < c.size(); ++i) {
-        int support = 0;
-        for (std::size_t j = 0; j < c.size(); ++j) support += agree(c[i].first, c[j].first);
-        if (support > best_support || (support == best_support && c[i].second > c[best].second))
-          best = i, best_support = support;
-      }
-      central_->impose_drift(c[best].first, c[best].second);
+      std::vector<DriftEvidence> ev;
+      for (const ZoneModel& z : zone_models_)
+        if (!z.current_profile.empty()) ev.push_back({z.current, z.current_gain, &z.current_profile});
+      double gain = 0.0;
+      const Vec2 v = fuse_drift(config_.gp, ev, &gain);
+      if (!ev.empty()) central_->impose_drift(v, gain);
     }
     central_->advance_to(end);
   }

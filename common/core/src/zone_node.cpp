@@ -110,6 +110,12 @@ ZoneModel ZoneNode::model(bool whole_lake) {
   } else {
     z.cells = cells_;
   }
+  // The evidence for the lake's current from every sample the node has, estimated now (the
+  // learner's last estimate may be from a quarter fewer); the model takes it only if it is
+  // clearly better (rebuilt with every fresh estimate, a zone's map got worse: paper truth
+  // 1000004 at 0.02 m/s, zone MSE 0.023 against 0.0012).
+  DriftEstimate fresh;
+  learner_->refresh_drift(&fresh);
   learner_->predict_cells(0, z.cells, z.mean, z.stddev);
   z.extra.resize(static_cast<std::size_t>(learner_->num_parameters() - 1));
   for (std::size_t k = 0; k < z.extra.size(); ++k)
@@ -120,6 +126,9 @@ ZoneModel ZoneNode::model(bool whole_lake) {
     z.clock = learner_->clock();
     z.drift = zone_drift(*map_, learner_->taken_samples(), zone_of, zone_, config_.gp, learner_->length_scale(),
                          &z.drift_gain);
+    z.current = fresh.drift;
+    z.current_gain = fresh.gain;
+    z.current_profile = std::move(fresh.profile);
   }
   encode(z);
   return z;

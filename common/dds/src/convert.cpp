@@ -15,6 +15,7 @@ namespace {
 /// refuses more before allocating for them.
 constexpr std::int32_t kMaxModelCells = 1 << 20;
 constexpr std::size_t kMaxModelLayers = 7;  // further water parameters (IDL bound)
+constexpr std::size_t kMaxDriftProfile = 4096;  // points of the drift search grid (IDL bound)
 
 [[noreturn]] void bad(const std::string& what) {
   throw std::invalid_argument("malformed message: " + what);
@@ -492,6 +493,12 @@ aquafel_idl::ModelGrid to_idl(const ZoneModel& m, ModelCoding coding, std::uint6
   o.drift_y(m.drift.y);
   o.clock(m.clock);
   o.drift_gain(m.drift_gain);
+  o.current_x(m.current.x);
+  o.current_y(m.current.y);
+  o.current_gain(m.current_gain);
+  if (m.current_profile.size() > kMaxDriftProfile)
+    throw std::invalid_argument("to_idl(ZoneModel): a current profile of more than " + std::to_string(kMaxDriftProfile) + " points");
+  o.current_profile(m.current_profile);
   o.cell_count(static_cast<std::int32_t>(m.cells.size()));
   if (!coding.deflate) o.cell_runs(encode_runs(m.cells));
   o.encoding(idl_encoding(e));
@@ -528,6 +535,15 @@ ZoneModel from_idl(const aquafel_idl::ModelGrid& m) {
   o.drift = {m.drift_x(), m.drift_y()};
   o.clock = std::isfinite(m.clock()) ? m.clock() : 0.0;
   o.drift_gain = std::isfinite(m.drift_gain()) ? m.drift_gain() : 0.0;
+  if (!std::isfinite(m.current_x()) || !std::isfinite(m.current_y())) bad("ModelGrid: the current is not finite");
+  o.current = {m.current_x(), m.current_y()};
+  o.current_gain = std::isfinite(m.current_gain()) ? m.current_gain() : 0.0;
+  if (m.current_profile().size() > kMaxDriftProfile)
+    bad("ModelGrid: a current profile of " + std::to_string(m.current_profile().size()) + " points, at most " +
+        std::to_string(kMaxDriftProfile));
+  for (float g : m.current_profile())
+    if (std::isnan(g)) bad("ModelGrid: the current profile holds NaN");
+  o.current_profile = m.current_profile();
   const ModelEncoding e = encoding_of(m);
   // Deflated: the stream holds the cell runs, then the codes (at most 20 bytes per cell of runs).
   const std::size_t n = static_cast<std::size_t>(m.cell_count());

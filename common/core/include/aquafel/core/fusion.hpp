@@ -45,6 +45,12 @@ struct ZoneModel {
   /// per unit of mission clock (zone_drift); zero otherwise.
   Vec2 drift;
   double drift_gain = 0.0;  ///< the estimate's log-likelihood gain over no drift (its evidence)
+  /// The drift estimated over all the zone node's samples (the exploration's and the zone's) when
+  /// the model is made, its gain and its gains on the search grid (estimate_drift): the node's
+  /// evidence for the lake's current, which the server fuses with the other nodes' (fuse_drift).
+  Vec2 current;
+  double current_gain = 0.0;
+  std::vector<float> current_profile;
   double clock = 0.0;  ///< the mission clock the zone's learner describes (its newest sample's)
   /// Several water parameters: parameters 1..K-1 on the same cells, encoded the same way
   /// (mean / stddev above are parameter 0's).

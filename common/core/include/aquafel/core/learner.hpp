@@ -20,6 +20,14 @@
 
 namespace aquafel {
 
+/// A drift estimate: the velocity (cells per unit of mission clock), its log-likelihood gain
+/// over no drift and its gains on the search grid (estimate_drift's profile).
+struct DriftEstimate {
+  Vec2 drift;
+  double gain = 0.0;
+  std::vector<float> profile;
+};
+
 class Learner {
  public:
   /// `region` = water indices whose maxima guide the swarm (empty = the whole lake).
@@ -73,6 +81,8 @@ class Learner {
   /// within half a cell of where it is then.
   Vec2 drift() const { return drift_; }
   double drift_gain() const { return drift_gain_; }  ///< its log-likelihood gain over no drift
+  /// The last estimate's gains on the search grid (estimate_drift's `profile`; empty before one).
+  const std::vector<float>& drift_profile() const { return drift_profile_; }
   double clock() const { return clock_; }
   /// Drift: the model moves on to `clock` (the mission's end: a server whose samples stopped at
   /// the phase switch maps the field where it is at the end). No-op otherwise.
@@ -80,6 +90,13 @@ class Learner {
   /// Drift: takes `drift` (with its gain) as its estimate (a federated server's from a zone's)
   /// and rebuilds.
   void impose_drift(Vec2 drift, double gain);
+  /// Drift: estimates the drift again over every sample if samples came since the last estimate
+  /// (add_and_fit estimates only when they grew by GpConfig::drift_refit_growth; a real-time zone
+  /// node's last was from 24 of its 119 samples), and rebuilds with it (one fit; not a sample's,
+  /// so num_fits() stays) if it gains kDriftMinGain over the held one on the same samples.
+  /// `fresh` (optional): the new estimate, kept or not (the held one when there is none). The
+  /// final models call it. True when the drift changed.
+  bool refresh_drift(DriftEstimate* fresh = nullptr);
   /// Drift: every sample as taken (empty otherwise).
   const std::vector<Sample>& taken_samples() const { return samples_; }
 
@@ -110,6 +127,7 @@ class Learner {
   std::vector<Sample> samples_;  ///< drift: every sample as taken
   Vec2 drift_;
   double drift_gain_ = 0.0;
+  std::vector<float> drift_profile_;
   double clock_ = 0.0;
   double built_clock_ = 0.0;     ///< the clock the model describes (its last rebuild)
   std::size_t drift_at_ = 0;     ///< samples at the last drift estimate
@@ -122,6 +140,8 @@ class Learner {
 /// noise variance of at least kDriftNoise, refined by three 3 x 3 searches at halved steps around
 /// the best of the grid; zero unless it gains kDriftMinGain. The newest kDriftSamples only. Fewer than 4,
 /// or all at one clock: zero. `lml_gain` (optional): the chosen v's gain over v = 0.
+/// `profile` (optional): the gain over v = 0 at every point of the grid, in drift_grid_velocity's
+/// order (empty when there is no estimate): a learner's evidence, which fuse_drift adds up.
 constexpr std::size_t kDriftSamples = 400;
 constexpr double kDriftNoise = 1e-5;
 /// The least log-likelihood gain over v = 0 for a drift: chi-square(2 d.o.f.) at 1 % over 2.
@@ -129,7 +149,29 @@ constexpr double kDriftMinGain = 4.61;
 /// A drift-aware learner's least noise variance once it has a drift (Learner::rebuild).
 constexpr double kDriftLearnNoise = 1e-3;
 Vec2 estimate_drift(const std::vector<Sample>& samples, const GpConfig& gp, double length_scale,
-                    double* lml_gain = nullptr);
+                    double* lml_gain = nullptr, std::vector<float>* profile = nullptr);
+
+/// The search grid's size (drift_speeds x drift_headings) and its point `i` (speed-major: speed
+/// (i / headings + 1) * drift_max / drift_speeds, heading (i % headings) * 360 / headings degrees).
+std::size_t drift_grid_size(const GpConfig& gp);
+Vec2 drift_grid_velocity(const GpConfig& gp, std::size_t i);
+
+/// The log-likelihood gain of drift `v` over no drift on `samples` (estimate_drift's score).
+double drift_gain_on(const std::vector<Sample>& samples, const GpConfig& gp, double length_scale, Vec2 v);
+
+/// One learner's drift evidence: its (refined) estimate, that estimate's gain and its grid profile.
+struct DriftEvidence {
+  Vec2 drift;
+  double gain = 0.0;
+  const std::vector<float>* profile = nullptr;
+};
+
+/// A current common to learners that saw disjoint samples (federated: the server's exploration,
+/// each zone node's zone): the composite likelihood, i.e. the sum of their grid profiles, picks
+/// the grid point; the gain-weighted mean of the refined estimates within one grid step of it
+/// gives the value (else the grid point itself). Zero unless the summed gain reaches kDriftMinGain.
+/// Profiles of another size than the grid are left out. `gain` (optional): the summed gain there.
+Vec2 fuse_drift(const GpConfig& gp, const std::vector<DriftEvidence>& evidence, double* gain = nullptr);
 
 /// One zone's drift: estimate_drift over the samples taken on the zone's cells (`zone_of` per
 /// water index, as ActionZones::zone_of). The zone node and the server (centralized) both use it.
