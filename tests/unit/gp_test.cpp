@@ -634,6 +634,32 @@ TEST(Drift, ZoneNodesLearnersFuseToTheCurrentOfAllTheSamples) {
   EXPECT_GT((estimate_drift(half, gp, 6.0) - v).norm(), 0.006);
 }
 
+// The final models ask for a fresh estimate; asked again with no new sample (a zone node's
+// repeated FINISH answer) the learner gives the same one, or a distributed mission's lake current
+// differed from the in-process one (CI, DriftingTruthMissionMatchesInProcessRun...).
+TEST(Drift, AFreshEstimateAskedTwiceIsTheSame) {
+  const LakeMap map = test::rectangle_map(40, 40);
+  const std::vector<ShekelPeak> peaks{{12.0, 14.0, 30.0}, {28.0, 26.0, 40.0}};
+  const Vec2 v{0.02 * std::sin(M_PI / 4), -0.02 * std::cos(M_PI / 4)};
+  const auto samples = sweep(shekel_truth(map, peaks, v), 2);
+  GpConfig aware = drift_gp();
+  aware.drift_estimate = true;
+  Learner l(map, aware);
+  for (std::size_t i = 0; i + 2 < samples.size(); ++i) l.add(samples[i]);
+  l.add_and_fit(samples[samples.size() - 2]);
+  // Held: a drift a little off the estimate, not worse by the test's margin; one more sample.
+  l.impose_drift(l.drift() + Vec2{1e-6, 0.0}, 0.0);
+  l.add(samples.back());
+  DriftEstimate first, again;
+  EXPECT_FALSE(l.refresh_drift(&first));  // not clearly better: the model keeps its drift
+  EXPECT_FALSE(first.drift == l.drift());  // which is not the fresh estimate
+  EXPECT_FALSE(l.refresh_drift(&again));
+  EXPECT_EQ(first.drift, again.drift);
+  EXPECT_EQ(first.gain, again.gain);
+  EXPECT_EQ(first.profile, again.profile);
+  EXPECT_EQ(first.profile.size(), drift_grid_size(aware));
+}
+
 TEST(Drift, ALearnerThatEstimatesTheDriftMapsTheFieldWhereItIsNow) {
   const LakeMap map = test::rectangle_map(40, 40);
   const std::vector<ShekelPeak> peaks{{12.0, 14.0, 30.0}, {28.0, 26.0, 40.0}};

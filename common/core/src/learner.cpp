@@ -327,11 +327,16 @@ void Learner::add(const Sample& s) {
 }
 
 bool Learner::refresh_drift(DriftEstimate* fresh) {
-  if (fresh) *fresh = DriftEstimate{drift_, drift_gain_, drift_profile_};
-  if (!gp_.drift_estimate || samples_.size() < 8 || samples_.size() == drift_at_) return false;
+  // Asked again with no new sample (a repeated FINISH answer): the same estimate as the first
+  // time, whether the model took it or not.
+  if (!gp_.drift_estimate || samples_.size() < 8 || samples_.size() == drift_at_) {
+    if (fresh) *fresh = latest_;
+    return false;
+  }
   const double ls = models_[0]->length_scale();
   DriftEstimate e;
   e.drift = estimate_drift(samples_, gp_, ls, &e.gain, &e.profile);
+  latest_ = e;
   if (fresh) *fresh = e;
   // The held drift on the same samples: replaced only where the new one is clearly better (the
   // likelihood-ratio test of the estimate itself), since a rebuild also moves the fit.
@@ -357,6 +362,7 @@ double Learner::add_and_fit(const Sample& s) {
     const Vec2 before = drift_;
     drift_ = estimate_drift(samples_, gp_, models_[0]->length_scale(), &drift_gain_, &drift_profile_);
     drift_at_ = samples_.size();
+    latest_ = DriftEstimate{drift_, drift_gain_, drift_profile_};
     if (!(drift_ == before)) fitted = rebuild();
   }
   // A rebuild's fit is the one this call would make: ML-II from the initial length-scale on the

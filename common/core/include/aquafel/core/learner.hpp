@@ -94,8 +94,8 @@ class Learner {
   /// (add_and_fit estimates only when they grew by GpConfig::drift_refit_growth; a real-time zone
   /// node's last was from 24 of its 119 samples), and rebuilds with it (one fit; not a sample's,
   /// so num_fits() stays) if it gains kDriftMinGain over the held one on the same samples.
-  /// `fresh` (optional): the new estimate, kept or not (the held one when there is none). The
-  /// final models call it. True when the drift changed.
+  /// `fresh` (optional): the new estimate, kept or not; with no sample since, the last one
+  /// again. The final models call it. True when the drift changed.
   bool refresh_drift(DriftEstimate* fresh = nullptr);
   /// Drift: every sample as taken (empty otherwise).
   const std::vector<Sample>& taken_samples() const { return samples_; }
@@ -128,6 +128,7 @@ class Learner {
   Vec2 drift_;
   double drift_gain_ = 0.0;
   std::vector<float> drift_profile_;
+  DriftEstimate latest_;  ///< the last estimate_drift over the samples, taken or not
   double clock_ = 0.0;
   double built_clock_ = 0.0;     ///< the clock the model describes (its last rebuild)
   std::size_t drift_at_ = 0;     ///< samples at the last drift estimate
