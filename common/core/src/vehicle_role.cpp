@@ -12,6 +12,7 @@ namespace {
 // The durable outbox's records.
 constexpr char kTakenRecord = 'S';  // [learner i32][sample]: appended (synced) before it is sent
 constexpr char kAckRecord = 'A';    // [boot u32][seqs]: what a learner acknowledged (unsynced)
+constexpr char kClockRecord = 'C';  // [t0 f64]: real time, the wall clock where the mission clock is 0
 }  // namespace
 
 VehicleRole::HeldSamples VehicleRole::held_in(const Journal& journal, const std::function<void(const Sample&)>& every) {
@@ -27,6 +28,8 @@ VehicleRole::HeldSamples VehicleRole::held_in(const Journal& journal, const std:
     } else if (kind == kAckRecord) {
       const auto boot = r.get<std::uint32_t>("boot");
       for (auto seq : r.get_vector<std::uint64_t>("seqs")) held.erase({boot, seq});
+    } else if (kind == kClockRecord) {
+      (void)r.get<double>("clock origin");
     } else {
       throw std::runtime_error(std::string("vehicle journal: unknown record kind '") + kind + "'");
     }
@@ -70,6 +73,10 @@ void VehicleRole::start(double now, Outbox& out) {
     for (const auto& [key, h] : held)
       if (key.first != config_.boot) outbox_[key] = Pending{h.sample, h.learner, -kNever};
     if (!outbox_.empty()) log("resending " + std::to_string(outbox_.size()) + " samples of earlier boots");
+    for (const std::string& rec : journal_->records()) {
+      codec::Reader r(rec);
+      if (r.get<char>("record kind") == kClockRecord) clock_origin_ = r.get<double>("clock origin");
+    }
   }
   link_.start(now, out);
   next_wake_ = link_.next_wake();
@@ -213,7 +220,19 @@ void VehicleRole::on_message(const Message& m, double now, Outbox& out) {
       if (w->tick == 0 || (first && w->has_state)) send_state(out);
     } else if (!started_) {
       started_ = true;
-      t0_ = now;
+      // A restarted boat keeps the mission clock of its first boot (journaled): the samples'
+      // clock and a drifting field go on from where they were, not from 0.
+      t0_ = clock_origin_ ? *clock_origin_ : now;
+      if (clock_origin_) {
+        log("the mission clock goes on from an earlier boot: " + std::to_string((now - t0_) * config_.time_scale) +
+            " mission s");
+      } else if (journal_) {
+        codec::Writer cw;
+        cw.put(kClockRecord);
+        cw.put(t0_);
+        journal_->append(cw.str());
+      }
+      agent_->set_clock((now - t0_) * config_.time_scale / (config_.cell_size_m / config_.speed_mps));
       tick_ = agent_->state().tick;
       if (io_ && io_->has_position_source()) {
         waiting_fix_ = true;

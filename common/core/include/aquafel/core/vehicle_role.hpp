@@ -155,6 +155,7 @@ class VehicleRole : public Role {
   std::optional<Sample> last_sample_;
   // real time
   double t0_ = 0.0;
+  std::optional<double> clock_origin_;  ///< real time: an earlier boot's t0_ (its journal)
   GuidanceWatchdog watchdog_;
   double next_step_ = 0.0, last_sample_dist_ = -1e300, last_hold_sample_ = -1e300;
   double ls_;
