@@ -57,6 +57,8 @@ struct Harness {
   /// Crash condition helpers read the live server.
   InMemoryBus* bus = nullptr;
   MissionRoleHooks extra;  ///< role configuration hooks (real time, boots)
+  /// Every sample taken: vehicle, sample, the vehicle's mission time (optional).
+  std::function<void(int, const Sample&, double)> on_sample;
 
   double progress() const {  // leading vehicle's distance / budget
     auto* s = bus ? dynamic_cast<ServerRole*>(bus->role({RoleKind::kServer, 0})) : nullptr;
@@ -90,9 +92,10 @@ struct Harness {
       const int id = v.address().id;
       if (std::getenv("AQUAFEL_TEST_LOG"))
         v.on_log = [id](const std::string& line) { std::fprintf(stderr, "vehicle/%d: %s\n", id, line.c_str()); };
-      v.on_sample_taken = [&taken, id, &v](const Sample& s, double, bool) {
+      v.on_sample_taken = [this, &taken, id, &v](const Sample& s, double mission_s, bool) {
         (void)v;
         ++taken[{id, s.boot}];
+        if (on_sample) on_sample(id, s, mission_s);
       };
     };
     add_mission_roles(b, l.map, config, keeper, sensor, protocol, hooks);
@@ -632,6 +635,32 @@ Outcome realtime_clean_run() {
   h.faults.delay_s = 0.001;
   h.extra = realtime();
   return h.run();
+}
+
+// Real time: the fleet moves off together. The server's first guidance waits for every joined
+// vehicle's answer to its welcome (its first state), so a vehicle whose answer is late (here
+// withheld for 10 s of bus time, 500 mission s) does not start half its exploration behind the
+// others (CI, realtime_loss: two welcomes 9 s late, 48 exploration samples at the switch
+// instead of about 75, lake MSE 0.0060).
+TEST(Faults, RealTimeFleetMovesOffTogether) {
+  auto second_samples = [](bool late) {
+    Harness h;
+    h.faults.delay_s = 0.001;
+    h.extra = realtime();
+    if (late) h.faults.withheld.push_back({{RoleKind::kVehicle, 1}, "vehicle_state", 0.0, 10.0});
+    std::map<int, std::vector<double>> at;
+    h.on_sample = [&at](int v, const Sample&, double mission_s) { at[v].push_back(mission_s); };
+    const Outcome o = h.run();
+    EXPECT_TRUE(o.finished) << o.failure;
+    expect_none_lost(o);
+    std::vector<double> second;
+    for (auto& [v, t] : at) second.push_back(t.size() > 1 ? t[1] : -1.0);
+    return second;
+  };
+  const auto clean = second_samples(false), late = second_samples(true);
+  ASSERT_EQ(late.size(), 4u);
+  for (double t : clean) EXPECT_LT(t, 500.0);   // moving at once
+  for (double t : late) EXPECT_GT(t, 500.0);    // every vehicle waited for vehicle 1's answer
 }
 
 // Real time on the in-memory bus (virtual clock). The server takes a lost node's zone over and

@@ -105,6 +105,7 @@ void ServerRole::start(double now, Outbox& out) {
       p.settled = false;  // this boot's endpoints are being discovered
       p.rejoining = p.joined;
     }
+    fleet_moving_ = true;  // the fleet is under way: no start to wait for
     log("resumed from the journal at command " + std::to_string(cmd_));
     record_event({address(), "resumed from the journal", now, now});
     stage_ = Stage::kRunning;
@@ -1108,6 +1109,24 @@ void ServerRole::realtime_time(double now, Outbox& out) {
     }
   }
   for (auto& [k, n] : hosted_) n->on_states(fleet_states());
+  if (!fleet_moving_) {
+    // The fleet moves off together: the first guidance waits for every joined vehicle's answer
+    // to its welcome (its first state), at most answer_s. At 20 % loss two vehicles' welcomes
+    // arrived 9 s late (secured endpoints still matching); the others had explored half their
+    // budget meanwhile, and the switch came with 48 exploration samples instead of about 75
+    // (CI, realtime_loss: lake MSE 0.0060).
+    int waiting = 0;
+    for (const auto& [a, p] : peers_)
+      if (a.role == RoleKind::kVehicle && p.joined && !p.lost && !state_heard_[a.id]) ++waiting;
+    if (waiting > 0 && now - running_since_ < pc.answer_s) {
+      next_wake_ = std::min(next_wake_, now + 0.02);
+      return;
+    }
+    if (waiting > 0)
+      log("the fleet moves off without " + std::to_string(waiting) + " vehicle(s) that did not answer their welcome in " +
+          std::to_string(pc.answer_s) + " s");
+    fleet_moving_ = true;
+  }
   if ((guidance_dirty_ && now - last_guidance_ >= 0.02) || now - last_guidance_ >= config_.guidance_period_s) {
     publish_guidance(stamp(), out);
     last_guidance_ = now;

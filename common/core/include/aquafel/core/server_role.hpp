@@ -208,6 +208,7 @@ class ServerRole : public Role {
   std::int64_t rt_seq_ = 0;
   double last_guidance_ = -kNever;
   bool guidance_dirty_ = false;
+  bool fleet_moving_ = false;  ///< real time: the first guidance went out (every vehicle answered its welcome)
   double plan_resend_ = kNever;
   std::set<Address> plan_acked_;
   double next_wake_ = kNever;
