@@ -447,14 +447,15 @@ TEST(Faults, RealTimeVehicleHeldStillByItsSwarmIsDoneWhereItIs) {
 }
 
 // Real time: a restarted vehicle's mission clock goes on from its first boot's (journaled), so
-// its samples' clock, and the drifting field it reads, do not start again from 0.
+// its samples' clock, and the drifting field it reads, do not start again from 0; a vehicle the
+// server does not know (a new mission) starts a new clock.
 TEST(Faults, RealTimeRestartedVehicleKeepsTheMissionClock) {
   const Lake& l = lake();
   const MissionConfig m = mission();
   WaterKeeper keeper(l.map, m.projection);
   TruthSensor sensor(l.truth);
   MemoryJournal journal;
-  auto boot = [&](std::uint32_t b, double now, bool journaled) {
+  auto boot = [&](std::uint32_t b, double now, bool journaled, bool rejoins) {
     VehicleRoleConfig c;
     c.lockstep = false;
     c.time_scale = 50.0;  // cells of 100 m at 2 m/s: one unit of clock is 1 s of wall time
@@ -463,15 +464,22 @@ TEST(Faults, RealTimeRestartedVehicleKeepsTheMissionClock) {
     VehicleRole v(0, std::move(agent), 4, true, c, nullptr, journaled ? &journal : nullptr);
     Outbox out;
     v.start(now, out);
-    v.on_message(Welcome{{RoleKind::kVehicle, 0}, b, 9, 0, false, false, {}, {}}, now, out);
+    // The server knows the state of a vehicle that rejoins its mission.
+    VehicleState st;
+    st.vehicle = 0;
+    st.position = {20.5, 30.5};
+    v.on_message(Welcome{{RoleKind::kVehicle, 0}, b, 9, 0, false, rejoins, st, {}}, now, out);
     for (const auto& msg : out.messages())
       if (const auto* sm = std::get_if<SampleMsg>(msg.get())) return sm->sample.clock;
     return -1.0;
   };
-  EXPECT_DOUBLE_EQ(boot(1, 100.0, true), 0.0);  // the first boot starts the clock
-  EXPECT_NEAR(boot(2, 120.0, true), 20.0, 1e-9) << "20 s later, after a restart";
-  EXPECT_NEAR(boot(3, 130.0, true), 30.0, 1e-9);
-  EXPECT_DOUBLE_EQ(boot(4, 130.0, false), 0.0);  // no journal: its own clock
+  EXPECT_DOUBLE_EQ(boot(1, 100.0, true, false), 0.0);  // the first boot starts the clock
+  EXPECT_NEAR(boot(2, 120.0, true, true), 20.0, 1e-9) << "20 s later, after a restart";
+  EXPECT_NEAR(boot(3, 130.0, true, true), 30.0, 1e-9);
+  EXPECT_DOUBLE_EQ(boot(4, 130.0, false, true), 0.0);  // no journal: its own clock
+  // A new mission (the server does not know the vehicle) starts a new clock, and journals it.
+  EXPECT_DOUBLE_EQ(boot(5, 500.0, true, false), 0.0);
+  EXPECT_NEAR(boot(6, 510.0, true, true), 10.0, 1e-9);
 }
 
 // Lock-step: a zone node's answers are lost for a while, so the server repeats its commands

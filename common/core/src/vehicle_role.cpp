@@ -220,10 +220,12 @@ void VehicleRole::on_message(const Message& m, double now, Outbox& out) {
       if (w->tick == 0 || (first && w->has_state)) send_state(out);
     } else if (!started_) {
       started_ = true;
-      // A restarted boat keeps the mission clock of its first boot (journaled): the samples'
-      // clock and a drifting field go on from where they were, not from 0.
-      t0_ = clock_origin_ ? *clock_origin_ : now;
-      if (clock_origin_) {
+      // A restarted boat rejoining its mission (the server knows its state) keeps the mission
+      // clock of its first boot (journaled): the samples' clock and a drifting field go on from
+      // where they were, not from 0. Otherwise the mission is new: a new origin, journaled.
+      const bool resume = clock_origin_ && first && w->has_state;
+      t0_ = resume ? *clock_origin_ : now;
+      if (resume) {
         log("the mission clock goes on from an earlier boot: " + std::to_string((now - t0_) * config_.time_scale) +
             " mission s");
       } else if (journal_) {
