@@ -326,6 +326,10 @@ void Learner::add(const Sample& s) {
   changed_ = true;
 }
 
+namespace {
+double drift_gain_on(const std::vector<Sample>& all, const GpConfig& gp, double length_scale, Vec2 v);
+}  // namespace
+
 bool Learner::refresh_drift(DriftEstimate* fresh) {
   // Asked again with no new sample (a repeated FINISH answer): the same estimate as the first
   // time, whether the model took it or not.
@@ -342,7 +346,6 @@ bool Learner::refresh_drift(DriftEstimate* fresh) {
   // likelihood-ratio test of the estimate itself), since a rebuild also moves the fit.
   const double held = drift_gain_on(samples_, gp_, ls, drift_);
   drift_at_ = samples_.size();
-  drift_profile_ = e.profile;
   if (e.drift == drift_ || e.gain - held < kDriftMinGain) {
     drift_gain_ = held;
     return false;
@@ -360,9 +363,10 @@ double Learner::add_and_fit(const Sample& s) {
   if (gp_.drift_estimate && samples_.size() >= 8 &&
       static_cast<double>(samples_.size()) >= static_cast<double>(drift_at_) * (1.0 + gp_.drift_refit_growth)) {
     const Vec2 before = drift_;
-    drift_ = estimate_drift(samples_, gp_, models_[0]->length_scale(), &drift_gain_, &drift_profile_);
+    latest_.drift = estimate_drift(samples_, gp_, models_[0]->length_scale(), &latest_.gain, &latest_.profile);
+    drift_ = latest_.drift;
+    drift_gain_ = latest_.gain;
     drift_at_ = samples_.size();
-    latest_ = DriftEstimate{drift_, drift_gain_, drift_profile_};
     if (!(drift_ == before)) fitted = rebuild();
   }
   // A rebuild's fit is the one this call would make: ML-II from the initial length-scale on the
@@ -477,6 +481,33 @@ std::size_t drift_grid_size(const GpConfig& gp) {
 
 namespace {
 Vec2 drift_velocity(double speed, double angle) { return Vec2{speed * std::sin(angle), -speed * std::cos(angle)}; }
+
+/// estimate_drift's likelihood: the newest kDriftSamples (O(n^3) per candidate, about 10 ms at
+/// n = 400 here), advected to their newest clock, with a noise variance of at least kDriftNoise.
+struct DriftScore {
+  std::vector<Sample> samples;
+  double t_min = 0.0, t_max = 0.0, ls = 0.0, s2 = 0.0, noise = 0.0;
+  DriftScore(const std::vector<Sample>& all, const GpConfig& gp, double length_scale)
+      : samples(all.begin() + static_cast<std::ptrdiff_t>(all.size() > kDriftSamples ? all.size() - kDriftSamples : 0),
+                all.end()),
+        ls(length_scale),
+        s2(gp.signal_variance),
+        noise(std::max(gp.noise, kDriftNoise)) {
+    if (samples.empty()) return;
+    t_max = t_min = samples.front().clock;
+    for (const Sample& s : samples) t_max = std::max(t_max, s.clock), t_min = std::min(t_min, s.clock);
+  }
+  /// Enough samples, at more than one clock, to tell a drift.
+  bool usable() const { return samples.size() >= 4 && t_max > t_min; }
+  double operator()(Vec2 v) const { return advected_lml(samples, v, t_max, ls, s2, noise); }
+};
+
+/// The log-likelihood gain of drift `v` over no drift (0 where estimate_drift would not estimate).
+double drift_gain_on(const std::vector<Sample>& all, const GpConfig& gp, double length_scale, Vec2 v) {
+  const DriftScore score(all, gp, length_scale);
+  if (!score.usable() || v == Vec2{}) return 0.0;
+  return score(v) - score({});
+}
 }  // namespace
 
 Vec2 drift_grid_velocity(const GpConfig& gp, std::size_t i) {
@@ -489,23 +520,15 @@ Vec2 estimate_drift(const std::vector<Sample>& all, const GpConfig& gp, double l
                     std::vector<float>* profile) {
   if (lml_gain) *lml_gain = 0.0;
   if (profile) profile->clear();
-  // The newest kDriftSamples: O(n^3) per candidate, about 10 ms at n = 400 here.
-  const std::size_t first = all.size() > kDriftSamples ? all.size() - kDriftSamples : 0;
-  const std::vector<Sample> samples(all.begin() + static_cast<std::ptrdiff_t>(first), all.end());
-  if (samples.size() < 4) return {};
-  double t_max = samples.front().clock, t_min = t_max;
-  for (const Sample& s : samples) t_max = std::max(t_max, s.clock), t_min = std::min(t_min, s.clock);
-  if (!(t_max > t_min)) return {};
-  const double noise = std::max(gp.noise, kDriftNoise);
-  auto score = [&](Vec2 v) { return advected_lml(samples, v, t_max, length_scale, gp.signal_variance, noise); };
-  auto velocity = drift_velocity;
+  const DriftScore score(all, gp, length_scale);
+  if (!score.usable()) return {};
   const double still = score({});
   double best_score = still, best_speed = 0.0, best_angle = 0.0;
   double ds = gp.drift_max / gp.drift_speeds, da = 2.0 * M_PI / gp.drift_headings;
   if (profile) profile->reserve(drift_grid_size(gp));
   for (int i = 1; i <= gp.drift_speeds; ++i)
     for (int h = 0; h < gp.drift_headings; ++h) {
-      const double sc = score(velocity(ds * i, da * h));
+      const double sc = score(drift_velocity(ds * i, da * h));
       if (profile) profile->push_back(static_cast<float>(std::max(sc - still, -1e30)));
       if (sc > best_score) best_score = sc, best_speed = ds * i, best_angle = da * h;
     }
@@ -518,7 +541,7 @@ Vec2 estimate_drift(const std::vector<Sample>& all, const GpConfig& gp, double l
       for (int h = -1; h <= 1; ++h) {
         const double speed = s0 + i * ds;
         if ((i == 0 && h == 0) || speed <= 0 || speed > gp.drift_max) continue;
-        const double sc = score(velocity(speed, a0 + h * da));
+        const double sc = score(drift_velocity(speed, a0 + h * da));
         if (sc > best_score) best_score = sc, best_speed = speed, best_angle = a0 + h * da;
       }
   }
@@ -527,18 +550,7 @@ Vec2 estimate_drift(const std::vector<Sample>& all, const GpConfig& gp, double l
   // On a still field the search found gains up to 3.5 (10 paper truths); a moving one's grow
   // with the samples.
   if (best_score - still < kDriftMinGain) return {};
-  return velocity(best_speed, best_angle);
-}
-
-double drift_gain_on(const std::vector<Sample>& all, const GpConfig& gp, double length_scale, Vec2 v) {
-  const std::size_t first = all.size() > kDriftSamples ? all.size() - kDriftSamples : 0;
-  const std::vector<Sample> samples(all.begin() + static_cast<std::ptrdiff_t>(first), all.end());
-  if (samples.size() < 4 || v == Vec2{}) return 0.0;
-  double t_max = samples.front().clock;
-  for (const Sample& s : samples) t_max = std::max(t_max, s.clock);
-  const double noise = std::max(gp.noise, kDriftNoise);
-  return advected_lml(samples, v, t_max, length_scale, gp.signal_variance, noise) -
-         advected_lml(samples, {}, t_max, length_scale, gp.signal_variance, noise);
+  return drift_velocity(best_speed, best_angle);
 }
 
 Vec2 zone_drift(const LakeMap& map, const std::vector<Sample>& samples, const std::vector<int>& zone_of, int zone,

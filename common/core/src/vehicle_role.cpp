@@ -15,7 +15,8 @@ constexpr char kAckRecord = 'A';    // [boot u32][seqs]: what a learner acknowle
 constexpr char kClockRecord = 'C';  // [t0 f64]: real time, the wall clock where the mission clock is 0
 }  // namespace
 
-VehicleRole::HeldSamples VehicleRole::held_in(const Journal& journal, const std::function<void(const Sample&)>& every) {
+VehicleRole::HeldSamples VehicleRole::held_in(const Journal& journal, const std::function<void(const Sample&)>& every,
+                                              std::optional<double>* clock_origin) {
   HeldSamples held;
   for (const std::string& rec : journal.records()) {
     codec::Reader r(rec);
@@ -29,7 +30,8 @@ VehicleRole::HeldSamples VehicleRole::held_in(const Journal& journal, const std:
       const auto boot = r.get<std::uint32_t>("boot");
       for (auto seq : r.get_vector<std::uint64_t>("seqs")) held.erase({boot, seq});
     } else if (kind == kClockRecord) {
-      (void)r.get<double>("clock origin");
+      const double t0 = r.get<double>("clock origin");
+      if (clock_origin) *clock_origin = t0;
     } else {
       throw std::runtime_error(std::string("vehicle journal: unknown record kind '") + kind + "'");
     }
@@ -67,16 +69,13 @@ void VehicleRole::start(double now, Outbox& out) {
     // The durable outbox: samples an earlier boot took and no learner acknowledged go out again
     // (learners deduplicate), so a crash between taking a sample and its acknowledgement loses
     // nothing. A crash may fall between the journal's append and the sample store's record.
-    const HeldSamples held = held_in(*journal_, [this](const Sample& s) {
+    auto recovered = [this](const Sample& s) {
       if (on_sample_recovered) on_sample_recovered(s);
-    });
+    };
+    const HeldSamples held = held_in(*journal_, recovered, &clock_origin_);
     for (const auto& [key, h] : held)
       if (key.first != config_.boot) outbox_[key] = Pending{h.sample, h.learner, -kNever};
     if (!outbox_.empty()) log("resending " + std::to_string(outbox_.size()) + " samples of earlier boots");
-    for (const std::string& rec : journal_->records()) {
-      codec::Reader r(rec);
-      if (r.get<char>("record kind") == kClockRecord) clock_origin_ = r.get<double>("clock origin");
-    }
   }
   link_.start(now, out);
   next_wake_ = link_.next_wake();

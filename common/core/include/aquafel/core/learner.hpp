@@ -81,8 +81,6 @@ class Learner {
   /// within half a cell of where it is then.
   Vec2 drift() const { return drift_; }
   double drift_gain() const { return drift_gain_; }  ///< its log-likelihood gain over no drift
-  /// The last estimate's gains on the search grid (estimate_drift's `profile`; empty before one).
-  const std::vector<float>& drift_profile() const { return drift_profile_; }
   double clock() const { return clock_; }
   /// Drift: the model moves on to `clock` (the mission's end: a server whose samples stopped at
   /// the phase switch maps the field where it is at the end). No-op otherwise.
@@ -127,7 +125,6 @@ class Learner {
   std::vector<Sample> samples_;  ///< drift: every sample as taken
   Vec2 drift_;
   double drift_gain_ = 0.0;
-  std::vector<float> drift_profile_;
   DriftEstimate latest_;  ///< the last estimate_drift over the samples, taken or not
   double clock_ = 0.0;
   double built_clock_ = 0.0;     ///< the clock the model describes (its last rebuild)
@@ -156,9 +153,6 @@ Vec2 estimate_drift(const std::vector<Sample>& samples, const GpConfig& gp, doub
 /// (i / headings + 1) * drift_max / drift_speeds, heading (i % headings) * 360 / headings degrees).
 std::size_t drift_grid_size(const GpConfig& gp);
 Vec2 drift_grid_velocity(const GpConfig& gp, std::size_t i);
-
-/// The log-likelihood gain of drift `v` over no drift on `samples` (estimate_drift's score).
-double drift_gain_on(const std::vector<Sample>& samples, const GpConfig& gp, double length_scale, Vec2 v);
 
 /// One learner's drift evidence: its (refined) estimate, that estimate's gain and its grid profile.
 struct DriftEvidence {

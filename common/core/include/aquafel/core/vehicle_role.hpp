@@ -68,8 +68,10 @@ class VehicleRole : public Role {
   using HeldSamples = std::map<std::pair<std::uint32_t, std::uint64_t>, Held>;  ///< (boot, seq) ->
   /// What a vehicle's journal holds unacknowledged: the samples a vehicle that ended without
   /// delivering them (killed, not restarted) still keeps for its next boot. `every` (optional)
-  /// sees every sample the journal recorded, acknowledged or not.
-  static HeldSamples held_in(const Journal& journal, const std::function<void(const Sample&)>& every = {});
+  /// sees every sample the journal recorded, acknowledged or not; `clock_origin` (optional)
+  /// gets the real-time mission clock's origin a boot journaled, if any.
+  static HeldSamples held_in(const Journal& journal, const std::function<void(const Sample&)>& every = {},
+                             std::optional<double>* clock_origin = nullptr);
 
   Address address() const override { return {RoleKind::kVehicle, id_}; }
   void start(double now, Outbox& out) override;
