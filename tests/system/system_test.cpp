@@ -175,7 +175,8 @@ TEST(DistributedRun, DriftingTruthInRealTimeIsMappedWhereItIsAtTheEnd) {
   EXPECT_EQ(d.report["delivery"]["lost"].get<long>(), 0) << d.report["delivery"].dump();
   EXPECT_GT(d.report["drift"]["end_clock"].get<double>(), 199.0);  // 20 km at 100 m cells, and the holds
   EXPECT_LT(d.report["metrics"]["mse_lake"].get<double>(), 0.01);
-  EXPECT_LT(d.report["drift"]["lake_error_mps"].get<double>(), 0.05);  // of a 0.1 m/s current
+  EXPECT_LT(d.report["drift"]["lake_error_mps"].get<double>(), 0.05)  // of a 0.1 m/s current
+      << d.report["drift"].dump();
 }
 
 // Several water parameters: every sample's K values and every zone model's K grids cross DDS

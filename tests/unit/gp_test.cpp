@@ -575,7 +575,7 @@ TEST(Drift, TheProfileHoldsEveryGridPointsGainAndOneLearnerFusesToItsEstimate) {
   double fused_gain = 0.0;
   const Vec2 f = fuse_drift(gp, {{e, gain, &profile}}, &fused_gain);
   EXPECT_LT((f - e).norm(), 1e-15);
-  EXPECT_NEAR(fused_gain, profile[best], 1e-9);
+  EXPECT_NEAR(fused_gain, gain, 1e-9);  // the estimate's own gain
   estimate_drift({moving.begin(), moving.begin() + 3}, gp, 6.0, nullptr, &profile);
   EXPECT_TRUE(profile.empty());  // too few samples: no evidence
 }
@@ -605,6 +605,32 @@ TEST(Drift, FusedProfilesOutvoteAStrongSpuriousLearner) {
   const std::vector<float> flat(n, 1.0f), wrong_size(n + 1, 100.0f);
   EXPECT_EQ(fuse_drift(gp, {{g, 1.0, &flat}, {g, 1.0, &flat}}), Vec2{});
   EXPECT_EQ(fuse_drift(gp, {{g, 100.0, &wrong_size}, {g, 0.0, nullptr}}), Vec2{});
+}
+
+// The likelihood's peak is narrower than the grid's step: a slow current inside the first ring
+// (every grid gain below zero, a lock-step run at 0.02 m/s), or a current between two headings
+// whose best grid point is a neighbour beyond one step, is still the one the learners agree on.
+TEST(Drift, LearnersThatAgreeOffTheGridFuseToTheirEstimate) {
+  const GpConfig gp = drift_gp();
+  const std::size_t n = drift_grid_size(gp);
+  const double ds = gp.drift_max / gp.drift_speeds;
+  auto velocity = [](double speed, double degrees) {
+    return Vec2{speed * std::sin(degrees * M_PI / 180), -speed * std::cos(degrees * M_PI / 180)};
+  };
+  const std::vector<float> below(n, -30.0f);
+  const Vec2 a = velocity(0.5 * ds, 45.0), b = velocity(0.5 * ds, 46.0);
+  double gain = 0.0;
+  const Vec2 slow = fuse_drift(gp, {{a, 250.0, &below}, {b, 224.0, &below}}, &gain);
+  EXPECT_LT((slow - (a * 250.0 + b * 224.0) * (1.0 / 474.0)).norm(), 1e-12);
+  EXPECT_DOUBLE_EQ(gain, 474.0);
+  // 46.4 degrees at 0.5 ds, the summed best at (ds, 22.5): the estimates, not the grid point.
+  std::vector<float> p(n, -50.0f);
+  p[1] = 20.0f;  // (ds, 22.5 degrees)
+  const Vec2 c = velocity(0.5 * ds, 46.4);
+  EXPECT_LT((fuse_drift(gp, {{c, 149.0, &p}, {c, 74.0, &p}, {c, 43.0, &p}}) - c).norm(), 1e-12);
+  // A lone estimate that the other learners' profiles reject around it is outvoted by none.
+  std::vector<float> still(n, -40.0f);
+  EXPECT_EQ(fuse_drift(gp, {{velocity(5 * ds, 90.0), 30.0, &p}, {Vec2{}, 0.0, &still}, {Vec2{}, 0.0, &still}}), Vec2{});
 }
 
 // Federated, the server saw the exploration (here the first pass over the whole lake) and each

@@ -116,6 +116,10 @@ void write_summary_json(const std::string& path, const ExperimentSpec& spec,
         rj["drift_error"] = r.metrics.drift_error;
         rj["drift_error_lake"] = r.metrics.drift_error_lake;
         rj["drift_lake"] = {r.result.drift.x, r.result.drift.y};
+        nlohmann::json evidence = nlohmann::json::array();  // federated: the zone nodes' (fuse_drift)
+        for (const CurrentEvidence& e : r.result.current_evidence)
+          evidence.push_back({{"zone", e.zone}, {"current", {e.current.x, e.current.y}}, {"gain", e.gain}});
+        rj["current_evidence"] = evidence;
       }
       rj["samples"] = r.result.samples;
       rj["fits"] = r.result.fits;

@@ -418,7 +418,15 @@ int main(int argc, char** argv) {
         for (const Vec2& v : rec.result.zone_drifts) zones.push_back(as_current(v));
         std::vector<double> err_mps;
         for (double e : rec.metrics.drift_error) err_mps.push_back(e * sc.clock.speed_mps);
-        j["drift"] = {{"truth", as_current(truth.drift())}, {"lake", as_current(rec.result.drift)}, {"zones", zones},
+        nlohmann::json evidence = nlohmann::json::array();
+        for (const CurrentEvidence& e : rec.result.current_evidence) {
+          nlohmann::json one = as_current(e.current);
+          one["zone"] = e.zone;
+          one["gain"] = e.gain;
+          evidence.push_back(one);
+        }
+        j["drift"] = {{"truth", as_current(truth.drift())}, {"lake", as_current(rec.result.drift)},
+                      {"lake_gain", rec.result.drift_gain}, {"evidence", evidence}, {"zones", zones},
                       {"error_mps_per_zone", err_mps}, {"error_mps", mean(err_mps)},
                       {"lake_error_mps", rec.metrics.drift_error_lake * sc.clock.speed_mps},
                       {"map_clock", rec.result.map_clock}, {"end_clock", end_clock(rec.result)}};

@@ -50,7 +50,11 @@ void write_run_result(const std::string& path, const RunResult& r) {
   if (!r.zone_drifts.empty() || !(r.drift == Vec2{})) {
     nlohmann::json zones = nlohmann::json::array();
     for (const Vec2& v : r.zone_drifts) zones.push_back({v.x, v.y});
-    j["drift"] = {{"lake", {r.drift.x, r.drift.y}}, {"zones", zones}, {"map_clock", r.map_clock}};
+    nlohmann::json evidence = nlohmann::json::array();
+    for (const CurrentEvidence& e : r.current_evidence)
+      evidence.push_back({{"zone", e.zone}, {"current", {e.current.x, e.current.y}}, {"gain", e.gain}, {"profile", e.profile}});
+    j["drift"] = {{"lake", {r.drift.x, r.drift.y}}, {"gain", r.drift_gain},          {"zones", zones},
+                  {"evidence", evidence},           {"map_clock", r.map_clock}};
   }
   nlohmann::json events = nlohmann::json::array();
   for (const auto& e : r.events)
@@ -108,6 +112,12 @@ RunResult read_run_result(const std::string& path) {
       const auto& d = j.at("drift");
       r.drift = {d.at("lake").at(0).get<double>(), d.at("lake").at(1).get<double>()};
       for (const auto& v : d.at("zones")) r.zone_drifts.push_back({v.at(0).get<double>(), v.at(1).get<double>()});
+      r.drift_gain = d.value("gain", 0.0);
+      if (d.contains("evidence"))
+        for (const auto& e : d.at("evidence"))
+          r.current_evidence.push_back({e.at("zone").get<int>(),
+                                        {e.at("current").at(0).get<double>(), e.at("current").at(1).get<double>()},
+                                        e.at("gain").get<double>(), e.value("profile", std::vector<float>{})});
       r.map_clock = d.at("map_clock").get<double>();
     }
     if (j.contains("events"))

@@ -523,28 +523,53 @@ Vec2 estimate_drift(const std::vector<Sample>& all, const GpConfig& gp, double l
   const DriftScore score(all, gp, length_scale);
   if (!score.usable()) return {};
   const double still = score({});
-  double best_score = still, best_speed = 0.0, best_angle = 0.0;
-  double ds = gp.drift_max / gp.drift_speeds, da = 2.0 * M_PI / gp.drift_headings;
+  const double ds = gp.drift_max / gp.drift_speeds, da = 2.0 * M_PI / gp.drift_headings;
+  struct Point {
+    double score, speed, angle;
+  };
+  std::vector<Point> grid;
+  grid.reserve(drift_grid_size(gp));
   if (profile) profile->reserve(drift_grid_size(gp));
   for (int i = 1; i <= gp.drift_speeds; ++i)
     for (int h = 0; h < gp.drift_headings; ++h) {
       const double sc = score(drift_velocity(ds * i, da * h));
       if (profile) profile->push_back(static_cast<float>(std::max(sc - still, -1e30)));
-      if (sc > best_score) best_score = sc, best_speed = ds * i, best_angle = da * h;
+      grid.push_back({sc, ds * i, da * h});
     }
-  // Then three rounds of a 3 x 3 search around the best, each at half the last steps.
-  for (int round = 0; round < 3 && best_speed > 0; ++round) {
-    ds *= 0.5;
-    da *= 0.5;
-    const double s0 = best_speed, a0 = best_angle;
-    for (int i = -1; i <= 1; ++i)
-      for (int h = -1; h <= 1; ++h) {
-        const double speed = s0 + i * ds;
-        if ((i == 0 && h == 0) || speed <= 0 || speed > gp.drift_max) continue;
-        const double sc = score(drift_velocity(speed, a0 + h * da));
-        if (sc > best_score) best_score = sc, best_speed = speed, best_angle = a0 + h * da;
+  // The likelihood's peak is narrower than the grid's step (a peak of 9000 above v = 0 falls by
+  // some 400 half a step away), so the best grid point is often a neighbour of the peak's: a
+  // compass search (3 x 3 in speed and heading, moving while it improves, halving when it does
+  // not) from each of the best kDriftStarts grid points, down to 1/16 of the grid's step and
+  // within one step of its start (free to roam, searches on data-poor zones found spurious
+  // optima at 0.25 m/s).
+  const std::size_t starts = std::min<std::size_t>(kDriftStarts, grid.size());
+  std::partial_sort(grid.begin(), grid.begin() + static_cast<std::ptrdiff_t>(starts), grid.end(),
+                    [](const Point& a, const Point& b) { return a.score > b.score; });
+  Point best{still, 0.0, 0.0};
+  for (std::size_t k = 0; k < starts; ++k) {
+    Point at = grid[k];
+    double step_s = ds * 0.5, step_a = da * 0.5;
+    for (int evaluations = 0; step_s >= ds / 16.0 && evaluations < kDriftSearchEvaluations;) {
+      Point next = at;
+      for (int i = -1; i <= 1; ++i)
+        for (int h = -1; h <= 1; ++h) {
+          const double speed = at.speed + i * step_s, angle = at.angle + h * step_a;
+          if ((i == 0 && h == 0) || speed <= 0 || speed > gp.drift_max) continue;
+          if (std::fabs(speed - grid[k].speed) > ds || std::fabs(angle - grid[k].angle) > da) continue;
+          const double sc = score(drift_velocity(speed, angle));
+          ++evaluations;
+          if (sc > next.score) next = {sc, speed, angle};
+        }
+      if (next.score > at.score) {
+        at = next;
+      } else {
+        step_s *= 0.5;
+        step_a *= 0.5;
       }
+    }
+    if (at.score > best.score) best = at;
   }
+  const double best_score = best.score, best_speed = best.speed, best_angle = best.angle;
   if (lml_gain) *lml_gain = best_score - still;
   // A drift only where the data need one: a likelihood-ratio test of v = 0 (2 parameters) at 1 %.
   // On a still field the search found gains up to 3.5 (10 paper truths); a moving one's grow
@@ -563,39 +588,60 @@ Vec2 zone_drift(const LakeMap& map, const std::vector<Sample>& samples, const st
   return estimate_drift(in_zone, gp, length_scale, lml_gain);
 }
 
+namespace {
+/// The largest of `profile`'s gains on the corners of the grid cell (in speed and heading) around
+/// `v`; the rings start at v = 0, whose gain is 0 by definition.
+double profile_envelope(const GpConfig& gp, const std::vector<float>& profile, Vec2 v) {
+  const int S = gp.drift_speeds, H = gp.drift_headings;
+  const double ds = gp.drift_max / S, da = 2.0 * M_PI / H;
+  double angle = std::atan2(v.x, -v.y);
+  if (angle < 0) angle += 2.0 * M_PI;
+  const int ring = static_cast<int>(std::floor(v.norm() / ds));
+  const int h = static_cast<int>(std::floor(angle / da)) % H;
+  double best = -std::numeric_limits<double>::infinity();
+  for (int i : {ring, ring + 1})
+    for (int k : {h, (h + 1) % H}) {
+      if (i == 0) best = std::max(best, 0.0);
+      else if (i <= S) best = std::max(best, static_cast<double>(profile[static_cast<std::size_t>((i - 1) * H + k)]));
+    }
+  return std::isfinite(best) ? best : profile_envelope(gp, profile, v * (gp.drift_max / v.norm()));
+}
+}  // namespace
+
 Vec2 fuse_drift(const GpConfig& gp, const std::vector<DriftEvidence>& evidence, double* gain) {
   if (gain) *gain = 0.0;
   const std::size_t n = drift_grid_size(gp);
+  std::vector<const DriftEvidence*> usable;
+  for (const DriftEvidence& e : evidence)
+    if (e.profile && e.profile->size() == n && n > 0) usable.push_back(&e);
+  if (usable.empty()) return {};
   std::vector<double> sum(n, 0.0);
-  bool any = false;
-  for (const DriftEvidence& e : evidence) {
-    if (!e.profile || e.profile->size() != n) continue;
-    any = true;
-    for (std::size_t i = 0; i < n; ++i) sum[i] += (*e.profile)[i];
+  for (const DriftEvidence* e : usable)
+    for (std::size_t i = 0; i < n; ++i) sum[i] += (*e->profile)[i];
+  std::vector<Vec2> candidates{drift_grid_velocity(gp, static_cast<std::size_t>(std::max_element(sum.begin(), sum.end()) - sum.begin()))};
+  auto estimated = [](const DriftEvidence* e) { return e->drift.norm() > 0.0 && e->gain > 0.0; };
+  for (const DriftEvidence* e : usable)
+    if (estimated(e)) candidates.push_back(e->drift);
+  const double radius = 0.5 * gp.drift_max / gp.drift_speeds;
+  double best_score = -std::numeric_limits<double>::infinity();
+  Vec2 best;
+  for (const Vec2& c : candidates) {
+    double score = 0.0, weight = 0.0;
+    Vec2 sum_v;
+    for (const DriftEvidence* e : usable) {
+      if (estimated(e) && (e->drift - c).norm() <= radius) {
+        score += e->gain;
+        sum_v = sum_v + e->drift * e->gain;
+        weight += e->gain;
+      } else {
+        score += profile_envelope(gp, *e->profile, c);
+      }
+    }
+    if (score > best_score) best_score = score, best = weight > 0.0 ? sum_v * (1.0 / weight) : c;
   }
-  if (!any || n == 0) return {};
-  std::size_t best = 0;
-  for (std::size_t i = 1; i < n; ++i)
-    if (sum[i] > sum[best]) best = i;
-  if (!(sum[best] >= kDriftMinGain)) return {};
-  if (gain) *gain = sum[best];
-  // Within one grid step of the chosen point: speed within ds, heading within da (the refined
-  // estimates move at most half a step from their own grid point).
-  const Vec2 g = drift_grid_velocity(gp, best);
-  const double ds = gp.drift_max / gp.drift_speeds, da = 2.0 * M_PI / gp.drift_headings;
-  // Their gain-weighted mean: each learner's likelihood about its own optimum, with the gain
-  // standing in for its curvature (both grow with the learner's samples).
-  Vec2 sum_v;
-  double weight = 0.0;
-  for (const DriftEvidence& e : evidence) {
-    if (e.drift.norm() <= 0.0 || !(e.gain > 0.0)) continue;
-    double dh = std::fabs(std::atan2(e.drift.x, -e.drift.y) - std::atan2(g.x, -g.y));
-    dh = std::min(dh, 2.0 * M_PI - dh);
-    if (std::fabs(e.drift.norm() - g.norm()) > ds || dh > da) continue;
-    sum_v = sum_v + e.drift * e.gain;
-    weight += e.gain;
-  }
-  return weight > 0.0 ? sum_v * (1.0 / weight) : g;
+  if (!(best_score >= kDriftMinGain)) return {};
+  if (gain) *gain = best_score;
+  return best;
 }
 
 void exploration_model(const LakeMap& map, const GpConfig& gp, const std::vector<Sample>& samples,

@@ -408,6 +408,14 @@ std::vector<Vec2> MissionServer::zone_drifts() {
   return out;
 }
 
+std::vector<CurrentEvidence> MissionServer::current_evidence() const {
+  std::vector<CurrentEvidence> out;
+  for (const ZoneModel& z : zone_models_)
+    if (!z.current_profile.empty()) out.push_back({z.zone, z.current, z.current_gain, z.current_profile});
+  std::sort(out.begin(), out.end(), [](const CurrentEvidence& a, const CurrentEvidence& b) { return a.zone < b.zone; });
+  return out;
+}
+
 void MissionServer::final_map(std::vector<double>& mean, std::vector<double>& stddev) {
   if (config_.gp.drift_estimate) {  // the central model where the field is at the end
     central_->refresh_drift();
@@ -415,16 +423,22 @@ void MissionServer::final_map(std::vector<double>& mean, std::vector<double>& st
     for (const auto& st : states_) end = std::max(end, st.distance);
     for (const ZoneModel& z : zone_models_) end = std::max(end, z.clock);
     // Federated, the central learner saw the exploration only (its estimate missed the current
-    // in some real-time runs), each zone node the exploration and its zone. The current is the
-    // one of the nodes' summed likelihood profiles (fuse_drift). Tried before: the estimate most
-    // learners agreed on, ties to the larger gain (two loaded CI runs: 0.145 m/s at 93 degrees,
-    // and 0, for 0.1 m/s at 45, where all the mission's samples gave the current exactly); the
-    // component-wise median (dragged off by two poor zones of four); the largest gain alone (a
-    // spurious zone estimate won on a static truth).
+    // in some real-time runs), each zone node the exploration and its zone: the current is the
+    // one the nodes' estimates and likelihood profiles support best (fuse_drift). Tried before:
+    // the estimate most learners agreed on, ties to the larger gain (two loaded CI runs: 0.145
+    // m/s at 93 degrees, and 0, for 0.1 m/s at 45, where all the mission's samples gave the
+    // current exactly); the component-wise median (dragged off by two poor zones of four); the
+    // largest gain alone (a spurious zone estimate won on a static truth); the summed profiles'
+    // best grid point and the estimates within one step of it (the peak is narrower than a step:
+    // a neighbouring grid point won, 0.054 m/s off in a loaded CI run, and a slow current inside
+    // the first ring had no grid gain above zero, fused to none).
     if (config_.federated() && !zone_models_.empty()) {
+      std::vector<const ZoneModel*> by_zone;  // in zone order, whatever order the models came in
+      for (const ZoneModel& z : zone_models_) by_zone.push_back(&z);
+      std::sort(by_zone.begin(), by_zone.end(), [](const ZoneModel* a, const ZoneModel* b) { return a->zone < b->zone; });
       std::vector<DriftEvidence> ev;
-      for (const ZoneModel& z : zone_models_)
-        if (!z.current_profile.empty()) ev.push_back({z.current, z.current_gain, &z.current_profile});
+      for (const ZoneModel* z : by_zone)
+        if (!z->current_profile.empty()) ev.push_back({z->current, z->current_gain, &z->current_profile});
       double gain = 0.0;
       const Vec2 v = fuse_drift(config_.gp, ev, &gain);
       if (!ev.empty()) central_->impose_drift(v, gain);

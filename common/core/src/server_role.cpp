@@ -875,7 +875,9 @@ void ServerRole::apply_step(const Command& c, const std::vector<Sample>& samples
       for (const auto& [k, n] : node_refused_) result_.rejected_samples += static_cast<int>(n);
       result_.rejections = rejections();
       result_.drift = server_.central().drift();
+      result_.drift_gain = server_.central().drift_gain();
       result_.zone_drifts = server_.zone_drifts();
+      result_.current_evidence = server_.current_evidence();
       result_.map_clock = server_.central().clock();
       step_ = Step::kFinish;
       break;

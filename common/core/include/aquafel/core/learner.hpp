@@ -135,13 +135,15 @@ class Learner {
 /// k((x,t),(x',t')) = k_s(x - v t, x' - v t'), k_s the dense GP's RBF): the v of a grid of
 /// speeds in [0, drift_max] x headings whose samples, each moved by v (T - t) to the newest clock
 /// T (continuous positions), have the largest log marginal likelihood at `length_scale`, with a
-/// noise variance of at least kDriftNoise, refined by three 3 x 3 searches at halved steps around
-/// the best of the grid; zero unless it gains kDriftMinGain. The newest kDriftSamples only. Fewer than 4,
+/// noise variance of at least kDriftNoise, refined by a compass search in speed and heading from
+/// each of the kDriftStarts best grid points; zero unless it gains kDriftMinGain. The newest kDriftSamples only. Fewer than 4,
 /// or all at one clock: zero. `lml_gain` (optional): the chosen v's gain over v = 0.
 /// `profile` (optional): the gain over v = 0 at every point of the grid, in drift_grid_velocity's
 /// order (empty when there is no estimate): a learner's evidence, which fuse_drift adds up.
 constexpr std::size_t kDriftSamples = 400;
 constexpr double kDriftNoise = 1e-5;
+constexpr std::size_t kDriftStarts = 3;        ///< compass searches, from the best grid points
+constexpr int kDriftSearchEvaluations = 64;    ///< likelihoods per compass search, at most
 /// The least log-likelihood gain over v = 0 for a drift: chi-square(2 d.o.f.) at 1 % over 2.
 constexpr double kDriftMinGain = 4.61;
 /// A drift-aware learner's least noise variance once it has a drift (Learner::rebuild).
@@ -161,11 +163,15 @@ struct DriftEvidence {
   const std::vector<float>* profile = nullptr;
 };
 
-/// A current common to learners that saw disjoint samples (federated: the server's exploration,
-/// each zone node's zone): the composite likelihood, i.e. the sum of their grid profiles, picks
-/// the grid point; the gain-weighted mean of the refined estimates within one grid step of it
-/// gives the value (else the grid point itself). Zero unless the summed gain reaches kDriftMinGain.
-/// Profiles of another size than the grid are left out. `gain` (optional): the summed gain there.
+/// A current common to learners that saw different samples (federated: each zone node saw the
+/// exploration and its zone). The likelihood's peak is narrower than the search grid's step, so
+/// the refined estimates carry the value and the grid profiles the disagreement: each estimate
+/// (and the summed profiles' best grid point) is a candidate; learners whose estimate lies within
+/// half a grid step (in speed) of it agree and add their gains, each other learner adds its
+/// profile's largest gain on the grid cell around the candidate (what its samples cannot rule
+/// out; 0 at v = 0). The best-scoring candidate wins if its score reaches kDriftMinGain; its value
+/// is the gain-weighted mean of the agreeing estimates (none: the candidate itself). Learners
+/// whose profile is not the grid's size are left out. `gain` (optional): the winner's score.
 Vec2 fuse_drift(const GpConfig& gp, const std::vector<DriftEvidence>& evidence, double* gain = nullptr);
 
 /// One zone's drift: estimate_drift over the samples taken on the zone's cells (`zone_of` per

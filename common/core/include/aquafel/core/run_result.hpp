@@ -36,6 +36,15 @@ struct ModelStats {
   double refresh_s_max = 0.0;
 };
 
+/// One zone node's estimate of the lake's current (ZoneModel::current): cells per unit of
+/// mission clock, and its log-likelihood gain over no drift.
+struct CurrentEvidence {
+  int zone = -1;
+  Vec2 current;
+  double gain = 0.0;
+  std::vector<float> profile;  ///< its gains on the drift search grid (estimate_drift)
+};
+
 struct RunResult {
   Status status;
   std::vector<double> mean, stddev;       ///< final map on the water cells (the first parameter's)
@@ -61,7 +70,11 @@ struct RunResult {
   /// Moving pollution (model.drift: estimate): the central learner's drift and each zone's
   /// (MissionServer::zone_drifts), cells per unit of mission clock; the clock the map describes.
   Vec2 drift;
+  double drift_gain = 0.0;  ///< the central drift's log-likelihood gain (federated: the fused one)
   std::vector<Vec2> zone_drifts;
+  /// Federated: each zone node's estimate of the lake's current and its gain, the evidence
+  /// fuse_drift combined (MissionServer::current_evidence).
+  std::vector<CurrentEvidence> current_evidence;
   double map_clock = 0.0;
 };
 

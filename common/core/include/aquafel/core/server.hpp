@@ -79,6 +79,9 @@ class MissionServer {
   /// Moving pollution: each zone's drift (cells per unit of mission clock): the zone model's
   /// (federated), else zone_drift over the central samples. Empty without model.drift.
   std::vector<Vec2> zone_drifts();
+  /// Federated, moving pollution: the zone nodes' evidence for the lake's current (the zone
+  /// models that carry a likelihood profile), in zone order.
+  std::vector<CurrentEvidence> current_evidence() const;
   const std::vector<Sample>& central_samples() const { return central_samples_; }
 
   /// A zone node's model (replaces the zone's previous one). A relative (q8-delta) model gets
