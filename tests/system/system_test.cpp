@@ -120,6 +120,18 @@ TEST(DistributedRun, FederatedMatchesInProcessRun) {
   EXPECT_GT(d.report["traffic"]["server_link"]["in_bytes"].get<long>(), 0);
 }
 
+// A spare vehicle (fewer zones than vehicles, spare_vehicles_explore): it follows the server's
+// fleet guidance after the switch and its samples go to the central model, over DDS as in-process.
+TEST(DistributedRun, SpareVehicleExploresUnderTheServerAsInProcess) {
+  const Outcome d = run_twins("../tests/system/data/ypacarai-2asv-spare.yaml", "spare", 189, 0).distributed;
+  ASSERT_EQ(d.exit_code, 0);
+  EXPECT_EQ(d.report["delivery"]["lost"].get<long>(), 0);
+  const fs::path dir = fs::temp_directory_path() / ("aquafel-system-spare-" + std::to_string(getpid()));
+  std::ifstream f(dir / "result.json");
+  const auto result = nlohmann::json::parse(f);
+  EXPECT_EQ(result["plan"]["assignment"], nlohmann::json::parse("[0, -1]"));
+}
+
 TEST(DistributedRun, CompactZoneModelsMatchInProcessRun) {
   // A non-default model encoding (q8; the default q8-delta+deflate runs in the test above): the
   // zone nodes quantise in the core, so DDS delivers what the in-memory bus does.

@@ -192,6 +192,37 @@ TEST(Planner, ScoreReportsOneZoneMetricPerGroundTruthZone) {
   EXPECT_EQ(m.mse_zones.size(), 2u);
 }
 
+// With fewer zones than vehicles (two peaks, four vehicles) and spare_vehicles_explore, each zone
+// gets one vehicle and the two spare ones go on exploring under the server's guidance, federated
+// and centralized: every vehicle travels (about) its budget, and the map is less uncertain outside the
+// zones than when the spares double up in them.
+TEST(Planner, SpareVehiclesGoOnExploringTheLake) {
+  for (Planner planner : {Planner::kAquafelFederated, Planner::kAquafelCentralized}) {
+    MissionConfig c = mission(planner, Profile::kImproved);
+    c.zones.threshold_fraction = 0.6;  // zone centres near the two peaks only
+    const RunResult doubled = simulate(lake().map, lake().truth, c);
+    c.spare_vehicles_explore = true;
+    const RunResult spare = simulate(lake().map, lake().truth, c);
+    const auto& plan = spare.plan;
+    const int zones = plan.zones.size();
+    ASSERT_GE(zones, 1) << to_string(planner);
+    ASSERT_LT(zones, kVehicles) << to_string(planner);
+    ASSERT_EQ(doubled.plan.zones.size(), zones);
+    EXPECT_EQ(std::count(plan.assignment.begin(), plan.assignment.end(), -1), kVehicles - zones) << to_string(planner);
+    for (int k = 0; k < zones; ++k) EXPECT_EQ(std::count(plan.assignment.begin(), plan.assignment.end(), k), 1);
+    EXPECT_EQ(std::count(doubled.plan.assignment.begin(), doubled.plan.assignment.end(), -1), 0);
+    for (double d : spare.distances) EXPECT_GT(d, kTotal - 2.0) << to_string(planner);  // the leader ends it
+    auto outside_sd = [&](const RunResult& r) {
+      double sum = 0.0;
+      int n = 0;
+      for (int i = 0; i < lake().map.num_water(); ++i)
+        if (r.plan.zones.zone_of[i] < 0) sum += r.stddev[i], ++n;
+      return n > 0 ? sum / n : 0.0;
+    };
+    EXPECT_LT(outside_sd(spare), outside_sd(doubled)) << to_string(planner);
+  }
+}
+
 TEST(Planner, InvalidMissionIsRejected) {
   MissionConfig c = mission(Planner::kAquafelFederated, Profile::kReference);
   c.exploration_distance = c.total_distance + 1.0;

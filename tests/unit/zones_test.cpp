@@ -234,6 +234,8 @@ TEST(AssignVehicles, EveryVehicleIsAssignedAndTiesGoToTheFirstVehicle) {
   const ActionZones one = compute_action_zones(m, f, 3, 5.0, 0.33);
   ASSERT_EQ(one.size(), 1);
   EXPECT_EQ(assign_vehicles(one, m, {{1, 1}, {20, 18}, {9, 9}}), (std::vector<int>{0, 0, 0}));
+  // One per zone (spare_vehicles_explore): the nearest takes the zone, the others are spare.
+  EXPECT_EQ(assign_vehicles(one, m, {{1, 1}, {20, 18}, {9, 9}}, true), (std::vector<int>{-1, -1, 0}));
   const ActionZones z = three_zones(m);
   // Vehicles 0 and 1 equidistant from zone 0's centre (3,3): vehicle 0 first.
   const auto a = assign_vehicles(z, m, {{3, 7}, {7, 3}, {10, 19}});

@@ -52,8 +52,16 @@ int MissionServer::learner_of(int vehicle) const {
 
 const Guidance* MissionServer::guidance_for(int vehicle) const {
   if (phase_ != Phase::kExploitation) return &guidance_[0];
-  if (config_.federated()) return nullptr;
-  return &guidance_.at(1 + plan_.assignment.at(vehicle));
+  const int zone = plan_.assignment.at(vehicle);
+  if (config_.federated() && zone >= 0) return nullptr;
+  return &guidance_.at(1 + zone);  // a spare vehicle (-1): the fleet's exploration guidance
+}
+
+bool MissionServer::has_spare_vehicles() const {
+  if (phase_ != Phase::kExploitation) return false;
+  for (int v = 0; v < static_cast<int>(plan_.assignment.size()); ++v)
+    if (plan_.assignment[v] < 0 && !lost_.count(v)) return true;
+  return false;
 }
 
 Step MissionServer::start(const std::vector<VehicleState>& initial) {
@@ -153,7 +161,7 @@ std::vector<Vec2> MissionServer::spread_targets(const std::vector<double>& sd) c
 }
 
 void MissionServer::update_central_guidance() {
-  if (phase_ != Phase::kExploitation) {
+  if (phase_ != Phase::kExploitation || has_spare_vehicles()) {
     int mm = -1, mu = -1;
     if (!config_.targets_in_safe_area && !config_.spread_uncertainty_targets) {
       const Learner::Maxima m = central_->update_maxima();
@@ -173,7 +181,8 @@ void MissionServer::update_central_guidance() {
     guidance_[0].max_mean = max_mean_;
     guidance_[0].max_uncertainty = max_uncertainty_;
     ++guidance_[0].version;
-  } else if (!config_.federated()) {
+  }
+  if (phase_ == Phase::kExploitation && !config_.federated()) {
     const auto maxima = central_->maxima_per_region(zone_targets_);
     for (int k = 0; k < plan_.zones.size(); ++k) {
       guidance_[1 + k].max_mean = map_->water_position(maxima[k].max_mean);
@@ -187,7 +196,7 @@ void MissionServer::update_central_guidance() {
 Step MissionServer::after_sampling() {
   for (int v : to_sample_) last_sample_dist_[v] = dist_[v];
   to_sample_.clear();
-  if (phase_ != Phase::kExploitation || !config_.federated()) update_central_guidance();
+  if (phase_ != Phase::kExploitation || !config_.federated() || has_spare_vehicles()) update_central_guidance();
   if (tick_ == 0) return Step::kMove;  // the initial samples
   return checks_after_iteration();
 }
@@ -228,12 +237,10 @@ Step MissionServer::after_move(const std::vector<VehicleState>& states) {
   ++tick_;
   states_ = states;
   for (const auto& s : states) dist_.at(s.vehicle) = s.distance;
-  if (phase_ != Phase::kExploitation) {
-    for (const auto& s : states) fleet_best_.update(s);
-    guidance_[0].gbest = fleet_best_.position;
-  } else {
-    update_zone_bests();
-  }
+  for (const auto& s : states)
+    if (leads_fleet(s.vehicle)) fleet_best_.update(s);
+  guidance_[0].gbest = fleet_best_.position;
+  update_zone_bests();
   schedule_sampling();
   if (!to_sample_.empty()) return Step::kSample;
   return checks_after_iteration();
@@ -315,7 +322,7 @@ void MissionServer::switch_phase() {
                                      config_.zones.threshold_fraction);
   std::vector<Vec2> pos;
   for (const auto& s : states_) pos.push_back(s.position);
-  plan_.assignment = assign_vehicles(plan_.zones, *map_, pos);
+  plan_.assignment = assign_vehicles(plan_.zones, *map_, pos, config_.spare_vehicles_explore);
   plan_.global_max_uncertainty = max_uncertainty_;
   phase_ = Phase::kExploitation;
   zone_targets_ = plan_.zones.cells;
@@ -340,12 +347,16 @@ void MissionServer::on_state(const VehicleState& s) {
   if (states_.size() != static_cast<std::size_t>(v_)) states_.resize(v_);
   states_[s.vehicle] = s;
   dist_[s.vehicle] = s.distance;
-  if (phase_ != Phase::kExploitation) {
+  if (leads_fleet(s.vehicle)) {
     fleet_best_.update(s);
     guidance_[0].gbest = fleet_best_.position;
-  } else {
-    update_zone_bests();
   }
+  update_zone_bests();
+}
+
+bool MissionServer::leads_fleet(int vehicle) const {
+  return phase_ != Phase::kExploitation ||
+         (vehicle >= 0 && vehicle < static_cast<int>(plan_.assignment.size()) && plan_.assignment[vehicle] < 0);
 }
 
 bool MissionServer::exploration_over() const {

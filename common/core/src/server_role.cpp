@@ -888,8 +888,11 @@ void ServerRole::apply_step(const Command& c, const std::vector<Sample>& samples
 
 void ServerRole::publish_guidance(std::int64_t stamp, Outbox& out, const std::set<int>* swarms) {
   for (const Guidance& g : server_.guidance()) {
-    if (server_.phase() != Phase::kExploration && g.swarm < 0) continue;
-    if (server_.phase() != Phase::kExploration && mission_.federated()) continue;
+    // After the switch the server leads the zones (centralized) and, while a vehicle is spare,
+    // the fleet's exploration swarm.
+    const bool fleet = g.swarm < 0;
+    if (server_.phase() != Phase::kExploration && fleet && !server_.has_spare_vehicles()) continue;
+    if (server_.phase() != Phase::kExploration && !fleet && mission_.federated()) continue;
     if (swarms && !swarms->count(g.swarm)) continue;
     out.send(GuidanceMsg{stamp, g, -1, config_.boot});
   }

@@ -75,12 +75,12 @@ void fill_zone_cells(const LakeMap& map, ActionZones& z) {
 }
 
 std::vector<int> assign_vehicles(const ActionZones& zones, const LakeMap& map,
-                                 const std::vector<Vec2>& positions) {
+                                 const std::vector<Vec2>& positions, bool one_per_zone) {
   const int v = static_cast<int>(positions.size());
   const int nz = zones.size();
   std::vector<int> zone_of(v, -1);
   if (nz == 0) return zone_of;
-  const int base = v / nz, extra = v - base * nz;
+  const int base = one_per_zone ? std::min(1, v / nz) : v / nz, extra = one_per_zone ? std::min(v, nz) - base * nz : v - base * nz;
   for (int k = 0; k < nz; ++k) {
     const Vec2 centre = map.water_position(zones.centre[k]);
     for (int q = 0; q < base + (k < extra ? 1 : 0); ++q) {

@@ -85,6 +85,11 @@ struct MissionConfig {
   /// uncertain cell) with the exploitation c4 and maps its zone (zone_coefficients).
   bool zone_map_after_peak = false;
   double peak_pin_radius = 1.0;  ///< cells
+  /// AquaFeL: with fewer action zones than vehicles, each zone gets one vehicle (the nearest, in
+  /// priority order) and the spare ones go on exploring the lake under the server's guidance,
+  /// their samples learned by the central model (a peak the exploration missed is found; the
+  /// paper doubles vehicles up in the zones).
+  bool spare_vehicles_explore = false;
   EpsilonSchedule epsilon;
   ZoneConfig zones;
   ZoneBestRule zone_best = ZoneBestRule::kBestCurrentMember;

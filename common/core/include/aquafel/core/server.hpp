@@ -75,6 +75,9 @@ class MissionServer {
   const std::vector<Guidance>& guidance() const { return guidance_; }
   /// Guidance a vehicle should follow when the server leads its swarm (nullptr otherwise).
   const Guidance* guidance_for(int vehicle) const;
+  /// Exploitation: a live vehicle has no zone (MissionConfig::spare_vehicles_explore), so the
+  /// server goes on leading the fleet's exploration swarm.
+  bool has_spare_vehicles() const;
   /// Exploration samples in arrival order (what zone nodes start from).
   /// Moving pollution: each zone's drift (cells per unit of mission clock): the zone model's
   /// (federated), else zone_drift over the central samples. Empty without model.drift.
@@ -136,6 +139,9 @@ class MissionServer {
   FleetBest fleet_best_;
   std::vector<Guidance> guidance_;  ///< [0] fleet; [1 + k] zone k (centralized)
   ZonePlan plan_;
+  /// The fleet's exploration swarm holds the vehicle: every vehicle while exploring, a spare
+  /// one (no zone) after the switch.
+  bool leads_fleet(int vehicle) const;
   std::vector<ZoneModel> zone_models_;
   /// q8-delta's reference: exploration_model(central_samples_), for reference_of_ samples.
   std::vector<std::vector<double>> reference_mean_, reference_sd_;  ///< per water parameter

@@ -40,8 +40,9 @@ void fill_zone_cells(const LakeMap& map, ActionZones& zones);
 
 /// Greedy assignment (REFERENCE §6): zone z gets floor(V/Z) vehicles, the first V mod Z zones
 /// one more; zones in priority order pick the nearest unassigned vehicle (first on ties).
-/// Returns the zone of each vehicle.
+/// `one_per_zone` (MissionConfig::spare_vehicles_explore): each zone gets one vehicle and the
+/// others are spare (-1). Returns the zone of each vehicle.
 std::vector<int> assign_vehicles(const ActionZones& zones, const LakeMap& map,
-                                 const std::vector<Vec2>& positions);
+                                 const std::vector<Vec2>& positions, bool one_per_zone = false);
 
 }  // namespace aquafel
