@@ -200,6 +200,7 @@ TEST(Planner, SpareVehiclesGoOnExploringTheLake) {
   for (Planner planner : {Planner::kAquafelFederated, Planner::kAquafelCentralized}) {
     MissionConfig c = mission(planner, Profile::kImproved);
     c.zones.threshold_fraction = 0.6;  // zone centres near the two peaks only
+    c.spare_vehicles_explore = false;  // the paper's assignment (improved's default is true)
     const RunResult doubled = simulate(lake().map, lake().truth, c);
     c.spare_vehicles_explore = true;
     const RunResult spare = simulate(lake().map, lake().truth, c);

@@ -131,6 +131,12 @@ std::vector<Vec2> MissionServer::spread_targets(const std::vector<double>& sd) c
   // known (real time: a sample may come before the first states) there is nothing to match:
   // empty targets send every vehicle to the maximum uncertainty.
   if (states_.size() != static_cast<std::size_t>(v_) || target_cells_.empty()) return {};
+  // The vehicles the fleet swarm holds (after the switch: the spare ones) share the targets.
+  std::vector<int> led;
+  for (int v = 0; v < v_; ++v)
+    if (leads_fleet(v)) led.push_back(v);
+  const int n = static_cast<int>(led.size());
+  if (n == 0) return {};
   std::vector<int> order = target_cells_;
   std::sort(order.begin(), order.end(), [&](int a, int b) { return sd[a] > sd[b] || (sd[a] == sd[b] && a < b); });
   std::vector<Vec2> picks;
@@ -140,22 +146,22 @@ std::vector<Vec2> MissionServer::spread_targets(const std::vector<double>& sd) c
     bool far = true;
     for (const Vec2& q : picks) far &= (p.x - q.x) * (p.x - q.x) + (p.y - q.y) * (p.y - q.y) >= sep2;
     if (far) picks.push_back(p);
-    if (static_cast<int>(picks.size()) == v_) break;
+    if (static_cast<int>(picks.size()) == n) break;
   }
-  while (static_cast<int>(picks.size()) < v_) picks.push_back(picks.front());
-  std::vector<Vec2> out(v_);
-  std::vector<bool> vused(v_, false), tused(v_, false);
-  for (int round = 0; round < v_; ++round) {
+  while (static_cast<int>(picks.size()) < n) picks.push_back(picks.front());
+  std::vector<Vec2> out(v_, picks.front());
+  std::vector<bool> vused(n, false), tused(n, false);
+  for (int round = 0; round < n; ++round) {
     int bv = -1, bt = -1;
     double best = 1e300;
-    for (int v = 0; v < v_; ++v)
-      for (int t = 0; t < v_; ++t) {
+    for (int v = 0; v < n; ++v)
+      for (int t = 0; t < n; ++t) {
         if (vused[v] || tused[t]) continue;
-        const double d = distance(states_[v].position, picks[t]);
+        const double d = distance(states_[led[v]].position, picks[t]);
         if (d < best) best = d, bv = v, bt = t;
       }
     vused[bv] = tused[bt] = true;
-    out[bv] = picks[bt];
+    out[led[bv]] = picks[bt];
   }
   return out;
 }
@@ -338,6 +344,12 @@ void MissionServer::switch_phase() {
     g.max_mean = map_->water_position(plan_.zones.centre[k]);
     g.max_uncertainty = max_uncertainty_;
     g.version = 1;
+  }
+  if (has_spare_vehicles()) {
+    // The spare vehicles explore on, pulled by no personal best: theirs lies where the fleet has
+    // been, and c1 held a spare near it, away from the parts the exploration never reached.
+    guidance_[0].coeff.c1 = 0.0;
+    ++guidance_[0].version;
   }
   update_zone_bests();
 }
