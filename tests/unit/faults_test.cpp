@@ -671,6 +671,31 @@ TEST(Faults, RealTimeFleetMovesOffTogether) {
   for (double t : late) EXPECT_GT(t, 500.0);    // every vehicle waited for vehicle 1's answer
 }
 
+// Spare vehicles (improved: fewer zones than vehicles, one vehicle per zone) follow the server's
+// exploration guidance after the switch, in lock-step and in real time, and through a server
+// restart in exploitation: the mission completes, none is lost, and every spare travels about its
+// budget (a spare with no guidance would hold position until the failsafe ends it).
+TEST(Faults, SpareVehiclesExploreUnderTheServerInRealTimeAndThroughARestart) {
+  for (int variant = 0; variant < 3; ++variant) {
+    Harness h;
+    h.faults.delay_s = 0.001;
+    h.config.zones.threshold_fraction = 0.6;  // two zones for four vehicles on this lake
+    if (variant > 0) h.extra = realtime();
+    if (variant == 2) h.crash_at({RoleKind::kServer, 0}, 0.7, 0.5);
+    const Outcome o = h.run();
+    ASSERT_TRUE(o.finished) << variant << ": " << o.failure;
+    expect_none_lost(o);
+    const auto& a = o.plan.assignment;
+    const long spares = std::count(a.begin(), a.end(), -1);
+    EXPECT_EQ(spares, 4 - o.plan.zones.size()) << variant;
+    EXPECT_GE(spares, 1) << variant;
+    for (int v = 0; v < 4; ++v) {
+      EXPECT_EQ(o.vehicle_failures.at(static_cast<std::size_t>(v)), "") << variant << " vehicle " << v;
+      if (a[static_cast<std::size_t>(v)] < 0) EXPECT_GT(o.result.distances.at(static_cast<std::size_t>(v)), 60.0 - 3.0) << variant;
+    }
+  }
+}
+
 // Real time on the in-memory bus (virtual clock). The server takes a lost node's zone over and
 // guides it; the zone's vehicle, holding since its guidance went stale, follows the server's
 // guidance whatever the order of the two learners' boot ids (their guidance stamps start from
