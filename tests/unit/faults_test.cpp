@@ -37,6 +37,18 @@ MissionConfig mission(Planner planner = Planner::kAquafelFederated) {
   return c;
 }
 
+/// One vehicle role on its own (no bus) on the test lake with mission(): the test drives its
+/// messages by hand.
+struct LoneVehicle {
+  MissionConfig m = mission();
+  WaterKeeper keeper{lake().map, m.projection};
+  TruthSensor sensor{lake().truth};
+  std::unique_ptr<VehicleRole> role(int id, Vec2 at, const VehicleRoleConfig& c, Journal* journal = nullptr) {
+    auto agent = std::make_unique<VehicleAgent>(id, at, keeper, vehicle_config(m, id), 1, sensor);
+    return std::make_unique<VehicleRole>(id, std::move(agent), 4, true, c, nullptr, journal);
+  }
+};
+
 /// One mission on the in-memory bus with faults; what the server and the vehicles report.
 struct Outcome {
   RunResult result;
@@ -319,16 +331,12 @@ TEST(Faults, RestartedVehicleResendsWhatAnEarlierBootTookFromItsJournal) {
   // The durable outbox: boot 1 took three samples, had the first acknowledged and crashed; boot
   // 2 reads the other two back from the journal, sends them to their learner, and drops them once
   // their learner (only it) acknowledges them.
-  const Lake& l = lake();
-  const MissionConfig m = mission();
-  WaterKeeper keeper(l.map, m.projection);
-  TruthSensor sensor(l.truth);
+  LoneVehicle lone;
   MemoryJournal journal;
   auto make = [&](std::uint32_t boot) {
     VehicleRoleConfig c;
     c.boot = boot;
-    auto agent = std::make_unique<VehicleAgent>(0, Vec2{20.5, 30.5}, keeper, vehicle_config(m, 0), 1, sensor);
-    return std::make_unique<VehicleRole>(0, std::move(agent), 4, true, c, nullptr, &journal);
+    return lone.role(0, {20.5, 30.5}, c, &journal);
   };
   std::uint64_t first_seq = 0;
   {
@@ -371,12 +379,9 @@ TEST(Faults, RestartedVehicleResendsWhatAnEarlierBootTookFromItsJournal) {
 // A repeated command names whom it still waits for: only they answer again (32 vehicles that
 // all answered every repeat congested the link the one late answer needed).
 TEST(Faults, ARepeatedCommandIsAnsweredAgainOnlyByTheRolesItAwaits) {
-  const Lake& l = lake();
-  const MissionConfig m = mission();
-  WaterKeeper keeper(l.map, m.projection);
-  TruthSensor sensor(l.truth);
-  auto agent = std::make_unique<VehicleAgent>(1, Vec2{40.5, 30.5}, keeper, vehicle_config(m, 1), 1, sensor);
-  VehicleRole v(1, std::move(agent), 4, true, VehicleRoleConfig{});
+  LoneVehicle lone;
+  const auto role = lone.role(1, {40.5, 30.5}, VehicleRoleConfig{});
+  VehicleRole& v = *role;
   Outbox out;
   v.start(0.0, out);
   v.on_message(Welcome{{RoleKind::kVehicle, 1}, 1, 9, 0, false, false, {}, {}}, 0.0, out);
@@ -406,25 +411,21 @@ TEST(Faults, ARepeatedCommandIsAnsweredAgainOnlyByTheRolesItAwaits) {
 // the mission waited for it forever (CI, the drift real-time mission, 120 s timeout). After
 // stall_steps steps with fresh guidance and less than stall_cells travelled it is done there.
 TEST(Faults, RealTimeVehicleHeldStillByItsSwarmIsDoneWhereItIs) {
-  const Lake& l = lake();
-  const MissionConfig m = mission();
-  WaterKeeper keeper(l.map, m.projection);
-  TruthSensor sensor(l.truth);
+  LoneVehicle lone;
   auto run = [&](int stall_steps, double* distance) {
     VehicleRoleConfig c;
     c.lockstep = false;
     c.time_scale = 50.0;
     c.guidance_timeout_s = 30.0;
     c.stall_steps = stall_steps;
-    const Vec2 at{20.5, 30.5};
-    auto agent = std::make_unique<VehicleAgent>(0, at, keeper, vehicle_config(m, 0), 1, sensor);
-    VehicleRole v(0, std::move(agent), 4, true, c);
+    const auto role = lone.role(0, {20.5, 30.5}, c);
+    VehicleRole& v = *role;
     Outbox out;
     v.start(0.0, out);
     v.on_message(Welcome{{RoleKind::kVehicle, 0}, 1, 9, 0, false, false, {}, {}}, 0.0, out);
     Guidance g;
     g.swarm = -1;
-    g.coeff = m.explore;
+    g.coeff = lone.m.explore;
     g.inertia = 0.0;
     g.gbest = g.max_mean = g.max_uncertainty = v.agent().state().position;
     bool done = false;
@@ -450,18 +451,15 @@ TEST(Faults, RealTimeVehicleHeldStillByItsSwarmIsDoneWhereItIs) {
 // its samples' clock, and the drifting field it reads, do not start again from 0; a vehicle the
 // server does not know (a new mission) starts a new clock.
 TEST(Faults, RealTimeRestartedVehicleKeepsTheMissionClock) {
-  const Lake& l = lake();
-  const MissionConfig m = mission();
-  WaterKeeper keeper(l.map, m.projection);
-  TruthSensor sensor(l.truth);
+  LoneVehicle lone;
   MemoryJournal journal;
   auto boot = [&](std::uint32_t b, double now, bool journaled, bool rejoins) {
     VehicleRoleConfig c;
     c.lockstep = false;
     c.time_scale = 50.0;  // cells of 100 m at 2 m/s: one unit of clock is 1 s of wall time
     c.boot = b;
-    auto agent = std::make_unique<VehicleAgent>(0, Vec2{20.5, 30.5}, keeper, vehicle_config(m, 0), 1, sensor);
-    VehicleRole v(0, std::move(agent), 4, true, c, nullptr, journaled ? &journal : nullptr);
+    const auto role = lone.role(0, {20.5, 30.5}, c, journaled ? &journal : nullptr);
+    VehicleRole& v = *role;
     Outbox out;
     v.start(now, out);
     // The server knows the state of a vehicle that rejoins its mission.

@@ -569,13 +569,12 @@ Vec2 estimate_drift(const std::vector<Sample>& all, const GpConfig& gp, double l
     }
     if (at.score > best.score) best = at;
   }
-  const double best_score = best.score, best_speed = best.speed, best_angle = best.angle;
-  if (lml_gain) *lml_gain = best_score - still;
+  if (lml_gain) *lml_gain = best.score - still;
   // A drift only where the data need one: a likelihood-ratio test of v = 0 (2 parameters) at 1 %.
   // On a still field the search found gains up to 3.5 (10 paper truths); a moving one's grow
   // with the samples.
-  if (best_score - still < kDriftMinGain) return {};
-  return drift_velocity(best_speed, best_angle);
+  if (best.score - still < kDriftMinGain) return {};
+  return drift_velocity(best.speed, best.angle);
 }
 
 Vec2 zone_drift(const LakeMap& map, const std::vector<Sample>& samples, const std::vector<int>& zone_of, int zone,
@@ -596,7 +595,7 @@ double profile_envelope(const GpConfig& gp, const std::vector<float>& profile, V
   const double ds = gp.drift_max / S, da = 2.0 * M_PI / H;
   double angle = std::atan2(v.x, -v.y);
   if (angle < 0) angle += 2.0 * M_PI;
-  const int ring = static_cast<int>(std::floor(v.norm() / ds));
+  const int ring = std::min(S, static_cast<int>(std::floor(v.norm() / ds)));  // beyond drift_max: the outer ring
   const int h = static_cast<int>(std::floor(angle / da)) % H;
   double best = -std::numeric_limits<double>::infinity();
   for (int i : {ring, ring + 1})
@@ -604,7 +603,7 @@ double profile_envelope(const GpConfig& gp, const std::vector<float>& profile, V
       if (i == 0) best = std::max(best, 0.0);
       else if (i <= S) best = std::max(best, static_cast<double>(profile[static_cast<std::size_t>((i - 1) * H + k)]));
     }
-  return std::isfinite(best) ? best : profile_envelope(gp, profile, v * (gp.drift_max / v.norm()));
+  return best;
 }
 }  // namespace
 

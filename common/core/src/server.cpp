@@ -59,8 +59,8 @@ const Guidance* MissionServer::guidance_for(int vehicle) const {
 
 bool MissionServer::has_spare_vehicles() const {
   if (phase_ != Phase::kExploitation) return false;
-  for (int v = 0; v < static_cast<int>(plan_.assignment.size()); ++v)
-    if (plan_.assignment[v] < 0 && !lost_.count(v)) return true;
+  for (int v = 0; v < v_; ++v)
+    if (leads_fleet(v) && !lost_.count(v)) return true;
   return false;
 }
 
@@ -456,12 +456,9 @@ void MissionServer::final_map(std::vector<double>& mean, std::vector<double>& st
     // a neighbouring grid point won, 0.054 m/s off in a loaded CI run, and a slow current inside
     // the first ring had no grid gain above zero, fused to none).
     if (config_.federated() && !zone_models_.empty()) {
-      std::vector<const ZoneModel*> by_zone;  // in zone order, whatever order the models came in
-      for (const ZoneModel& z : zone_models_) by_zone.push_back(&z);
-      std::sort(by_zone.begin(), by_zone.end(), [](const ZoneModel* a, const ZoneModel* b) { return a->zone < b->zone; });
+      const std::vector<CurrentEvidence> evidence = current_evidence();  // in zone order
       std::vector<DriftEvidence> ev;
-      for (const ZoneModel* z : by_zone)
-        if (!z->current_profile.empty()) ev.push_back({z->current, z->current_gain, &z->current_profile});
+      for (const CurrentEvidence& e : evidence) ev.push_back({e.current, e.gain, &e.profile});
       double gain = 0.0;
       const Vec2 v = fuse_drift(config_.gp, ev, &gain);
       if (!ev.empty()) central_->impose_drift(v, gain);

@@ -80,7 +80,8 @@ std::vector<int> assign_vehicles(const ActionZones& zones, const LakeMap& map,
   const int nz = zones.size();
   std::vector<int> zone_of(v, -1);
   if (nz == 0) return zone_of;
-  const int base = one_per_zone ? std::min(1, v / nz) : v / nz, extra = one_per_zone ? std::min(v, nz) - base * nz : v - base * nz;
+  int base = v / nz, extra = v - base * nz;
+  if (one_per_zone && base >= 1) base = 1, extra = 0;  // the others stay spare (-1)
   for (int k = 0; k < nz; ++k) {
     const Vec2 centre = map.water_position(zones.centre[k]);
     for (int q = 0; q < base + (k < extra ? 1 : 0); ++q) {
