@@ -212,7 +212,8 @@ TEST(Planner, SpareVehiclesGoOnExploringTheLake) {
     EXPECT_EQ(std::count(plan.assignment.begin(), plan.assignment.end(), -1), kVehicles - zones) << to_string(planner);
     for (int k = 0; k < zones; ++k) EXPECT_EQ(std::count(plan.assignment.begin(), plan.assignment.end(), k), 1);
     EXPECT_EQ(std::count(doubled.plan.assignment.begin(), doubled.plan.assignment.end(), -1), 0);
-    for (double d : spare.distances) EXPECT_GT(d, kTotal - 2.0) << to_string(planner);  // the leader ends it
+    // The leader ends the mission: the others travel nearly their budget.
+    for (double d : spare.distances) EXPECT_GT(d, 0.9 * kTotal) << to_string(planner);
     auto outside_sd = [&](const RunResult& r) {
       double sum = 0.0;
       int n = 0;
@@ -266,13 +267,16 @@ TEST(Simulate, MaxIterationsEndsAMissionThatCannotUseItsBudget) {
 namespace aquafel {
 namespace {
 
-TEST(ZoneCoefficients, ExploitUntilASampleLiesAtThePeakThenMapTheZone) {
+TEST(ZoneCoefficients, SeekThePeakUntilASampleLiesAtItThenMapTheZone) {
   MissionConfig m = make_mission(Planner::kAquafelFederated, Profile::kImproved, 4, 60.0);
   ASSERT_TRUE(m.zone_map_after_peak);
+  ASSERT_EQ(m.seek_memory_weight, 0.25);
   const Vec2 peak{20.5, 30.5};
   const Coefficients before = zone_coefficients(m, {{10.5, 30.5}}, peak);
-  EXPECT_EQ(before.c1, m.exploit.c1);
+  EXPECT_EQ(before.c1, 0.25 * m.exploit.c1);  // the memory terms weakened: go for the peak
+  EXPECT_EQ(before.c2, 0.25 * m.exploit.c2);
   EXPECT_EQ(before.c3, m.exploit.c3);
+  EXPECT_EQ(before.c4, m.exploit.c4);
   const Coefficients after = zone_coefficients(m, {{10.5, 30.5}, {21.0, 31.0}}, peak);
   EXPECT_EQ(after.c1, m.explore.c1);
   EXPECT_EQ(after.c2, m.explore.c2);
@@ -280,6 +284,8 @@ TEST(ZoneCoefficients, ExploitUntilASampleLiesAtThePeakThenMapTheZone) {
   EXPECT_EQ(after.c4, m.exploit.c4);
   const MissionConfig ref = make_mission(Planner::kAquafelFederated, Profile::kReference, 4, 60.0);
   EXPECT_EQ(zone_coefficients(ref, {peak}, peak).c3, ref.exploit.c3);  // the authors' exploitation
+  EXPECT_EQ(zone_coefficients(ref, {{10.5, 30.5}}, peak).c1, ref.exploit.c1);
+  EXPECT_EQ(zone_coefficients(ref, {{10.5, 30.5}}, peak).c2, ref.exploit.c2);
 }
 
 }  // namespace

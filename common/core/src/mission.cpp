@@ -123,6 +123,7 @@ MissionConfig make_mission(Planner planner, Profile profile, int vehicles,
       m.clip_to_budget = true;
       m.route_round_islands = true;
       m.zone_map_after_peak = true;
+      m.seek_memory_weight = 0.25;
       m.spare_vehicles_explore = true;
       m.epsilon = {65.0, 135.0, 0.13, 0.95, 0.05};
       break;

@@ -4,14 +4,21 @@ namespace aquafel {
 
 Coefficients zone_coefficients(const MissionConfig& m, const std::vector<Vec2>& zone_samples,
                                Vec2 peak) {
-  if (!m.zone_map_after_peak) return m.exploit;
+  bool pinned = false;
   for (Vec2 p : zone_samples)
     if (distance(p, peak) <= m.peak_pin_radius) {
-      Coefficients c = m.explore;
-      c.c4 = m.exploit.c4;
-      return c;
+      pinned = true;
+      break;
     }
-  return m.exploit;
+  Coefficients c = m.exploit;
+  if (pinned && m.zone_map_after_peak) {
+    c = m.explore;
+    c.c4 = m.exploit.c4;
+  } else if (!pinned) {
+    c.c1 *= m.seek_memory_weight;
+    c.c2 *= m.seek_memory_weight;
+  }
+  return c;
 }
 
 bool zone_best(const std::vector<VehicleState>& states, const std::vector<int>& members,

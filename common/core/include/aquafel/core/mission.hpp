@@ -85,6 +85,12 @@ struct MissionConfig {
   /// uncertain cell) with the exploitation c4 and maps its zone (zone_coefficients).
   bool zone_map_after_peak = false;
   double peak_pin_radius = 1.0;  ///< cells
+  /// AquaFeL exploitation: until a zone sample lies within `peak_pin_radius` of the zone's
+  /// estimated peak, the sub-swarm's memory coefficients c1 (personal best) and c2 (zone best)
+  /// are scaled by this; 1 is the authors' exploitation. A lone vehicle whose best reading lies
+  /// away from the estimated peak otherwise settles between the two attractors and never
+  /// samples the peak (2 vehicles, paper truth 1000007).
+  double seek_memory_weight = 1.0;
   /// AquaFeL: with fewer action zones than vehicles, each zone gets one vehicle (the nearest, in
   /// priority order) and the spare ones go on exploring the lake under the server's guidance,
   /// their samples learned by the central model (a peak the exploration missed is found; the

@@ -15,7 +15,7 @@ bool zone_best(const std::vector<VehicleState>& states, const std::vector<int>& 
 /// A zone sub-swarm's coefficients: the exploitation ones; with `zone_map_after_peak`, once one
 /// of the zone's samples (`zone_samples`, positions) lies within `peak_pin_radius` of the zone's
 /// estimated peak, the exploration c1, c2, c3 with the exploitation c4 (the sub-swarm maps its
-/// zone, still drawn to the peak).
+/// zone, still drawn to the peak). Until then c1 and c2 are scaled by `seek_memory_weight`.
 Coefficients zone_coefficients(const MissionConfig& m, const std::vector<Vec2>& zone_samples,
                                Vec2 peak);
 
