@@ -290,3 +290,76 @@ TEST(ZoneCoefficients, SeekThePeakUntilASampleLiesAtItThenMapTheZone) {
 
 }  // namespace
 }  // namespace aquafel
+
+namespace aquafel {
+namespace {
+
+// Spare vehicles' targets after the switch (improved): the near worthwhile cell rather than the
+// highest std across the lake, kept until reached, released when learned, given up when the
+// spare comes no closer.
+struct SpareField {
+  LakeMap map = test::rectangle_map(60, 30);
+  std::vector<int> cells;
+  std::vector<double> sd;
+  MissionConfig m = make_mission(Planner::kAquafelFederated, Profile::kImproved, 2, 60.0);
+  SpareField() {
+    for (int i = 0; i < map.num_water(); ++i) cells.push_back(i);
+    sd.assign(static_cast<std::size_t>(map.num_water()), 0.1);
+  }
+  void set(int x, int y, double v) { sd[static_cast<std::size_t>(map.water_index({x, y}))] = v; }
+};
+
+TEST(SpareTargets, ASpareTakesTheNearWorthwhileCellAndKeepsItUntilThere) {
+  SpareField f;
+  ASSERT_EQ(f.m.spare_target_travel_cost, 0.5);
+  ASSERT_EQ(f.m.spare_target_commit, 0.5);
+  f.set(25, 15, 0.95);  // 20 cells from the spare
+  f.set(58, 15, 1.0);   // across the lake
+  SpareTargets t;
+  // Vehicle 0 has a zone; vehicle 1 is the spare.
+  std::vector<Vec2> at{{30.0, 5.0}, {5.0, 15.0}};
+  EXPECT_EQ(t.update(f.map, f.cells, f.sd, at, {1}, f.m)[1], (Vec2{25.0, 15.0}));
+  MissionConfig highest = f.m;
+  highest.spare_target_travel_cost = 0.0;
+  SpareTargets h;
+  EXPECT_EQ(h.update(f.map, f.cells, f.sd, at, {1}, highest)[1], (Vec2{58.0, 15.0}));
+
+  // The std rises elsewhere, next to the spare: it keeps its target while it gets closer.
+  f.set(25, 15, 0.9);
+  f.set(8, 18, 0.99);
+  at[1] = {12.0, 15.0};
+  EXPECT_EQ(t.update(f.map, f.cells, f.sd, at, {1}, f.m)[1], (Vec2{25.0, 15.0}));
+  // Within half the separation (10 cells) of it: reached (and learned), a new one.
+  f.set(25, 15, 0.2);
+  at[1] = {18.0, 15.0};
+  const Vec2 next = t.update(f.map, f.cells, f.sd, at, {1}, f.m)[1];
+  EXPECT_FALSE(next == (Vec2{25.0, 15.0}));
+  EXPECT_EQ(t.kept(1), f.map.water_index({static_cast<int>(next.x), static_cast<int>(next.y)}));
+  // Vehicles with a zone keep nothing.
+  EXPECT_EQ(t.kept(0), -1);
+}
+
+TEST(SpareTargets, ALearnedTargetIsReleasedAndOneTheSpareCannotReachIsGivenUp) {
+  SpareField f;
+  f.set(40, 15, 1.0);
+  SpareTargets t;
+  std::vector<Vec2> at{{5.0, 5.0}};
+  ASSERT_EQ(t.update(f.map, f.cells, f.sd, at, {0}, f.m)[0], (Vec2{40.0, 15.0}));
+  // Another vehicle's samples learned it: below half the highest, released.
+  f.set(40, 15, 0.3);
+  f.set(5, 25, 0.8);
+  EXPECT_EQ(t.update(f.map, f.cells, f.sd, at, {0}, f.m)[0], (Vec2{5.0, 25.0}));
+  EXPECT_TRUE(t.given_up(0).empty());
+  // The spare stays where it is (pinned against a shore): after kNoProgressUpdates updates it
+  // gives the target up, and no later target lies within the separation of it.
+  at[0] = {20.0, 5.0};
+  for (int k = 0; k < SpareTargets::kNoProgressUpdates - 1; ++k)
+    EXPECT_EQ(t.update(f.map, f.cells, f.sd, at, {0}, f.m)[0], (Vec2{5.0, 25.0})) << k;
+  const Vec2 after = t.update(f.map, f.cells, f.sd, at, {0}, f.m)[0];
+  ASSERT_EQ(t.given_up(0).size(), 1u);
+  EXPECT_EQ(t.given_up(0)[0], (Vec2{5.0, 25.0}));
+  EXPECT_GE(distance(after, Vec2{5.0, 25.0}), f.m.target_separation);
+}
+
+}  // namespace
+}  // namespace aquafel

@@ -125,6 +125,8 @@ MissionConfig make_mission(Planner planner, Profile profile, int vehicles,
       m.zone_map_after_peak = true;
       m.seek_memory_weight = 0.25;
       m.spare_vehicles_explore = true;
+      m.spare_target_travel_cost = 0.5;
+      m.spare_target_commit = 0.5;
       m.epsilon = {65.0, 135.0, 0.13, 0.95, 0.05};
       break;
   }

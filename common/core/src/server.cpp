@@ -125,7 +125,7 @@ void MissionServer::on_fit_report(const FitReport& r) {
     if (r.vehicles[i] >= 0 && r.vehicles[i] < v_) ls_[r.vehicles[i]] = r.length_scales[i];
 }
 
-std::vector<Vec2> MissionServer::spread_targets(const std::vector<double>& sd) const {
+std::vector<Vec2> MissionServer::spread_targets(const std::vector<double>& sd) {
   // Highest-std eligible cells, pairwise >= separation apart (greedy), then matched to vehicles
   // by repeatedly taking the closest (vehicle, target) pair. Before every vehicle's position is
   // known (real time: a sample may come before the first states) there is nothing to match:
@@ -137,6 +137,13 @@ std::vector<Vec2> MissionServer::spread_targets(const std::vector<double>& sd) c
     if (leads_fleet(v)) led.push_back(v);
   const int n = static_cast<int>(led.size());
   if (n == 0) return {};
+  // After the switch the led vehicles are the spares (MissionConfig::spare_target_*).
+  if (phase_ == Phase::kExploitation &&
+      (config_.spare_target_travel_cost > 0.0 || config_.spare_target_commit > 0.0)) {
+    std::vector<Vec2> positions(v_);
+    for (int v = 0; v < v_; ++v) positions[v] = states_[v].position;
+    return spare_targets_.update(*map_, target_cells_, sd, positions, led, config_);
+  }
   std::vector<int> order = target_cells_;
   std::sort(order.begin(), order.end(), [&](int a, int b) { return sd[a] > sd[b] || (sd[a] == sd[b] && a < b); });
   std::vector<Vec2> picks;

@@ -1,5 +1,10 @@
 #include "aquafel/core/swarm_guide.hpp"
 
+#include <algorithm>
+#include <cmath>
+
+#include "aquafel/core/map.hpp"
+
 namespace aquafel {
 
 Coefficients zone_coefficients(const MissionConfig& m, const std::vector<Vec2>& zone_samples,
@@ -38,6 +43,103 @@ bool zone_best(const std::vector<VehicleState>& states, const std::vector<int>& 
   if (!pick) return false;
   *best = pick->pbest;
   return true;
+}
+
+int SpareTargets::kept(int vehicle) const {
+  return vehicle >= 0 && vehicle < static_cast<int>(target_.size()) ? target_[static_cast<std::size_t>(vehicle)] : -1;
+}
+
+const std::vector<Vec2>& SpareTargets::given_up(int vehicle) const {
+  static const std::vector<Vec2> none;
+  return vehicle >= 0 && vehicle < static_cast<int>(given_up_.size()) ? given_up_[static_cast<std::size_t>(vehicle)] : none;
+}
+
+std::vector<Vec2> SpareTargets::update(const LakeMap& map, const std::vector<int>& cells, const std::vector<double>& sd,
+                                       const std::vector<Vec2>& positions, const std::vector<int>& spares,
+                                       const MissionConfig& m) {
+  const int nv = static_cast<int>(positions.size());
+  double top = 0.0;
+  int top_cell = cells.front();
+  for (int i : cells)
+    if (sd[i] > top) top = sd[i], top_cell = i;
+  const double sep = m.target_separation;
+  const double cost = m.spare_target_travel_cost * top /
+                      std::hypot(static_cast<double>(map.width()), static_cast<double>(map.height()));
+  std::vector<Vec2> out(nv, map.water_position(top_cell));
+  const std::size_t n = static_cast<std::size_t>(nv);
+  target_.resize(n, -1);
+  closest_.resize(n, 0.0);
+  stuck_.resize(n, 0);
+  given_up_.resize(n);
+  std::vector<Vec2> taken;
+  std::vector<int> free;
+  for (int v = 0; v < nv; ++v) {
+    const std::size_t u = static_cast<std::size_t>(v);
+    int& t = target_[u];
+    const bool spare = std::find(spares.begin(), spares.end(), v) != spares.end();
+    if (!spare || m.spare_target_commit <= 0.0) t = -1;
+    if (t >= 0) {
+      const double d = distance(positions[u], map.water_position(t));
+      if (d <= 0.5 * sep || sd[t] < m.spare_target_commit * top) {
+        t = -1;
+      } else if (d < closest_[u] - 1.0) {
+        closest_[u] = d;
+        stuck_[u] = 0;
+      } else if (++stuck_[u] >= kNoProgressUpdates) {
+        given_up_[u].push_back(map.water_position(t));
+        t = -1;
+      }
+    }
+    if (!spare) continue;
+    if (t >= 0) {
+      out[u] = map.water_position(t);
+      taken.push_back(out[u]);
+    } else {
+      free.push_back(v);
+    }
+  }
+  // The score is at most a cell's std, and the highest-std cell scores at least top - cost x
+  // diagonal: cells below that cannot win.
+  const double floor = top * (1.0 - m.spare_target_travel_cost);
+  std::vector<int> cand;
+  for (int i : cells)
+    if (sd[i] >= floor) cand.push_back(i);
+  auto near_any = [sep](Vec2 p, const std::vector<Vec2>& qs) {
+    for (const Vec2& q : qs)
+      if (distance(p, q) < sep) return true;
+    return false;
+  };
+  while (!free.empty()) {
+    int bf = -1, bi = -1;
+    double best = -1e300;
+    auto search = [&](const std::vector<int>& among) {
+      for (int i : among) {
+        const Vec2 p = map.water_position(i);
+        if (near_any(p, taken)) continue;
+        for (int f = 0; f < static_cast<int>(free.size()); ++f) {
+          const std::size_t u = static_cast<std::size_t>(free[f]);
+          if (near_any(p, given_up_[u])) continue;
+          const double score = sd[i] - cost * distance(positions[u], p);
+          if (score > best) best = score, bf = f, bi = i;
+        }
+      }
+    };
+    search(cand);
+    // The bound holds while the highest-std cell is allowed; when the best allowed pair scores
+    // below it, a cell outside the candidates may do better.
+    if (best < floor) search(cells);
+    if (bf < 0) break;  // no cell clear of the others: the rest go to the highest std
+    const std::size_t u = static_cast<std::size_t>(free[bf]);
+    out[u] = map.water_position(bi);
+    taken.push_back(out[u]);
+    if (m.spare_target_commit > 0.0) {
+      target_[u] = bi;
+      closest_[u] = distance(positions[u], out[u]);
+      stuck_[u] = 0;
+    }
+    free.erase(free.begin() + bf);
+  }
+  return out;
 }
 
 }  // namespace aquafel

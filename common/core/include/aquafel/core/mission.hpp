@@ -108,6 +108,15 @@ struct MissionConfig {
   /// `target_separation` cells apart, matched to the nearest vehicles (improved exploration).
   bool spread_uncertainty_targets = false;
   double target_separation = 20.0;
+  /// Spread targets of spare vehicles (after the switch, `spare_vehicles_explore`): chosen pair
+  /// by pair by std - cost x (highest std) x distance / map diagonal instead of the highest std
+  /// (0: the highest-std cells, matched to the nearest vehicles). With 0 a spare beside an
+  /// unexplored inlet was sent across the lake to a shore cell of about the same std.
+  double spare_target_travel_cost = 0.0;
+  /// A spare vehicle keeps its target until it is within half the target separation of it or
+  /// the target's std falls below this fraction of the highest (0: re-chosen at every update,
+  /// and a spare's target swapped every few iterations as the stds changed).
+  double spare_target_commit = 0.0;
   FusionMode fusion = FusionMode::kReplace;
   bool zone_models_whole_lake = false;  ///< zone nodes report their model on every water cell
   /// How zone models travel (scenario mission.model_encoding): f32 (float32 mean/std, the former

@@ -115,7 +115,8 @@ class MissionServer {
   void update_zone_bests();
   void schedule_sampling();
   double min_length_scale() const;
-  std::vector<Vec2> spread_targets(const std::vector<double>& sd) const;
+  std::vector<Vec2> spread_targets(const std::vector<double>& sd);
+  SpareTargets spare_targets_;  ///< spare vehicles' targets after the switch
 
   const LakeMap* map_;
   MissionConfig config_;

@@ -19,6 +19,38 @@ bool zone_best(const std::vector<VehicleState>& states, const std::vector<int>& 
 Coefficients zone_coefficients(const MissionConfig& m, const std::vector<Vec2>& zone_samples,
                                Vec2 peak);
 
+class LakeMap;
+
+/// The uncertainty targets of spare vehicles after the switch (MissionConfig::
+/// spare_target_travel_cost, spare_target_commit), kept from one guidance update to the next.
+/// - Free spares are matched pair by pair: the (spare, cell) with the highest std - cost x
+///   (highest std) x distance / map diagonal, among `cells` at least target_separation from every
+///   target already taken.
+/// - With spare_target_commit a spare keeps its target until it is within half the separation of
+///   it, or the target's std fell below spare_target_commit x the highest, or it came no closer
+///   (by a cell) in kNoProgressUpdates updates: then it gives the target up for good (a boat
+///   pinned against a shore on the way; in real time it would stall and stop).
+class SpareTargets {
+ public:
+  static constexpr int kNoProgressUpdates = 4;
+  /// Targets for every vehicle (index = vehicle id): the spares' as above, the others' the
+  /// highest-std cell. `sd` is indexed by water cell, `cells` are the eligible water cells
+  /// (non-empty), `positions` every vehicle's.
+  std::vector<Vec2> update(const LakeMap& map, const std::vector<int>& cells, const std::vector<double>& sd,
+                           const std::vector<Vec2>& positions, const std::vector<int>& spares,
+                           const MissionConfig& m);
+  /// The water cell a vehicle keeps as its target (-1: none).
+  int kept(int vehicle) const;
+  /// Targets a vehicle gave up.
+  const std::vector<Vec2>& given_up(int vehicle) const;
+
+ private:
+  std::vector<int> target_;
+  std::vector<double> closest_;
+  std::vector<int> stuck_;
+  std::vector<std::vector<Vec2>> given_up_;
+};
+
 /// Fleet best: the highest reading ever seen (strictly greater replaces), in vehicle order.
 struct FleetBest {
   bool valid = false;
