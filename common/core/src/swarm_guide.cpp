@@ -98,12 +98,10 @@ std::vector<Vec2> SpareTargets::update(const LakeMap& map, const std::vector<int
       free.push_back(v);
     }
   }
-  // The score is at most a cell's std, and the highest-std cell scores at least top - cost x
-  // diagonal: cells below that cannot win.
-  const double floor = top * (1.0 - m.spare_target_travel_cost);
-  std::vector<int> cand;
-  for (int i : cells)
-    if (sd[i] >= floor) cand.push_back(i);
+  // Cells by std, highest first: a score is at most the cell's std, so a round's scan stops at
+  // the first cell whose std is below the best score found.
+  std::vector<int> order = cells;
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return sd[a] > sd[b] || (sd[a] == sd[b] && a < b); });
   auto near_any = [sep](Vec2 p, const std::vector<Vec2>& qs) {
     for (const Vec2& q : qs)
       if (distance(p, q) < sep) return true;
@@ -112,22 +110,17 @@ std::vector<Vec2> SpareTargets::update(const LakeMap& map, const std::vector<int
   while (!free.empty()) {
     int bf = -1, bi = -1;
     double best = -1e300;
-    auto search = [&](const std::vector<int>& among) {
-      for (int i : among) {
-        const Vec2 p = map.water_position(i);
-        if (near_any(p, taken)) continue;
-        for (int f = 0; f < static_cast<int>(free.size()); ++f) {
-          const std::size_t u = static_cast<std::size_t>(free[f]);
-          if (near_any(p, given_up_[u])) continue;
-          const double score = sd[i] - cost * distance(positions[u], p);
-          if (score > best) best = score, bf = f, bi = i;
-        }
+    for (int i : order) {
+      if (sd[i] < best) break;
+      const Vec2 p = map.water_position(i);
+      if (near_any(p, taken)) continue;
+      for (int f = 0; f < static_cast<int>(free.size()); ++f) {
+        const std::size_t u = static_cast<std::size_t>(free[f]);
+        if (near_any(p, given_up_[u])) continue;
+        const double score = sd[i] - cost * distance(positions[u], p);
+        if (score > best) best = score, bf = f, bi = i;
       }
-    };
-    search(cand);
-    // The bound holds while the highest-std cell is allowed; when the best allowed pair scores
-    // below it, a cell outside the candidates may do better.
-    if (best < floor) search(cells);
+    }
     if (bf < 0) break;  // no cell clear of the others: the rest go to the highest std
     const std::size_t u = static_cast<std::size_t>(free[bf]);
     out[u] = map.water_position(bi);
