@@ -144,8 +144,7 @@ std::vector<Vec2> MissionServer::spread_targets(const std::vector<double>& sd) {
     for (int v = 0; v < v_; ++v) positions[v] = states_[v].position;
     return spare_targets_.update(*map_, target_cells_, sd, positions, led, config_);
   }
-  std::vector<int> order = target_cells_;
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return sd[a] > sd[b] || (sd[a] == sd[b] && a < b); });
+  const std::vector<int> order = cells_by_std(target_cells_, sd);
   std::vector<Vec2> picks;
   const double sep2 = config_.target_separation * config_.target_separation;
   for (int i : order) {

@@ -45,6 +45,12 @@ bool zone_best(const std::vector<VehicleState>& states, const std::vector<int>& 
   return true;
 }
 
+std::vector<int> cells_by_std(const std::vector<int>& cells, const std::vector<double>& sd) {
+  std::vector<int> order = cells;
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return sd[a] > sd[b] || (sd[a] == sd[b] && a < b); });
+  return order;
+}
+
 int SpareTargets::kept(int vehicle) const {
   return vehicle >= 0 && vehicle < static_cast<int>(target_.size()) ? target_[static_cast<std::size_t>(vehicle)] : -1;
 }
@@ -58,10 +64,11 @@ std::vector<Vec2> SpareTargets::update(const LakeMap& map, const std::vector<int
                                        const std::vector<Vec2>& positions, const std::vector<int>& spares,
                                        const MissionConfig& m) {
   const int nv = static_cast<int>(positions.size());
-  double top = 0.0;
-  int top_cell = cells.front();
-  for (int i : cells)
-    if (sd[i] > top) top = sd[i], top_cell = i;
+  // Cells by std, highest first: a score is at most the cell's std, so a round's scan below stops
+  // at the first cell whose std is below the best score found.
+  const std::vector<int> order = cells_by_std(cells, sd);
+  const int top_cell = order.front();
+  const double top = std::max(0.0, sd[top_cell]);
   const double sep = m.target_separation;
   const double cost = m.spare_target_travel_cost * top /
                       std::hypot(static_cast<double>(map.width()), static_cast<double>(map.height()));
@@ -98,10 +105,6 @@ std::vector<Vec2> SpareTargets::update(const LakeMap& map, const std::vector<int
       free.push_back(v);
     }
   }
-  // Cells by std, highest first: a score is at most the cell's std, so a round's scan stops at
-  // the first cell whose std is below the best score found.
-  std::vector<int> order = cells;
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return sd[a] > sd[b] || (sd[a] == sd[b] && a < b); });
   auto near_any = [sep](Vec2 p, const std::vector<Vec2>& qs) {
     for (const Vec2& q : qs)
       if (distance(p, q) < sep) return true;

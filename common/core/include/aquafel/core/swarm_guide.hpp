@@ -21,6 +21,9 @@ Coefficients zone_coefficients(const MissionConfig& m, const std::vector<Vec2>& 
 
 class LakeMap;
 
+/// `cells` (water indices) by `sd`, highest first; ties by index.
+std::vector<int> cells_by_std(const std::vector<int>& cells, const std::vector<double>& sd);
+
 /// The uncertainty targets of spare vehicles after the switch (MissionConfig::
 /// spare_target_travel_cost, spare_target_commit), kept from one guidance update to the next.
 /// - Free spares are matched pair by pair: the (spare, cell) with the highest std - cost x
