@@ -73,7 +73,7 @@ struct ServerApp::Impl {
               mission.federated() ? mission.vehicles : 0, to_string(mission.planner), to_string(mission.profile),
               realtime() ? "real time" : "lock-step");
 
-    port_ = std::make_unique<dds::DdsPort>(participant, role.address(), dds::PortOptions{app::announce_on_plan(scenario)});
+    port_ = std::make_unique<dds::DdsPort>(participant, role.address(), app::port_options(scenario));
     dds::DdsPort& port = *port_;
     const double start = port.now();
     if (opt.pause_guidance_at_s >= 0) {  // fault injection for tests: no guidance for a while

@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
     const auto scenario = aquafel::io::load_scenario(opt.scenario);
     for (const auto& w : scenario.warnings) std::fprintf(stderr, "aquafel-vehicle: warning: %s\n", w.c_str());
     if (opt.id == aquafel::app::RoleOptions::kAutoId) opt.id = aquafel::app::auto_id(opt, scenario, "vehicle");
+    if (!aquafel::app::wait_turn_to_join(scenario, opt.id, opt.out.empty() ? "" : opt.out + "/vehicle.journal"))
+      return 0;  // stopped before its turn
     aquafel::vehicle::VehicleApp app(opt, scenario);
     aquafel::app::exit_role(app.run());  // no DDS teardown (see exit_role)
   } catch (const std::exception& e) {

@@ -203,8 +203,7 @@ struct VehicleApp::Impl {
     role.on_sample_recovered = [this](const Sample& s) { record(s, double(s.tick), false); };
     role.on_failsafe = [this](bool holding, double now) { record_failsafe(holding, now); };
     if (position) log->info("position from {}: waiting for a fix", position->describe());
-    dds::PortOptions port_options;
-    port_options.announce_on_plan = app::announce_on_plan(scenario);
+    dds::PortOptions port_options = app::port_options(scenario);
     port_options.sample_payload_bytes = static_cast<std::size_t>(scenario.sample_payload_bytes);
     port_options.fix_map = app::role_navsatfix(opt, scenario) ? &map : nullptr;
     port_ = std::make_unique<dds::DdsPort>(participant, role.address(), port_options);

@@ -11,6 +11,7 @@ add_library(aquafel_dds
   src/endpoint.cpp
   src/fix.cpp
   src/participant.cpp
+  src/radio_transport.cpp
   src/security.cpp
   src/topics.cpp
   src/traffic.cpp

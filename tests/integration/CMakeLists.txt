@@ -20,6 +20,14 @@ gtest_discover_tests(aquafel_dds_topics_tests
   PROPERTIES LABELS unit TIMEOUT 60
   DISCOVERY_TIMEOUT 30)
 
+# The radio transport's wire accounting and handshake parsing (no sockets, label "unit").
+add_executable(aquafel_dds_radio_tests dds_radio_test.cpp)
+target_link_libraries(aquafel_dds_radio_tests PRIVATE aquafel::dds GTest::gtest_main aquafel::warnings)
+target_include_directories(aquafel_dds_radio_tests PRIVATE ${PROJECT_SOURCE_DIR}/common/dds/src)
+gtest_discover_tests(aquafel_dds_radio_tests
+  PROPERTIES LABELS unit TIMEOUT 60
+  DISCOVERY_TIMEOUT 30)
+
 add_executable(aquafel_dds_loopback_tests dds_loopback_test.cpp)
 target_link_libraries(aquafel_dds_loopback_tests PRIVATE aquafel::dds GTest::gtest_main aquafel::warnings)
 gtest_discover_tests(aquafel_dds_loopback_tests

@@ -259,6 +259,56 @@ TEST(Faults, ZoneNodesSlowerThanTheAnswerTimeAreWaitedForUntilTheJoinLease) {
   expect_none_lost(o);
 }
 
+// A fleet that joins one at a time (protocol.join_interval_s, for a narrow radio link): vehicle
+// k is due k intervals after the start, and the server waits for the last one's join window;
+// without the interval it starts without the late ones.
+TEST(Faults, AFleetJoiningOneAtATimeIsWaitedForInItsTurn) {
+  const Outcome clean = clean_run();
+  for (double interval : {3.0, 0.0}) {
+    Harness h;
+    h.faults.delay_s = 0.001;
+    h.protocol.join_s = 4.0;
+    h.protocol.join_interval_s = interval;
+    for (int k = 1; k < 4; ++k) h.faults.partitions.push_back({{RoleKind::kVehicle, k}, 0.0, 3.0 * k + 1.0});
+    const Outcome o = h.run();
+    ASSERT_TRUE(o.finished) << o.failure;
+    expect_none_lost(o);
+    if (interval > 0) {  // vehicle 3 comes at 10 s, within its window (4 + 3 * 3 s)
+      EXPECT_TRUE(o.result.events.empty()) << to_string(o.result.events.front().peer) << " " << o.result.events.front().what;
+      EXPECT_EQ(o.result.mean, clean.result.mean);
+      EXPECT_GT(o.stats.end_s, 10.0);
+    } else {  // the mission started at 4 s with vehicles 0 and 1 only
+      EXPECT_NE(o.result.mean, clean.result.mean);
+    }
+  }
+}
+
+// Zone node k is due k join intervals after the plan: its join lease runs from then, so node 3,
+// 20 s after the lease of a node due with the plan, is waited for; without the interval it is lost.
+TEST(Faults, ZoneNodesJoiningOneAtATimeHaveTheirJoinLeaseFromTheirTurn) {
+  const Outcome clean = clean_run();
+  for (double interval : {8.0, 0.0}) {
+    Harness h;
+    h.faults.delay_s = 0.001;
+    h.protocol.answer_s = 5.0;
+    h.protocol.join_lease_s = 6.0;
+    h.protocol.join_interval_s = interval;
+    for (int k = 0; k < 4; ++k) h.faults.partitions.push_back({{RoleKind::kNode, k}, 0.0, 4.5 + 8.0 * k});
+    const Outcome o = h.run();
+    ASSERT_TRUE(o.finished) << o.failure;
+    if (interval > 0) {
+      expect_none_lost(o);
+      EXPECT_TRUE(o.result.events.empty()) << to_string(o.result.events.front().peer) << " " << o.result.events.front().what;
+      EXPECT_EQ(o.result.mean, clean.result.mean);
+      EXPECT_GT(o.stats.end_s, 28.5);
+    } else {
+      bool never = false;
+      for (const auto& e : o.result.events) never |= to_string(e.peer) == "node/1" && e.what == "never joined";
+      EXPECT_TRUE(never);
+    }
+  }
+}
+
 TEST(Faults, ZoneNodeThatNeverJoinsIsLostAfterTheJoinLeaseAndItsZoneTakenOver) {
   Harness h;
   h.faults.delay_s = 0.001;

@@ -257,6 +257,16 @@ TEST(Scenario, RadioBudgetTimersAreReadAndChecked) {
   const std::string lease =
       error_of([] { parse_scenario(scenario_text() + "protocol: {heartbeat_s: 5, lease_s: 8}\n", "s.yaml"); });
   EXPECT_TRUE(contains(lease, "lease_s must exceed two heartbeat periods")) << lease;
+  EXPECT_DOUBLE_EQ(d.protocol.join_interval_s, 0.0);  // all at once
+  const Scenario paced = parse_scenario(scenario_text() + "protocol: {join_interval_s: 10}\n", "s.yaml");
+  EXPECT_DOUBLE_EQ(paced.protocol.due_s(3), 30.0);
+  EXPECT_DOUBLE_EQ(parse_scenario(scenario_text() + "protocol: {join_lease_s: 120}\n", "s.yaml").protocol.join_lease_s, 120.0);
+  const std::string short_lease = error_of(
+      [] { parse_scenario(scenario_text() + "protocol: {heartbeat_s: 5, lease_s: 20, join_lease_s: 10}\n", "s.yaml"); });
+  EXPECT_TRUE(contains(short_lease, "join_lease_s must be >= lease_s")) << short_lease;
+  const std::string pace =
+      error_of([] { parse_scenario(scenario_text() + "protocol: {join_interval_s: -1}\n", "s.yaml"); });
+  EXPECT_TRUE(contains(pace, "join_interval_s must be in 0..600 s")) << pace;
   const std::string ann = error_of([] { parse_scenario(scenario_text() + "dds: {announcement_s: 0}\n", "s.yaml"); });
   EXPECT_TRUE(contains(ann, "dds.announcement_s must be in 0.1..600 s")) << ann;
   EXPECT_EQ(d.dds.heartbeat_ms, 20);

@@ -244,7 +244,8 @@ int main(int argc, char** argv) {
                 host_roles[std::size_t(boat)] += "+node/" + std::to_string(k);
                 host_roles[std::size_t(first_node + k)] = "";  // its own host stays empty
                 return start;
-              });
+              },
+              sc.protocol.join_interval_s);
         }
         std::unique_ptr<tools::WireRates> rates;
         if (net) rates = std::make_unique<tools::WireRates>(*net, dir + "/roles/server/progress.json");

@@ -1,5 +1,6 @@
 #include "run/node_starter.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -8,16 +9,17 @@
 namespace aquafel::tools {
 
 NodeStarter::NodeStarter(std::string progress_path, int nodes, std::function<int(int)> node_index,
-                         std::function<Start(int, const std::vector<int>&)> start_of)
+                         std::function<Start(int, const std::vector<int>&)> start_of, double join_interval_s)
     : progress_path_(std::move(progress_path)),
       nodes_(nodes),
       node_index_(std::move(node_index)),
-      start_of_(std::move(start_of)) {}
+      start_of_(std::move(start_of)),
+      stagger_s_(std::max(kStaggerS, join_interval_s)) {}
 
 void NodeStarter::tick(ProcessControl& control, double elapsed_s) {
   if (done_) return;
   if (zones_ >= 0) {  // the plan is known: the next node, once the last one had its share of the CPU
-    if (elapsed_s - last_start_ < kStaggerS) return;
+    if (elapsed_s - last_start_ < stagger_s_) return;
     const int k = next_;
     const Start s = start_of_(k, assignment_);
     control.start(node_index_(k), s.args, s.netns);

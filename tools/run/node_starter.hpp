@@ -6,7 +6,8 @@
 /// `topology: {placement: node-on-vehicle}` node K starts on the host of its zone's first vehicle
 /// (its network namespace), as it would run on one of its zone's boats. Nodes start kStaggerS
 /// apart: sixteen secured participants starting at once starved two cores for over the 4 s
-/// lease (every vehicle was declared lost).
+/// lease (every vehicle was declared lost); or the scenario's join interval apart
+/// (protocol.join_interval_s: node k is due k intervals after the plan) when that is longer.
 #include <functional>
 #include <string>
 #include <vector>
@@ -25,7 +26,7 @@ class NodeStarter {
   };
   /// `node_index(k)`: the spec index of node k; `start_of(k, assignment)`: how it starts.
   NodeStarter(std::string progress_path, int nodes, std::function<int(int)> node_index,
-              std::function<Start(int, const std::vector<int>&)> start_of);
+              std::function<Start(int, const std::vector<int>&)> start_of, double join_interval_s = 0.0);
   void tick(ProcessControl& control, double elapsed_s);
   bool done() const { return done_; }
   int zones() const { return zones_; }
@@ -37,6 +38,7 @@ class NodeStarter {
   std::function<int(int)> node_index_;
   std::function<Start(int, const std::vector<int>&)> start_of_;
   static constexpr double kStaggerS = 0.25;
+  double stagger_s_ = kStaggerS;
   double last_read_ = -1.0, started_at_ = -1.0, last_start_ = -1e9;
   bool done_ = false;
   int zones_ = -1, next_ = 0;

@@ -183,6 +183,11 @@ void write_traffic(const std::string& path, const std::string& role, int id,
                          {"sent_bytes", c.sent_bytes},
                          {"received_messages", c.received_messages},
                          {"received_bytes", c.received_bytes}};
+  if (report.radio.pace_kbps > 0)
+    j["radio"] = {{"pace_kbps", report.radio.pace_kbps},
+                  {"sent_bytes", report.radio.sent_bytes},
+                  {"dropped_datagrams", report.radio.dropped_datagrams},
+                  {"handshakes_kept_back", report.radio.handshakes_kept_back}};
   write_json(path, j);
 }
 

@@ -161,6 +161,7 @@ dds::TransportOptions role_transport(const RoleOptions& o, const io::Scenario& s
   t.announcement_s = s.dds.announcement_s;  // the scenario's, whatever the transport
   t.initial_announcement_s = std::min(t.initial_announcement_s, t.announcement_s);
   t.heartbeat_ms = s.dds.heartbeat_ms;
+  t.pace_kbps = s.dds.pace_kbps;
   t.ros2_names = o.ros2_names || s.dds.ros2_names;
   if (o.transport_given) return t;
   t.profile = s.dds.transport;

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <mutex>
 #include <stdexcept>
+#include <thread>
 
 #include "aquafel/app/results.hpp"
 
@@ -34,6 +35,27 @@ ProtocolConfig protocol_config(const RoleOptions& o, const io::Scenario& s) {
 // vehicles' answers to the switch did not reach the server for 15 s, through the 1-2-4-8 s
 // re-announcements.
 bool announce_on_plan(const io::Scenario& s) { return s.nodes_at_plan && s.dds.announcement_s > 5.0; }
+
+dds::PortOptions port_options(const io::Scenario& s) {
+  dds::PortOptions o;
+  o.announce_on_plan = announce_on_plan(s);
+  o.join_interval_s = s.protocol.join_interval_s;
+  o.fleet = s.mission.vehicles;
+  return o;
+}
+
+bool wait_turn_to_join(const io::Scenario& s, int k, const std::string& journal) {
+  const double wait_s = s.protocol.due_s(k);
+  std::error_code ec;
+  if (wait_s <= 0 || (!journal.empty() && std::filesystem::file_size(journal, ec) > 0 && !ec)) return true;
+  std::fprintf(stderr, "joining in turn: %.1f s from now (protocol.join_interval_s %.1f s, turn %d)\n", wait_s,
+               s.protocol.join_interval_s, k);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
+  while (std::chrono::steady_clock::now() < until)
+    if (stop_requested()) return false;
+    else std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  return true;
+}
 
 double guidance_period_s(const io::Scenario& s) {
   return s.clock.guidance_timeout_s / s.clock.time_scale / 4.0;

@@ -75,6 +75,8 @@ std::vector<std::string> ProtocolConfig::validate() const {
   positive(server_gone_s, "server_gone_s");
   positive(node_takeover_s, "node_takeover_s");
   positive(bye_s, "bye_s");
+  if (!(std::isfinite(join_interval_s) && join_interval_s >= 0 && join_interval_s <= 600))
+    p.push_back("join_interval_s must be in 0..600 s");
   if (p.empty() && lease_s <= 2 * heartbeat_s) p.push_back("lease_s must exceed two heartbeat periods");
   if (p.empty() && join_lease_s < lease_s) p.push_back("join_lease_s must be >= lease_s");
   if (p.empty() && retry_max_s < retry_s) p.push_back("retry_max_s must be >= retry_s");

@@ -406,7 +406,8 @@ void ServerRole::tick_time(double now, Outbox& out) {
   const ProtocolConfig& pc = config_.protocol;
   next_wake_ = now + pc.heartbeat_s;
   if (stage_ == Stage::kJoining) {
-    if (now - started_ >= pc.join_s) {
+    // The last vehicle is due (fleet - 1) join intervals after the start: its window runs from then.
+    if (now - started_ >= pc.join_s + pc.due_s(mission_.vehicles - 1)) {
       const bool any = std::any_of(peers_.begin(), peers_.end(), [](const auto& kv) {
         return kv.first.role == RoleKind::kVehicle && kv.second.joined;
       });
@@ -454,8 +455,9 @@ void ServerRole::tick_time(double now, Outbox& out) {
     if (pending_.active && now - pending_.issued > pc.answer_s) {
       for (const Address& a : missing()) {
         if (now - peers_.at(a).back_at <= pc.answer_s) continue;  // came back since: its window
-        const bool joining = !answered_.count(a) && (a.role == RoleKind::kNode ? now - plan_at_ <= pc.join_lease_s
-                                                                               : now - running_since_ <= pc.join_s);
+        const bool joining = !answered_.count(a) && (a.role == RoleKind::kNode
+                                                         ? now - plan_at_ <= pc.join_lease_s + pc.due_s(a.id)
+                                                         : now - running_since_ <= pc.join_s);
         if (!joining) declare_lost(a, peers_.at(a), now);
       }
       // Not with the whole fleet just declared lost: the step would be computed with every
@@ -475,7 +477,7 @@ void ServerRole::check_leases(double now, Outbox& out) {
   for (auto& [a, p] : peers_) {
     // The node of a zone that exists and has not joined since the plan: lost after the join lease.
     if (!p.joined && !p.lost && a.role == RoleKind::kNode && a.id < num_zones() && !hosted_zones_.count(a.id) &&
-        now - plan_at_ > config_.protocol.join_lease_s)
+        now - plan_at_ > config_.protocol.join_lease_s + config_.protocol.due_s(a.id))
       declare_lost(a, p, now);
     if (!p.joined || p.lost) continue;
     const ProtocolConfig& pc = config_.protocol;

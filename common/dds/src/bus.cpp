@@ -1,5 +1,6 @@
 #include "aquafel/dds/bus.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -69,14 +70,31 @@ struct DdsPort::Impl {
   std::vector<std::unique_ptr<detail::ReaderCore>> readers;
 
   /// A new plan (sent or received): its zone nodes are starting now (aquafel-run starts them
-  /// with the plan). A secured newcomer can authenticate with us only once it has heard our
-  /// announcement (Fast DDS 2.9 answers a newcomer's only after authentication), so the server
-  /// and the vehicles announce themselves while the nodes come up. Caller holds `mutex`.
-  void plan_seen(std::int64_t tick, double now) {
-    if (!options.announce_on_plan || !participant->secured() || tick == announced_plan) return;
-    announced_plan = tick;
+  /// with the plan, node k k join intervals after it). A secured newcomer can authenticate with
+  /// us only once it has heard our announcement (Fast DDS 2.9 answers a newcomer's only after
+  /// authentication), so the server (for every zone's node) and a vehicle (for its zone's)
+  /// announce themselves while the nodes come up. Caller holds `mutex`.
+  void plan_seen(const PlanMsg& p, double now) {
+    if (!options.announce_on_plan || !participant->secured() || p.tick == announced_plan) return;
+    announced_plan = p.tick;
+    std::vector<double> at;  // with those still due for the vehicles (a plan before they all joined)
+    for (double t : announce_at)
+      if (t > now) at.push_back(t);
     announce_at.clear();
-    for (double after : {1.0, 2.0, 4.0, 8.0, 16.0}) announce_at.push_back(now + after);
+    std::vector<int> due{0};  // the nodes all at once
+    if (options.join_interval_s > 0) {
+      due.clear();
+      const auto& a = p.plan.assignment;
+      if (self.role != RoleKind::kVehicle)
+        for (int k = 0; k < p.plan.zones.size(); ++k) due.push_back(k);
+      else if (self.id >= 0 && self.id < int(a.size()) && a[std::size_t(self.id)] >= 0)
+        due.push_back(a[std::size_t(self.id)]);  // a spare has no zone node to meet
+    }
+    for (int k : due)
+      for (double after : {1.0, 2.0, 4.0, 8.0, 16.0}) at.push_back(now + k * options.join_interval_s + after);
+    std::sort(at.begin(), at.end());
+    for (double t : at)  // one announcement serves every peer due within a second
+      if (announce_at.empty() || t - announce_at.back() >= 1.0) announce_at.push_back(t);
     cv.notify_one();
   }
 
@@ -137,6 +155,15 @@ DdsPort::DdsPort(const Participant& participant, const Address& self, PortOption
     throw std::invalid_argument("sample payload of " + std::to_string(options.sample_payload_bytes) +
                                 " bytes: at most " + std::to_string(kMaxSamplePayload));
   m.options = options;
+  // A fleet that joins one at a time: vehicle k makes its participant k join intervals after
+  // the start, and a secured newcomer is answered only once it has heard our announcement (see
+  // plan_seen), so the server announces itself when each one is due.
+  if (self.role == RoleKind::kServer && options.join_interval_s > 0 && participant.secured()) {
+    const double now = m.clock();
+    for (int k = 1; k < options.fleet; ++k)
+      for (double after : {1.0, 2.0, 4.0, 8.0}) m.announce_at.push_back(now + k * options.join_interval_s + after);
+    std::sort(m.announce_at.begin(), m.announce_at.end());
+  }
   const Participant& p = participant;
   auto hello = [](const idl::Hello& x) { return from_idl(x); };
   auto heartbeat = [](const idl::Heartbeat& x) { return from_idl(x); };
@@ -241,7 +268,7 @@ void DdsPort::publish(const Message& msg) {
         else if constexpr (std::is_same_v<T, PlanMsg>) {
           m.write(m.plan, to_idl(x.plan, x.tick));
           std::lock_guard<std::mutex> lock(m.mutex);
-          m.plan_seen(x.tick, m.clock());
+          m.plan_seen(x, m.clock());
         }
         else if constexpr (std::is_same_v<T, ExplorationData>) m.write(m.exploration, to_idl(x));
         else if constexpr (std::is_same_v<T, ZoneModelMsg>) {
@@ -284,7 +311,7 @@ bool DdsPort::receive(double deadline, Message& out, Origin& origin) {
   out = std::move(m.queue.front().first);
   origin = m.queue.front().second;
   m.queue.pop_front();
-  if (const auto* p = std::get_if<PlanMsg>(&out)) m.plan_seen(p->tick, now());
+  if (const auto* p = std::get_if<PlanMsg>(&out)) m.plan_seen(*p, now());
   return true;
 }
 

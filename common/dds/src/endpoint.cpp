@@ -64,11 +64,12 @@ bool keyed_and_fragmented(const TopicSpec& s) {
   return s.keyed && s.history == History::kKeepLast && (s.topic == Topic::kExploration || s.topic == Topic::kModel);
 }
 
-fdds::DataReaderQos reader_qos(const TopicSpec& s) {
+fdds::DataReaderQos reader_qos(const TopicSpec& s, std::chrono::milliseconds initial_acknack) {
   fdds::DataReaderQos q;
   common_qos(s, q);
   if (keyed_and_fragmented(s)) q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
   q.reliable_reader_qos().times.heartbeatResponseDelay = eprosima::fastrtps::Duration_t(0, 0);
+  q.reliable_reader_qos().times.initialAcknackDelay = duration(initial_acknack);
   return q;
 }
 
@@ -209,7 +210,7 @@ ReaderCore::ReaderCore(const Participant& participant, Topic topic, const Reader
   }
   impl_->buffer = impl_->type->createData();
   impl_->reader = impl_->subscriber->create_datareader(
-      description, reader_qos(topic_spec(topic)), impl_.get(),
+      description, reader_qos(topic_spec(topic), core.initial_acknack), impl_.get(),
       fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());
   if (impl_->reader == nullptr) {
     core.delete_filtered(impl_->filtered);

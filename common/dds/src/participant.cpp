@@ -1,4 +1,5 @@
 // Transport profiles, the participant core (entities, topics, types, discovery bookkeeping).
+#include "radio_transport.hpp"
 #include "aquafel_idl/all_support.h"  // every IDL file's type supports and TypeObjects
 #include <arpa/inet.h>
 
@@ -119,6 +120,13 @@ std::vector<std::string> validate(const TransportOptions& o) {
     p.push_back("unknown transport profile '" + o.profile + "' (known: " + join(names) + ")");
     return p;
   }
+  if (!(o.pace_kbps == 0 || (o.pace_kbps >= 8 && o.pace_kbps <= 1e6)))
+    p.push_back("pace_kbps must be 0 (off) or in 8..1000000 kbit/s, got " + std::to_string(o.pace_kbps));
+  if (o.pace_kbps > 0 && o.heartbeat_ms < 250)
+    p.push_back("pace_kbps (a radio link) needs heartbeat_ms of at least 250 ms, about a radio's round trip, got " +
+                std::to_string(o.heartbeat_ms) + " ms");
+  if (o.pace_kbps > 0 && o.profile != "udp" && o.profile != "localhost")
+    p.push_back("pace_kbps needs the udp or localhost transport, not '" + o.profile + "'");
   if (o.heartbeat_ms < 1 || o.heartbeat_ms > 3000)
     p.push_back("heartbeat_ms must be in 1..3000 ms, got " + std::to_string(o.heartbeat_ms));
   if (o.max_initial_peers_range < 1 || o.max_initial_peers_range > 120) {
@@ -253,6 +261,7 @@ void register_type_objects() {
 
 namespace {
 constexpr std::uint32_t kSecuredMessageSize = 8192;
+constexpr std::chrono::milliseconds kRadioInitialAcknack{2000};  // see ParticipantCore::initial_acknack
 
 // DDS Security: the builtin plugins with the identity's files (checked first: Fast DDS reports
 // any problem with them only as a failed participant creation).
@@ -293,7 +302,8 @@ ParticipantCore::ParticipantCore(int domain_id, const std::string& participant_n
       name(participant_name),
       ros2_names(transport.ros2_names),
       secured(security.enabled),
-      heartbeat(transport.heartbeat_ms) {
+      heartbeat(transport.heartbeat_ms),
+      initial_acknack(transport.pace_kbps > 0 ? kRadioInitialAcknack : std::chrono::milliseconds(70)) {
   if (domain_id < 0 || domain_id > 232) {
     throw std::invalid_argument("DDS domain id must be in 0..232, got " + std::to_string(domain_id));
   }
@@ -317,6 +327,14 @@ ParticipantCore::ParticipantCore(int domain_id, const std::string& participant_n
         udp->receiveBufferSize = std::max({udp->receiveBufferSize, 4 * kSecuredMessageSize, udp->maxMessageSize});
       }
   }
+  if (transport.pace_kbps > 0)  // a radio link: the UDP transport under the pacing one
+    for (auto& t : qos.transport().user_transports)
+      if (std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t)) {
+        auto radio_transport = std::make_shared<detail::RadioTransportDescriptor>(t, transport.pace_kbps);
+        radio = radio_transport->counters;
+        pace_kbps = transport.pace_kbps;
+        t = radio_transport;
+      }
   auto& discovery = qos.wire_protocol().builtin.discovery_config;
   // A secured participant that dropped a live peer (its announcements starved for a lease on a
   // loaded host) could not authenticate it again while the peer kept its session (Fast DDS 2.9.1:
@@ -394,6 +412,13 @@ fdds::TypeSupport ParticipantCore::type(Topic t) {
   // (Exposure): ROS 2 matches type names (it sends no TypeInformation) and key-less readers.
   ts->setName(wire_type_name(spec, ros2_names).c_str());
   ts->m_isGetKeyDefined = wire_keyed(spec, ros2_names);
+  // Endpoints are announced without their TypeObject and TypeInformation: types match by name
+  // (every role has the same generated types; ROS 2 sends neither), and the content filters
+  // read the TypeObjects from the local factory. With them, an endpoint's discovery data was
+  // about 1 KB, and a vehicle's join sent about 40 KB of it each way: more than a 64 kbit/s
+  // radio link's queue holds (docs/benchmarks.md, "64 kbit/s vehicle links").
+  ts->auto_fill_type_object(false);
+  ts->auto_fill_type_information(false);
   check(ts.register_type(participant), "register_type(" + ts.get_type_name() + ")");
   types_.emplace(t, ts);
   return ts;
@@ -546,7 +571,16 @@ void Participant::announce() {
 int Participant::domain() const { return core_->domain; }
 const std::string& Participant::name() const { return core_->name; }
 TrafficCounters& Participant::traffic() { return core_->traffic; }
-TrafficReport Participant::traffic_report() const { return core_->traffic.snapshot(); }
+TrafficReport Participant::traffic_report() const {
+  TrafficReport r = core_->traffic.snapshot();
+  if (core_->radio) {
+    r.radio.pace_kbps = core_->pace_kbps;
+    r.radio.sent_bytes = core_->radio->sent_bytes;
+    r.radio.dropped_datagrams = core_->radio->dropped_datagrams;
+    r.radio.handshakes_kept_back = core_->radio->handshakes_kept_back;
+  }
+  return r;
+}
 fdds::DomainParticipant* Participant::native() const { return core_->participant; }
 
 std::size_t Participant::discovered_participants() const {

@@ -19,6 +19,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "radio_transport.hpp"
 #include "aquafel/dds/participant.hpp"
 
 namespace aquafel::dds::detail {
@@ -87,6 +88,13 @@ struct ParticipantCore {
   // it may speak for.
   bool secured = false;
   std::chrono::milliseconds heartbeat{kHeartbeatPeriod};  ///< reliable writers' (TransportOptions::heartbeat_ms)
+  /// Readers repeat their first acknowledgement this often until the writer's first heartbeat
+  /// (Fast DDS: 70 ms, with no back-off). On a radio (TransportOptions::pace_kbps) a server's
+  /// readers did so for every vehicle writer while that vehicle was still learning the server's
+  /// endpoints, 14 times a second each, and crowded out the very discovery data it waited for.
+  std::chrono::milliseconds initial_acknack{70};
+  double pace_kbps = 0.0;                         ///< TransportOptions::pace_kbps
+  std::shared_ptr<detail::RadioCounters> radio;   ///< its transport's counters (paced only)
   std::map<std::string, std::string> writer_partition;  ///< writer GUID -> its (first) partition
   /// The partition of writer `guid`, waiting (bounded) for its discovery; false if unknown.
   bool partition_of(const std::string& guid, std::string& out, std::chrono::milliseconds wait);

@@ -443,7 +443,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   }
   if (root["dds"].IsDefined()) {
     const auto d = root["dds"];
-    check_keys(c, d, "dds", {"domain", "transport", "profiles_file", "security", "announcement_s", "heartbeat_ms", "ros2_names", "navsatfix"});
+    check_keys(c, d, "dds", {"domain", "transport", "profiles_file", "security", "announcement_s", "heartbeat_ms", "pace_kbps", "ros2_names", "navsatfix"});
     get(c, d, "ros2_names", &s.dds.ros2_names, "dds");
     bool navsatfix = false;
     if (get(c, d, "navsatfix", &navsatfix, "dds")) s.dds.navsatfix = navsatfix;
@@ -453,6 +453,9 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     get(c, d, "heartbeat_ms", &s.dds.heartbeat_ms, "dds");
     if (s.dds.heartbeat_ms < 1 || s.dds.heartbeat_ms > 3000)
       c.add(d["heartbeat_ms"], "dds.heartbeat_ms must be in 1..3000 ms");
+    get(c, d, "pace_kbps", &s.dds.pace_kbps, "dds");
+    if (!(s.dds.pace_kbps == 0 || (s.dds.pace_kbps >= 8 && s.dds.pace_kbps <= 1e6)))
+      c.add(d["pace_kbps"], "dds.pace_kbps must be 0 (off) or in 8..1000000 kbit/s");
     get(c, d, "domain", &s.dds.domain, "dds");
     std::string security;
     if (get(c, d, "security", &security, "dds")) {
@@ -491,10 +494,12 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   }
   if (root["protocol"].IsDefined()) {
     const auto p = root["protocol"];
-    check_keys(c, p, "protocol", {"heartbeat_s", "lease_s"});
+    check_keys(c, p, "protocol", {"heartbeat_s", "lease_s", "join_lease_s", "join_interval_s"});
     get(c, p, "heartbeat_s", &s.protocol.heartbeat_s, "protocol");
     get(c, p, "lease_s", &s.protocol.lease_s, "protocol");
-    s.protocol.join_lease_s = std::max(s.protocol.join_lease_s, s.protocol.lease_s);
+    const bool join_lease = get(c, p, "join_lease_s", &s.protocol.join_lease_s, "protocol");
+    get(c, p, "join_interval_s", &s.protocol.join_interval_s, "protocol");
+    if (!join_lease) s.protocol.join_lease_s = std::max(s.protocol.join_lease_s, s.protocol.lease_s);
     for (const auto& problem : s.protocol.validate()) c.add(p, "protocol: " + problem);
   }
   // mission: and model: keys come from the parameter table (mission_params.hpp).

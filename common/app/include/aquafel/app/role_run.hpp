@@ -8,6 +8,7 @@
 
 #include "aquafel/app/role_options.hpp"
 #include "aquafel/core/protocol.hpp"
+#include "aquafel/dds/bus.hpp"
 #include "aquafel/dds/participant.hpp"
 
 namespace aquafel::app {
@@ -18,6 +19,14 @@ ProtocolConfig protocol_config(const RoleOptions& options, const io::Scenario& s
 /// Secured server and vehicles re-announce themselves while the zone nodes start with the plan,
 /// when the scenario announces rarely (dds.announcement_s > 5 s).
 bool announce_on_plan(const io::Scenario& scenario);
+/// The DDS port options the server and the vehicles share: re-announcements for the zone nodes
+/// that start with the plan (announce_on_plan), at the scenario's join pace.
+dds::PortOptions port_options(const io::Scenario& scenario);
+/// A fleet that joins one at a time (protocol.join_interval_s > 0): vehicle `k` waits k
+/// intervals before it makes its participant, so its secured start-up has the radio to itself.
+/// Not when it restarts into a mission it was in (`journal` exists and is not empty). Prints
+/// what it waits for; false when a stop was requested meanwhile (SIGTERM, SIGINT).
+bool wait_turn_to_join(const io::Scenario& scenario, int k, const std::string& journal);
 /// Real time: how often a learner republishes guidance, well inside the vehicles' failsafe
 /// timeout at the scenario's time scale (and at most every 0.25 s).
 double guidance_period_s(const io::Scenario& scenario);

@@ -181,6 +181,14 @@ struct ProtocolConfig {
   double server_gone_s = 60.0;///< vehicles and nodes give up this long after the server went silent
   double node_takeover_s = 8.0;  ///< real time: a lost zone node not back by then: the server takes its zone (lock-step: at once)
   double bye_s = 1.0;         ///< the server waits this long for the Byes after SHUTDOWN
+  /// Roles join one at a time, this far apart (0 = all at once): over a narrow radio link the
+  /// secured start-ups of many participants at once do not fit (docs/benchmarks.md, "64 kbit/s
+  /// vehicle links"). Vehicle k is due k intervals after the start, zone node k k intervals
+  /// after the plan; the server's join window (join_s) and a node's join lease (join_lease_s)
+  /// run from when it is due.
+  double join_interval_s = 0.0;
+  /// When vehicle or zone node `k` is due: k join intervals after the start or the plan.
+  double due_s(int k) const { return k * join_interval_s; }
   /// Every problem at once; empty when valid.
   std::vector<std::string> validate() const;
 };

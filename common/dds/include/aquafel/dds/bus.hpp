@@ -28,6 +28,11 @@ struct PortOptions {
   /// Bytes of further sensor data each published sample carries (scenario sensor.payload_bytes,
   /// at most kMaxSamplePayload): a synthetic record, for measuring richer samples on the wire.
   std::size_t sample_payload_bytes = 0;
+  /// Zone node k starts k of these after the plan (scenario protocol.join_interval_s): the
+  /// announcements for it are due then.
+  double join_interval_s = 0.0;
+  /// Vehicles in the mission: with a join interval the server announces itself as each is due.
+  int fleet = 0;
 };
 constexpr std::size_t kMaxSamplePayload = 4096;  ///< the IDL bound of Sample.payload
 

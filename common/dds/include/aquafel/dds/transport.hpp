@@ -47,6 +47,11 @@ struct TransportOptions {
   /// About the link's round trip on a lossy link; every heartbeat costs a datagram (signed when
   /// secured) to every reader with unacknowledged data.
   int heartbeat_ms = static_cast<int>(kHeartbeatPeriod.count());
+  /// A narrow radio link (scenario dds.pace_kbps; 0 = off): everything the participant sends
+  /// is paced to this many kbit/s on the wire, and authentication handshake messages go only
+  /// to the host they are for (common/dds/src/radio_transport.hpp). Set it below the link's
+  /// rate, shared by the participants of a host. udp and localhost profiles only.
+  double pace_kbps = 0.0;
   std::string xml_file;     ///< xml profile only
   std::string xml_profile;  ///< xml profile only
 };

@@ -37,6 +37,9 @@ struct DdsConfig {
   /// Reliable writers' heartbeat period in ms (dds::TransportOptions::heartbeat_ms): about the
   /// link's round trip on a lossy link.
   int heartbeat_ms = 20;
+  /// A narrow radio link (dds::TransportOptions::pace_kbps): each participant paces what it
+  /// sends to this many kbit/s, handshakes only to their hosts; 0 = off.
+  double pace_kbps = 0.0;
   /// ROS 2 naming (dds::TransportOptions::ros2_names): topics "rt/aquafel/...", ROS 2 type
   /// names, so `ros2 topic echo /aquafel/sample` reads a running fleet (README, "From ROS 2").
   bool ros2_names = false;
@@ -99,8 +102,8 @@ struct Scenario {
   std::vector<std::string> sensor_fields;
   ClockConfig clock;
   DdsConfig dds;
-  /// The protocol's liveliness timers (`protocol: {heartbeat_s, lease_s}`); the rest stays at
-  /// its defaults. Wall seconds.
+  /// The protocol's liveliness timers and join pacing (`protocol: {heartbeat_s, lease_s,
+  /// join_interval_s}`); the rest stays at its defaults. Wall seconds.
   ProtocolConfig protocol;
   /// Deployment (`topology: {nodes: at-plan | at-start}`, node-per-zone): aquafel-run starts the
   /// zone nodes with the plan, only for the zones that exist (at-plan, the default in real time),
