@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdio>
 #include <cstring>
 #include <vector>
 
 #include <fastdds/rtps/common/LocatorList.hpp>
 #include <fastdds/rtps/common/LocatorSelector.hpp>
 #include <fastdds/rtps/network/SenderResource.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 
 namespace aquafel::dds::detail {
 namespace frtps = eprosima::fastrtps::rtps;
@@ -69,7 +71,16 @@ bool handshake_destination(const std::uint8_t* m, std::uint32_t size, std::array
 
 RadioTransportDescriptor::RadioTransportDescriptor(std::shared_ptr<fdrtps::TransportDescriptorInterface> udp,
                                                    double kbps)
-    : ChainingTransportDescriptor(std::move(udp)), pace_kbps(kbps) {}
+    : ChainingTransportDescriptor(udp), pace_kbps(kbps) {
+  if (auto v4 = std::dynamic_pointer_cast<fdrtps::UDPv4TransportDescriptor>(udp))
+    for (const auto& a : v4->interfaceWhiteList) {
+      unsigned b[4];
+      char tail;
+      if (std::sscanf(a.c_str(), "%u.%u.%u.%u%c", &b[0], &b[1], &b[2], &b[3], &tail) == 4 && b[0] < 256 && b[1] < 256 &&
+          b[2] < 256 && b[3] < 256)
+        own_addresses.insert((b[0] << 24) | (b[1] << 16) | (b[2] << 8) | b[3]);
+    }
+}
 
 fdrtps::TransportInterface* RadioTransportDescriptor::create_transport() const { return new RadioTransport(*this); }
 
@@ -114,7 +125,9 @@ bool RadioTransport::send(frtps::SenderResource* low, const frtps::octet* buffer
         continue;
       }
     }
-    if (take(l.kind == LOCATOR_KIND_UDPv4 ? ipv4_of(l) : 0, bytes)) to.push_back(l);  // else dropped, as by a full radio queue
+    const std::uint32_t host = l.kind == LOCATOR_KIND_UDPv4 ? ipv4_of(l) : 0;
+    const bool local = (host >> 24) == 127 || descriptor_.own_addresses.count(host);
+    if (local || take(host, bytes)) to.push_back(l);  // else dropped, as by a full radio queue
   }
   if (to.empty()) return true;
   fdrtps::Locators first(to.cbegin()), last(to.cend());

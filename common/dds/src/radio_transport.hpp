@@ -19,6 +19,8 @@
 ///    (each answering a heartbeat that came with the last repair) kept a 64 kbit/s link full for
 ///    minutes (docs/benchmarks.md, "64 kbit/s vehicle links"). With the bucket shallower than the
 ///    radio's queue and the rate below the radio's, the radio never drops;
+///    Datagrams for this host itself (its interfaces, loopback: a zone node on its boat) do not
+///    cross the radio and are not paced;
 ///  - sends an authentication handshake message only to the host of the participant it is
 ///    for. Fast DDS 2.9.1 sends each one to every participant it has discovered (its stateless
 ///    writer has no destination filter): the server's handshake with one newcomer crossed every
@@ -56,6 +58,7 @@ struct RadioTransportDescriptor : eprosima::fastdds::rtps::ChainingTransportDesc
   RadioTransportDescriptor(std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface> udp, double kbps);
   eprosima::fastdds::rtps::TransportInterface* create_transport() const override;
   double pace_kbps;
+  std::set<std::uint32_t> own_addresses;  ///< this host's (the UDP transport's interfaces), not paced
   std::shared_ptr<RadioCounters> counters = std::make_shared<RadioCounters>();
 };
 
