@@ -80,6 +80,7 @@ TEST(RadioTransport, CountsADatagramWithItsHeadersAndFragments) {
   // A secured handshake message, 6872 bytes: five fragments.
   EXPECT_EQ(detail::wire_bytes(6872), 6872u + 8 + 5 * 38);
   EXPECT_GT(detail::kBucketBytes, double(detail::wire_bytes(6872)));  // one always fits
+  EXPECT_GT(double(detail::kQueueBytes), 2 * double(detail::wire_bytes(6872)));
 }
 
 TEST(RadioTransport, APacedParticipantNeedsARadioHeartbeatAndASocketTransport) {

@@ -187,7 +187,8 @@ void write_traffic(const std::string& path, const std::string& role, int id,
     j["radio"] = {{"pace_kbps", report.radio.pace_kbps},
                   {"sent_bytes", report.radio.sent_bytes},
                   {"dropped_datagrams", report.radio.dropped_datagrams},
-                  {"handshakes_kept_back", report.radio.handshakes_kept_back}};
+                  {"handshakes_kept_back", report.radio.handshakes_kept_back},
+                  {"max_queued_bytes", report.radio.max_queued_bytes}};
   write_json(path, j);
 }
 

@@ -578,6 +578,7 @@ TrafficReport Participant::traffic_report() const {
     r.radio.sent_bytes = core_->radio->sent_bytes;
     r.radio.dropped_datagrams = core_->radio->dropped_datagrams;
     r.radio.handshakes_kept_back = core_->radio->handshakes_kept_back;
+    r.radio.max_queued_bytes = core_->radio->max_queued_bytes;
   }
   return r;
 }

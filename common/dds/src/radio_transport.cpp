@@ -2,8 +2,15 @@
 
 #include <algorithm>
 #include <array>
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <stdexcept>
 #include <vector>
 
 #include <fastdds/rtps/common/LocatorList.hpp>
@@ -85,26 +92,67 @@ RadioTransportDescriptor::RadioTransportDescriptor(std::shared_ptr<fdrtps::Trans
 fdrtps::TransportInterface* RadioTransportDescriptor::create_transport() const { return new RadioTransport(*this); }
 
 RadioTransport::RadioTransport(const RadioTransportDescriptor& d)
-    : ChainingTransport(d),
-      descriptor_(d),
-      bytes_per_s_(d.pace_kbps * 1000.0 / 8.0) {}
-
-bool RadioTransport::take(std::uint32_t host, std::uint64_t bytes) {
-  std::lock_guard<std::mutex> lock(pace_mutex_);
-  const auto now = std::chrono::steady_clock::now();
-  Bucket& b = buckets_[host];
-  const double elapsed = std::chrono::duration<double>(now - b.refilled).count();
-  b.tokens = std::min(kBucketBytes, b.tokens + elapsed * bytes_per_s_ * (1 - kControlShare));
-  b.control_tokens = std::min(kControlBucketBytes, b.control_tokens + elapsed * bytes_per_s_ * kControlShare);
-  b.refilled = now;
-  double& tokens = bytes <= kControlBytes ? b.control_tokens : b.tokens;
-  if (tokens < double(bytes)) {
-    ++descriptor_.counters->dropped_datagrams;
-    return false;
+    : ChainingTransport(d), descriptor_(d), bytes_per_s_(d.pace_kbps * 1000.0 / 8.0) {
+  socket_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  if (socket_ < 0) throw std::runtime_error(std::string("radio transport: socket: ") + std::strerror(errno));
+  sockaddr_in local{};
+  local.sin_family = AF_INET;
+  local.sin_port = 0;
+  local.sin_addr.s_addr = htonl(descriptor_.own_addresses.empty() ? INADDR_ANY : *descriptor_.own_addresses.begin());
+  const int buffer = int(2 * kQueueBytes);
+  ::setsockopt(socket_, SOL_SOCKET, SO_SNDBUF, &buffer, sizeof buffer);
+  if (::bind(socket_, reinterpret_cast<const sockaddr*>(&local), sizeof local) != 0) {
+    const std::string e = std::strerror(errno);
+    ::close(socket_);
+    throw std::runtime_error("radio transport: bind: " + e);
   }
-  tokens -= double(bytes);
-  descriptor_.counters->sent_bytes += bytes;
-  return true;
+  pacer_ = std::thread([this] { pace(); });
+}
+
+RadioTransport::~RadioTransport() {
+  {
+    std::lock_guard<std::mutex> lock(queue_mutex_);
+    stopping_ = true;
+  }
+  queued_.notify_all();
+  if (pacer_.joinable()) pacer_.join();
+  if (socket_ >= 0) ::close(socket_);
+}
+
+void RadioTransport::pace() {
+  std::unique_lock<std::mutex> lock(queue_mutex_);
+  while (!stopping_) {
+    const auto now = std::chrono::steady_clock::now();
+    auto wake = now + std::chrono::seconds(1);
+    bool sent = false;
+    for (auto& [host, q] : queues_) {
+      q.tokens = std::min(kBucketBytes,
+                          q.tokens + std::chrono::duration<double>(now - q.refilled).count() * bytes_per_s_);
+      q.refilled = now;
+      if (q.datagrams.empty()) continue;
+      const double need = double(wire_bytes(std::uint32_t(q.datagrams.front().bytes.size())));
+      if (q.tokens < need) {
+        wake = std::min(wake, now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                        std::chrono::duration<double>((need - q.tokens) / bytes_per_s_)));
+        continue;
+      }
+      Datagram d = std::move(q.datagrams.front());
+      q.datagrams.pop_front();
+      q.bytes -= d.bytes.size();
+      q.tokens -= need;
+      sockaddr_in to{};
+      to.sin_family = AF_INET;
+      to.sin_port = htons(d.port);
+      to.sin_addr.s_addr = htonl(host);
+      lock.unlock();  // the send, without holding up Fast DDS's threads that queue
+      ::sendto(socket_, d.bytes.data(), d.bytes.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
+      descriptor_.counters->sent_bytes += std::uint64_t(need);
+      lock.lock();
+      sent = true;
+      break;  // the map may have changed: start over (every queue gets its turn by its bucket)
+    }
+    if (!sent) queued_.wait_until(lock, wake);
+  }
 }
 
 bool RadioTransport::send(frtps::SenderResource* low, const frtps::octet* buffer, std::uint32_t size,
@@ -112,25 +160,43 @@ bool RadioTransport::send(frtps::SenderResource* low, const frtps::octet* buffer
                           const std::chrono::steady_clock::time_point& timeout) {
   Prefix for_whom{};
   const bool handshake = handshake_destination(buffer, size, for_whom);
-  (void)timeout;  // nothing waits
-  const std::uint64_t bytes = wire_bytes(size);
-  std::vector<frtps::Locator_t> to;
+  std::vector<frtps::Locator_t> now;  // this host's own: at once
+  bool queued = false;
   for (; *begin != *end; ++(*begin)) {
     const frtps::Locator_t& l = **begin;
-    if (handshake && l.kind == LOCATOR_KIND_UDPv4) {
+    if (l.kind != LOCATOR_KIND_UDPv4) {
+      now.push_back(l);
+      continue;
+    }
+    const std::uint32_t host = ipv4_of(l);
+    if ((host >> 24) == 127 || descriptor_.own_addresses.count(host)) {
+      now.push_back(l);
+      continue;
+    }
+    if (handshake) {
       std::lock_guard<std::mutex> lock(hosts_mutex_);
-      auto it = heard_.find(ipv4_of(l));
+      auto it = heard_.find(host);
       if (it != heard_.end() && !it->second.count(for_whom)) {  // that host is someone else
         ++descriptor_.counters->handshakes_kept_back;
         continue;
       }
     }
-    const std::uint32_t host = l.kind == LOCATOR_KIND_UDPv4 ? ipv4_of(l) : 0;
-    const bool local = (host >> 24) == 127 || descriptor_.own_addresses.count(host);
-    if (local || take(host, bytes)) to.push_back(l);  // else dropped, as by a full radio queue
+    std::lock_guard<std::mutex> lock(queue_mutex_);
+    Queue& q = queues_[host];
+    if (q.dropping && q.bytes <= kResumeBytes) q.dropping = false;
+    if (q.dropping || q.bytes + size > kQueueBytes) {
+      q.dropping = true;
+      ++descriptor_.counters->dropped_datagrams;
+      continue;
+    }
+    q.datagrams.push_back(Datagram{std::vector<std::uint8_t>(buffer, buffer + size), std::uint16_t(l.port)});
+    q.bytes += size;
+    if (q.bytes > descriptor_.counters->max_queued_bytes) descriptor_.counters->max_queued_bytes = q.bytes;
+    queued = true;
   }
-  if (to.empty()) return true;
-  fdrtps::Locators first(to.cbegin()), last(to.cend());
+  if (queued) queued_.notify_one();
+  if (now.empty()) return true;
+  fdrtps::Locators first(now.cbegin()), last(now.cend());
   return low->send(buffer, size, &first, &last, timeout);
 }
 

@@ -1,26 +1,25 @@
 #pragma once
 /// The transport of a participant on a narrow radio link (TransportOptions::pace_kbps): Fast
 /// DDS's UDPv4 under a chaining transport that
-///  - keeps what the participant sends to each host within a rate: token buckets per
-///    destination address over the bytes on the wire (each datagram with its UDP/IP headers),
-///    refilled at `pace_kbps` in all. Control datagrams (up to kControlBytes: heartbeats,
-///    acknowledgements) have a quarter of it, kControlBucketBytes deep; the rest is for data,
-///    kBucketBytes deep. With one bucket, a reader's first acknowledgements (repeated every 70 ms
-///    until the writer answers, by Fast DDS's discovery readers too) drained it as fast as it
-///    filled, and the 7 KB handshake reply they waited for never found room. On the fleet's star (a vehicle meets the
-///    server and its zone's node; docs/architecture.md) a boat's link carries at most two such
-///    streams each way, so `pace_kbps` at under half the radio's rate keeps every radio queue
-///    from overflowing. A datagram for which its destination's bucket holds too little is
-///    dropped here, whole, as a full radio queue would drop it, and the reliable writers repair
-///    it; no Fast DDS thread ever waits (they send while holding their locks: a send that waited
-///    for the link held up the handshake it was part of, and the pair never authenticated).
-///    Without it Fast DDS bursts a join's discovery data (about 50 KB, secured) at once into the
-///    radio's queue, which overflows; every lost IP fragment loses its datagram, and the repairs
-///    (each answering a heartbeat that came with the last repair) kept a 64 kbit/s link full for
-///    minutes (docs/benchmarks.md, "64 kbit/s vehicle links"). With the bucket shallower than the
-///    radio's queue and the rate below the radio's, the radio never drops;
-///    Datagrams for this host itself (its interfaces, loopback: a zone node on its boat) do not
-///    cross the radio and are not paced;
+///  - keeps what the participant sends to each other host within a rate: every datagram for a
+///    host waits in that host's queue (first in, first out), and a thread of its own sends from
+///    the queues through its own socket, each at `pace_kbps` on the wire (a token bucket over
+///    the datagram with its UDP/IP headers, kBucketBytes deep). On the fleet's star (a vehicle
+///    meets the server and its zone's node; docs/architecture.md) a boat's link carries at most
+///    two such streams each way, so `pace_kbps` at under half the radio's rate keeps every radio
+///    queue from overflowing. No Fast DDS thread waits (they send while holding their locks: a
+///    send that waited for the link held up the handshake it belonged to), and nothing is
+///    reordered on the way: a full queue drops, and goes on dropping until it has drained (see
+///    kQueueBytes). An earlier version dropped whatever was over the rate instead, for the
+///    reliable writers to repair. Fast DDS 2.9.1's key exchange did not survive that: crypto
+///    tokens that arrive before the handshake's final message are dropped (and acknowledged),
+///    and the pair then stays authenticated without keys; a zone node's guidance never reached
+///    its boat, even on an unshaped link. Without any pacing Fast DDS bursts a join's discovery data (about 50 KB,
+///    secured) at once into the radio's queue, which overflows; every lost IP fragment loses its
+///    datagram, and the repairs (each answering a heartbeat that came with the last repair)
+///    kept a 64 kbit/s link full for minutes (docs/benchmarks.md, "64 kbit/s vehicle links").
+///    Datagrams for this host itself (its interfaces, loopback: a zone node on its boat) go at
+///    once;
 ///  - sends an authentication handshake message only to the host of the participant it is
 ///    for. Fast DDS 2.9.1 sends each one to every participant it has discovered (its stateless
 ///    writer has no destination filter): the server's handshake with one newcomer crossed every
@@ -29,11 +28,15 @@
 ///    known yet.
 /// Internal to aquafel_dds: Fast DDS headers.
 #include <atomic>
+#include <condition_variable>
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <set>
+#include <thread>
+#include <vector>
 
 #include <fastdds/rtps/transport/ChainingTransport.h>
 #include <fastdds/rtps/transport/ChainingTransportDescriptor.h>
@@ -43,16 +46,19 @@ namespace aquafel::dds::detail {
 /// What a radio transport did (shared by the descriptor and the transport it creates).
 struct RadioCounters {
   std::atomic<std::uint64_t> sent_bytes{0};         ///< on the wire, headers included
-  std::atomic<std::uint64_t> dropped_datagrams{0};  ///< over the rate (one per destination)
+  std::atomic<std::uint64_t> dropped_datagrams{0};  ///< a full queue's (one per destination)
   std::atomic<std::uint64_t> handshakes_kept_back{0};  ///< handshake copies for other hosts' participants
+  std::atomic<std::uint64_t> max_queued_bytes{0};   ///< the longest a queue has been
 };
-/// A bucket's depth: what may leave for one host at once. It holds one secured handshake
-/// message (about 7 KB on the wire); two of them stay within a radio's queue (2 s at 64 kbit/s
-/// is 16 KB).
+/// What may leave for one host at once: one secured handshake message (about 7 KB on the wire);
+/// two of them stay within a radio's queue (2 s at 64 kbit/s is 16 KB).
 constexpr double kBucketBytes = 8000;
-constexpr std::uint64_t kControlBytes = 320;  ///< on the wire: a (signed) heartbeat or acknack
-constexpr double kControlBucketBytes = 2000;
-constexpr double kControlShare = 0.25;
+/// A host's queue holds this much (about 4 s at 30 kbit/s). A datagram that does not fit is
+/// dropped, and so is every later one for that host until its queue is down to kResumeBytes:
+/// nothing overtakes a dropped datagram. A queue of a minute (256 KB) filled with repeats
+/// (handshakes, first acknacks, heartbeats), and everything in it came too late.
+constexpr std::size_t kQueueBytes = 16 * 1024;
+constexpr std::size_t kResumeBytes = 4 * 1024;
 
 struct RadioTransportDescriptor : eprosima::fastdds::rtps::ChainingTransportDescriptor {
   RadioTransportDescriptor(std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface> udp, double kbps);
@@ -73,6 +79,7 @@ bool handshake_destination(const std::uint8_t* rtps, std::uint32_t size, std::ar
 class RadioTransport : public eprosima::fastdds::rtps::ChainingTransport {
  public:
   explicit RadioTransport(const RadioTransportDescriptor& d);
+  ~RadioTransport() override;
   eprosima::fastdds::rtps::TransportDescriptorInterface* get_configuration() override { return &descriptor_; }
   bool send(eprosima::fastrtps::rtps::SenderResource* low, const eprosima::fastrtps::rtps::octet* buffer,
             std::uint32_t size, eprosima::fastrtps::rtps::LocatorsIterator* begin,
@@ -84,17 +91,27 @@ class RadioTransport : public eprosima::fastdds::rtps::ChainingTransport {
 
  private:
   using Prefix = std::array<std::uint8_t, 12>;
-  /// True (and taken from its bucket) when `bytes` may go to `host` now.
-  bool take(std::uint32_t host, std::uint64_t bytes);
-  struct Bucket {
-    double tokens = kBucketBytes, control_tokens = kControlBucketBytes;
+  struct Datagram {
+    std::vector<std::uint8_t> bytes;
+    std::uint16_t port = 0;
+  };
+  struct Queue {
+    std::deque<Datagram> datagrams;
+    std::size_t bytes = 0;
+    bool dropping = false;  ///< since a datagram did not fit, until the queue is down to kResumeBytes
+    double tokens = kBucketBytes;
     std::chrono::steady_clock::time_point refilled = std::chrono::steady_clock::now();
   };
+  void pace();  ///< the sending thread
 
   RadioTransportDescriptor descriptor_;
   const double bytes_per_s_;
-  std::mutex pace_mutex_;
-  std::map<std::uint32_t, Bucket> buckets_;  ///< by destination IPv4 address
+  int socket_ = -1;
+  std::mutex queue_mutex_;
+  std::condition_variable queued_;
+  bool stopping_ = false;
+  std::map<std::uint32_t, Queue> queues_;  ///< by destination IPv4 address
+  std::thread pacer_;
   std::mutex hosts_mutex_;
   std::map<std::uint32_t, std::set<Prefix>> heard_;  ///< IPv4 address -> participants heard from it
 };

@@ -23,11 +23,11 @@ struct TrafficEntry {
 struct TrafficReport {
   std::map<std::string, TrafficEntry> topics;
   /// A paced participant's transport (TransportOptions::pace_kbps; 0 = not paced): the bytes it
-  /// let onto the wire, the datagram copies it dropped over the rate, and the handshake copies
-  /// it kept from hosts they were not for.
+  /// sent to other hosts, the datagram copies a full queue dropped, the handshake copies it
+  /// kept from hosts they were not for, and the longest a host's queue was.
   struct Radio {
     double pace_kbps = 0.0;
-    std::uint64_t sent_bytes = 0, dropped_datagrams = 0, handshakes_kept_back = 0;
+    std::uint64_t sent_bytes = 0, dropped_datagrams = 0, handshakes_kept_back = 0, max_queued_bytes = 0;
   } radio;
   TrafficEntry total() const;
   /// The entry of a topic, zeros when absent.
