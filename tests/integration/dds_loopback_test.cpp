@@ -394,6 +394,9 @@ TEST_F(DdsLoopback, SamplesCarryTheScenariosSyntheticPayload) {
   port.publish(SampleMsg{-1, make_sample(4, 4)});
   std::vector<aquafel_idl::Sample> got;
   ASSERT_EQ(reader.take_n(got, 3, kDelivery), 3u);
+  // Samples of different instances (keys) come in instance order when several are there at
+  // once, not in the order written: by sequence number, the resend next to its first sending.
+  std::stable_sort(got.begin(), got.end(), [](const auto& a, const auto& b) { return a.seq() < b.seq(); });
   for (const auto& g : got) EXPECT_EQ(g.payload().size(), 1016u);
   EXPECT_EQ(got[0].payload(), got[1].payload());
   EXPECT_NE(got[0].payload(), got[2].payload());
