@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <deque>
+#include <initializer_list>
 #include <optional>
 #include <stdexcept>
 
@@ -77,10 +78,6 @@ struct DdsPort::Impl {
   void plan_seen(const PlanMsg& p, double now) {
     if (!options.announce_on_plan || !participant->secured() || p.tick == announced_plan) return;
     announced_plan = p.tick;
-    std::vector<double> at;  // with those still due for the vehicles (a plan before they all joined)
-    for (double t : announce_at)
-      if (t > now) at.push_back(t);
-    announce_at.clear();
     std::vector<int> due{0};  // the nodes all at once
     if (options.join_interval_s > 0) {
       due.clear();
@@ -90,10 +87,22 @@ struct DdsPort::Impl {
       else if (self.id >= 0 && self.id < int(a.size()) && a[std::size_t(self.id)] >= 0)
         due.push_back(a[std::size_t(self.id)]);  // a spare has no zone node to meet
     }
+    announce_for(due, now, {1.0, 2.0, 4.0, 8.0, 16.0});
+  }
+
+  /// Re-announcements for the peers of turns `due` (joining `join_interval_s` apart from `now`),
+  /// each `after` seconds into its turn, merged with those still due (a plan before the whole
+  /// fleet joined): one announcement serves every peer due within a second. Caller holds
+  /// `mutex` (or the port is not running yet).
+  void announce_for(const std::vector<int>& due, double now, std::initializer_list<double> after) {
+    std::vector<double> at;
+    for (double t : announce_at)
+      if (t > now) at.push_back(t);
     for (int k : due)
-      for (double after : {1.0, 2.0, 4.0, 8.0, 16.0}) at.push_back(now + k * options.join_interval_s + after);
+      for (double a : after) at.push_back(now + k * options.join_interval_s + a);
     std::sort(at.begin(), at.end());
-    for (double t : at)  // one announcement serves every peer due within a second
+    announce_at.clear();
+    for (double t : at)
       if (announce_at.empty() || t - announce_at.back() >= 1.0) announce_at.push_back(t);
     cv.notify_one();
   }
@@ -159,10 +168,9 @@ DdsPort::DdsPort(const Participant& participant, const Address& self, PortOption
   // the start, and a secured newcomer is answered only once it has heard our announcement (see
   // plan_seen), so the server announces itself when each one is due.
   if (self.role == RoleKind::kServer && options.join_interval_s > 0 && participant.secured()) {
-    const double now = m.clock();
-    for (int k = 1; k < options.fleet; ++k)
-      for (double after : {1.0, 2.0, 4.0, 8.0}) m.announce_at.push_back(now + k * options.join_interval_s + after);
-    std::sort(m.announce_at.begin(), m.announce_at.end());
+    std::vector<int> due;
+    for (int k = 1; k < options.fleet; ++k) due.push_back(k);
+    m.announce_for(due, m.clock(), {1.0, 2.0, 4.0, 8.0});
   }
   const Participant& p = participant;
   auto hello = [](const idl::Hello& x) { return from_idl(x); };

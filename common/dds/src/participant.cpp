@@ -303,7 +303,7 @@ ParticipantCore::ParticipantCore(int domain_id, const std::string& participant_n
       ros2_names(transport.ros2_names),
       secured(security.enabled),
       heartbeat(transport.heartbeat_ms),
-      initial_acknack(transport.pace_kbps > 0 ? kRadioInitialAcknack : std::chrono::milliseconds(70)) {
+      initial_acknack(transport.pace_kbps > 0 ? kRadioInitialAcknack : detail::kFastDdsInitialAcknack) {
   if (domain_id < 0 || domain_id > 232) {
     throw std::invalid_argument("DDS domain id must be in 0..232, got " + std::to_string(domain_id));
   }

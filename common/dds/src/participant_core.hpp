@@ -24,6 +24,9 @@
 
 namespace aquafel::dds::detail {
 
+/// Fast DDS's own initialAcknackDelay (ReaderTimes), kept where not on a radio.
+constexpr std::chrono::milliseconds kFastDdsInitialAcknack{70};
+
 namespace fdds = eprosima::fastdds::dds;
 using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;  // fastdds::dds::ReturnCode_t in 3.x
 
@@ -92,7 +95,7 @@ struct ParticipantCore {
   /// (Fast DDS: 70 ms, with no back-off). On a radio (TransportOptions::pace_kbps) a server's
   /// readers did so for every vehicle writer while that vehicle was still learning the server's
   /// endpoints, 14 times a second each, and crowded out the very discovery data it waited for.
-  std::chrono::milliseconds initial_acknack{70};
+  std::chrono::milliseconds initial_acknack{kFastDdsInitialAcknack};
   double pace_kbps = 0.0;                         ///< TransportOptions::pace_kbps
   std::shared_ptr<detail::RadioCounters> radio;   ///< its transport's counters (paced only)
   std::map<std::string, std::string> writer_partition;  ///< writer GUID -> its (first) partition

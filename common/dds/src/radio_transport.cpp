@@ -14,7 +14,6 @@
 #include <vector>
 
 #include <fastdds/rtps/common/LocatorList.hpp>
-#include <fastdds/rtps/common/LocatorSelector.hpp>
 #include <fastdds/rtps/network/SenderResource.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 

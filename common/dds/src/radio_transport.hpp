@@ -14,10 +14,11 @@
 ///    reliable writers to repair. Fast DDS 2.9.1's key exchange did not survive that: crypto
 ///    tokens that arrive before the handshake's final message are dropped (and acknowledged),
 ///    and the pair then stays authenticated without keys; a zone node's guidance never reached
-///    its boat, even on an unshaped link. Without any pacing Fast DDS bursts a join's discovery data (about 50 KB,
-///    secured) at once into the radio's queue, which overflows; every lost IP fragment loses its
-///    datagram, and the repairs (each answering a heartbeat that came with the last repair)
-///    kept a 64 kbit/s link full for minutes (docs/benchmarks.md, "64 kbit/s vehicle links").
+///    its boat, even on an unshaped link. Without any pacing Fast DDS bursts a join's discovery
+///    data (about 50 KB, secured) at once into the radio's queue, which overflows; every lost IP
+///    fragment loses its datagram, and the repairs (each answering a heartbeat that came with the
+///    last repair) kept a 64 kbit/s link full for minutes (docs/benchmarks.md, "64 kbit/s
+///    vehicle links").
 ///    Datagrams for this host itself (its interfaces, loopback: a zone node on its boat) go at
 ///    once;
 ///  - sends an authentication handshake message only to the host of the participant it is
