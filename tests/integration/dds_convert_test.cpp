@@ -29,6 +29,9 @@ TEST(DdsConvert, VehicleStateRoundTrip) {
   s.pbest = {11.0, 98.0};
   s.pbest_value = 0.9;
   s.done = true;
+  s.zone = 3;
+  s.unacked = 5;
+  s.awaiting_learner = true;
   const VehicleState r = from_idl(to_idl(s));
   EXPECT_EQ(r.vehicle, s.vehicle);
   EXPECT_EQ(r.tick, s.tick);
@@ -39,6 +42,9 @@ TEST(DdsConvert, VehicleStateRoundTrip) {
   EXPECT_EQ(r.pbest, s.pbest);
   EXPECT_EQ(r.pbest_value, s.pbest_value);
   EXPECT_EQ(r.done, s.done);
+  EXPECT_EQ(r.zone, s.zone);
+  EXPECT_EQ(r.unacked, s.unacked);
+  EXPECT_EQ(r.awaiting_learner, s.awaiting_learner);
 }
 
 TEST(DdsConvert, SampleRoundTripCarriesLearner) {

@@ -59,6 +59,8 @@ struct Outcome {
   bool finished = false;
   std::vector<std::string> vehicle_failures;  ///< each live vehicle's failure ("" = ended well)
   ZonePlan plan;  ///< the (last) server's zone plan
+  std::map<int, int> failsafe_trips;  ///< real time: vehicle -> times its failsafe started holding
+  double switch_s = -1.0;             ///< real time: bus time of the first zone plan
 };
 
 struct Harness {
@@ -68,6 +70,7 @@ struct Harness {
   std::uint64_t seed = 11;
   /// Crash condition helpers read the live server.
   InMemoryBus* bus = nullptr;
+  double now_s = 0.0;  ///< bus time of the last event (observers)
   MissionRoleHooks extra;  ///< role configuration hooks (real time, boots)
   /// Every sample taken: vehicle, sample, the vehicle's mission time (optional).
   std::function<void(int, const Sample&, double)> on_sample;
@@ -97,6 +100,7 @@ struct Harness {
     MissionRoleHooks hooks = extra;
     hooks.server = [&](ServerRole& s) {
       server = &s;
+      if (extra.server) extra.server(s);
       if (std::getenv("AQUAFEL_TEST_LOG")) s.on_log = [](const std::string& line) { std::fprintf(stderr, "server: %s\n", line.c_str()); };
     };
     std::map<std::pair<int, std::uint32_t>, long> taken;  // per vehicle instance
@@ -104,6 +108,7 @@ struct Harness {
       const int id = v.address().id;
       if (std::getenv("AQUAFEL_TEST_LOG"))
         v.on_log = [id](const std::string& line) { std::fprintf(stderr, "vehicle/%d: %s\n", id, line.c_str()); };
+      v.on_failsafe = [&o, id](bool holding, double) { o.failsafe_trips[id] += holding ? 1 : 0; };
       v.on_sample_taken = [this, &taken, id, &v](const Sample& s, double mission_s, bool) {
         (void)v;
         ++taken[{id, s.boot}];
@@ -111,6 +116,11 @@ struct Harness {
       };
     };
     add_mission_roles(b, l.map, config, keeper, sensor, protocol, hooks);
+    b.after_event = [this, &b, &o](double now) {
+      now_s = now;
+      auto* s = o.switch_s < 0 ? dynamic_cast<ServerRole*>(b.role({RoleKind::kServer, 0})) : nullptr;
+      if (s && s->mission().phase() != Phase::kExploration) o.switch_s = now;
+    };
     o.stats = b.run(3600.0);
     bus = nullptr;
     for (auto& [k, n] : taken) o.taken += n;
@@ -720,6 +730,73 @@ TEST(Faults, RealTimeFleetMovesOffTogether) {
   for (double t : late) EXPECT_GT(t, 500.0);    // every vehicle waited for vehicle 1's answer
 }
 
+// Real time: a zone node whose guidance reaches its vehicles only long after the plan (a node
+// joining over a 64 kbit/s radio took 100 s; here node 1's guidance is withheld for 12 s of bus
+// time, 20 failsafe timeouts). The server guides the zone meanwhile with the guidance the node
+// starts from, so no vehicle's guidance goes stale and the zone's vehicles sample on; their
+// samples go to the node all the same, and none is lost. The hand-over is measured first on a
+// clean run (the switch's bus time), then withheld from before the switch.
+TEST(Faults, RealTimeServerGuidesAZoneUntilItsNodeGuides) {
+  Harness probe;
+  probe.faults.delay_s = 0.001;
+  probe.extra = realtime();
+  const Outcome clean = probe.run();
+  ASSERT_TRUE(clean.finished) << clean.failure;
+  ASSERT_GT(clean.switch_s, 0.0);
+  for (const auto& [v, n] : clean.failsafe_trips) EXPECT_EQ(n, 0) << "clean run, vehicle " << v;
+
+  Harness h;
+  h.faults.delay_s = 0.001;
+  h.extra = realtime();
+  const double until = clean.switch_s + 12.0;
+  h.faults.withheld.push_back({{RoleKind::kNode, 1}, "guidance", 0.0, until});
+  std::map<int, std::vector<double>> sampled_at;  // vehicle -> mission seconds of its samples
+  h.on_sample = [&sampled_at](int v, const Sample& s, double mission_s) {
+    (void)s;
+    sampled_at[v].push_back(mission_s);
+  };
+  std::vector<std::pair<double, std::string>> stand_in;  // the server's log of its stand-ins
+  h.extra.server = [&stand_in, &h](ServerRole& s) {
+    s.on_log = [&stand_in, &h](const std::string& line) {
+      if (line.rfind("zone ", 0) == 0 && line.find("guides its vehicles") != std::string::npos)
+        stand_in.push_back({h.now_s, line});
+    };
+  };
+  const Outcome o = h.run();
+  ASSERT_TRUE(o.finished) << o.failure;
+  expect_none_lost(o);
+  const auto& a = o.plan.assignment;
+  ASSERT_GE(o.plan.zones.size(), 2) << "no zone 1: no test";
+  std::vector<int> members;
+  for (int v = 0; v < static_cast<int>(a.size()); ++v)
+    if (a[static_cast<std::size_t>(v)] == 1) members.push_back(v);
+  ASSERT_FALSE(members.empty());
+  for (int v = 0; v < 4; ++v) {
+    EXPECT_EQ(o.failsafe_trips.count(v) ? o.failsafe_trips.at(v) : 0, 0) << "vehicle " << v;
+    EXPECT_EQ(o.vehicle_failures.at(static_cast<std::size_t>(v)), "") << "vehicle " << v;
+  }
+  // Zone 1's vehicles moved and sampled through the gap (mission time = 50 x bus time here).
+  for (int v : members) {
+    int n = 0;
+    for (double t : sampled_at[v]) n += t > 50.0 * (o.switch_s + 1.0) && t < 50.0 * (until - 1.0);
+    EXPECT_GT(n, 0) << "vehicle " << v << " took no sample while its node's guidance was withheld";
+  }
+  for (const auto& e : o.result.events) ADD_FAILURE() << to_string(e.peer) << " " << e.what;
+  // The server stood in for node 1 from the switch, and stopped once the node's guidance came;
+  // the other nodes guided at once (their stand-in, if any, ended within a second).
+  bool began = false, ended = false;
+  for (const auto& [t, line] : stand_in) {
+    if (line == "zone 1: the server guides its vehicles until its node does") began = true;
+    if (line == "zone 1: its node guides its vehicles") {
+      ended = true;
+      EXPECT_GT(t, until);
+      EXPECT_LT(t, until + 3.0);
+    }
+  }
+  EXPECT_TRUE(began);
+  EXPECT_TRUE(ended);
+}
+
 // Spare vehicles (improved: fewer zones than vehicles, one vehicle per zone) follow the server's
 // exploration guidance after the switch, in lock-step and in real time, and through a server
 // restart in exploitation: the mission completes, none is lost, and every spare travels about its
@@ -740,7 +817,9 @@ TEST(Faults, SpareVehiclesExploreUnderTheServerInRealTimeAndThroughARestart) {
     EXPECT_GE(spares, 1) << variant;
     for (int v = 0; v < 4; ++v) {
       EXPECT_EQ(o.vehicle_failures.at(static_cast<std::size_t>(v)), "") << variant << " vehicle " << v;
-      if (a[static_cast<std::size_t>(v)] < 0) EXPECT_GT(o.result.distances.at(static_cast<std::size_t>(v)), 60.0 - 3.0) << variant;
+      if (a[static_cast<std::size_t>(v)] < 0) {
+        EXPECT_GT(o.result.distances.at(static_cast<std::size_t>(v)), 60.0 - 3.0) << variant;
+      }
     }
   }
 }

@@ -53,6 +53,22 @@ bool ServerRole::node_expected(int zone) const {
          alive({RoleKind::kNode, zone});
 }
 
+// Real time, federated: until zone k's node guides every live vehicle of the zone (their states
+// say so; none sent since the plan counts as not yet), the server sends them the guidance the
+// node starts from (its zone guidance: the zone's centre, the exploration's uncertainty maximum,
+// the sub-swarm's best). A node joining over a slow radio link took 100 s after the plan; its
+// zone's vehicles, with their last guidance from before the plan, tripped their failsafe.
+bool ServerRole::stands_in_for(int zone) const {
+  if (config_.lockstep || !node_expected(zone)) return false;
+  const std::vector<int>& assignment = server_.zone_plan().assignment;
+  for (int v = 0; v < static_cast<int>(assignment.size()); ++v) {
+    if (assignment[v] != zone || !alive({RoleKind::kVehicle, v})) continue;
+    const VehicleState& s = last_states_[v];
+    if (!have_state_[v] || s.zone != zone || s.awaiting_learner) return true;
+  }
+  return false;
+}
+
 int ServerRole::route_of(int vehicle) const {
   const int k = server_.learner_of(vehicle);
   return k >= 0 && hosted_zones_.count(k) ? -1 : k;
@@ -894,8 +910,18 @@ void ServerRole::publish_guidance(std::int64_t stamp, Outbox& out, const std::se
     // the fleet's exploration swarm.
     const bool fleet = g.swarm < 0;
     if (server_.phase() != Phase::kExploration && fleet && !server_.has_spare_vehicles()) continue;
-    if (server_.phase() != Phase::kExploration && !fleet && mission_.federated()) continue;
     if (swarms && !swarms->count(g.swarm)) continue;
+    if (server_.phase() != Phase::kExploration && !fleet && mission_.federated()) {
+      const bool interim = stands_in_for(g.swarm);
+      if (interim) out.send(GuidanceMsg{stamp, g, -1, config_.boot, true});
+      if (interim != (standing_in_.count(g.swarm) > 0)) {
+        if (interim) standing_in_.insert(g.swarm);
+        else standing_in_.erase(g.swarm);
+        log("zone " + std::to_string(g.swarm) +
+            (interim ? ": the server guides its vehicles until its node does" : ": its node guides its vehicles"));
+      }
+      continue;
+    }
     out.send(GuidanceMsg{stamp, g, -1, config_.boot});
   }
   for (auto& [k, n] : hosted_)

@@ -94,6 +94,7 @@ void VehicleRole::send_state(Outbox& out) {
   s.tick = config_.lockstep ? answer_tick_ : tick_;
   s.zone = exploiting_ ? swarm() : -1;
   s.unacked = static_cast<int>(outbox_.size());
+  s.awaiting_learner = !config_.lockstep && awaiting_learner();
   out.send(s);
 }
 
@@ -164,6 +165,19 @@ int VehicleRole::learner_of(const Pending& p) const {
 void VehicleRole::on_guidance(const GuidanceMsg& g, double now, Outbox& out) {
   if (g.guidance.version == 0) return;  // a learner's placeholder before it has targets
   const int k = g.guidance.swarm;
+  if (g.interim) {
+    // The server's stand-in for zone k's node, held only until that node's own guidance comes
+    // (which replaces it: another source); it takes nothing over.
+    if (!federated_ || k < 0 || server_zones_.count(k) || node_guides(k)) return;
+    auto& slot = guidance_[k];
+    auto& source = guidance_source_[k];
+    const std::pair<int, std::uint32_t> from{g.learner, g.boot};
+    if (source != from || g.tick >= slot.first || slot.second.version == 0) {
+      slot = {g.tick, g.guidance};
+      source = from;
+    }
+    return;
+  }
   if (federated_ && exploiting_ && k >= 0 && g.learner < 0 && !server_zones_.count(k)) {
     std::set<int> zones = server_zones_;
     zones.insert(k);
@@ -178,6 +192,17 @@ void VehicleRole::on_guidance(const GuidanceMsg& g, double now, Outbox& out) {
     slot = {g.tick, g.guidance};
     source = from;
   }
+}
+
+bool VehicleRole::node_guides(int zone) const {
+  const auto it = guidance_source_.find(zone);
+  return it != guidance_source_.end() && it->second.first == zone;
+}
+
+bool VehicleRole::awaiting_learner() const {
+  if (!federated_ || !exploiting_) return false;
+  const int k = swarm();
+  return k >= 0 && !server_zones_.count(k) && !node_guides(k);
 }
 
 const Guidance* VehicleRole::guidance_at_least(std::int64_t tick) const {

@@ -181,7 +181,7 @@ DdsPort::DdsPort(const Participant& participant, const Address& self, PortOption
   auto state = [](const idl::VehicleState& x) { return from_idl(x); };
   auto sample = [](const idl::Sample& x) { return SampleMsg{x.learner(), from_idl(x)}; };
   auto ack = [](const idl::SampleAck& x) { return from_idl(x); };
-  auto guidance = [](const idl::Guidance& x) { return GuidanceMsg{x.tick(), from_idl(x), x.learner(), x.boot()}; };
+  auto guidance = [](const idl::Guidance& x) { return GuidanceMsg{x.tick(), from_idl(x), x.learner(), x.boot(), x.interim()}; };
   auto report = [](const idl::FitReport& x) { return FitReportMsg{x.tick(), from_idl(x)}; };
   auto plan = [](const idl::ZonePlan& x) { return PlanMsg{x.tick(), from_idl(x)}; };
   auto exploration = [](const idl::ExplorationData& x) { return from_idl(x); };
@@ -270,6 +270,7 @@ void DdsPort::publish(const Message& msg) {
           idl::Guidance g = to_idl(x.guidance, x.tick);
           g.learner(x.learner);
           g.boot(x.boot);
+          g.interim(x.interim);
           m.write(m.guidance, g);
         }
         else if constexpr (std::is_same_v<T, FitReportMsg>) m.write(m.report, to_idl(x.report, x.tick));

@@ -90,6 +90,7 @@ aquafel_idl::VehicleState to_idl(const VehicleState& s) {
   o.done(s.done);
   o.zone(s.zone);
   o.unacked(s.unacked);
+  o.awaiting_learner(s.awaiting_learner);
   return o;
 }
 
@@ -107,6 +108,7 @@ VehicleState from_idl(const aquafel_idl::VehicleState& s) {
   o.zone = s.zone();
   if (s.unacked() < 0) bad("vehicle state with a negative unacknowledged count " + std::to_string(s.unacked()));
   o.unacked = s.unacked();
+  o.awaiting_learner = s.awaiting_learner();
   return o;
 }
 

@@ -24,6 +24,9 @@ struct VehicleState {
   /// Samples in its outbox, not yet acknowledged by their learner (real time: the server makes
   /// the phase switch from the exploration samples once none is in flight; not journaled).
   int unacked = 0;
+  /// Real time, federated exploitation: its zone's node has not guided it yet (the server's
+  /// interim guidance moves it meanwhile, GuidanceMsg::interim; not journaled).
+  bool awaiting_learner = false;
 };
 
 /// One water-quality sample. (vehicle, boot, seq) identifies it across restarts.

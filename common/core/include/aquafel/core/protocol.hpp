@@ -105,6 +105,10 @@ struct GuidanceMsg {
   Guidance guidance;
   int learner = -1;        ///< who computed it: -1 the server, k zone node k
   std::uint32_t boot = 0;  ///< that learner's boot
+  /// Real time, federated: the server's stand-in for zone node `guidance.swarm` until that node
+  /// guides the zone's vehicles (it is the guidance the node starts from). It keeps them going
+  /// through the hand-over at the switch and takes nothing over: their samples still go to the node.
+  bool interim = false;
 };
 
 /// A learner's answer to a lock-step command, and in real time its fits for the vehicles'

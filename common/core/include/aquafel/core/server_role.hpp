@@ -154,6 +154,8 @@ class ServerRole : public Role {
   }
   bool alive(const Address& a) const;
   bool node_expected(int zone) const;
+  /// Real time: the server guides zone `zone` for its node until the node guides its vehicles.
+  bool stands_in_for(int zone) const;
   int num_zones() const;
   int route_of(int vehicle) const;  ///< -1 server (central or hosted), k zone node k
   std::vector<VehicleState> fleet_states() const;
@@ -191,6 +193,7 @@ class ServerRole : public Role {
   std::set<int> lost_nodes_;
   std::map<int, double> node_lost_at_;
   std::set<int> hosted_zones_;
+  std::set<int> standing_in_;  ///< real time: zones the server guides until their node does
   std::map<int, std::unique_ptr<ZoneNode>> hosted_;
   std::set<std::tuple<int, std::uint32_t, std::uint64_t>> seen_;  ///< (vehicle, boot, seq) accepted
   std::vector<Sample> pending_backlog_;  ///< lock-step: samples of other ticks (resent, late)

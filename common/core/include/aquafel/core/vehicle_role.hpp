@@ -113,6 +113,10 @@ class VehicleRole : public Role {
   void answer_finish(Outbox& out);
   void realtime_time(double now, Outbox& out);
   const Guidance* guidance_at_least(std::int64_t tick) const;
+  /// Zone `zone`'s node has guided this vehicle (its guidance replaced any interim one).
+  bool node_guides(int zone) const;
+  /// Real time, federated exploitation: its zone's node has not guided it yet.
+  bool awaiting_learner() const;
   void on_guidance(const GuidanceMsg& g, double now, Outbox& out);
   /// The server learns these zones now (their nodes were lost): this vehicle's zone's samples
   /// go to the server, which has none of them.
