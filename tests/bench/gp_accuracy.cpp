@@ -1,7 +1,7 @@
 /// Dense GP and GMRF on the same samples, cell by cell (issue 11, accuracy on the paper grid).
 ///   aquafel_gp_accuracy MAP.csv TRUTHS.jsonl [--vehicles V] [--samples-per-vehicle S]
 ///                       [--spacing D] [--range-max R] [--alpha A] [--seed K] [--extension E]
-///                       [--lattice D]
+///                       [--lattice D] [--noise N] [--max-nodes M]
 /// For every ground truth of V vehicles: V random bouncing tracks (1 cell per step, a sample
 /// every D cells, S samples each), then the dense GP (GpConfig defaults, ML-II) and the GMRF
 /// (the Learner's mapping, or the overrides) are fitted on exactly those samples (--lattice D:
@@ -42,6 +42,8 @@ int main(int argc, char** argv) {
     else if (k == "--mesh-spacing") gm.gmrf_mesh_spacing = int(v);
     else if (k == "--extension") gm.gmrf_extension = int(v);
     else if (k == "--lattice") lattice = int(v);
+    else if (k == "--noise") gm.noise = v;
+    else if (k == "--max-nodes") gm.gmrf_max_nodes = int(v);
     else if (k == "--length-scale-max") gm.length_scale_max = v, gm.length_scale = v;
     else {
       std::fprintf(stderr, "unknown option %s\n", k.c_str());

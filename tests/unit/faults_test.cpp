@@ -508,6 +508,62 @@ TEST(Faults, RealTimeVehicleHeldStillByItsSwarmIsDoneWhereItIs) {
   EXPECT_LT(moved, 1.0);
 }
 
+// A vehicle that answered FINISH with every sample acknowledged has nothing left to send. Over a
+// slow radio the server's SHUTDOWN (repeated for bye_s) missed the boats, which waited out
+// server_gone_s (500 s) and ended with an error. After lease_s of silence it ends by itself, with
+// a Bye and no failure; before that it waits.
+TEST(Faults, RealTimeVehicleEndsWhenTheServerFallsSilentAfterItsFinishAnswer) {
+  LoneVehicle lone;
+  lone.m.total_distance = 3;  // done after a few steps
+  VehicleRoleConfig c;
+  c.lockstep = false;
+  c.time_scale = 50.0;
+  c.guidance_timeout_s = 1e6;
+  c.protocol.lease_s = 4.0;
+  c.protocol.server_gone_s = 500.0;
+  const auto role = lone.role(0, {20.5, 30.5}, c);
+  VehicleRole& v = *role;
+  Outbox out;
+  v.start(0.0, out);
+  v.on_message(Welcome{{RoleKind::kVehicle, 0}, 1, 9, 0, false, false, {}, {}}, 0.0, out);
+  Guidance g;
+  g.swarm = -1;
+  g.coeff = lone.m.explore;
+  g.max_mean = g.max_uncertainty = g.gbest = {40.5, 60.5};
+  double now = 0.0;
+  for (int i = 0; i < 20000 && !v.agent().state().done; ++i) {
+    now = 0.01 * i;
+    ++g.version;
+    v.on_message(GuidanceMsg{i, g, -1, 9}, now, out);
+    // The server acknowledges every sample it is sent.
+    for (const auto& msg : out.messages())
+      if (const auto* sm = std::get_if<SampleMsg>(msg.get()))
+        v.on_message(SampleAck{-1, 0, sm->sample.boot, {sm->sample.seq}}, now, out);
+    v.on_time(now, out);
+    out.clear();
+  }
+  ASSERT_TRUE(v.agent().state().done);
+  Command finish;
+  finish.tick = 77;
+  finish.kind = CommandKind::kFinish;
+  finish.count = Command::kCollectModels;
+  v.on_message(finish, now, out);
+  v.on_time(now, out);
+  bool answered = false;
+  for (const auto& msg : out.messages())
+    if (const auto* st = std::get_if<VehicleState>(msg.get())) answered |= st->tick == 77;
+  ASSERT_TRUE(answered) << "no FINISH answer: no test";
+  out.clear();
+  v.on_time(now + 3.0, out);
+  EXPECT_FALSE(v.finished()) << "ended before lease_s of silence";
+  v.on_time(now + 4.5, out);
+  EXPECT_TRUE(v.finished());
+  EXPECT_EQ(v.failure(), "");
+  bool bye = false;
+  for (const auto& msg : out.messages()) bye |= std::get_if<Bye>(msg.get()) != nullptr;
+  EXPECT_TRUE(bye);
+}
+
 // Real time: a restarted vehicle's mission clock goes on from its first boot's (journaled), so
 // its samples' clock, and the drifting field it reads, do not start again from 0; a vehicle the
 // server does not know (a new mission) starts a new clock.
@@ -795,6 +851,34 @@ TEST(Faults, RealTimeServerGuidesAZoneUntilItsNodeGuides) {
   }
   EXPECT_TRUE(began);
   EXPECT_TRUE(ended);
+}
+
+// Real time: a zone node that never joins is lost after its join lease, and the server takes
+// its zone over node_takeover_s later. Its vehicles, which its node never guided, keep the
+// server's interim guidance until then (20 failsafe timeouts here): none trips, and every
+// sample they took goes to the server once it learns the zone.
+TEST(Faults, RealTimeServerGuidesAZoneWhoseNodeNeverJoinsUntilItTakesItOver) {
+  Harness h;
+  h.faults.delay_s = 0.001;
+  h.extra = realtime();
+  h.protocol.join_lease_s = 4.0;
+  h.protocol.node_takeover_s = 12.0;  // 600 mission s: 20 failsafe timeouts
+  h.faults.partitions.push_back({{RoleKind::kNode, 1}, 0.0, 1e6});
+  const Outcome o = h.run();
+  ASSERT_TRUE(o.finished) << o.failure;
+  expect_none_lost(o);
+  ASSERT_GE(o.plan.zones.size(), 2) << "no zone 1: no test";
+  bool never = false, taken_over = false;
+  for (const auto& e : o.result.events) {
+    never |= to_string(e.peer) == "node/1" && e.what == "never joined";
+    taken_over |= to_string(e.peer) == "node/1" && e.what == "zone taken over by the server";
+  }
+  EXPECT_TRUE(never);
+  EXPECT_TRUE(taken_over);
+  for (int v = 0; v < 4; ++v) {
+    EXPECT_EQ(o.failsafe_trips.count(v) ? o.failsafe_trips.at(v) : 0, 0) << "vehicle " << v;
+    EXPECT_EQ(o.vehicle_failures.at(static_cast<std::size_t>(v)), "") << "vehicle " << v;
+  }
 }
 
 // Spare vehicles (improved: fewer zones than vehicles, one vehicle per zone) follow the server's

@@ -119,6 +119,7 @@ void NodeRole::learn(const Sample& s, Outbox& out) {
 void NodeRole::send_model(const Command& c, Outbox& out) {
   if (c.count != Command::kCollectModels) return;
   out.send(ZoneModelMsg{c.tick, node_.model(mission_.zone_models_whole_lake), node_.accepted(), refused_samples_});
+  model_sent_ = true;
 }
 
 void NodeRole::answer(std::int64_t tick, const FitReport& r, Outbox& out) {
@@ -333,6 +334,13 @@ void NodeRole::realtime_time(double now, Outbox& out) {
 
 void NodeRole::on_time(double now, Outbox& out) {
   if (finished_) return;
+  if (model_sent_ && link_.over_after_finish(now)) {  // as a vehicle's (VehicleRole::on_time)
+    log("mission over: the server has been silent for " + std::to_string(link_.silent_for(now)) +
+        " s since this node sent its zone model");
+    out.send(Bye{address(), config_.boot});
+    finished_ = true;
+    return;
+  }
   if (!link_.tick(now, out, &failure_)) {
     log(failure_);
     finished_ = true;

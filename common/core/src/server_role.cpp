@@ -57,9 +57,10 @@ bool ServerRole::node_expected(int zone) const {
 // say so; none sent since the plan counts as not yet), the server sends them the guidance the
 // node starts from (its zone guidance: the zone's centre, the exploration's uncertainty maximum,
 // the sub-swarm's best). A node joining over a slow radio link took 100 s after the plan; its
-// zone's vehicles, with their last guidance from before the plan, tripped their failsafe.
+// zone's vehicles, with their last guidance from before the plan, tripped their failsafe. A node
+// declared lost before it guided keeps its stand-in until the server takes the zone over.
 bool ServerRole::stands_in_for(int zone) const {
-  if (config_.lockstep || !node_expected(zone)) return false;
+  if (config_.lockstep || !mission_.federated() || zone >= num_zones() || hosted_zones_.count(zone)) return false;
   const std::vector<int>& assignment = server_.zone_plan().assignment;
   for (int v = 0; v < static_cast<int>(assignment.size()); ++v) {
     if (assignment[v] != zone || !alive({RoleKind::kVehicle, v})) continue;
@@ -917,8 +918,9 @@ void ServerRole::publish_guidance(std::int64_t stamp, Outbox& out, const std::se
       if (interim != (standing_in_.count(g.swarm) > 0)) {
         if (interim) standing_in_.insert(g.swarm);
         else standing_in_.erase(g.swarm);
-        log("zone " + std::to_string(g.swarm) +
-            (interim ? ": the server guides its vehicles until its node does" : ": its node guides its vehicles"));
+        if (!hosted_zones_.count(g.swarm))  // else host_zone() said the server learns it now
+          log("zone " + std::to_string(g.swarm) +
+              (interim ? ": the server guides its vehicles until its node does" : ": its node guides its vehicles"));
       }
       continue;
     }

@@ -417,6 +417,15 @@ void VehicleRole::lockstep_answer(double now, Outbox& out) {
 
 void VehicleRole::on_time(double now, Outbox& out) {
   if (finished_) return;
+  if (finish_answered_ && outbox_.empty() && agent_->state().done && link_.over_after_finish(now)) {
+    // Over a slow radio the server's SHUTDOWN (repeated for protocol.bye_s) can miss a boat;
+    // the boat then waited server_gone_s and ended with an error, its mission long complete.
+    log("mission over: the server has been silent for " + std::to_string(link_.silent_for(now)) +
+        " s since this vehicle answered FINISH; " + std::to_string(taken_) + " samples taken, all acknowledged");
+    out.send(Bye{address(), config_.boot});
+    finished_ = true;
+    return;
+  }
   if (!link_.tick(now, out, &failure_)) {
     log(failure_);
     finished_ = true;

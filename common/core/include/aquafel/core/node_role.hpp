@@ -76,6 +76,7 @@ class NodeRole : public Role {
   std::optional<PlanMsg> plan_;
   std::optional<ExplorationData> data_;
   std::optional<Command> cmd_;              ///< the latest command
+  bool model_sent_ = false;  ///< its zone model answered FINISH: nothing left to send
   std::int64_t answered_ = -1;              ///< tick of the last answered command
   FitReport last_report_;
   std::vector<VehicleState> states_;        ///< latest state per vehicle

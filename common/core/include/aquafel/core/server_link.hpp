@@ -57,6 +57,12 @@ class ServerLink {
     }
     return true;
   }
+  /// How long the server has been silent.
+  double silent_for(double now) const { return now - heard_; }
+  /// After this role's last answer of the mission (FINISH answered, nothing left to send): the
+  /// server, silent for a lease since, has ended (its SHUTDOWN was lost on a slow link) or is
+  /// down with everything from this role journaled. True when the role should end, not fail.
+  bool over_after_finish(double now) const { return now - heard_ > pc_.lease_s; }
   double next_wake() const { return std::min(last_sent_ + pc_.heartbeat_s, welcomed_ ? kNever : next_hello_); }
   bool welcomed() const { return welcomed_; }
   /// 0 until the first Welcome.
