@@ -47,6 +47,21 @@ struct LoneVehicle {
     auto agent = std::make_unique<VehicleAgent>(id, at, keeper, vehicle_config(m, id), 1, sensor);
     return std::make_unique<VehicleRole>(id, std::move(agent), 4, true, c, nullptr, journal);
   }
+  /// Vehicle 0 at (20.5, 30.5), started and welcomed at time 0 by server boot 9.
+  std::unique_ptr<VehicleRole> welcomed(const VehicleRoleConfig& c, Outbox& out) {
+    auto v = role(0, {20.5, 30.5}, c);
+    v->start(0.0, out);
+    v->on_message(Welcome{{RoleKind::kVehicle, 0}, 1, 9, 0, false, false, {}, {}}, 0.0, out);
+    return v;
+  }
+  /// The fleet's exploration guidance with every target at `at`.
+  Guidance fleet_guidance(Vec2 at) const {
+    Guidance g;
+    g.swarm = -1;
+    g.coeff = m.explore;
+    g.gbest = g.max_mean = g.max_uncertainty = at;
+    return g;
+  }
 };
 
 /// One mission on the in-memory bus with faults; what the server and the vehicles report.
@@ -479,16 +494,11 @@ TEST(Faults, RealTimeVehicleHeldStillByItsSwarmIsDoneWhereItIs) {
     c.time_scale = 50.0;
     c.guidance_timeout_s = 30.0;
     c.stall_steps = stall_steps;
-    const auto role = lone.role(0, {20.5, 30.5}, c);
-    VehicleRole& v = *role;
     Outbox out;
-    v.start(0.0, out);
-    v.on_message(Welcome{{RoleKind::kVehicle, 0}, 1, 9, 0, false, false, {}, {}}, 0.0, out);
-    Guidance g;
-    g.swarm = -1;
-    g.coeff = lone.m.explore;
+    const auto role = lone.welcomed(c, out);
+    VehicleRole& v = *role;
+    Guidance g = lone.fleet_guidance(v.agent().state().position);
     g.inertia = 0.0;
-    g.gbest = g.max_mean = g.max_uncertainty = v.agent().state().position;
     bool done = false;
     for (int i = 0; i < 20000 && !done; ++i) {  // 200 s of wall time: 10,000 mission s
       const double now = 0.01 * i;
@@ -521,15 +531,10 @@ TEST(Faults, RealTimeVehicleEndsWhenTheServerFallsSilentAfterItsFinishAnswer) {
   c.guidance_timeout_s = 1e6;
   c.protocol.lease_s = 4.0;
   c.protocol.server_gone_s = 500.0;
-  const auto role = lone.role(0, {20.5, 30.5}, c);
-  VehicleRole& v = *role;
   Outbox out;
-  v.start(0.0, out);
-  v.on_message(Welcome{{RoleKind::kVehicle, 0}, 1, 9, 0, false, false, {}, {}}, 0.0, out);
-  Guidance g;
-  g.swarm = -1;
-  g.coeff = lone.m.explore;
-  g.max_mean = g.max_uncertainty = g.gbest = {40.5, 60.5};
+  const auto role = lone.welcomed(c, out);
+  VehicleRole& v = *role;
+  Guidance g = lone.fleet_guidance({40.5, 60.5});
   double now = 0.0;
   for (int i = 0; i < 20000 && !v.agent().state().done; ++i) {
     now = 0.01 * i;

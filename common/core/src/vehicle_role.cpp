@@ -169,22 +169,15 @@ void VehicleRole::on_guidance(const GuidanceMsg& g, double now, Outbox& out) {
     // The server's stand-in for zone k's node, held only until that node's own guidance comes
     // (which replaces it: another source); it takes nothing over.
     if (!federated_ || k < 0 || server_zones_.count(k) || node_guides(k)) return;
-    auto& slot = guidance_[k];
-    auto& source = guidance_source_[k];
-    const std::pair<int, std::uint32_t> from{g.learner, g.boot};
-    if (source != from || g.tick >= slot.first || slot.second.version == 0) {
-      slot = {g.tick, g.guidance};
-      source = from;
+  } else {
+    if (federated_ && exploiting_ && k >= 0 && g.learner < 0 && !server_zones_.count(k)) {
+      std::set<int> zones = server_zones_;
+      zones.insert(k);
+      set_server_zones(zones, now, out);
     }
-    return;
+    const int current = federated_ && k >= 0 && !server_zones_.count(k) ? k : -1;
+    if (g.learner != current) return;  // a lost node's last words, or a stood-down learner
   }
-  if (federated_ && exploiting_ && k >= 0 && g.learner < 0 && !server_zones_.count(k)) {
-    std::set<int> zones = server_zones_;
-    zones.insert(k);
-    set_server_zones(zones, now, out);
-  }
-  const int current = federated_ && k >= 0 && !server_zones_.count(k) ? k : -1;
-  if (g.learner != current) return;  // a lost node's last words, or a stood-down learner
   auto& slot = guidance_[k];
   auto& source = guidance_source_[k];
   const std::pair<int, std::uint32_t> from{g.learner, g.boot};
