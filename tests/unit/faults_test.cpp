@@ -569,6 +569,45 @@ TEST(Faults, RealTimeVehicleEndsWhenTheServerFallsSilentAfterItsFinishAnswer) {
   EXPECT_TRUE(bye);
 }
 
+// The same for a zone node once it has sent its zone model (FINISH): after lease_s of the
+// server's silence it ends with a Bye and no failure; before that it waits.
+TEST(Faults, RealTimeNodeEndsWhenTheServerFallsSilentAfterItSentItsModel) {
+  const ZonePlan plan = clean_run().plan;
+  ASSERT_GE(plan.zones.size(), 1);
+  NodeRoleConfig c;
+  c.lockstep = false;
+  c.protocol.lease_s = 4.0;
+  c.protocol.server_gone_s = 500.0;
+  const MissionConfig m = mission();
+  NodeRole node(lake().map, m, 0, c);
+  Outbox out;
+  node.start(0.0, out);
+  node.on_message(Welcome{{RoleKind::kNode, 0}, c.boot, 9, 0, true, false, {}, {}}, 0.0, out);
+  node.on_message(PlanMsg{5, plan}, 0.1, out);
+  node.on_message(ExplorationData{ExplorationData::kEveryZone, 5, {}}, 0.1, out);
+  ASSERT_TRUE(node.active()) << "the node did not start its zone: no test";
+  Command finish;
+  finish.tick = 77;
+  finish.kind = CommandKind::kFinish;
+  finish.count = Command::kCollectModels;
+  out.clear();
+  node.on_message(finish, 1.0, out);
+  node.on_time(1.0, out);
+  bool model = false;
+  for (const auto& msg : out.messages())
+    if (const auto* zm = std::get_if<ZoneModelMsg>(msg.get())) model |= zm->tick == 77;
+  ASSERT_TRUE(model) << "no zone model for FINISH: no test";
+  out.clear();
+  node.on_time(4.0, out);
+  EXPECT_FALSE(node.finished()) << "ended before lease_s of silence";
+  node.on_time(5.5, out);
+  EXPECT_TRUE(node.finished());
+  EXPECT_EQ(node.failure(), "");
+  bool bye = false;
+  for (const auto& msg : out.messages()) bye |= std::get_if<Bye>(msg.get()) != nullptr;
+  EXPECT_TRUE(bye);
+}
+
 // Real time: a restarted vehicle's mission clock goes on from its first boot's (journaled), so
 // its samples' clock, and the drifting field it reads, do not start again from 0; a vehicle the
 // server does not know (a new mission) starts a new clock.
