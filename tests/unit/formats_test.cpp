@@ -53,6 +53,22 @@ class FormatsOnDisk : public ::testing::Test {
   fs::path dir_;
 };
 
+// A truth from a JSONL file's line keeps that line's peaks (it is not generated from the
+// line's seed), and the seed names it (the run's record and the truth figure's title).
+TEST_F(FormatsOnDisk, ATruthFromAFileLineIsNamedByItsSeedAndNotGenerated) {
+  const std::string truths = write("truths.jsonl",
+                                   "{\"vehicles\": 4, \"seed\": 11, \"peaks\": [{\"x\": 1, \"y\": 2, \"c\": 3}]}\n"
+                                   "{\"vehicles\": 4, \"seed\": 12, \"peaks\": [{\"x\": 5, \"y\": 6, \"c\": 7}]}\n");
+  const Scenario s = parse_scenario(
+      "name: t\nmap: pond.csv\nvehicles: 4\nplanner: aquafel_federated\ntruth: {file: " + truths + ", seed_line: 12}\n",
+      (dir_ / "s.yaml").string());
+  ASSERT_EQ(s.peaks.size(), 1u);
+  EXPECT_EQ(s.peaks[0].x, 5);
+  EXPECT_FALSE(s.truth_seed.has_value());
+  ASSERT_TRUE(s.truth_file_seed.has_value());
+  EXPECT_EQ(*s.truth_file_seed, 12u);
+}
+
 TEST(OccupancyCsv, ParsesRowsAsYAndColumnsAsX) {
   const LakeMap m = parse_occupancy_csv("0,1,1\r\n1,1,0\n\n0,0,1\n", "maps/lake.csv", 50.0);
   EXPECT_EQ(m.width(), 3);
@@ -267,6 +283,11 @@ TEST(Scenario, RadioBudgetTimersAreReadAndChecked) {
   const std::string pace =
       error_of([] { parse_scenario(scenario_text() + "protocol: {join_interval_s: -1}\n", "s.yaml"); });
   EXPECT_TRUE(contains(pace, "join_interval_s must be in 0..600 s")) << pace;
+  const Scenario radio = parse_scenario(scenario_text() + "protocol: {bye_s: 60, answer_s: 40}\n", "s.yaml");
+  EXPECT_DOUBLE_EQ(radio.protocol.bye_s, 60.0);
+  EXPECT_DOUBLE_EQ(radio.protocol.answer_s, 40.0);
+  const std::string bye = error_of([] { parse_scenario(scenario_text() + "protocol: {bye_s: 0}\n", "s.yaml"); });
+  EXPECT_TRUE(contains(bye, "bye_s must be a positive number of seconds")) << bye;
   const std::string ann = error_of([] { parse_scenario(scenario_text() + "dds: {announcement_s: 0}\n", "s.yaml"); });
   EXPECT_TRUE(contains(ann, "dds.announcement_s must be in 0.1..600 s")) << ann;
   EXPECT_EQ(d.dds.heartbeat_ms, 20);

@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     tools::RunRecord rec;
     rec.planner = mission.planner;
-    rec.seed = sc.truth_seed.value_or(mission.seed);
+    rec.seed = sc.truth_seed.value_or(sc.truth_file_seed.value_or(mission.seed));  // the truth's seed where known
     rec.run_seed = mission.seed;
     nlohmann::json j;
     j["scenario"] = sc.name;

@@ -282,6 +282,7 @@ void parse_truth(Ctx& c, const YAML::Node& t, const std::string& w, const std::f
       for (const auto& r : load_truths_jsonl(path))
         if (r.vehicles == vehicles && (want == 0 || r.seed == want)) {
           ts.peaks = r.peaks;
+          ts.file_seed = r.seed;
           break;
         }
       if (ts.peaks.empty()) c.add(t, "no ground truth for " + std::to_string(vehicles) + " vehicles in " + path);
@@ -296,6 +297,7 @@ void parse_truth(Ctx& c, const YAML::Node& t, const std::string& w, const std::f
 void set_first_truth(Scenario& s, const TruthSpec& t) {
   s.peaks = t.peaks;
   s.truth_seed = t.seed;
+  s.truth_file_seed = t.file_seed;
   s.truth_scale = t.scale;
   s.truth_grid_path = t.grid_path;
   s.truth_drift = t.drift;
@@ -494,12 +496,13 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   }
   if (root["protocol"].IsDefined()) {
     const auto p = root["protocol"];
-    check_keys(c, p, "protocol", {"heartbeat_s", "lease_s", "join_lease_s", "join_interval_s", "bye_s"});
+    check_keys(c, p, "protocol", {"heartbeat_s", "lease_s", "join_lease_s", "join_interval_s", "bye_s", "answer_s"});
     get(c, p, "heartbeat_s", &s.protocol.heartbeat_s, "protocol");
     get(c, p, "lease_s", &s.protocol.lease_s, "protocol");
     const bool join_lease = get(c, p, "join_lease_s", &s.protocol.join_lease_s, "protocol");
     get(c, p, "join_interval_s", &s.protocol.join_interval_s, "protocol");
     get(c, p, "bye_s", &s.protocol.bye_s, "protocol");
+    get(c, p, "answer_s", &s.protocol.answer_s, "protocol");
     if (!join_lease) s.protocol.join_lease_s = std::max(s.protocol.join_lease_s, s.protocol.lease_s);
     for (const auto& problem : s.protocol.validate()) c.add(p, "protocol: " + problem);
   }

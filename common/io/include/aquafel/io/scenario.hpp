@@ -70,7 +70,8 @@ struct FaultSpec {
 /// One ground truth as a scenario gives it (`truth:` or a parameter's `truth:`).
 struct TruthSpec {
   std::vector<ShekelPeak> peaks;
-  std::optional<std::uint64_t> seed;
+  std::optional<std::uint64_t> seed;  ///< generate.seed: the truth is generated from it
+  std::optional<std::uint64_t> file_seed;  ///< a JSONL file's line: its seed (names the truth only)
   double scale = 1.0;
   std::string grid_path;
   struct Drift {
@@ -88,6 +89,7 @@ struct Scenario {
   /// Ground truth: explicit peaks, generated (seed), a JSONL file line, or a grid CSV.
   std::vector<ShekelPeak> peaks;
   std::optional<std::uint64_t> truth_seed;
+  std::optional<std::uint64_t> truth_file_seed;  ///< TruthSpec::file_seed of the first truth
   /// truth.generate.scale: peaks sized for a grid `scale` times coarser (c x scale^2, inlet
   /// radius x scale), e.g. 10 on 10 m cells for the paper's 100 m peaks.
   double truth_scale = 1.0;
