@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <tuple>
 
 #include "aquafel/core/bus.hpp"
 #include "aquafel/core/metrics.hpp"
@@ -89,6 +91,8 @@ struct Harness {
   MissionRoleHooks extra;  ///< role configuration hooks (real time, boots)
   /// Every sample taken: vehicle, sample, the vehicle's mission time (optional).
   std::function<void(int, const Sample&, double)> on_sample;
+  /// Every message published (optional; InMemoryBus::on_publish).
+  std::function<void(const Address&, const Message&, double)> on_publish;
 
   double progress() const {  // leading vehicle's distance / budget
     auto* s = bus ? dynamic_cast<ServerRole*>(bus->role({RoleKind::kServer, 0})) : nullptr;
@@ -110,6 +114,7 @@ struct Harness {
     TruthSensor sensor(l.truth);
     InMemoryBus b(seed, faults);
     bus = &b;
+    b.on_publish = on_publish;
     Outcome o;
     ServerRole* server = nullptr;
     MissionRoleHooks hooks = extra;
@@ -895,6 +900,64 @@ TEST(Faults, RealTimeServerGuidesAZoneUntilItsNodeGuides) {
   }
   EXPECT_TRUE(began);
   EXPECT_TRUE(ended);
+}
+
+// Real time: a sample its learner has not acknowledged is resent after resend_s, the wait
+// doubling up to resend_max_s. Over DDS each resend is one more sample in the vehicle's
+// transient-local history, which a zone node that matches late gets at once: resent every second
+// to a node that joined 150 s after the plan over a 64 kbit/s radio, one vehicle's samples never
+// got through (docs/benchmarks.md, "64 kbit/s vehicle links"). Here node 1 is cut off until 30 s
+// of bus time after the switch (1500 mission s) while the server's interim guidance keeps its
+// zone's vehicles sampling: each sample goes to it a few times in that gap, not once a second,
+// and every one is learned once the node is back.
+TEST(Faults, RealTimeResendsToAnAbsentNodeBackOff) {
+  Harness probe;
+  probe.faults.delay_s = 0.001;
+  probe.extra = realtime();
+  const Outcome clean = probe.run();
+  ASSERT_TRUE(clean.finished) << clean.failure;
+  ASSERT_GT(clean.switch_s, 0.0);
+
+  Harness h;
+  h.faults.delay_s = 0.001;
+  h.extra = realtime();
+  h.protocol.join_lease_s = 120.0;  // the node is late, not lost
+  const double until = clean.switch_s + 30.0;
+  h.faults.partitions.push_back({{RoleKind::kNode, 1}, 0.0, until});
+  std::map<std::tuple<int, std::uint32_t, std::uint64_t>, std::vector<double>> sent;  // to node 1, bus s
+  h.on_publish = [&sent](const Address& from, const Message& m, double now) {
+    const auto* s = std::get_if<SampleMsg>(&m);
+    if (from.role == RoleKind::kVehicle && s && s->learner == 1) sent[{from.id, s->sample.boot, s->sample.seq}].push_back(now);
+  };
+  const Outcome o = h.run();
+  ASSERT_TRUE(o.finished) << o.failure;
+  expect_none_lost(o);
+  for (const auto& e : o.result.events) ADD_FAILURE() << to_string(e.peer) << " " << e.what;
+  ASSERT_FALSE(sent.empty()) << "no sample for node 1: no test";
+  const ProtocolConfig& pc = h.protocol;
+  const int doublings = static_cast<int>(std::ceil(std::log2(pc.resend_max_s / pc.resend_s)));
+  int long_waits = 0;
+  for (const auto& [key, times] : sent) {
+    std::vector<double> in_gap;
+    for (double t : times)
+      if (t < until) in_gap.push_back(t);
+    if (in_gap.size() < 2) continue;
+    const double span = in_gap.back() - in_gap.front();
+    // The first send, the doublings up to the cap, then one per resend_max_s (plus a wake's slack).
+    EXPECT_LE(static_cast<double>(in_gap.size()), 2.0 + doublings + span / pc.resend_max_s)
+        << "vehicle " << std::get<0>(key) << " sample " << std::get<2>(key) << ": " << in_gap.size()
+        << " sends in " << span << " s";
+    for (std::size_t i = 2; i < in_gap.size(); ++i)
+      EXPECT_GE(in_gap[i] - in_gap[i - 1], std::min(in_gap[i - 1] - in_gap[i - 2], pc.resend_max_s) - 0.06)
+          << "vehicle " << std::get<0>(key) << " sample " << std::get<2>(key) << ": the wait shrank";
+    long_waits += span > 2.0 * pc.resend_max_s;
+    if (std::getenv("AQUAFEL_TEST_LOG")) {
+      std::fprintf(stderr, "v%d s%llu:", std::get<0>(key), static_cast<unsigned long long>(std::get<2>(key)));
+      for (double t : times) std::fprintf(stderr, " %.2f", t);
+      std::fprintf(stderr, "\n");
+    }
+  }
+  EXPECT_GT(long_waits, 0) << "no sample waited long for node 1: no test";
 }
 
 // Real time: a zone node that never joins is lost after its join lease, and the server takes

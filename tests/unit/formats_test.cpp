@@ -288,6 +288,12 @@ TEST(Scenario, RadioBudgetTimersAreReadAndChecked) {
   EXPECT_DOUBLE_EQ(radio.protocol.answer_s, 40.0);
   const std::string bye = error_of([] { parse_scenario(scenario_text() + "protocol: {bye_s: 0}\n", "s.yaml"); });
   EXPECT_TRUE(contains(bye, "bye_s must be a positive number of seconds")) << bye;
+  const Scenario backoff = parse_scenario(scenario_text() + "protocol: {resend_s: 2, resend_max_s: 60}\n", "s.yaml");
+  EXPECT_DOUBLE_EQ(backoff.protocol.resend_s, 2.0);
+  EXPECT_DOUBLE_EQ(backoff.protocol.resend_max_s, 60.0);
+  const std::string resend =
+      error_of([] { parse_scenario(scenario_text() + "protocol: {resend_s: 10, resend_max_s: 5}\n", "s.yaml"); });
+  EXPECT_TRUE(contains(resend, "resend_max_s must be >= resend_s")) << resend;
   const std::string ann = error_of([] { parse_scenario(scenario_text() + "dds: {announcement_s: 0}\n", "s.yaml"); });
   EXPECT_TRUE(contains(ann, "dds.announcement_s must be in 0.1..600 s")) << ann;
   EXPECT_EQ(d.dds.heartbeat_ms, 20);

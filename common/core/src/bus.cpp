@@ -37,6 +37,7 @@ void InMemoryBus::publish(const Address& from, Outbox& out, double now) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (const MessagePtr& m : out.messages()) {
     ++stats_.published;
+    if (on_publish) on_publish(from, *m, now);
     for (auto& [to, slot] : slots_) {
       if (to == from || slot.gone) continue;
       if (partitioned(from, now) || partitioned(to, now) || withheld(from, *m, now)) {

@@ -71,6 +71,8 @@ std::vector<std::string> ProtocolConfig::validate() const {
   positive(answer_s, "answer_s");
   positive(retry_s, "retry_s");
   positive(retry_max_s, "retry_max_s");
+  positive(resend_s, "resend_s");
+  positive(resend_max_s, "resend_max_s");
   positive(join_s, "join_s");
   positive(server_gone_s, "server_gone_s");
   positive(node_takeover_s, "node_takeover_s");
@@ -80,6 +82,7 @@ std::vector<std::string> ProtocolConfig::validate() const {
   if (p.empty() && lease_s <= 2 * heartbeat_s) p.push_back("lease_s must exceed two heartbeat periods");
   if (p.empty() && join_lease_s < lease_s) p.push_back("join_lease_s must be >= lease_s");
   if (p.empty() && retry_max_s < retry_s) p.push_back("retry_max_s must be >= retry_s");
+  if (p.empty() && resend_max_s < resend_s) p.push_back("resend_max_s must be >= resend_s");
   return p;
 }
 

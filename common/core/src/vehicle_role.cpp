@@ -74,7 +74,7 @@ void VehicleRole::start(double now, Outbox& out) {
     };
     const HeldSamples held = held_in(*journal_, recovered, &clock_origin_);
     for (const auto& [key, h] : held)
-      if (key.first != config_.boot) outbox_[key] = Pending{h.sample, h.learner, -kNever};
+      if (key.first != config_.boot) outbox_[key] = Pending{h.sample, h.learner, -kNever, config_.protocol.resend_s};
     if (!outbox_.empty()) log("resending " + std::to_string(outbox_.size()) + " samples of earlier boots");
   }
   link_.start(now, out);
@@ -115,7 +115,7 @@ void VehicleRole::take_and_send(std::int64_t tick, double now, Outbox& out) {
     w.put(s);
     journal_->append(w.str());
   }
-  outbox_[{s.boot, s.seq}] = Pending{s, l, now};
+  outbox_[{s.boot, s.seq}] = Pending{s, l, now, config_.protocol.resend_s};
   if (l >= 0 || (exploiting_ && federated_)) zone_samples_.push_back(s);
   last_sample_ = s;
   last_sample_dist_ = agent_->state().distance;
@@ -129,10 +129,11 @@ void VehicleRole::resend(double now, Outbox& out, bool all) {
   int budget = all ? 1 << 30 : 64;
   for (auto& [seq, p] : outbox_) {
     if (budget <= 0) break;
-    if (!all && now - p.sent < config_.resend_s) continue;
+    if (!all && now - p.sent < p.wait) continue;
     // A sample of the zone follows its zone's learner (the server after a take-over).
     p.learner = learner_of(p);
     p.sent = now;
+    p.wait = all ? config_.protocol.resend_s : std::min(2.0 * p.wait, config_.protocol.resend_max_s);
     out.send(SampleMsg{p.learner, p.sample});
     --budget;
   }
@@ -149,7 +150,7 @@ void VehicleRole::set_server_zones(const std::set<int>& zones, double now, Outbo
   if (!moved) return;
   log("zone " + std::to_string(k) + " is learned by the server now: resending its samples");
   for (const Sample& s : zone_samples_) {
-    outbox_[{s.boot, s.seq}] = Pending{s, -1, now};
+    outbox_[{s.boot, s.seq}] = Pending{s, -1, now, config_.protocol.resend_s};
     out.send(SampleMsg{-1, s});
   }
 }
@@ -427,8 +428,8 @@ void VehicleRole::on_time(double now, Outbox& out) {
   if (link_.welcomed()) resend(now, out, false);
   if (!config_.lockstep && started_) realtime_time(now, out);
   next_wake_ = link_.next_wake();
-  if (!outbox_.empty()) next_wake_ = std::min(next_wake_, now + config_.resend_s);
-  if (!config_.lockstep && reported_done_ && finish_tick_ < 0) next_wake_ = std::min(next_wake_, done_state_at_ + config_.resend_s);
+  if (!outbox_.empty()) next_wake_ = std::min(next_wake_, now + config_.protocol.resend_s);
+  if (!config_.lockstep && reported_done_ && finish_tick_ < 0) next_wake_ = std::min(next_wake_, done_state_at_ + config_.protocol.resend_s);
   if (!config_.lockstep && started_ && !agent_->state().done) {
     const double step_wall = t0_ + next_step_ / config_.time_scale;
     next_wake_ = std::min(next_wake_, std::max(step_wall, now + 1e-3));
@@ -486,7 +487,7 @@ void VehicleRole::realtime_time(double now, Outbox& out) {
   if (agent_->state().done) {
     // Repeated until FINISH comes: the server ends the mission on every vehicle's done state,
     // and one lost state left a real-time mission running forever (the in-memory bus at 20 %).
-    if (!reported_done_ || (finish_tick_ < 0 && now - done_state_at_ >= config_.resend_s)) {
+    if (!reported_done_ || (finish_tick_ < 0 && now - done_state_at_ >= config_.protocol.resend_s)) {
       if (!reported_done_) ++tick_;
       send_state(out);
       reported_done_ = true;

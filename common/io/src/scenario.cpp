@@ -496,13 +496,16 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   }
   if (root["protocol"].IsDefined()) {
     const auto p = root["protocol"];
-    check_keys(c, p, "protocol", {"heartbeat_s", "lease_s", "join_lease_s", "join_interval_s", "bye_s", "answer_s"});
+    check_keys(c, p, "protocol", {"heartbeat_s", "lease_s", "join_lease_s", "join_interval_s", "bye_s", "answer_s",
+                                         "resend_s", "resend_max_s"});
     get(c, p, "heartbeat_s", &s.protocol.heartbeat_s, "protocol");
     get(c, p, "lease_s", &s.protocol.lease_s, "protocol");
     const bool join_lease = get(c, p, "join_lease_s", &s.protocol.join_lease_s, "protocol");
     get(c, p, "join_interval_s", &s.protocol.join_interval_s, "protocol");
     get(c, p, "bye_s", &s.protocol.bye_s, "protocol");
     get(c, p, "answer_s", &s.protocol.answer_s, "protocol");
+    get(c, p, "resend_s", &s.protocol.resend_s, "protocol");
+    get(c, p, "resend_max_s", &s.protocol.resend_max_s, "protocol");
     if (!join_lease) s.protocol.join_lease_s = std::max(s.protocol.join_lease_s, s.protocol.lease_s);
     for (const auto& problem : s.protocol.validate()) c.add(p, "protocol: " + problem);
   }

@@ -75,6 +75,8 @@ class InMemoryBus {
   const Stats& stats() const { return stats_; }
   /// Called after every event (fault conditions, observers).
   std::function<void(double now)> after_event;
+  /// Called for every message a role publishes, before the faults decide who gets it (observers).
+  std::function<void(const Address& from, const Message& m, double now)> on_publish;
 
  private:
   struct Slot {

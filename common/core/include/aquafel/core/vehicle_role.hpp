@@ -37,7 +37,6 @@ struct VehicleRoleConfig {
   double cell_size_m = 100.0;
   double guidance_timeout_s = 30;  ///< real time, mission s: older guidance -> hold position
   double hold_sample_s = 10.0;     ///< real time, mission s: sampling period while holding
-  double resend_s = 1.0;           ///< unacknowledged samples are resent after this (wall s)
   std::size_t outbox_limit = 20000;///< samples kept for resending; when full, sampling pauses
   double length_scale = 1.0;       ///< real time: the sampling rule's length-scale before a fit
   double lambda = 0.375;
@@ -103,6 +102,7 @@ class VehicleRole : public Role {
     Sample sample;
     int learner = -1;
     double sent = 0.0;
+    double wait = 0.0;  ///< resent when unacknowledged this long (backs off: ProtocolConfig::resend_s)
   };
   int swarm() const;
   int learner() const;  ///< where this vehicle's samples go now
