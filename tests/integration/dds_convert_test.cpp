@@ -296,7 +296,7 @@ TEST(DdsConvert, ModelMalformedThrows) {
 /// What a zone node hands over: the values encoded and decoded in the core, the codes kept.
 ZoneModel node_encoded(ZoneModel m, ModelCoding c) {
   m.coding = c;
-  m.relative = c.encoding == ModelEncoding::kQ8Delta;
+  m.relative = relative_encoding(c.encoding);
   m.mean_code = encode_grid(m.mean, c.encoding);
   m.std_code = encode_grid(m.stddev, c.encoding);
   m.mean = decode_grid(m.mean_code);
@@ -351,6 +351,50 @@ TEST(DdsConvert, CompactModelsDeliverTheNodesValuesExactly) {
   ZoneModel nan = raw;
   nan.mean[7] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(to_idl(nan, ModelCoding{ModelEncoding::kQ8, true}), std::invalid_argument);
+}
+
+// p8-delta travels as the zone node's codes, and arrives as codes only: decoding needs the cells'
+// places on the lake map, which the server's core has (MissionServer::decode_codes), not the edge.
+TEST(DdsConvert, P8DeltaTravelsAsCodesForTheServersCoreToDecode) {
+  const LakeMap map(60, 60, std::vector<std::uint8_t>(3600, 1), 100.0);
+  ZoneModel m = make_model(3000);  // rows of 37 cells, 5 apart: left and upper neighbours exist
+  const GridNeighbours nb = grid_neighbours(map, m.cells);
+  for (const char* spelling : {"p8-delta", "p8-delta+deflate"}) {
+    ModelCoding c;
+    ASSERT_TRUE(parse_model_coding(spelling, &c));
+    ZoneModel node = m;
+    node.coding = c;
+    node.relative = true;
+    node.mean_code = encode_grid(m.mean, c.encoding, &nb);
+    node.std_code = encode_grid(m.stddev, c.encoding, &nb);
+    node.mean = decode_grid(node.mean_code, &nb);
+    node.stddev = decode_grid(node.std_code, &nb);
+    aquafel_idl::ModelGrid w = to_idl(node, c, 1, 4);
+    EXPECT_EQ(w.encoding(), aquafel_idl::P8_DELTA_MEAN_STD);
+    const ZoneModel r = from_idl(w);
+    EXPECT_TRUE(r.relative);
+    EXPECT_EQ(r.cells, node.cells);
+    EXPECT_TRUE(r.mean.empty() && r.stddev.empty()) << spelling;
+    EXPECT_EQ(r.mean_code.bytes, node.mean_code.bytes) << spelling;
+    EXPECT_EQ(r.std_code.scale, node.std_code.scale);
+    EXPECT_EQ(decode_grid(r.mean_code, &nb), node.mean) << spelling;  // bit for bit the node's
+    EXPECT_EQ(decode_grid(r.std_code, &nb), node.stddev) << spelling;
+    if (c.deflate) {
+      aquafel_idl::ModelGrid f32 = to_idl(m, ModelEncoding::kFloat32);
+      EXPECT_LT(4 * serialized_size(w), serialized_size(f32)) << spelling;
+    }
+    // A code 0 (outside -127..127) or a negative scale is refused at the edge.
+    aquafel_idl::ModelGrid bad = to_idl(node, ModelCoding{c.encoding, false}, 1, 4);
+    bad.payload()[5] = 0;
+    EXPECT_THROW(from_idl(bad), std::invalid_argument);
+    bad = to_idl(node, ModelCoding{c.encoding, false}, 1, 4);
+    bad.mean_scale(-1.0);
+    EXPECT_THROW(from_idl(bad), std::invalid_argument);
+  }
+  // The edge cannot make p8-delta codes itself (it has no map).
+  ZoneModel values_only = m;
+  values_only.relative = true;
+  EXPECT_THROW(to_idl(values_only, ModelCoding{ModelEncoding::kP8Delta, true}), std::invalid_argument);
 }
 
 // Several water parameters: every further parameter's grid travels in the model's encoding and

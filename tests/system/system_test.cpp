@@ -133,7 +133,7 @@ TEST(DistributedRun, SpareVehicleExploresUnderTheServerAsInProcess) {
 }
 
 TEST(DistributedRun, CompactZoneModelsMatchInProcessRun) {
-  // A non-default model encoding (q8; the default q8-delta+deflate runs in the test above): the
+  // A non-default model encoding (q8; the default p8-delta+deflate runs in the test above): the
   // zone nodes quantise in the core, so DDS delivers what the in-memory bus does.
   const Outcome d = run_twins("../tests/system/data/ypacarai-4asv-federated-q8.yaml", "fed-q8", 156, 0).distributed;
   ASSERT_EQ(d.exit_code, 0);

@@ -842,10 +842,7 @@ TEST(Faults, RealTimeFleetMovesOffTogether) {
 // samples go to the node all the same, and none is lost. The hand-over is measured first on a
 // clean run (the switch's bus time), then withheld from before the switch.
 TEST(Faults, RealTimeServerGuidesAZoneUntilItsNodeGuides) {
-  Harness probe;
-  probe.faults.delay_s = 0.001;
-  probe.extra = realtime();
-  const Outcome clean = probe.run();
+  const Outcome clean = realtime_clean_run();
   ASSERT_TRUE(clean.finished) << clean.failure;
   ASSERT_GT(clean.switch_s, 0.0);
   for (const auto& [v, n] : clean.failsafe_trips) EXPECT_EQ(n, 0) << "clean run, vehicle " << v;
@@ -911,10 +908,7 @@ TEST(Faults, RealTimeServerGuidesAZoneUntilItsNodeGuides) {
 // zone's vehicles sampling: each sample goes to it a few times in that gap, not once a second,
 // and every one is learned once the node is back.
 TEST(Faults, RealTimeResendsToAnAbsentNodeBackOff) {
-  Harness probe;
-  probe.faults.delay_s = 0.001;
-  probe.extra = realtime();
-  const Outcome clean = probe.run();
+  const Outcome clean = realtime_clean_run();
   ASSERT_TRUE(clean.finished) << clean.failure;
   ASSERT_GT(clean.switch_s, 0.0);
 

@@ -29,7 +29,8 @@ std::vector<double> round_trip(const std::vector<double>& v, ModelEncoding e) {
 }
 
 TEST(ModelEncoding, SpellingsParseAndPrintBack) {
-  for (const char* s : {"f64", "f32", "f16", "q8", "q8-delta", "q8+deflate", "q8-delta+deflate", "f32+deflate"}) {
+  for (const char* s : {"f64", "f32", "f16", "q8", "q8-delta", "p8-delta", "q8+deflate", "q8-delta+deflate",
+                        "p8-delta+deflate", "f32+deflate"}) {
     ModelCoding c;
     ASSERT_TRUE(parse_model_coding(s, &c)) << s;
     EXPECT_EQ(to_string(c), s);
@@ -37,7 +38,7 @@ TEST(ModelEncoding, SpellingsParseAndPrintBack) {
   ModelCoding c{ModelEncoding::kQ8, true};
   for (const char* s : {"", "q4", "+deflate", "q8+zlib", "Q8", "q8 "}) EXPECT_FALSE(parse_model_coding(s, &c)) << s;
   EXPECT_EQ(c, (ModelCoding{ModelEncoding::kQ8, true}));  // untouched
-  EXPECT_EQ(MissionConfig{}.model_coding, (ModelCoding{ModelEncoding::kQ8Delta, true}));  // the default
+  EXPECT_EQ(MissionConfig{}.model_coding, (ModelCoding{ModelEncoding::kP8Delta, true}));  // the default
 }
 
 TEST(ModelEncoding, FloatsRoundTripWithinTheirPrecision) {
@@ -168,7 +169,9 @@ TEST(ModelEncoding, Q8DeltaAddsBackTheSameExplorationModel) {
     return node.model(false);
   };
   const ZoneModel exact = zone_model(ModelEncoding::kFloat64);
-  const ZoneModel delta = zone_model(ModelEncoding::kQ8Delta);
+  for (ModelEncoding e : {ModelEncoding::kQ8Delta, ModelEncoding::kP8Delta}) {
+  SCOPED_TRACE(to_string(e));
+  const ZoneModel delta = zone_model(e);
   ASSERT_FALSE(exact.cells.empty());
   EXPECT_FALSE(exact.relative);
   EXPECT_TRUE(delta.relative);
@@ -187,6 +190,94 @@ TEST(ModelEncoding, Q8DeltaAddsBackTheSameExplorationModel) {
   }
   // current_mean (the checkpoints) resolves the same way.
   EXPECT_EQ(server.current_mean({delta}), mean);
+  // Over DDS a p8-delta model arrives as codes only (the edge has no map): the server decodes
+  // the node's values, bit for bit; q8-delta arrives decoded and is left alone.
+  ZoneModel codes = delta;
+  codes.mean.clear();
+  codes.stddev.clear();
+  EXPECT_EQ(server.decode_codes(codes), "");
+  if (predictive(e)) {
+    EXPECT_EQ(codes.mean, delta.mean);
+    EXPECT_EQ(codes.stddev, delta.stddev);
+    ZoneModel broken = delta;
+    broken.mean.clear();
+    broken.mean_code.bytes.pop_back();
+    EXPECT_NE(server.decode_codes(broken).find("does not decode"), std::string::npos);
+  } else {
+    EXPECT_TRUE(codes.mean.empty());
+  }
+  }
+}
+
+// p8-delta on a smooth field: every value within half its step, and the step far finer than q8's
+// (the field's range / 255), because a cell is predicted from its decoded neighbours.
+TEST(ModelEncoding, P8ErrorIsAtMostHalfAStepAndFinerThanQ8OnSmoothFields) {
+  const LakeMap map = square_lake();
+  std::vector<int> cells;
+  for (int i = 0; i < map.num_water(); ++i) cells.push_back(i);
+  const GridNeighbours nb = grid_neighbours(map, cells);
+  ASSERT_EQ(nb.at.size(), cells.size());
+  auto field = [&](double cx, double cy, double width, bool step_edge) {
+    std::vector<double> v;
+    for (int i : cells) {
+      const Cell c = map.water_cells()[static_cast<std::size_t>(i)];
+      const double r2 = (c.x - cx) * (c.x - cx) + (c.y - cy) * (c.y - cy);
+      v.push_back(0.4 * std::exp(-r2 / (2 * width * width)) - 0.05 + (step_edge && c.x > cx ? 0.3 : 0.0));
+    }
+    return v;
+  };
+  for (bool edge : {false, true}) {
+    SCOPED_TRACE(edge ? "with a step" : "smooth");
+    const std::vector<double> v = field(9.0, 11.0, 4.0, edge);
+    const EncodedGrid g = encode_grid(v, ModelEncoding::kP8Delta, &nb);
+    EXPECT_EQ(g.bytes.size(), v.size());
+    EXPECT_EQ(g.offset, 0.0);
+    const EncodedGrid q = encode_grid(v, ModelEncoding::kQ8);
+    if (!edge) EXPECT_LT(g.scale, q.scale / 4) << "p8 " << g.scale << ", q8 " << q.scale;
+    const auto d = decode_grid(g, &nb);
+    ASSERT_EQ(d.size(), v.size());
+    for (std::size_t j = 0; j < v.size(); ++j) EXPECT_LE(std::abs(d[j] - v[j]), 0.5 * g.scale * (1 + 1e-9) + 1e-15) << j;
+  }
+  // A zone's cells (a subset, in water order) have neighbours only among themselves, before them.
+  std::vector<int> zone;
+  for (int i = 0; i < map.num_water(); i += 3) zone.push_back(i);
+  const GridNeighbours zn = grid_neighbours(map, zone);
+  for (std::size_t j = 0; j < zone.size(); ++j)
+    for (int k : zn.at[j]) EXPECT_LT(k, static_cast<int>(j));
+}
+
+TEST(ModelEncoding, P8EdgeCases) {
+  const LakeMap map = square_lake();
+  const std::vector<int> cells = {0, 1, 2, 3};
+  const GridNeighbours nb = grid_neighbours(map, cells);
+  // Without the cells' places, or with another grid's, p8-delta neither encodes nor decodes.
+  EXPECT_THROW(encode_grid({0.1, 0.2, 0.3, 0.4}, ModelEncoding::kP8Delta), std::invalid_argument);
+  EXPECT_THROW(encode_grid({0.1, 0.2}, ModelEncoding::kP8Delta, &nb), std::invalid_argument);
+  const EncodedGrid g = encode_grid({0.1, 0.2, 0.3, 0.4}, ModelEncoding::kP8Delta, &nb);
+  EXPECT_THROW(decode_grid(g), std::invalid_argument);
+  // Zero (no difference from the exploration model): scale 0, exact. A constant: one step is the
+  // first value (predicted 0), every other value is predicted exactly. Empty: nothing.
+  const EncodedGrid z = encode_grid(std::vector<double>(4, 0.0), ModelEncoding::kP8Delta, &nb);
+  EXPECT_EQ(z.scale, 0.0);
+  EXPECT_EQ(decode_grid(z, &nb), std::vector<double>(4, 0.0));
+  const EncodedGrid c = encode_grid(std::vector<double>(4, 0.25), ModelEncoding::kP8Delta, &nb);
+  EXPECT_NEAR(c.scale, 0.25 / 127, 1e-15);
+  for (double x : decode_grid(c, &nb)) EXPECT_NEAR(x, 0.25, 1e-15);
+  GridNeighbours none;
+  EXPECT_TRUE(encode_grid({}, ModelEncoding::kP8Delta, &none).bytes.empty());
+  // Non-finite values, malformed codes and cells off the map are refused.
+  EXPECT_THROW(encode_grid({0.1, std::nan(""), 0.3, 0.4}, ModelEncoding::kP8Delta, &nb), std::invalid_argument);
+  EncodedGrid bad = g;
+  bad.bytes[1] = 0;
+  EXPECT_THROW(decode_grid(bad, &nb), std::invalid_argument);
+  bad = g;
+  bad.scale = -1;
+  EXPECT_THROW(decode_grid(bad, &nb), std::invalid_argument);
+  bad = g;
+  bad.offset = 1;
+  EXPECT_THROW(decode_grid(bad, &nb), std::invalid_argument);
+  EXPECT_THROW(grid_neighbours(map, {map.num_water()}), std::out_of_range);
+  EXPECT_THROW(grid_neighbours(map, {-1}), std::out_of_range);
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "aquafel/core/model_encoding.hpp"
 
+#include "aquafel/core/map.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -31,6 +33,88 @@ To bits_of(From x) {
   return t;
 }
 
+
+// ---- p8-delta -------------------------------------------------------------------------------
+
+void check_neighbours(const GridNeighbours* nb, std::size_t n, const char* what) {
+  if (!nb) throw std::invalid_argument(std::string(what) + ": p8-delta needs the grid's cells on the map (grid_neighbours)");
+  if (nb->at.size() != n)
+    throw std::invalid_argument(std::string(what) + ": p8-delta neighbours of " + std::to_string(nb->at.size()) +
+                                " cells for a grid of " + std::to_string(n));
+  for (std::size_t j = 0; j < n; ++j)
+    for (int k : nb->at[j])
+      if (k >= static_cast<int>(j) || k < -1)
+        throw std::invalid_argument(std::string(what) + ": p8-delta neighbour " + std::to_string(k) + " of value " +
+                                    std::to_string(j) + " does not come before it");
+}
+
+/// p8-delta's prediction of value j from the values decoded before it.
+double predict(const std::vector<double>& d, const GridNeighbours& nb, std::size_t j) {
+  const auto [l, u, ul] = nb.at[j];
+  if (l >= 0 && u >= 0 && ul >= 0) return d[l] + d[u] - d[ul];
+  if (l >= 0) return d[l];
+  if (u >= 0) return d[u];
+  return j > 0 ? d[j - 1] : 0.0;
+}
+
+constexpr int kP8Max = 127;
+constexpr int kP8Zero = 128;
+
+/// Closed-loop coding at `step`: false if a prediction error needed a code beyond +-127.
+bool code_predictive(const std::vector<double>& v, const GridNeighbours& nb, double step, std::vector<std::uint8_t>& out) {
+  out.assign(v.size(), static_cast<std::uint8_t>(kP8Zero));
+  std::vector<double> d(v.size());
+  for (std::size_t j = 0; j < v.size(); ++j) {
+    const double p = predict(d, nb, j);
+    const double c = step > 0 ? std::nearbyint((v[j] - p) / step) : 0.0;
+    if (!(std::abs(c) <= kP8Max)) return false;
+    out[j] = static_cast<std::uint8_t>(kP8Zero + static_cast<int>(c));
+    d[j] = p + step * c;
+  }
+  return true;
+}
+
+EncodedGrid encode_predictive(const std::vector<double>& v, const GridNeighbours* nb) {
+  check_neighbours(nb, v.size(), "encode_grid");
+  EncodedGrid g;
+  g.encoding = ModelEncoding::kP8Delta;
+  double worst = 0.0;  // the largest prediction error from the exact values
+  for (std::size_t j = 0; j < v.size(); ++j) {
+    if (!std::isfinite(v[j]))
+      throw std::invalid_argument("encode_grid: p8-delta needs finite values (value " + std::to_string(j) + " is " +
+                                  std::to_string(v[j]) + ")");
+    worst = std::max(worst, std::abs(v[j] - predict(v, *nb, j)));
+  }
+  if (!std::isfinite(worst)) throw std::invalid_argument("encode_grid: p8-delta cannot span the grid's values");
+  if (worst == 0.0) {  // a constant (or empty) grid: every code 0
+    g.bytes.assign(v.size(), static_cast<std::uint8_t>(kP8Zero));
+    return g;
+  }
+  // The decoded values feed the predictions, so an error can exceed the exact one by a few steps:
+  // grow the step until no code clips (each value then within step / 2).
+  double step = worst / kP8Max;
+  for (int tries = 0; !code_predictive(v, *nb, step, g.bytes); ++tries) {
+    if (tries == 60) throw std::invalid_argument("encode_grid: p8-delta found no step that codes the grid");
+    step *= 1.25;
+  }
+  g.scale = step;
+  return g;
+}
+
+std::vector<double> decode_predictive(const EncodedGrid& g, const GridNeighbours* nb) {
+  check_neighbours(nb, g.bytes.size(), "decode_grid");
+  if (!std::isfinite(g.scale) || g.scale < 0 || g.offset != 0.0)
+    throw std::invalid_argument("decode_grid: p8-delta needs a finite scale >= 0 and offset 0 (offset " +
+                                std::to_string(g.offset) + ", scale " + std::to_string(g.scale) + ")");
+  std::vector<double> d(g.bytes.size());
+  for (std::size_t j = 0; j < d.size(); ++j) {
+    const int c = static_cast<int>(g.bytes[j]) - kP8Zero;
+    if (c < -kP8Max) throw std::invalid_argument("decode_grid: p8-delta code 0 at value " + std::to_string(j) + " (codes are 1..255)");
+    d[j] = predict(d, *nb, j) + g.scale * c;
+  }
+  return d;
+}
+
 }  // namespace
 
 const char* to_string(ModelEncoding e) {
@@ -40,6 +124,7 @@ const char* to_string(ModelEncoding e) {
     case ModelEncoding::kFloat16: return "f16";
     case ModelEncoding::kQ8: return "q8";
     case ModelEncoding::kQ8Delta: return "q8-delta";
+    case ModelEncoding::kP8Delta: return "p8-delta";
   }
   return "?";
 }
@@ -48,7 +133,7 @@ std::string to_string(ModelCoding c) { return std::string(to_string(c.encoding))
 
 bool parse_model_encoding(const std::string& s, ModelEncoding* out) {
   for (ModelEncoding e : {ModelEncoding::kFloat64, ModelEncoding::kFloat32, ModelEncoding::kFloat16,
-                          ModelEncoding::kQ8, ModelEncoding::kQ8Delta})
+                          ModelEncoding::kQ8, ModelEncoding::kQ8Delta, ModelEncoding::kP8Delta})
     if (s == to_string(e)) {
       *out = e;
       return true;
@@ -71,7 +156,8 @@ std::size_t bytes_per_value(ModelEncoding e) {
     case ModelEncoding::kFloat32: return 4;
     case ModelEncoding::kFloat16: return 2;
     case ModelEncoding::kQ8:
-    case ModelEncoding::kQ8Delta: return 1;
+    case ModelEncoding::kQ8Delta:
+    case ModelEncoding::kP8Delta: return 1;
   }
   return 1;
 }
@@ -114,7 +200,8 @@ double from_half(std::uint16_t h) {
   return sign * std::ldexp(static_cast<double>(1024 + mant), exp - 25);
 }
 
-EncodedGrid encode_grid(const std::vector<double>& values, ModelEncoding encoding) {
+EncodedGrid encode_grid(const std::vector<double>& values, ModelEncoding encoding, const GridNeighbours* neighbours) {
+  if (encoding == ModelEncoding::kP8Delta) return encode_predictive(values, neighbours);
   EncodedGrid g;
   g.encoding = encoding;
   g.bytes.reserve(values.size() * bytes_per_value(encoding));
@@ -136,7 +223,8 @@ EncodedGrid encode_grid(const std::vector<double>& values, ModelEncoding encodin
       for (double v : values) put_le(g.bytes, to_half(v));
       return g;
     case ModelEncoding::kQ8:
-    case ModelEncoding::kQ8Delta: break;
+    case ModelEncoding::kQ8Delta:
+    case ModelEncoding::kP8Delta: break;
   }
   if (values.empty()) return g;
   double lo = values[0], hi = values[0];
@@ -162,7 +250,7 @@ EncodedGrid encode_grid(const std::vector<double>& values, ModelEncoding encodin
   return g;
 }
 
-std::vector<double> decode_grid(const EncodedGrid& g) {
+std::vector<double> decode_grid(const EncodedGrid& g, const GridNeighbours* neighbours) {
   const std::size_t w = bytes_per_value(g.encoding);
   if (g.bytes.size() % w != 0)
     throw std::invalid_argument(std::string("decode_grid: ") + std::to_string(g.bytes.size()) + " bytes are not whole " +
@@ -182,12 +270,39 @@ std::vector<double> decode_grid(const EncodedGrid& g) {
       return v;
     case ModelEncoding::kQ8:
     case ModelEncoding::kQ8Delta: break;
+    case ModelEncoding::kP8Delta: return decode_predictive(g, neighbours);
   }
   if (!std::isfinite(g.offset) || !std::isfinite(g.scale) || g.scale < 0)
     throw std::invalid_argument("decode_grid: q8 needs a finite offset and a finite scale >= 0 (offset " +
                                 std::to_string(g.offset) + ", scale " + std::to_string(g.scale) + ")");
   for (std::size_t i = 0; i < n; ++i) v[i] = g.offset + g.scale * static_cast<double>(p[i]);
   return v;
+}
+
+}  // namespace aquafel
+
+namespace aquafel {
+
+GridNeighbours grid_neighbours(const LakeMap& map, const std::vector<int>& cells) {
+  std::vector<int> position(static_cast<std::size_t>(map.num_water()), -1);
+  for (std::size_t j = 0; j < cells.size(); ++j) {
+    if (cells[j] < 0 || cells[j] >= map.num_water())
+      throw std::out_of_range("grid_neighbours: cell " + std::to_string(cells[j]) + " is not a water cell of the map");
+    position[static_cast<std::size_t>(cells[j])] = static_cast<int>(j);
+  }
+  GridNeighbours nb;
+  nb.at.resize(cells.size());
+  const auto& wc = map.water_cells();
+  for (std::size_t j = 0; j < cells.size(); ++j) {
+    const Cell c = wc[static_cast<std::size_t>(cells[j])];
+    auto at = [&](int dx, int dy) {
+      const int w = map.water_index(Cell{c.x + dx, c.y + dy});
+      const int k = w >= 0 ? position[static_cast<std::size_t>(w)] : -1;
+      return k < static_cast<int>(j) ? k : -1;
+    };
+    nb.at[j] = {at(-1, 0), at(0, -1), at(-1, -1)};
+  }
+  return nb;
 }
 
 }  // namespace aquafel

@@ -322,7 +322,7 @@ Step MissionServer::end_check_interval() {
 
 void MissionServer::switch_phase() {
   switch_samples_ = central_->num_samples();
-  if (config_.federated() && config_.model_coding.encoding == ModelEncoding::kQ8Delta) {
+  if (config_.federated() && relative_encoding(config_.model_coding.encoding)) {
     // q8-delta's reference (resolved()) now, while the zone nodes compute theirs.
     exploration_model(*map_, config_.gp, central_samples_, reference_mean_, reference_sd_);
     reference_of_ = central_samples_.size();
@@ -411,6 +411,24 @@ ZoneModel MissionServer::resolved(const ZoneModel& m) {
   for (std::size_t k = 0; k < z.extra.size(); ++k) absolute(z.extra[k].mean, z.extra[k].stddev, k + 1);
   z.relative = false;
   return z;
+}
+
+std::string MissionServer::decode_codes(ZoneModel& m) const {
+  if (!predictive(m.coding.encoding) || !m.mean.empty() || m.cells.empty()) return "";
+  try {
+    const GridNeighbours nb = grid_neighbours(*map_, m.cells);
+    auto decode = [&nb](std::vector<double>& mean, std::vector<double>& sd, const EncodedGrid& mc, const EncodedGrid& sc) {
+      mean = decode_grid(mc, &nb);
+      sd = decode_grid(sc, &nb);
+    };
+    decode(m.mean, m.stddev, m.mean_code, m.std_code);
+    for (ModelLayer& l : m.extra) decode(l.mean, l.stddev, l.mean_code, l.std_code);
+  } catch (const std::exception& e) {
+    m.mean.clear();
+    m.stddev.clear();
+    return "zone " + std::to_string(m.zone) + "'s p8-delta model does not decode on this map: " + e.what();
+  }
+  return "";
 }
 
 void MissionServer::on_zone_model(const ZoneModel& in) {

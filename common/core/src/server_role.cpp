@@ -356,7 +356,12 @@ void ServerRole::handle(const Message& m, double now, Outbox& out) {
     hear({RoleKind::kNode, k}, now);
     if (pending_.active && pending_.cmd.kind == CommandKind::kFinish && zm->tick == pending_.cmd.tick &&
         !hosted_zones_.count(k)) {
-      pending_.models[k] = zm->model;
+      ZoneModel model = zm->model;
+      if (const std::string problem = server_.decode_codes(model); !problem.empty()) {
+        log(problem + ": refused");
+        return;
+      }
+      pending_.models[k] = std::move(model);
       pending_.learned[k] = zm->learned;
       pending_.refused[k] = zm->refused;
     }

@@ -43,8 +43,8 @@ void ZoneNode::on_plan(const ZonePlan& plan) {
       config_.targets_in_safe_area ? WaterKeeper(*map_, config_.projection).safe_subset(cells_) : cells_;
   learner_ = std::make_unique<Learner>(*map_, config_.gp, region);
   for (const Sample& s : prior_) learner_->add(s);
-  if (config_.model_coding.encoding == ModelEncoding::kQ8Delta) {
-    // q8-delta's reference now (one fit), not at FINISH, where it would delay the lock-step answer.
+  if (relative_encoding(config_.model_coding.encoding)) {
+    // q8-delta's (p8-delta's) reference now (one fit), not at FINISH, where it would delay the lock-step answer.
     exploration_model(*map_, config_.gp, prior_, reference_mean_, reference_sd_);
     reference_of_ = prior_.size();
     has_reference_ = true;
@@ -140,7 +140,7 @@ void ZoneNode::encode(ZoneModel& z) {
   const ModelCoding c = config_.model_coding;
   z.coding = c;
   if (c.encoding == ModelEncoding::kFloat64) return;
-  if (c.encoding == ModelEncoding::kQ8Delta) {
+  if (relative_encoding(c.encoding)) {
     if (!has_reference_ || reference_of_ != prior_.size()) {
       exploration_model(*map_, config_.gp, prior_, reference_mean_, reference_sd_);
       reference_of_ = prior_.size();
@@ -156,11 +156,14 @@ void ZoneNode::encode(ZoneModel& z) {
     for (std::size_t k = 0; k < z.extra.size(); ++k) relative(z.extra[k].mean, z.extra[k].stddev, k + 1);
     z.relative = true;
   }
+  GridNeighbours nb;
+  if (predictive(c.encoding)) nb = grid_neighbours(*map_, z.cells);
+  const GridNeighbours* on_map = predictive(c.encoding) ? &nb : nullptr;
   auto code = [&](std::vector<double>& mean, std::vector<double>& sd, EncodedGrid& mc, EncodedGrid& sc) {
-    mc = encode_grid(mean, c.encoding);
-    sc = encode_grid(sd, c.encoding);
-    mean = decode_grid(mc);
-    sd = decode_grid(sc);
+    mc = encode_grid(mean, c.encoding, on_map);
+    sc = encode_grid(sd, c.encoding, on_map);
+    mean = decode_grid(mc, on_map);
+    sd = decode_grid(sc, on_map);
   };
   code(z.mean, z.stddev, z.mean_code, z.std_code);
   for (ModelLayer& l : z.extra) code(l.mean, l.stddev, l.mean_code, l.std_code);

@@ -283,6 +283,7 @@ aquafel_idl::ModelEncoding idl_encoding(ModelEncoding e) {
     case ModelEncoding::kFloat16: return aquafel_idl::FLOAT16_MEAN_STD;
     case ModelEncoding::kQ8: return aquafel_idl::Q8_MEAN_STD;
     case ModelEncoding::kQ8Delta: return aquafel_idl::Q8_DELTA_MEAN_STD;
+    case ModelEncoding::kP8Delta: return aquafel_idl::P8_DELTA_MEAN_STD;
   }
   return aquafel_idl::FLOAT32_MEAN_STD;
 }
@@ -290,6 +291,7 @@ aquafel_idl::ModelEncoding idl_encoding(ModelEncoding e) {
 /// The node's codes when they are of this encoding and size, else the values encoded now.
 EncodedGrid codes_of(const EncodedGrid& kept, const std::vector<double>& values, ModelEncoding e) {
   if (kept.encoding == e && kept.bytes.size() == values.size() * bytes_per_value(e)) return kept;
+  if (predictive(e)) throw std::invalid_argument("to_idl(ZoneModel): p8-delta needs the zone node's codes (ZoneNode::model)");
   return encode_grid(values, e);
 }
 
@@ -401,7 +403,7 @@ void put_values(G& o, const std::vector<double>& mean, const std::vector<double>
   const EncodedGrid mc = codes_of(mean_code, mean, e), sc = codes_of(std_code, sd, e);
   std::vector<std::uint8_t> payload = mc.bytes;
   payload.insert(payload.end(), sc.bytes.begin(), sc.bytes.end());
-  if (coding.deflate && quantized(e)) {
+  if (coding.deflate && quantized(e) && !predictive(e)) {
     difference_filter(payload.data(), mc.bytes.size());
     difference_filter(payload.data() + mc.bytes.size(), sc.bytes.size());
   }
@@ -450,7 +452,7 @@ void get_values(const G& m, std::size_t n, ModelCoding coding, const std::vector
   if (bytes.size() != expected)
     bad(what + ": " + to_string(e) + " payload of " + std::to_string(bytes.size()) + " bytes, " + std::to_string(n) +
         " cells need " + std::to_string(expected));
-  if (coding.deflate && quantized(e)) {
+  if (coding.deflate && quantized(e) && !predictive(e)) {
     undo_difference_filter(bytes.data(), n);
     undo_difference_filter(bytes.data() + n, n);
   }
@@ -462,6 +464,17 @@ void get_values(const G& m, std::size_t n, ModelCoding coding, const std::vector
     mean_code.scale = m.mean_scale();
     std_code.offset = m.std_offset();
     std_code.scale = m.std_scale();
+  }
+  if (predictive(e)) {  // decoded on the map by the server's core (MissionServer::decode_codes)
+    if (!std::isfinite(mean_code.scale) || mean_code.scale < 0 || !std::isfinite(std_code.scale) || std_code.scale < 0 ||
+        mean_code.offset != 0.0 || std_code.offset != 0.0)
+      bad(what + ": p8-delta needs finite scales >= 0 and offsets 0");
+    for (const EncodedGrid* g : {&mean_code, &std_code})
+      for (std::uint8_t b : g->bytes)
+        if (b == 0) bad(what + ": p8-delta codes are 1..255, got 0");
+    mean.clear();
+    sd.clear();
+    return;
   }
   try {
     mean = decode_grid(mean_code);
@@ -482,9 +495,9 @@ aquafel_idl::ModelGrid to_idl(const ZoneModel& m, ModelCoding coding, std::uint6
   if (m.extra.size() > kMaxModelLayers)
     throw std::invalid_argument("to_idl(ZoneModel): more than " + std::to_string(kMaxModelLayers) + " further parameters");
   const ModelEncoding e = coding.encoding;
-  if (m.relative != (e == ModelEncoding::kQ8Delta))
-    throw std::invalid_argument(m.relative ? std::string("to_idl(ZoneModel): a relative (q8-delta) model cannot travel as ") + to_string(e)
-                                           : "to_idl(ZoneModel): q8-delta needs the zone node's relative model");
+  if (m.relative != relative_encoding(e))
+    throw std::invalid_argument(m.relative ? std::string("to_idl(ZoneModel): a relative (q8-delta, p8-delta) model cannot travel as ") + to_string(e)
+                                           : std::string("to_idl(ZoneModel): ") + to_string(e) + " needs the zone node's relative model");
   aquafel_idl::ModelGrid o;
   o.zone(m.zone);
   o.version(version);
@@ -521,6 +534,7 @@ ModelEncoding encoding_of(const aquafel_idl::ModelGrid& m) {
     case aquafel_idl::FLOAT16_MEAN_STD: return ModelEncoding::kFloat16;
     case aquafel_idl::Q8_MEAN_STD: return ModelEncoding::kQ8;
     case aquafel_idl::Q8_DELTA_MEAN_STD: return ModelEncoding::kQ8Delta;
+    case aquafel_idl::P8_DELTA_MEAN_STD: return ModelEncoding::kP8Delta;
   }
   bad("ModelGrid: unknown encoding " + std::to_string(static_cast<unsigned>(m.encoding())));
 }
@@ -560,7 +574,7 @@ ZoneModel from_idl(const aquafel_idl::ModelGrid& m) {
     o.cells = decode_runs(m.cell_runs(), m.cell_count());
   }
   o.coding = ModelCoding{e, m.deflated()};
-  o.relative = e == ModelEncoding::kQ8Delta;
+  o.relative = relative_encoding(e);
   get_values(m, n, o.coding, stream, at, o.mean, o.stddev, o.mean_code, o.std_code, "ModelGrid");
   for (std::size_t k = 0; k < m.extra().size(); ++k) {
     const aquafel_idl::ModelLayerGrid& g = m.extra()[k];

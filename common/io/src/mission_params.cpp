@@ -161,8 +161,8 @@ const std::vector<MissionParam>& table() {
        AQ_NUMBER(gp.drift_max)},
       // --- the zone models on the wire (issue 10)
       {"model_encoding", "mission", T::kChoice, "", 0, 0,
-       {"f32", "f16", "q8", "q8-delta", "f64", "f32+deflate", "f16+deflate", "q8+deflate", "q8-delta+deflate",
-        "f64+deflate"},
+       {"f32", "f16", "q8", "q8-delta", "p8-delta", "f64", "f32+deflate", "f16+deflate", "q8+deflate",
+        "q8-delta+deflate", "p8-delta+deflate", "f64+deflate"},
        "zone models on the wire (docs/benchmarks.md, Compact zone models)",
        [](MissionConfig& m, const ParamValue& v) { parse_model_coding(v.text, &m.model_coding); },
        [](const MissionConfig& m, double) { return to_string(m.model_coding); }},

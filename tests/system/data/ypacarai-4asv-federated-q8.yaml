@@ -1,4 +1,4 @@
-# The default scenario with another zone-model encoding than the default q8-delta+deflate (issue
+# The default scenario with another zone-model encoding than the default p8-delta+deflate (issue
 # 10 goal 4): plain q8. The zone nodes apply the loss in the core, so the distributed run equals
 # the in-process one bit for bit.
 name: ypacarai-4asv-federated-q8

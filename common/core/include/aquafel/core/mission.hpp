@@ -120,10 +120,11 @@ struct MissionConfig {
   FusionMode fusion = FusionMode::kReplace;
   bool zone_models_whole_lake = false;  ///< zone nodes report their model on every water cell
   /// How zone models travel (scenario mission.model_encoding): f32 (float32 mean/std, the former
-  /// default), f16, q8, q8-delta, f64, each optionally "+deflate" (model_encoding.hpp). The zone
-  /// node applies the encoding's loss, so every transport delivers the same values. Default
-  /// q8-delta+deflate: >= 4x smaller than f32 at < 0.1 % lake-MSE cost (docs/benchmarks.md).
-  ModelCoding model_coding{ModelEncoding::kQ8Delta, true};
+  /// default), f16, q8, q8-delta, p8-delta, f64, each optionally "+deflate" (model_encoding.hpp).
+  /// The zone node applies the encoding's loss, so every transport delivers the same values.
+  /// Default p8-delta+deflate: 4.4-16x smaller than f32 at no lake-MSE cost, and no peak-error
+  /// cost where q8-delta's step cost 13 % (docs/benchmarks.md, "Compact zone models").
+  ModelCoding model_coding{ModelEncoding::kP8Delta, true};
   ProjectionConfig projection;
   GpConfig gp;
   double lawnmower_step = 2.0;         ///< cells per iteration (lane spacing)

@@ -12,6 +12,17 @@
 ///   q8-delta  q8 of the difference from the exploration model the server already has (the zone
 ///             node computes the same model from the same exploration data); the server adds it
 ///             back (MissionServer::on_zone_model).
+///   p8-delta  the same difference, coded predictively in 1 B per value: each cell is predicted
+///             from the cells decoded before it on the lake's grid (left + above - above-left when
+///             all three are in the grid, else left, else above, else the previous cell in the
+///             grid's order, else 0), and the prediction's error is sent as a code c in -127..127
+///             (byte c + 128): value = prediction + scale * c. The scale starts at the largest
+///             prediction error / 127 and grows until no code clips, so the error is <= scale / 2
+///             at every cell. A smooth model's prediction errors are far smaller than its range:
+///             on the paper's lake the step was 2-20x finer than q8-delta's, and q8-delta's step
+///             cost the 4-vehicle peak error 13 % (docs/benchmarks.md). Decoding needs the cells'
+///             places on the map (grid_neighbours): the server's core decodes it.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -19,7 +30,7 @@
 
 namespace aquafel {
 
-enum class ModelEncoding { kFloat64, kFloat32, kFloat16, kQ8, kQ8Delta };
+enum class ModelEncoding { kFloat64, kFloat32, kFloat16, kQ8, kQ8Delta, kP8Delta };
 
 /// The mission's choice (MissionConfig::model_coding): an encoding, optionally deflated (zlib) on
 /// the wire. Spelled "f32", "f16", "q8", "q8-delta", "f64", with "+deflate" appended for deflate.
@@ -36,8 +47,25 @@ bool parse_model_encoding(const std::string& s, ModelEncoding* out);
 bool parse_model_coding(const std::string& s, ModelCoding* out);
 /// Bytes per value of an encoding's codes (q8-delta: 1).
 std::size_t bytes_per_value(ModelEncoding e);
-/// q8 and q8-delta: codes with a scale and offset.
-inline bool quantized(ModelEncoding e) { return e == ModelEncoding::kQ8 || e == ModelEncoding::kQ8Delta; }
+/// q8, q8-delta and p8-delta: codes with a scale (and an offset: q8, q8-delta).
+inline bool quantized(ModelEncoding e) {
+  return e == ModelEncoding::kQ8 || e == ModelEncoding::kQ8Delta || e == ModelEncoding::kP8Delta;
+}
+/// q8-delta and p8-delta: the values are differences from the exploration model.
+inline bool relative_encoding(ModelEncoding e) { return e == ModelEncoding::kQ8Delta || e == ModelEncoding::kP8Delta; }
+/// p8-delta: the codes are prediction errors over the grid's cells (decoding needs their places).
+inline bool predictive(ModelEncoding e) { return e == ModelEncoding::kP8Delta; }
+
+/// Per value of a grid, the positions (in the grid's order) of its left, upper and upper-left
+/// neighbours on the lake's grid, -1 where that cell is not in the grid or comes later: what
+/// p8-delta predicts from.
+struct GridNeighbours {
+  std::vector<std::array<int, 3>> at;  ///< {left, above, above-left}
+};
+class LakeMap;
+/// The neighbours of a grid whose values lie on `cells` (water indices of `map`), in that order.
+/// Throws std::out_of_range for a cell that is not a water index of the map.
+GridNeighbours grid_neighbours(const LakeMap& map, const std::vector<int>& cells);
 
 /// One grid's codes: `bytes` holds bytes_per_value(encoding) bytes per value, little-endian;
 /// offset and scale are used by q8 / q8-delta only (0 otherwise).
@@ -53,10 +81,13 @@ struct EncodedGrid {
 /// Throws std::invalid_argument for q8 / q8-delta when a value is NaN or infinite (or max - min
 /// overflows). A constant grid
 /// gets scale 0 and every code 0; an empty grid, no bytes and offset = scale = 0.
-EncodedGrid encode_grid(const std::vector<double>& values, ModelEncoding encoding);
+/// p8-delta needs `neighbours` (of the same size as `values`; std::invalid_argument otherwise).
+EncodedGrid encode_grid(const std::vector<double>& values, ModelEncoding encoding,
+                        const GridNeighbours* neighbours = nullptr);
 /// The values of a grid's codes. Throws std::invalid_argument when the bytes do not hold a whole
 /// number of values, or (for q8) when the scale or offset is not finite or the scale is negative.
-std::vector<double> decode_grid(const EncodedGrid& grid);
+/// p8-delta needs `neighbours` of the grid's size (std::invalid_argument otherwise).
+std::vector<double> decode_grid(const EncodedGrid& grid, const GridNeighbours* neighbours = nullptr);
 
 /// IEEE 754 binary16 from a double, round to nearest even (NaN stays NaN, overflow -> inf).
 std::uint16_t to_half(double x);

@@ -87,9 +87,12 @@ class MissionServer {
   std::vector<CurrentEvidence> current_evidence() const;
   const std::vector<Sample>& central_samples() const { return central_samples_; }
 
-  /// A zone node's model (replaces the zone's previous one). A relative (q8-delta) model gets
-  /// the exploration model, computed as the zone nodes do (exploration_model), added back.
+  /// A zone node's model (replaces the zone's previous one). A relative (q8-delta, p8-delta)
+  /// model gets the exploration model, computed as the zone nodes do (exploration_model), added back.
   void on_zone_model(const ZoneModel& m);
+  /// A p8-delta model as the DDS edge delivers it (codes, no values): its values, decoded on
+  /// this mission's map. Empty when done (or nothing to decode), else what is wrong with it.
+  std::string decode_codes(ZoneModel& m) const;
   /// The final water-quality map (mean, std on every water cell) of the first water parameter,
   /// and with several parameters each one's (final_maps: index k = parameter k).
   void final_map(std::vector<double>& mean, std::vector<double>& stddev);
