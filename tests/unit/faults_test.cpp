@@ -906,7 +906,7 @@ TEST(Faults, RealTimeServerGuidesAZoneUntilItsNodeGuides) {
 // got through (docs/benchmarks.md, "64 kbit/s vehicle links"). Here node 1 is cut off until 30 s
 // of bus time after the switch (1500 mission s) while the server's interim guidance keeps its
 // zone's vehicles sampling: each sample goes to it a few times in that gap, not once a second,
-// and every one is learned once the node is back.
+// all of them go again as soon as the node guides, and every one is learned.
 TEST(Faults, RealTimeResendsToAnAbsentNodeBackOff) {
   const Outcome clean = realtime_clean_run();
   ASSERT_TRUE(clean.finished) << clean.failure;
@@ -945,6 +945,11 @@ TEST(Faults, RealTimeResendsToAnAbsentNodeBackOff) {
       EXPECT_GE(in_gap[i] - in_gap[i - 1], std::min(in_gap[i - 1] - in_gap[i - 2], pc.resend_max_s) - 0.06)
           << "vehicle " << std::get<0>(key) << " sample " << std::get<2>(key) << ": the wait shrank";
     long_waits += span > 2.0 * pc.resend_max_s;
+    // Once the node guides again its vehicle sends what waited for it at once, not after the
+    // rest of the backoff's wait (up to resend_max_s).
+    const bool again_soon = std::any_of(times.begin(), times.end(), [&](double t) { return t >= until && t < until + 2.0; });
+    EXPECT_TRUE(again_soon) << "vehicle " << std::get<0>(key) << " sample " << std::get<2>(key)
+                            << ": not resent within 2 s of the node's return";
     if (std::getenv("AQUAFEL_TEST_LOG")) {
       std::fprintf(stderr, "v%d s%llu:", std::get<0>(key), static_cast<unsigned long long>(std::get<2>(key)));
       for (double t : times) std::fprintf(stderr, " %.2f", t);

@@ -212,7 +212,10 @@ TEST(ModelEncoding, Q8DeltaAddsBackTheSameExplorationModel) {
 // p8-delta on a smooth field: every value within half its step, and the step far finer than q8's
 // (the field's range / 255), because a cell is predicted from its decoded neighbours.
 TEST(ModelEncoding, P8ErrorIsAtMostHalfAStepAndFinerThanQ8OnSmoothFields) {
-  const LakeMap map = square_lake();
+  // A square lake, and lakes whose shores cut the rows (an ellipse; an L with a lobe whose first
+  // cells have no left or upper neighbour): the shore's predictions must not set the step.
+  for (const LakeMap& map : {square_lake(), test::ellipse_map(41, 29), test::l_shape_map(30, 24)}) {
+  SCOPED_TRACE(map.name());
   std::vector<int> cells;
   for (int i = 0; i < map.num_water(); ++i) cells.push_back(i);
   const GridNeighbours nb = grid_neighbours(map, cells);
@@ -233,11 +236,20 @@ TEST(ModelEncoding, P8ErrorIsAtMostHalfAStepAndFinerThanQ8OnSmoothFields) {
     EXPECT_EQ(g.bytes.size(), v.size());
     EXPECT_EQ(g.offset, 0.0);
     const EncodedGrid q = encode_grid(v, ModelEncoding::kQ8);
-    if (!edge) EXPECT_LT(g.scale, q.scale / 4) << "p8 " << g.scale << ", q8 " << q.scale;
+    if (!edge) {
+      EXPECT_LT(g.scale, q.scale / 4) << "p8 " << g.scale << ", q8 " << q.scale;
+    }
     const auto d = decode_grid(g, &nb);
     ASSERT_EQ(d.size(), v.size());
     for (std::size_t j = 0; j < v.size(); ++j) EXPECT_LE(std::abs(d[j] - v[j]), 0.5 * g.scale * (1 + 1e-9) + 1e-15) << j;
+    // A least scale (the zone node's std: q8's step) is kept.
+    const EncodedGrid coarse = encode_grid(v, ModelEncoding::kP8Delta, &nb, q.scale);
+    EXPECT_GE(coarse.scale, q.scale);
+    const auto dc = decode_grid(coarse, &nb);
+    for (std::size_t j = 0; j < v.size(); ++j) EXPECT_LE(std::abs(dc[j] - v[j]), 0.5 * coarse.scale * (1 + 1e-9) + 1e-15) << j;
   }
+  }
+  const LakeMap map = square_lake();
   // A zone's cells (a subset, in water order) have neighbours only among themselves, before them.
   std::vector<int> zone;
   for (int i = 0; i < map.num_water(); i += 3) zone.push_back(i);
@@ -261,7 +273,7 @@ TEST(ModelEncoding, P8EdgeCases) {
   EXPECT_EQ(z.scale, 0.0);
   EXPECT_EQ(decode_grid(z, &nb), std::vector<double>(4, 0.0));
   const EncodedGrid c = encode_grid(std::vector<double>(4, 0.25), ModelEncoding::kP8Delta, &nb);
-  EXPECT_NEAR(c.scale, 0.25 / 127, 1e-15);
+  EXPECT_NEAR(c.scale, 0.25 / 125, 1e-15);
   for (double x : decode_grid(c, &nb)) EXPECT_NEAR(x, 0.25, 1e-15);
   GridNeighbours none;
   EXPECT_TRUE(encode_grid({}, ModelEncoding::kP8Delta, &none).bytes.empty());

@@ -48,54 +48,47 @@ void check_neighbours(const GridNeighbours* nb, std::size_t n, const char* what)
                                     std::to_string(j) + " does not come before it");
 }
 
-/// p8-delta's prediction of value j from the values decoded before it.
-double predict(const std::vector<double>& d, const GridNeighbours& nb, std::size_t j) {
-  const auto [l, u, ul] = nb.at[j];
-  if (l >= 0 && u >= 0 && ul >= 0) return d[l] + d[u] - d[ul];
-  if (l >= 0) return d[l];
-  if (u >= 0) return d[u];
-  return j > 0 ? d[j - 1] : 0.0;
+/// p8-delta's prediction of entry j from the entries before it: a + b - c (a -1 term is 0).
+template <class T>
+T predict(const std::vector<T>& d, const GridNeighbours& nb, std::size_t j) {
+  const auto [a, b, c] = nb.at[j];
+  return (a >= 0 ? d[a] : T{0}) + (b >= 0 ? d[b] : T{0}) - (c >= 0 ? d[c] : T{0});
 }
 
 constexpr int kP8Max = 127;
 constexpr int kP8Zero = 128;
+/// Levels stay within 2^52: exact as doubles and in int64, with room for a prediction's sum.
+constexpr double kP8MaxLevel = 4503599627370496.0;
 
-/// Closed-loop coding at `step`: false if a prediction error needed a code beyond +-127.
-bool code_predictive(const std::vector<double>& v, const GridNeighbours& nb, double step, std::vector<std::uint8_t>& out) {
-  out.assign(v.size(), static_cast<std::uint8_t>(kP8Zero));
-  std::vector<double> d(v.size());
-  for (std::size_t j = 0; j < v.size(); ++j) {
-    const double p = predict(d, nb, j);
-    const double c = step > 0 ? std::nearbyint((v[j] - p) / step) : 0.0;
-    if (!(std::abs(c) <= kP8Max)) return false;
-    out[j] = static_cast<std::uint8_t>(kP8Zero + static_cast<int>(c));
-    d[j] = p + step * c;
-  }
-  return true;
-}
-
-EncodedGrid encode_predictive(const std::vector<double>& v, const GridNeighbours* nb) {
+// p8-delta quantises each value to a level, round(value / step), and sends each level's error
+// from its integer prediction: decoding adds integers, so node and server get the same levels on
+// any machine, and value = step * level (one rounding) is within step / 2 of the node's value.
+EncodedGrid encode_predictive(const std::vector<double>& v, const GridNeighbours* nb, double min_scale) {
   check_neighbours(nb, v.size(), "encode_grid");
   EncodedGrid g;
   g.encoding = ModelEncoding::kP8Delta;
-  double worst = 0.0;  // the largest prediction error from the exact values
+  double worst = 0.0, largest = 0.0;  // the largest error of the exact values' prediction, and value
   for (std::size_t j = 0; j < v.size(); ++j) {
     if (!std::isfinite(v[j]))
       throw std::invalid_argument("encode_grid: p8-delta needs finite values (value " + std::to_string(j) + " is " +
                                   std::to_string(v[j]) + ")");
     worst = std::max(worst, std::abs(v[j] - predict(v, *nb, j)));
+    largest = std::max(largest, std::abs(v[j]));
   }
+  g.bytes.assign(v.size(), static_cast<std::uint8_t>(kP8Zero));
+  if (worst == 0.0) return g;  // every value 0 (the first is predicted 0), or an empty grid
   if (!std::isfinite(worst)) throw std::invalid_argument("encode_grid: p8-delta cannot span the grid's values");
-  if (worst == 0.0) {  // a constant (or empty) grid: every code 0
-    g.bytes.assign(v.size(), static_cast<std::uint8_t>(kP8Zero));
-    return g;
-  }
-  // The decoded values feed the predictions, so an error can exceed the exact one by a few steps:
-  // grow the step until no code clips (each value then within step / 2).
-  double step = worst / kP8Max;
-  for (int tries = 0; !code_predictive(v, *nb, step, g.bytes); ++tries) {
-    if (tries == 60) throw std::invalid_argument("encode_grid: p8-delta found no step that codes the grid");
-    step *= 1.25;
+  // A level's prediction error exceeds the exact one (in steps) by at most 2: the rounding of the
+  // level itself and of the three it is predicted from. So worst / 125 never needs more than 127.
+  if (!(std::isfinite(min_scale) && min_scale >= 0))
+    throw std::invalid_argument("encode_grid: p8-delta's least scale must be finite and >= 0");
+  const double step = std::max({worst / (kP8Max - 2), largest / kP8MaxLevel, min_scale});
+  std::vector<std::int64_t> level(v.size());
+  for (std::size_t j = 0; j < v.size(); ++j) level[j] = static_cast<std::int64_t>(std::nearbyint(v[j] / step));
+  for (std::size_t j = 0; j < v.size(); ++j) {
+    const std::int64_t c = level[j] - predict(level, *nb, j);
+    if (c < -kP8Max || c > kP8Max) throw std::logic_error("encode_grid: p8-delta code out of range");
+    g.bytes[j] = static_cast<std::uint8_t>(kP8Zero + c);
   }
   g.scale = step;
   return g;
@@ -106,11 +99,17 @@ std::vector<double> decode_predictive(const EncodedGrid& g, const GridNeighbours
   if (!std::isfinite(g.scale) || g.scale < 0 || g.offset != 0.0)
     throw std::invalid_argument("decode_grid: p8-delta needs a finite scale >= 0 and offset 0 (offset " +
                                 std::to_string(g.offset) + ", scale " + std::to_string(g.scale) + ")");
+  std::vector<std::int64_t> level(g.bytes.size());
   std::vector<double> d(g.bytes.size());
   for (std::size_t j = 0; j < d.size(); ++j) {
     const int c = static_cast<int>(g.bytes[j]) - kP8Zero;
     if (c < -kP8Max) throw std::invalid_argument("decode_grid: p8-delta code 0 at value " + std::to_string(j) + " (codes are 1..255)");
-    d[j] = predict(d, *nb, j) + g.scale * c;
+    level[j] = predict(level, *nb, j) + c;
+    // Codes that no encoder makes could walk a level out of range: refuse them, and any value
+    // that is not finite (a huge scale).
+    d[j] = g.scale * static_cast<double>(level[j]);
+    if (!(std::abs(static_cast<double>(level[j])) <= kP8MaxLevel) || !std::isfinite(d[j]))
+      throw std::invalid_argument("decode_grid: p8-delta value " + std::to_string(j) + " is out of range");
   }
   return d;
 }
@@ -200,8 +199,9 @@ double from_half(std::uint16_t h) {
   return sign * std::ldexp(static_cast<double>(1024 + mant), exp - 25);
 }
 
-EncodedGrid encode_grid(const std::vector<double>& values, ModelEncoding encoding, const GridNeighbours* neighbours) {
-  if (encoding == ModelEncoding::kP8Delta) return encode_predictive(values, neighbours);
+EncodedGrid encode_grid(const std::vector<double>& values, ModelEncoding encoding, const GridNeighbours* neighbours,
+                        double min_scale) {
+  if (encoding == ModelEncoding::kP8Delta) return encode_predictive(values, neighbours, min_scale);
   EncodedGrid g;
   g.encoding = encoding;
   g.bytes.reserve(values.size() * bytes_per_value(encoding));
@@ -300,7 +300,31 @@ GridNeighbours grid_neighbours(const LakeMap& map, const std::vector<int>& cells
       const int k = w >= 0 ? position[static_cast<std::size_t>(w)] : -1;
       return k < static_cast<int>(j) ? k : -1;
     };
-    nb.at[j] = {at(-1, 0), at(0, -1), at(-1, -1)};
+    const int l = at(-1, 0), u = at(0, -1), ul = at(-1, -1);
+    if (l >= 0 && u >= 0 && ul >= 0) {
+      nb.at[j] = {l, u, ul};  // the plane through the three
+      continue;
+    }
+    // On a shore: the line through two cells in a row or a column, else the nearest cell before
+    // it within 3 cells (a lobe's first cell: up-right, further along the row above, ...), else
+    // the previous cell in the grid's order.
+    const int ll = at(-2, 0), uu = at(0, -2);
+    if (l >= 0 && ll >= 0) {
+      nb.at[j] = {l, l, ll};
+    } else if (u >= 0 && uu >= 0) {
+      nb.at[j] = {u, u, uu};
+    } else if (l >= 0 || u >= 0) {
+      nb.at[j] = {l >= 0 ? l : u, -1, -1};
+    } else {
+      int best = -1, best_d2 = 0;
+      for (int dy = -3; dy <= 0; ++dy)
+        for (int dx = -3; dx <= 3; ++dx) {
+          if (dy == 0 && dx >= 0) continue;  // only cells before this one in row order
+          const int k = at(dx, dy), d2 = dx * dx + dy * dy;
+          if (k >= 0 && (best < 0 || d2 < best_d2)) best = k, best_d2 = d2;
+        }
+      nb.at[j] = {best >= 0 ? best : static_cast<int>(j) - 1, -1, -1};
+    }
   }
   return nb;
 }

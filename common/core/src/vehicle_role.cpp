@@ -133,7 +133,12 @@ void VehicleRole::resend(double now, Outbox& out, bool all) {
     // A sample of the zone follows its zone's learner (the server after a take-over).
     p.learner = learner_of(p);
     p.sent = now;
-    p.wait = all ? config_.protocol.resend_s : std::min(2.0 * p.wait, config_.protocol.resend_max_s);
+    // Back off only from a learner this vehicle has not heard yet (a zone node still joining);
+    // one it hears gets its repeats at resend_s (the real-time switch waits answer_s for the
+    // exploration samples, at 20 % loss on the bus).
+    p.wait = all || learner_heard(p.learner)
+                 ? config_.protocol.resend_s
+                 : std::min(2.0 * std::max(p.wait, config_.protocol.resend_s), config_.protocol.resend_max_s);
     out.send(SampleMsg{p.learner, p.sample});
     --budget;
   }
@@ -179,6 +184,9 @@ void VehicleRole::on_guidance(const GuidanceMsg& g, double now, Outbox& out) {
     const int current = federated_ && k >= 0 && !server_zones_.count(k) ? k : -1;
     if (g.learner != current) return;  // a lost node's last words, or a stood-down learner
   }
+  // Zone k's node is heard for the first time: what waited for it goes now, not after the
+  // backoff's wait (up to resend_max_s).
+  const bool node_appears = !g.interim && k >= 0 && g.learner == k && !node_guides(k);
   auto& slot = guidance_[k];
   auto& source = guidance_source_[k];
   const std::pair<int, std::uint32_t> from{g.learner, g.boot};
@@ -186,7 +194,10 @@ void VehicleRole::on_guidance(const GuidanceMsg& g, double now, Outbox& out) {
     slot = {g.tick, g.guidance};
     source = from;
   }
+  if (node_appears && k == swarm()) resend(now, out, true);
 }
+
+bool VehicleRole::learner_heard(int learner) const { return learner < 0 ? link_.welcomed() : node_guides(learner); }
 
 bool VehicleRole::node_guides(int zone) const {
   const auto it = guidance_source_.find(zone);

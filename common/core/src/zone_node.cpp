@@ -159,9 +159,17 @@ void ZoneNode::encode(ZoneModel& z) {
   GridNeighbours nb;
   if (predictive(c.encoding)) nb = grid_neighbours(*map_, z.cells);
   const GridNeighbours* on_map = predictive(c.encoding) ? &nb : nullptr;
+  // p8-delta: the std at q8's step (1/255 of its range), the mean as fine as its predictions
+  // allow. The mean's step is what the peak error pays for (q8-delta's cost it 13 %); a finer std
+  // moved nothing measurable and cost bytes (docs/benchmarks.md, "Compact zone models").
+  auto q8_step = [](const std::vector<double>& v) {
+    if (v.empty()) return 0.0;
+    const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+    return (*hi - *lo) / 255.0;
+  };
   auto code = [&](std::vector<double>& mean, std::vector<double>& sd, EncodedGrid& mc, EncodedGrid& sc) {
     mc = encode_grid(mean, c.encoding, on_map);
-    sc = encode_grid(sd, c.encoding, on_map);
+    sc = encode_grid(sd, c.encoding, on_map, predictive(c.encoding) ? q8_step(sd) : 0.0);
     mean = decode_grid(mc, on_map);
     sd = decode_grid(sc, on_map);
   };

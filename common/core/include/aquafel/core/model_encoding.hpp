@@ -12,13 +12,16 @@
 ///   q8-delta  q8 of the difference from the exploration model the server already has (the zone
 ///             node computes the same model from the same exploration data); the server adds it
 ///             back (MissionServer::on_zone_model).
-///   p8-delta  the same difference, coded predictively in 1 B per value: each cell is predicted
-///             from the cells decoded before it on the lake's grid (left + above - above-left when
-///             all three are in the grid, else left, else above, else the previous cell in the
-///             grid's order, else 0), and the prediction's error is sent as a code c in -127..127
-///             (byte c + 128): value = prediction + scale * c. The scale starts at the largest
-///             prediction error / 127 and grows until no code clips, so the error is <= scale / 2
-///             at every cell. A smooth model's prediction errors are far smaller than its range:
+///   p8-delta  the same difference, coded predictively in 1 B per value: each value becomes a
+///             level, round(value / scale), and each level is predicted from the levels before it
+///             on the lake's grid (left + above - above-left when all three are in the grid; on a
+///             shore see GridNeighbours); the
+///             prediction's error goes as a code c in -127..127 (byte c + 128). Decoding adds
+///             integers (the same levels on every machine), value = scale * level: the error is
+///             <= scale / 2 at every cell. scale = the largest error of the exact values'
+///             prediction / 125 (a level's error exceeds it by at most 2 steps: roundings), or
+///             more where levels would pass 2^52. A smooth model's prediction errors are far
+///             smaller than its range:
 ///             on the paper's lake the step was 2-20x finer than q8-delta's, and q8-delta's step
 ///             cost the 4-vehicle peak error 13 % (docs/benchmarks.md). Decoding needs the cells'
 ///             places on the map (grid_neighbours): the server's core decodes it.
@@ -33,7 +36,8 @@ namespace aquafel {
 enum class ModelEncoding { kFloat64, kFloat32, kFloat16, kQ8, kQ8Delta, kP8Delta };
 
 /// The mission's choice (MissionConfig::model_coding): an encoding, optionally deflated (zlib) on
-/// the wire. Spelled "f32", "f16", "q8", "q8-delta", "f64", with "+deflate" appended for deflate.
+/// the wire. Spelled "f32", "f16", "q8", "q8-delta", "p8-delta", "f64", with "+deflate" appended
+/// for deflate.
 struct ModelCoding {
   ModelEncoding encoding = ModelEncoding::kFloat32;
   bool deflate = false;
@@ -45,7 +49,7 @@ std::string to_string(ModelCoding c);
 bool parse_model_encoding(const std::string& s, ModelEncoding* out);
 /// "q8", "q8-delta+deflate", ...; false (and *out untouched) for anything else.
 bool parse_model_coding(const std::string& s, ModelCoding* out);
-/// Bytes per value of an encoding's codes (q8-delta: 1).
+/// Bytes per value of an encoding's codes (q8, q8-delta, p8-delta: 1).
 std::size_t bytes_per_value(ModelEncoding e);
 /// q8, q8-delta and p8-delta: codes with a scale (and an offset: q8, q8-delta).
 inline bool quantized(ModelEncoding e) {
@@ -56,11 +60,13 @@ inline bool relative_encoding(ModelEncoding e) { return e == ModelEncoding::kQ8D
 /// p8-delta: the codes are prediction errors over the grid's cells (decoding needs their places).
 inline bool predictive(ModelEncoding e) { return e == ModelEncoding::kP8Delta; }
 
-/// Per value of a grid, the positions (in the grid's order) of its left, upper and upper-left
-/// neighbours on the lake's grid, -1 where that cell is not in the grid or comes later: what
-/// p8-delta predicts from.
+/// What p8-delta predicts each value of a grid from: the positions {a, b, c} (in the grid's
+/// order, each before the value's own) of cells whose levels give the prediction a + b - c (a -1
+/// term is 0). grid_neighbours: the plane through the left, upper and upper-left cells; on a
+/// shore the line through two cells to the left (2 left - left-left) or above, else the left or
+/// upper cell, else the nearest earlier cell within 3 cells, else the previous cell.
 struct GridNeighbours {
-  std::vector<std::array<int, 3>> at;  ///< {left, above, above-left}
+  std::vector<std::array<int, 3>> at;
 };
 class LakeMap;
 /// The neighbours of a grid whose values lie on `cells` (water indices of `map`), in that order.
@@ -68,7 +74,7 @@ class LakeMap;
 GridNeighbours grid_neighbours(const LakeMap& map, const std::vector<int>& cells);
 
 /// One grid's codes: `bytes` holds bytes_per_value(encoding) bytes per value, little-endian;
-/// offset and scale are used by q8 / q8-delta only (0 otherwise).
+/// offset and scale are used by q8 / q8-delta, the scale by p8-delta (0 otherwise).
 struct EncodedGrid {
   ModelEncoding encoding = ModelEncoding::kFloat64;
   double offset = 0.0;
@@ -77,16 +83,18 @@ struct EncodedGrid {
   std::size_t size() const { return bytes.size() / bytes_per_value(encoding); }
 };
 
-/// Encodes `values` (q8-delta quantizes them as given: the caller subtracts the reference).
-/// Throws std::invalid_argument for q8 / q8-delta when a value is NaN or infinite (or max - min
-/// overflows). A constant grid
-/// gets scale 0 and every code 0; an empty grid, no bytes and offset = scale = 0.
-/// p8-delta needs `neighbours` (of the same size as `values`; std::invalid_argument otherwise).
+/// Encodes `values` (q8-delta and p8-delta code them as given: the caller subtracts the
+/// reference). Throws std::invalid_argument for q8 / q8-delta / p8-delta when a value is NaN or
+/// infinite (or max - min overflows). A constant q8 grid gets scale 0 and every code 0; an empty
+/// grid, no bytes and offset = scale = 0. p8-delta needs `neighbours` (of the same size as
+/// `values`; std::invalid_argument otherwise); an all-zero grid gets scale 0.
+/// `min_scale` (p8-delta): no finer step than this (a grid whose precision matters less).
 EncodedGrid encode_grid(const std::vector<double>& values, ModelEncoding encoding,
-                        const GridNeighbours* neighbours = nullptr);
+                        const GridNeighbours* neighbours = nullptr, double min_scale = 0.0);
 /// The values of a grid's codes. Throws std::invalid_argument when the bytes do not hold a whole
 /// number of values, or (for q8) when the scale or offset is not finite or the scale is negative.
-/// p8-delta needs `neighbours` of the grid's size (std::invalid_argument otherwise).
+/// p8-delta needs `neighbours` of the grid's size, offset 0 and codes 1..255, and refuses codes
+/// whose levels or values leave the range (std::invalid_argument).
 std::vector<double> decode_grid(const EncodedGrid& grid, const GridNeighbours* neighbours = nullptr);
 
 /// IEEE 754 binary16 from a double, round to nearest even (NaN stays NaN, overflow -> inf).

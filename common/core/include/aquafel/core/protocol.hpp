@@ -181,13 +181,14 @@ struct ProtocolConfig {
   double answer_s = 15.0;     ///< a peer heard but not answering a command this long is lost too
   double retry_s = 0.03;      ///< first repeat of an unanswered command / hello
   double retry_max_s = 0.5;   ///< repeats back off (doubling) up to this period
-  /// A vehicle resends a sample its learner has not acknowledged after resend_s, then after
-  /// twice as long each time, up to resend_max_s. Over DDS every resend is one more sample in the
+  /// A vehicle resends a sample its learner has not acknowledged after resend_s; while it has not
+  /// heard that learner yet (a zone node still joining), after twice as long each time, up to
+  /// resend_max_s. Over DDS every resend is one more sample in the
   /// writer's transient-local history, which a learner that matches late receives in full: a
   /// sample resent every second to a zone node that joined 150 s later over a 64 kbit/s radio
   /// was 150 copies (docs/benchmarks.md, "64 kbit/s vehicle links"). Events that call for a
-  /// resend at once (its learner restarted, the server took its zone over, the failsafe cleared)
-  /// resend every held sample and start the backoff again.
+  /// resend at once (its learner restarted or guides it for the first time, the server took its
+  /// zone over, a welcome, the failsafe cleared) resend every held sample and start over.
   double resend_s = 1.0;
   double resend_max_s = 8.0;
   double join_s = 60.0;       ///< the server starts without peers that did not join by then

@@ -115,6 +115,8 @@ class VehicleRole : public Role {
   const Guidance* guidance_at_least(std::int64_t tick) const;
   /// Zone `zone`'s node has guided this vehicle (its guidance replaced any interim one).
   bool node_guides(int zone) const;
+  /// This vehicle has heard from `learner` (-1: welcomed by the server; k: zone k's node guides it).
+  bool learner_heard(int learner) const;
   /// Real time, federated exploitation: its zone's node has not guided it yet.
   bool awaiting_learner() const;
   void on_guidance(const GuidanceMsg& g, double now, Outbox& out);
