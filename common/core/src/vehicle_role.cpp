@@ -194,7 +194,10 @@ void VehicleRole::on_guidance(const GuidanceMsg& g, double now, Outbox& out) {
     slot = {g.tick, g.guidance};
     source = from;
   }
-  if (node_appears && k == swarm()) resend(now, out, true);
+  if (node_appears) {
+    log("zone " + std::to_string(k) + ": its node guides this vehicle (boot " + std::to_string(g.boot) + ")");
+    if (k == swarm()) resend(now, out, true);
+  }
 }
 
 bool VehicleRole::learner_heard(int learner) const { return learner < 0 ? link_.welcomed() : node_guides(learner); }
