@@ -194,9 +194,9 @@ void VehicleRole::on_guidance(const GuidanceMsg& g, double now, Outbox& out) {
     slot = {g.tick, g.guidance};
     source = from;
   }
-  if (node_appears) {
+  if (node_appears && k == swarm()) {
     log("zone " + std::to_string(k) + ": its node guides this vehicle (boot " + std::to_string(g.boot) + ")");
-    if (k == swarm()) resend(now, out, true);
+    resend(now, out, true);
   }
 }
 
