@@ -156,9 +156,9 @@ void ZoneNode::encode(ZoneModel& z) {
     for (std::size_t k = 0; k < z.extra.size(); ++k) relative(z.extra[k].mean, z.extra[k].stddev, k + 1);
     z.relative = true;
   }
-  GridNeighbours nb;
-  if (predictive(c.encoding)) nb = grid_neighbours(*map_, z.cells);
-  const GridNeighbours* on_map = predictive(c.encoding) ? &nb : nullptr;
+  const bool p8 = predictive(c.encoding);
+  const GridNeighbours nb = p8 ? grid_neighbours(*map_, z.cells) : GridNeighbours{};
+  const GridNeighbours* on_map = p8 ? &nb : nullptr;
   // p8-delta: the std at q8's step (1/255 of its range), the mean as fine as its predictions
   // allow. The mean's step is what the peak error pays for (q8-delta's cost it 13 %); a finer std
   // moved nothing measurable and cost bytes (docs/benchmarks.md, "Compact zone models").
@@ -169,7 +169,7 @@ void ZoneNode::encode(ZoneModel& z) {
   };
   auto code = [&](std::vector<double>& mean, std::vector<double>& sd, EncodedGrid& mc, EncodedGrid& sc) {
     mc = encode_grid(mean, c.encoding, on_map);
-    sc = encode_grid(sd, c.encoding, on_map, predictive(c.encoding) ? q8_step(sd) : 0.0);
+    sc = encode_grid(sd, c.encoding, on_map, p8 ? q8_step(sd) : 0.0);
     mean = decode_grid(mc, on_map);
     sd = decode_grid(sc, on_map);
   };

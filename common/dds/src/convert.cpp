@@ -295,6 +295,10 @@ EncodedGrid codes_of(const EncodedGrid& kept, const std::vector<double>& values,
   return encode_grid(values, e);
 }
 
+/// Whether a deflated grid's codes are difference-filtered: q8 and q8-delta (p8-delta's codes are
+/// prediction errors already).
+bool difference_filtered(ModelEncoding e) { return quantized(e) && !predictive(e); }
+
 /// Deflated q8 codes are first difference-filtered per grid (code[i] - code[i-1] mod 256, like
 /// PNG's "Sub"): neighbouring cells of a smooth model differ by a few steps, which deflate codes in
 /// 2-3 bits instead of 8. Lossless; undone after inflating.
@@ -403,7 +407,7 @@ void put_values(G& o, const std::vector<double>& mean, const std::vector<double>
   const EncodedGrid mc = codes_of(mean_code, mean, e), sc = codes_of(std_code, sd, e);
   std::vector<std::uint8_t> payload = mc.bytes;
   payload.insert(payload.end(), sc.bytes.begin(), sc.bytes.end());
-  if (coding.deflate && quantized(e) && !predictive(e)) {
+  if (coding.deflate && difference_filtered(e)) {
     difference_filter(payload.data(), mc.bytes.size());
     difference_filter(payload.data() + mc.bytes.size(), sc.bytes.size());
   }
@@ -452,7 +456,7 @@ void get_values(const G& m, std::size_t n, ModelCoding coding, const std::vector
   if (bytes.size() != expected)
     bad(what + ": " + to_string(e) + " payload of " + std::to_string(bytes.size()) + " bytes, " + std::to_string(n) +
         " cells need " + std::to_string(expected));
-  if (coding.deflate && quantized(e) && !predictive(e)) {
+  if (coding.deflate && difference_filtered(e)) {
     undo_difference_filter(bytes.data(), n);
     undo_difference_filter(bytes.data() + n, n);
   }
