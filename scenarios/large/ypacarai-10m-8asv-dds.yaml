@@ -20,5 +20,5 @@ sensor: {range: [0, 1]}
 mission: {vmax: 30, length_scale: 100, length_scale_bounds: [1, 100]}
 # GMRF: alpha 3 (Matern nu = 2), ranges up to 400 cells (4 km), a lattice of at most 6,000
 # nodes (spacing 11 cells here: a fit must stay within the 4 s liveness lease), ML-II refit after every 25 % more samples (and >= 4 more).
-model: {backend: gmrf, alpha: 3, extension: 0, range_max: 400, max_nodes: 6000, refit_growth: 0.25}
+model: {backend: gmrf, alpha: 3, extension: 0, edge: neumann, range_max: 400, max_nodes: 6000, refit_growth: 0.25}
 starts: [[80, 560], [370, 160], [780, 810], [740, 1240], [200, 400], [320, 920], [640, 600], [520, 100]]

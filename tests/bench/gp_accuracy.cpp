@@ -1,7 +1,7 @@
 /// Dense GP and GMRF on the same samples, cell by cell (issue 11, accuracy on the paper grid).
 ///   aquafel_gp_accuracy MAP.csv TRUTHS.jsonl [--vehicles V] [--samples-per-vehicle S]
 ///                       [--spacing D] [--range-max R] [--alpha A] [--seed K] [--extension E]
-///                       [--lattice D] [--noise N] [--max-nodes M]
+///                       [--lattice D] [--noise N] [--max-nodes M] [--neumann 0/1]
 /// For every ground truth of V vehicles: V random bouncing tracks (1 cell per step, a sample
 /// every D cells, S samples each), then the dense GP (GpConfig defaults, ML-II) and the GMRF
 /// (the Learner's mapping, or the overrides) are fitted on exactly those samples (--lattice D:
@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
     else if (k == "--alpha") gm.gmrf_alpha = int(v);
     else if (k == "--mesh-spacing") gm.gmrf_mesh_spacing = int(v);
     else if (k == "--extension") gm.gmrf_extension = int(v);
+    else if (k == "--neumann") gm.gmrf_absorbing_edge = v == 0;
     else if (k == "--lattice") lattice = int(v);
     else if (k == "--noise") gm.noise = v;
     else if (k == "--max-nodes") gm.gmrf_max_nodes = int(v);
@@ -133,12 +134,18 @@ int main(int argc, char** argv) {
       for (int k = 0; k < 5; ++k) std::printf(" %.6f (%d)", cnt[k] ? bin[k] / cnt[k] : 0.0, cnt[k]);
       std::printf("\n");
       double pe = 0;
-      for (int w : peak_cells) pe += std::abs(mean[w] - tw[w]);
+      std::string signed_errors;  // model - truth at each peak cell
+      for (int w : peak_cells) {
+        pe += std::abs(mean[w] - tw[w]);
+        char buf[32];
+        std::snprintf(buf, sizeof buf, " %+.5f", mean[w] - tw[w]);
+        signed_errors += buf;
+      }
       peak_err[b] = peak_cells.empty() ? 0.0 : pe / double(peak_cells.size());
       mse[b] = s / n, peak[b] = m;
-      std::printf("%s seed %llu | ls %.2f | mse %.6f | max err %.4f | peak err %.5f\n",
+      std::printf("%s seed %llu | ls %.2f | mse %.6f | max err %.4f | peak err %.5f (model - truth:%s)\n",
                   b ? "gmrf " : "dense", (unsigned long long)t.seed, l.length_scale(), mse[b],
-                  peak[b], peak_err[b]);
+                  peak[b], peak_err[b], signed_errors.c_str());
     }
     sum_d += mse[0], sum_g += mse[1], sum_md += peak[0], sum_mg += peak[1];
     sum_pd += peak_err[0], sum_pg += peak_err[1];

@@ -6,6 +6,7 @@
 #include <Eigen/SparseCholesky>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <random>
 #include <vector>
 
@@ -118,6 +119,60 @@ TEST(Gmrf, ALatticeBeyondTheShoreRemovesTheInflation) {
   EXPECT_NEAR(mean[map.water_index({0, 0})], 0.5, 1e-4);
   c.extension = -1;
   EXPECT_FALSE(c.validate().empty());
+}
+
+TEST(Gmrf, AnAbsorbingEdgeRemovesMostOfTheInflation) {
+  const LakeMap map = test::rectangle_map(61, 61);
+  GmrfConfig c = fixed_gmrf(6.0);
+  c.edge = GmrfEdge::kAbsorbing;
+  Gmrf g(map, c);
+  std::vector<double> sd(map.num_water());
+  g.stddev(sd.data());
+  auto var = [&](Cell at) { return sd[map.water_index(at)] * sd[map.water_index(at)]; };
+  const double interior = var({30, 30});
+  std::printf("absorbing edge: variance interior %.3f, edge %.3f, corner %.3f\n", interior,
+              var({30, 0}), var({0, 0}));
+  EXPECT_NEAR(interior, 1.0, 0.02);
+  // Neumann: 1.6-2.6x on the edge, > 3x in the corner (the test above).
+  EXPECT_NEAR(var({30, 0}), interior, 0.25 * interior);
+  EXPECT_NEAR(var({0, 0}), interior, 0.3 * interior);
+}
+
+TEST(Gmrf, AbsorbingPrecisionIsThePowerOfItsBase) {
+  // (kappa^2 I + L + c M)^alpha with M the missing 4-neighbours and c = 1 - exp(-kappa),
+  // assembled densely here, against the Gmrf's expansion in words of L and M; an irregular lake
+  // extended by 2 cells, alpha 2 to 6.
+  const LakeMap map = irregular_map();
+  // The lattice's adjacency, from a Neumann alpha = 2 precision: (k2 I + L)^2 is negative
+  // exactly between 4-neighbours (-2 k2 - deg_i - deg_j) and positive two steps apart.
+  GmrfConfig n2 = fixed_gmrf(5.0);
+  n2.extension = 2;
+  const Eigen::MatrixXd q2(Gmrf(map, n2).posterior_precision());
+  const int n = static_cast<int>(q2.rows());
+  Eigen::MatrixXd lap = Eigen::MatrixXd::Zero(n, n);
+  Eigen::VectorXd missing(n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j)
+      if (i != j && q2(i, j) < 0) lap(i, j) = -1.0;
+    lap(i, i) = -lap.row(i).sum();
+    missing[i] = 4.0 - lap(i, i);
+  }
+  ASSERT_GT(missing.sum(), 0.0);
+  for (int alpha = 2; alpha <= 6; ++alpha) {
+    GmrfConfig c = n2;
+    c.alpha = alpha;
+    c.edge = GmrfEdge::kAbsorbing;
+    const Eigen::MatrixXd p(Gmrf(map, c).posterior_precision());  // no samples: Q / variance
+    ASSERT_EQ(p.rows(), n);
+    const double kappa = std::sqrt(8.0 * (alpha - 1)) / 5.0;
+    const Eigen::MatrixXd base = kappa * kappa * Eigen::MatrixXd::Identity(n, n) + lap +
+                                 (1.0 - std::exp(-kappa)) * Eigen::MatrixXd(missing.asDiagonal());
+    Eigen::MatrixXd want = Eigen::MatrixXd::Identity(n, n);
+    for (int k = 0; k < alpha; ++k) want = want * base;
+    want *= Gmrf::unit_tau(5.0, alpha) / c.variance;
+    EXPECT_LT((p - want).cwiseAbs().maxCoeff(), 1e-9 * want.cwiseAbs().maxCoeff())
+        << "alpha " << alpha;
+  }
 }
 
 TEST(Gmrf, RefactorAndUpdownGiveTheSameResult) {

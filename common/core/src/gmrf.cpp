@@ -19,28 +19,43 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 /// kappa at practical range `range`: sqrt(8 nu) / range, nu = alpha - 1 in 2-D.
 double kappa_of(double range, int alpha) { return std::sqrt(8.0 * (alpha - 1)) / range; }
 
-/// A lower-triangle CSC pattern (rows sorted, diagonal first) of (kappa^2 I + L)^alpha with the
-/// values of the powers of L on it: pow[k][e] = (L^k)_e, k = 0..alpha, so that
-/// (kappa^2 I + L)^alpha = sum_k C(alpha, k) kappa^(2 (alpha - k)) L^k.
+/// A lower-triangle CSC pattern (rows sorted, diagonal first) of (kappa^2 I + L + c M)^alpha,
+/// with M the diagonal of each node's missing lattice neighbours (the edge's absorbing term, c = 0
+/// for a Neumann edge), and the values of its parts on it: (L + c M)^k = sum_j c^j word[k][j],
+/// word[k][j] the sum of the products of k factors of which j are M (j = 0 only for a Neumann
+/// edge), so that (kappa^2 I + L + c M)^alpha = sum_k C(alpha, k) kappa^(2 (alpha - k)) (L + c M)^k.
+/// word[k][0] = L^k is stored on every entry; the words with M only where they are not zero
+/// (within alpha steps of the edge).
 struct Pattern {
+  struct Word {
+    std::vector<int> entry;  ///< empty: every entry of the pattern
+    std::vector<double> value;
+  };
   std::vector<int> p, i;
-  std::vector<std::vector<double>> pow;
+  std::vector<std::vector<Word>> word;  ///< [k][j]
 };
 
-/// Values of the pattern at kappa^2: (kappa^2 I + L)^alpha, times `scale`.
-void pattern_values(const Pattern& pt, double k2, double scale, double* x) {
-  const int alpha = static_cast<int>(pt.pow.size()) - 1;
-  std::vector<double> coef(alpha + 1);
+/// Values of the pattern at kappa^2 and edge coefficient c: (kappa^2 I + L + c M)^alpha, times
+/// `scale`.
+void pattern_values(const Pattern& pt, double k2, double c, double scale, double* x) {
+  const int alpha = static_cast<int>(pt.word.size()) - 1;
+  std::vector<std::vector<double>> coef(alpha + 1);
   for (int k = 0; k <= alpha; ++k) {
     double binom = 1.0;
     for (int t = 0; t < k; ++t) binom = binom * (alpha - t) / (t + 1);
-    coef[k] = scale * binom * std::pow(k2, alpha - k);
+    for (std::size_t j = 0; j < pt.word[k].size(); ++j)
+      coef[k].push_back(scale * binom * std::pow(k2, alpha - k) * std::pow(c, double(j)));
   }
   for (std::size_t e = 0; e < pt.i.size(); ++e) {
     double v = 0.0;
-    for (int k = 0; k <= alpha; ++k) v += coef[k] * pt.pow[k][e];
+    for (int k = 0; k <= alpha; ++k) v += coef[k][0] * pt.word[k][0].value[e];
     x[e] = v;
   }
+  for (int k = 1; k <= alpha; ++k)
+    for (std::size_t j = 1; j < coef[k].size(); ++j) {
+      const auto& w = pt.word[k][j];
+      for (std::size_t t = 0; t < w.entry.size(); ++t) x[w.entry[t]] += coef[k][j] * w.value[t];
+    }
 }
 
 /// The lattice the field lives on: nodes at cells (h i, h j) of the map; present when some
@@ -110,10 +125,11 @@ NodeGrid node_grid(const LakeMap& map, const std::vector<char>& covered, int h, 
   return g;
 }
 
-Pattern lattice_pattern(const NodeGrid& g, int alpha) {
+Pattern lattice_pattern(const NodeGrid& g, int alpha, bool absorbing) {
   using Sp = Eigen::SparseMatrix<double>;
   const int n = static_cast<int>(g.nodes.size());
   std::vector<Eigen::Triplet<double>> tl, ts;
+  Eigen::VectorXd missing(n);
   for (int j = 0; j < n; ++j) {
     const Cell c = g.nodes[j];
     int deg = 0;
@@ -127,6 +143,7 @@ Pattern lattice_pattern(const NodeGrid& g, int alpha) {
     }
     tl.emplace_back(j, j, double(deg));
     ts.emplace_back(j, j, 1.0);
+    missing[j] = 4 - deg;
   }
   Sp lap(n, n), step(n, n);
   lap.setFromTriplets(tl.begin(), tl.end());
@@ -141,21 +158,48 @@ Pattern lattice_pattern(const NodeGrid& g, int alpha) {
       if (it.row() >= j) pt.i.push_back(static_cast<int>(it.row()));
     pt.p.push_back(static_cast<int>(pt.i.size()));
   }
-  pt.pow.assign(alpha + 1, std::vector<double>(pt.i.size(), 0.0));
-  Sp power(n, n);
-  power.setIdentity();
-  for (int k = 0; k <= alpha; ++k) {
-    if (k > 0) power = Sp(power * lap);
-    for (int j = 0; j < n; ++j) {  // merge column j of L^k into the pattern's column j
-      int e = pt.p[j];
-      for (Sp::InnerIterator it(power, j); it; ++it) {
-        if (it.row() < j) continue;
-        while (pt.i[e] != it.row()) ++e;
-        pt.pow[k][e] = it.value();
-      }
+  // word[k][j] = word[k-1][j] L + word[k-1][j-1] M (M diagonal: a column scaling).
+  std::vector<std::vector<Sp>> word(alpha + 1);
+  Sp identity(n, n);
+  identity.setIdentity();
+  word[0].push_back(identity);
+  for (int k = 1; k <= alpha; ++k) {
+    const int js = absorbing ? k : 0;
+    for (int j = 0; j <= js; ++j) {
+      Sp w(n, n);
+      if (j < k) w = word[k - 1][j] * lap;
+      if (j > 0) w += Sp(word[k - 1][j - 1] * missing.asDiagonal());
+      word[k].push_back(std::move(w));
     }
   }
+  pt.word.resize(alpha + 1);
+  for (int k = 0; k <= alpha; ++k)
+    for (std::size_t m = 0; m < word[k].size(); ++m) {
+      Pattern::Word out;
+      if (m == 0) out.value.assign(pt.i.size(), 0.0);
+      for (int j = 0; j < n; ++j) {  // merge column j of the word into the pattern's column j
+        int e = pt.p[j];
+        for (Sp::InnerIterator it(word[k][m], j); it; ++it) {
+          if (it.row() < j) continue;
+          while (pt.i[e] != it.row()) ++e;
+          if (m == 0) {
+            out.value[e] = it.value();
+          } else if (it.value() != 0.0) {
+            out.entry.push_back(e);
+            out.value.push_back(it.value());
+          }
+        }
+      }
+      pt.word[k].push_back(std::move(out));
+    }
   return pt;
+}
+
+/// The absorbing edge's coefficient at kappa (node units): a missing neighbour is a ghost node
+/// that continues the field's decay exp(-kappa d) beyond the edge, u_ghost = exp(-kappa) u, so
+/// the Laplacian's term u - u_ghost adds (1 - exp(-kappa)) u per missing neighbour.
+double edge_coefficient(GmrfEdge edge, double kappa) {
+  return edge == GmrfEdge::kAbsorbing ? 1.0 - std::exp(-kappa) : 0.0;
 }
 
 /// Marginal variance of the infinite-lattice field with Q = (kappa^2 I + L)^alpha (tau = 1),
@@ -235,7 +279,7 @@ struct Gmrf::Impl {
   cholmod_common c;
   NodeGrid grid;
   std::vector<char> covered;    ///< per water index (empty: every water cell)
-  Pattern q, m;  ///< posterior precision ((kappa^2 I + L)^alpha) and kappa^2 I + L (5-point)
+  Pattern q, m;  ///< posterior precision ((kappa^2 I + L + c M)^alpha) and its base (5-point)
   cholmod_sparse* a = nullptr;  ///< posterior precision, lower, values refilled per evaluation
   cholmod_sparse* mm = nullptr;
   cholmod_factor* l = nullptr;
@@ -261,8 +305,9 @@ struct Gmrf::Impl {
     } else {
       grid = node_grid(map, covered, h, extension(h));
     }
-    q = lattice_pattern(grid, config.alpha);
-    m = lattice_pattern(grid, 1);
+    const bool absorbing = config.edge == GmrfEdge::kAbsorbing;
+    q = lattice_pattern(grid, config.alpha, absorbing);
+    m = lattice_pattern(grid, 1, absorbing);
     cholmod_start(&c);
     c.print = 0;
     c.supernodal = config.update == GmrfUpdate::kUpdown ? CHOLMOD_SIMPLICIAL : CHOLMOD_SUPERNODAL;
@@ -390,7 +435,7 @@ void Gmrf::precision_values(double range, double* x) const {
   const double kappa = kappa_of(range / im.grid.h, config_.alpha);
   const double tau = unit_tau(range / im.grid.h, config_.alpha);
   const double r = config_.noise / config_.variance;
-  pattern_values(im.q, kappa * kappa, tau, x);
+  pattern_values(im.q, kappa * kappa, edge_coefficient(config_.edge, kappa), tau, x);
   // + A^T A / r: each sampled cell's node pairs (lower entries).
   int nodes[4];
   double ws[4];
@@ -451,10 +496,10 @@ bool Gmrf::factorise(double range, double* lml, double* variance) {
     s2 = std::clamp(q / n, config_.variance_min, config_.variance_max);
   if (variance) *variance = s2;
   if (lml) {
-    // log|C_A + r I| = n log r + log|P| - log|Q1|, log|Q1| = M log tau + 2 log|kappa^2 I + L|
+    // log|C_A + r I| = n log r + log|P| - log|Q1|, log|Q1| = M log tau + alpha log|kappa^2 I + L + c M|
     // (matrix determinant lemma; M nodes).
     double* mx2 = static_cast<double*>(im.mm->x);
-    pattern_values(im.m, k2, 1.0, mx2);
+    pattern_values(im.m, k2, edge_coefficient(config_.edge, kappa), 1.0, mx2);
     if (!cholmod_factorize(im.mm, im.lm, &im.c) || im.c.status != CHOLMOD_OK) return false;
     const double logdet_q1 = im.nodes() * std::log(tau) + config_.alpha * log_det(im.lm);
     const double logdet_c = n * std::log(r) + log_det(im.l) - logdet_q1;

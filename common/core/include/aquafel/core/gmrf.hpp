@@ -5,12 +5,19 @@
 ///   Q = tau (kappa^2 I + L)^alpha,   kappa = sqrt(8 nu) / range,               (LRL11 Eq. 10)
 ///
 /// with L the graph Laplacian of the 4-neighbour lattice (the water cells, or the mesh below;
-/// kappa and range in lattice units). Shore: land
-/// neighbours are simply absent (degree = number of water neighbours), a Neumann (zero-flux)
-/// boundary. It inflates the marginal variance near the shore: about 2x on a straight shore,
-/// about 4x in a convex corner, more at the tip of a one-cell inlet (test
-/// `ShoreVarianceIsInflatedByTheNeumannBoundary`), and it flattens the posterior mean toward the
-/// shore, where the paper's peaks sit (at the inlets). `extension` extends the lattice beyond the
+/// kappa and range in lattice units). The lattice's edge (the shore, or the extension's edge
+/// below) is one of two kinds (`edge`):
+/// - Neumann (zero flux): missing neighbours are simply absent (degree = number of present
+///   neighbours). It inflates the marginal variance near the edge: about 2x on a straight edge,
+///   about 4x in a convex corner, more at the tip of a one-cell inlet (test
+///   `ShoreVarianceIsInflatedByTheNeumannBoundary`), and it holds the posterior mean up toward the
+///   edge: at the paper's peaks, which sit on the shore (at the inlets), it overestimates them.
+/// - Absorbing (Robin): L + c M, M the diagonal of missing neighbours, c = 1 - exp(-kappa): a
+///   missing neighbour is a ghost node that continues the decay exp(-kappa d) of the field's
+///   Green's function beyond the edge. Edge variance 0.87x, corner 0.84x the interior's at
+///   alpha = 2 (`AnAbsorbingEdgeRemovesMostOfTheInflation`). The precision is then
+///   (kappa^2 I + L + c M)^alpha, expanded in words of L and M (`AbsorbingPrecisionIsThePowerOfItsBase`).
+/// `extension` extends the lattice beyond the
 /// shore by that many cells, land included, with no data there (the domain extension LRL11
 /// recommend): the boundary moves out of the lake and the shore cells become interior nodes
 /// (`ALatticeBeyondTheShoreRemovesTheInflation`); land narrower than twice the extension then no
@@ -59,6 +66,12 @@ enum class GmrfUpdate {
   kUpdown,    ///< rank-one update (cholmod_updown) of a simplicial LDL^T factor
 };
 
+/// The lattice's outer edge (the shore without an extension, else the extension's edge).
+enum class GmrfEdge {
+  kNeumann,    ///< missing neighbours are absent (zero flux): reflects the field, inflates variance
+  kAbsorbing,  ///< missing neighbours continue the field's decay exp(-kappa d) (a Robin edge)
+};
+
 struct GmrfConfig {
   double range = 20.0;         ///< initial practical range sqrt(8 nu) / kappa, cells
   double range_min = 0.2;      ///< ML-II lower bound, cells
@@ -84,6 +97,10 @@ struct GmrfConfig {
   /// rounded up to whole nodes) of the covered water's nodes, land included, with no
   /// observations; the Neumann boundary moves out to its edge. 0: the shore is the boundary.
   int extension = 0;
+  /// Edge of the lattice: kAbsorbing adds (1 - exp(-kappa)) per missing 4-neighbour to the
+  /// diagonal of kappa^2 I + L (kappa in node units), the ghost node beyond the edge continuing
+  /// the decay exp(-kappa d) of the Matern field's Green's function.
+  GmrfEdge edge = GmrfEdge::kNeumann;
   /// Every problem at once; empty when valid.
   std::vector<std::string> validate() const;
 };

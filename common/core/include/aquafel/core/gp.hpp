@@ -39,15 +39,19 @@ struct GpConfig {
   double gradient_tolerance = 1e-5;  ///< |dLML/dlog l| accepted as stationary
   int max_evaluations = 40;
   // The GMRF backend's own settings (gmrf.hpp; the dense GP ignores them).
-  /// SPDE exponent, Matern nu = alpha - 1. 4 with the extension below: on the paper grid, in the
-  /// missions, lake MSE 0.1x the dense GP's and the peak error 5.5x, against 1.2x and 10x with
-  /// alpha 3 and no extension (docs/benchmarks.md, "the shore").
+  /// SPDE exponent, Matern nu = alpha - 1. 4 with the extension and the absorbing edge below: on
+  /// the paper grid, in the missions, lake MSE 0.09x the dense GP's and the peak error 4.0x
+  /// (alpha 6: 0.18x and 2.3x at 2.7x the time), against 1.2x and 10x with alpha 3, no extension
+  /// and a Neumann shore (docs/benchmarks.md, "the shore" and "the edge").
   int gmrf_alpha = 4;
   int gmrf_mesh_spacing = 0;     ///< lattice spacing in cells; 0 = the finest within max_nodes
   int gmrf_max_nodes = 25000;    ///< node budget of the automatic spacing
   /// Domain extension beyond the shore, cells (GmrfConfig::extension); 0 = the shore is the
   /// field's (Neumann) boundary, which flattens the mean at the shore's peaks.
   int gmrf_extension = 10;
+  /// The lattice's edge (GmrfConfig::edge): true = absorbing, false = Neumann (zero flux, which
+  /// overestimates the shore's peaks; docs/benchmarks.md, "the edge").
+  bool gmrf_absorbing_edge = true;
   /// ML-II upper bound of the Matern range, cells; 0 = 4 length_scale_max, twice the RBF
   /// mapping range = 2 l: the rougher Matern's likelihood stays at 2 l_max (measured).
   double gmrf_range_max = 0.0;
