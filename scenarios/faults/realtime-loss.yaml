@@ -11,6 +11,13 @@ truth:
 seed: 1
 clock: {mode: realtime, time_scale: 400, speed_mps: 2.0, guidance_timeout_s: 120}
 dds: {domain: 66, transport: localhost}
+# Zone nodes start with the mission, not with the plan (the real-time default): at 20 % loss a
+# node's secured join took 3-20 s of wall time after the switch (four runs, 2026-12-25), which at
+# 400x is 1200-8000 s of mission, up to the whole 10 km exploitation, and the server's stand-in
+# guidance does not learn (its zone target stays the exploration model's). Lake MSE with the
+# nodes at the plan 0.0071-0.0076 (4 of 4, one true peak left at 0.40), at the start
+# 0.00053-0.00057, clean 0.00049-0.00052. This scenario checks loss, not join latency.
+topology: {nodes: at-start}
 sensor: {range: [0, 1]}       # the simulated sensor reads the truth, normalised to [0, 1]
 faults:
   - {loss: 0.2}

@@ -456,7 +456,9 @@ INSTANTIATE_TEST_SUITE_P(
                       // true peak without a zone: 0.0060 (CI, 3 zones) and 0.0035 (CI
                       // 2026-12-22: 4 zones from 72 exploration samples, one true peak missed,
                       // its peak error 0.23), nothing lost in either. Loss itself is checked
-                      // by delivery.lost; this bound only says the map held together.
+                      // by delivery.lost; this bound only says the map held together. Its
+                      // nodes start with the mission (the scenario says why): with them at the
+                      // plan, 0.0071-0.0076 in 4 of 4 runs and once 0.0113 (2026-12-24).
                       FaultCase{"realtime-loss", 166, true, 0.008, false},
                       FaultCase{"realtime-vehicle-lost", 167, false, 0.012, true},
                       // 0.00049-0.00073 in six runs after the take-over fix.
