@@ -15,8 +15,9 @@ dds: {domain: 66, transport: localhost}
 # node's secured join took 3-20 s of wall time after the switch (four runs, 2026-12-25), which at
 # 400x is 1200-8000 s of mission, up to the whole 10 km exploitation, and the server's stand-in
 # guidance does not learn (its zone target stays the exploration model's). Lake MSE with the
-# nodes at the plan 0.0071-0.0076 (4 of 4, one true peak left at 0.40), at the start
-# 0.00053-0.00057, clean 0.00049-0.00052. This scenario checks loss, not join latency.
+# nodes at the plan 0.0028-0.0076 in 5 runs (one true peak's zone error 0.17-0.40: the later its
+# node's guidance reached its vehicle, the worse), at the start 0.00053-0.00057, clean
+# 0.00049-0.00052. This scenario checks loss, not join latency.
 topology: {nodes: at-start}
 sensor: {range: [0, 1]}       # the simulated sensor reads the truth, normalised to [0, 1]
 faults:

@@ -458,7 +458,7 @@ INSTANTIATE_TEST_SUITE_P(
                       // its peak error 0.23), nothing lost in either. Loss itself is checked
                       // by delivery.lost; this bound only says the map held together. Its
                       // nodes start with the mission (the scenario says why): with them at the
-                      // plan, 0.0071-0.0076 in 4 of 4 runs and once 0.0113 (2026-12-24).
+                      // plan, 0.0028-0.0076 in 5 runs and once 0.0113 (2026-12-24).
                       FaultCase{"realtime-loss", 166, true, 0.008, false},
                       FaultCase{"realtime-vehicle-lost", 167, false, 0.012, true},
                       // 0.00049-0.00073 in six runs after the take-over fix.
