@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
     else if (k == "--alpha") gm.gmrf_alpha = int(v);
     else if (k == "--mesh-spacing") gm.gmrf_mesh_spacing = int(v);
     else if (k == "--extension") gm.gmrf_extension = int(v);
-    else if (k == "--neumann") gm.gmrf_absorbing_edge = v == 0;
+    else if (k == "--neumann") gm.gmrf_edge = v == 0 ? GmrfEdge::kAbsorbing : GmrfEdge::kNeumann;
     else if (k == "--lattice") lattice = int(v);
     else if (k == "--noise") gm.noise = v;
     else if (k == "--max-nodes") gm.gmrf_max_nodes = int(v);

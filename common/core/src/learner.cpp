@@ -162,7 +162,7 @@ class Learner::GmrfBackend final : public Learner::Backend {
     c.mesh_spacing = gp.gmrf_mesh_spacing;
     c.max_nodes = gp.gmrf_max_nodes;
     c.extension = gp.gmrf_extension;
-    c.edge = gp.gmrf_absorbing_edge ? GmrfEdge::kAbsorbing : GmrfEdge::kNeumann;
+    c.edge = gp.gmrf_edge;
     return c;
   }
   /// The cells a zone's field covers: on a lake larger than the node budget, the region and

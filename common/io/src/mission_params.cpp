@@ -143,8 +143,12 @@ const std::vector<MissionParam>& table() {
        [](const MissionConfig& m, double) { return std::to_string(m.gp.gmrf_extension); }},
       {"edge", "model", T::kChoice, "", 0, 0, {"absorbing", "neumann"},
        "gmrf: the lattice's outer edge: absorbing (the field decays beyond it) or neumann (zero flux)",
-       [](MissionConfig& m, const ParamValue& v) { m.gp.gmrf_absorbing_edge = v.text == "absorbing"; },
-       [](const MissionConfig& m, double) { return std::string(m.gp.gmrf_absorbing_edge ? "absorbing" : "neumann"); }},
+       [](MissionConfig& m, const ParamValue& v) {
+         m.gp.gmrf_edge = v.text == "absorbing" ? GmrfEdge::kAbsorbing : GmrfEdge::kNeumann;
+       },
+       [](const MissionConfig& m, double) {
+         return std::string(m.gp.gmrf_edge == GmrfEdge::kAbsorbing ? "absorbing" : "neumann");
+       }},
       {"range_max", "model", T::kNumber, "cells", 0.0, 1e6, {},
        "gmrf: upper ML-II bound of the range (0: 4 x length_scale_max)", AQ_NUMBER(gp.gmrf_range_max)},
       {"refit_growth", "model", T::kNumber, "", 0.0, 100.0, {},

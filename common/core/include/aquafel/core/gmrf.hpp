@@ -66,12 +66,6 @@ enum class GmrfUpdate {
   kUpdown,    ///< rank-one update (cholmod_updown) of a simplicial LDL^T factor
 };
 
-/// The lattice's outer edge (the shore without an extension, else the extension's edge).
-enum class GmrfEdge {
-  kNeumann,    ///< missing neighbours are absent (zero flux): reflects the field, inflates variance
-  kAbsorbing,  ///< missing neighbours continue the field's decay exp(-kappa d) (a Robin edge)
-};
-
 struct GmrfConfig {
   double range = 20.0;         ///< initial practical range sqrt(8 nu) / kappa, cells
   double range_min = 0.2;      ///< ML-II lower bound, cells
@@ -95,7 +89,7 @@ struct GmrfConfig {
   int max_nodes = 1 << 30;  ///< node budget of the automatic spacing (default: h = 1)
   /// Domain extension, cells: the lattice also has every node within this distance (Chebyshev,
   /// rounded up to whole nodes) of the covered water's nodes, land included, with no
-  /// observations; the Neumann boundary moves out to its edge. 0: the shore is the boundary.
+  /// observations; the lattice's edge (`edge`) moves out to its edge. 0: the shore is the edge.
   int extension = 0;
   /// Edge of the lattice: kAbsorbing adds (1 - exp(-kappa)) per missing 4-neighbour to the
   /// diagonal of kappa^2 I + L (kappa in node units), the ghost node beyond the edge continuing

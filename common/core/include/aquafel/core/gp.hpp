@@ -28,6 +28,13 @@ enum class GpBackend { kDense, kGmrf };
 const char* to_string(GpBackend b);
 bool parse_gp_backend(const std::string& s, GpBackend* out);
 
+/// The GMRF lattice's outer edge (the shore without an extension, else the extension's edge;
+/// gmrf.hpp). GaussianProcess ignores it.
+enum class GmrfEdge {
+  kNeumann,    ///< missing neighbours are absent (zero flux): reflects the field, inflates variance
+  kAbsorbing,  ///< missing neighbours continue the field's decay exp(-kappa d) (a Robin edge)
+};
+
 struct GpConfig {
   GpBackend backend = GpBackend::kDense;
   double length_scale = 10.0;      ///< initial length-scale, cells (ML-II starts here every fit)
@@ -47,11 +54,11 @@ struct GpConfig {
   int gmrf_mesh_spacing = 0;     ///< lattice spacing in cells; 0 = the finest within max_nodes
   int gmrf_max_nodes = 25000;    ///< node budget of the automatic spacing
   /// Domain extension beyond the shore, cells (GmrfConfig::extension); 0 = the shore is the
-  /// field's (Neumann) boundary, which flattens the mean at the shore's peaks.
+  /// field's boundary.
   int gmrf_extension = 10;
-  /// The lattice's edge (GmrfConfig::edge): true = absorbing, false = Neumann (zero flux, which
-  /// overestimates the shore's peaks; docs/benchmarks.md, "the edge").
-  bool gmrf_absorbing_edge = true;
+  /// The lattice's edge (GmrfConfig::edge); Neumann overestimates the shore's peaks
+  /// (docs/benchmarks.md, "the edge").
+  GmrfEdge gmrf_edge = GmrfEdge::kAbsorbing;
   /// ML-II upper bound of the Matern range, cells; 0 = 4 length_scale_max, twice the RBF
   /// mapping range = 2 l: the rougher Matern's likelihood stays at 2 l_max (measured).
   double gmrf_range_max = 0.0;
